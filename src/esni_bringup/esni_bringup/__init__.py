@@ -1,0 +1,1 @@
+"""ESNI bringup: the `esni` command line, the graph description, params and experiments."""

@@ -1,0 +1,45 @@
+"""The ``esni`` command line: one sub-command per module of ``esni_bringup.commands``.
+
+Each command module defines ``HELP`` (one line), ``add_arguments(parser)`` and
+``run(args) -> int`` (the exit code). Adding a command is adding a module and its name here.
+"""
+
+import argparse
+import importlib
+import sys
+from typing import Optional
+
+COMMANDS = ['demo']
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the argument parser with every command's sub-parser."""
+    parser = argparse.ArgumentParser(
+        prog='esni', description='ESNI: a household robot that explores, segments, navigates '
+        'and follows instructions (ROS 2 Jazzy).')
+    subparsers = parser.add_subparsers(dest='command', metavar='COMMAND')
+    subparsers.add_parser('build', help='set up .venv and build the workspace (./esni only)')
+    subparsers.add_parser('test', help='build, then run every test (./esni only)')
+    for name in COMMANDS:
+        module = importlib.import_module(f'esni_bringup.commands.{name}')
+        sub = subparsers.add_parser(name, help=module.HELP, description=module.HELP)
+        module.add_arguments(sub)
+        sub.set_defaults(run=module.run)
+    return parser
+
+
+def main(argv: Optional[list[str]] = None) -> int:
+    """Run the command named on the command line; return its exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, 'run', None):
+        parser.print_help()
+        return 0 if args.command is None else 2
+    try:
+        return args.run(args)
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == '__main__':
+    sys.exit(main())

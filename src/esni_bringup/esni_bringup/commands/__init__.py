@@ -1,0 +1,1 @@
+"""esni sub-commands, one module each (see esni_bringup.cli)."""

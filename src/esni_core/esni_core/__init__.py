@@ -1,0 +1,1 @@
+"""ESNI's shared core: homes, the knowledge base and grid geometry, with no ROS imports."""

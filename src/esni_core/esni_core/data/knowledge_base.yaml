@@ -1,0 +1,271 @@
+# ESNI knowledge base: what the robot knows about homes before it has seen one.
+#
+# One file, read by the simulator (where to place objects), segmentation (which sections an
+# object votes for) and language (every word the parser understands). Names are lower
+# snake_case; synonyms are what people say (single or multi-word, any case).
+#
+# sections.<name>:
+#   letter:   the ground-truth letter used for this section in ASCII home layouts
+#   synonyms: other words for the section
+# objects.<name>:
+#   sections: section -> weight in (0, 1]; the weights of one object sum to 1. Voting adds
+#             weight / (N * d^2); placement samples a section by these weights.
+#   key:      true for a key object: a cell that reaches it without crossing a wall belongs
+#             to its (single) section outright (paper: toilet, bed, gas cooker)
+#   movable:  true if the robot can carry it; immovable objects (furniture) occupy their cell
+#   category: a word that names a group of objects ("some fruit"); empty for none
+#   synonyms: other words for the object
+# categories.<name>.synonyms: other words for a category
+
+sections:
+  kitchen:
+    letter: K
+    synonyms: [cookhouse, kitchenette, scullery]
+  living_room:
+    letter: L
+    synonyms: [lounge, sitting room, living area, family room, front room, parlour, parlor]
+  bedroom:
+    letter: B
+    synonyms: [bed room, sleeping room, master bedroom, guest room]
+  studio:
+    letter: S
+    synonyms: [study, office, workroom, work room, den, library]
+  bathroom:
+    letter: W
+    synonyms: [washroom, restroom, toilet room, lavatory, wc, loo, bath room, shower room]
+  balcony:
+    letter: Y
+    synonyms: [terrace, veranda, verandah, patio, porch, deck]
+
+categories:
+  fruit:
+    synonyms: [fruits, something to eat, snack]
+  clothing:
+    synonyms: [clothes to wear, garments]
+  furniture:
+    synonyms: []
+  appliance:
+    synonyms: [appliances]
+  electronics:
+    synonyms: [gadget, device]
+  toiletry:
+    synonyms: [toiletries]
+  reading:
+    synonyms: [something to read, reading material]
+  drink:
+    synonyms: [something to drink, beverage]
+
+objects:
+  # --- key objects -------------------------------------------------------------------------
+  toilet:
+    sections: {bathroom: 1.0}
+    key: true
+    movable: false
+    category: furniture
+    synonyms: [lavatory pan, toilet bowl, commode]
+  bed:
+    sections: {bedroom: 1.0}
+    key: true
+    movable: false
+    category: furniture
+    synonyms: [double bed, single bed]
+  gas_cooker:
+    sections: {kitchen: 1.0}
+    key: true
+    movable: false
+    category: appliance
+    synonyms: [stove, cooker, gas stove, hob, oven, range]
+  # --- furniture and appliances (immovable) -------------------------------------------------
+  sofa:
+    sections: {living_room: 0.85, studio: 0.15}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [couch, settee]
+  armchair:
+    sections: {living_room: 0.7, bedroom: 0.15, studio: 0.15}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [arm chair, easy chair, recliner]
+  tv:
+    sections: {living_room: 0.8, bedroom: 0.2}
+    key: false
+    movable: false
+    category: electronics
+    synonyms: [television, telly, tv set]
+  dining_table:
+    sections: {kitchen: 0.6, living_room: 0.4}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [dinner table, kitchen table, table]
+  fridge:
+    sections: {kitchen: 1.0}
+    key: false
+    movable: false
+    category: appliance
+    synonyms: [refrigerator, freezer]
+  sink:
+    sections: {kitchen: 0.6, bathroom: 0.4}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [basin, wash basin, washbasin]
+  bathtub:
+    sections: {bathroom: 1.0}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [bath tub, tub, shower]
+  desk:
+    sections: {studio: 0.85, bedroom: 0.15}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [writing desk, work desk]
+  bookshelf:
+    sections: {studio: 0.7, living_room: 0.3}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [bookcase, book shelf, shelves]
+  wardrobe:
+    sections: {bedroom: 1.0}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [closet, cupboard, dresser]
+  washing_machine:
+    sections: {balcony: 0.6, bathroom: 0.4}
+    key: false
+    movable: false
+    category: appliance
+    synonyms: [washer, laundry machine]
+  plant:
+    sections: {balcony: 0.7, living_room: 0.3}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [plants, flower pot, pot plant, flowers]
+  clothes_rack:
+    sections: {balcony: 1.0}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [drying rack, clothes horse, clothesline, clothes line]
+  deck_chair:
+    sections: {balcony: 1.0}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [garden chair, lounger, sun lounger]
+  office_chair:
+    sections: {studio: 1.0}
+    key: false
+    movable: false
+    category: furniture
+    synonyms: [desk chair, swivel chair]
+  # --- movable objects ---------------------------------------------------------------------
+  apple:
+    sections: {kitchen: 0.7, living_room: 0.3}
+    key: false
+    movable: true
+    category: fruit
+    synonyms: []
+  banana:
+    sections: {kitchen: 0.7, living_room: 0.3}
+    key: false
+    movable: true
+    category: fruit
+    synonyms: []
+  orange:
+    sections: {kitchen: 0.7, living_room: 0.3}
+    key: false
+    movable: true
+    category: fruit
+    synonyms: [tangerine, mandarin]
+  computer:
+    sections: {studio: 0.8, bedroom: 0.2}
+    key: false
+    movable: true
+    category: electronics
+    synonyms: [laptop, notebook computer, pc]
+  cloth:
+    sections: {bedroom: 0.6, bathroom: 0.4}
+    key: false
+    movable: true
+    category: clothing
+    synonyms: [clothes, clothing, shirt, dress, outfit]
+  toothbrush:
+    sections: {bathroom: 1.0}
+    key: false
+    movable: true
+    category: toiletry
+    synonyms: [tooth brush]
+  towel:
+    sections: {bathroom: 0.8, balcony: 0.2}
+    key: false
+    movable: true
+    category: toiletry
+    synonyms: [bath towel, hand towel]
+  cup:
+    sections: {kitchen: 0.7, living_room: 0.3}
+    key: false
+    movable: true
+    category: drink
+    synonyms: [mug, teacup, coffee cup]
+  book:
+    sections: {studio: 0.6, bedroom: 0.2, living_room: 0.2}
+    key: false
+    movable: true
+    category: reading
+    synonyms: [novel, paperback]
+  medicine:
+    sections: {bedroom: 0.5, bathroom: 0.3, kitchen: 0.2}
+    key: false
+    movable: true
+    category: toiletry
+    synonyms: [pills, medication, medicines, tablets, meds, pill box]
+  phone:
+    sections: {living_room: 0.4, bedroom: 0.4, studio: 0.2}
+    key: false
+    movable: true
+    category: electronics
+    synonyms: [cellphone, cell phone, mobile, mobile phone, smartphone, telephone]
+  remote:
+    sections: {living_room: 1.0}
+    key: false
+    movable: true
+    category: electronics
+    synonyms: [remote control, tv remote, controller, clicker]
+  glasses:
+    sections: {bedroom: 0.5, studio: 0.3, living_room: 0.2}
+    key: false
+    movable: true
+    category: reading
+    synonyms: [spectacles, reading glasses, specs, eyeglasses]
+  keys:
+    sections: {living_room: 0.6, kitchen: 0.2, bedroom: 0.2}
+    key: false
+    movable: true
+    category: ''
+    synonyms: [key, house keys, car keys, keyring]
+  water_bottle:
+    sections: {kitchen: 0.5, bedroom: 0.3, studio: 0.2}
+    key: false
+    movable: true
+    category: drink
+    synonyms: [water, bottle, bottle of water, drinking water]
+  blanket:
+    sections: {bedroom: 0.6, living_room: 0.4}
+    key: false
+    movable: true
+    category: ''
+    synonyms: [quilt, duvet, throw, rug]
+  newspaper:
+    sections: {living_room: 0.6, balcony: 0.2, studio: 0.2}
+    key: false
+    movable: true
+    category: reading
+    synonyms: [paper, news paper, magazine]

@@ -1,0 +1,10 @@
+# A section (room kind) for every known free cell, laid out like nav_msgs/OccupancyGrid.
+
+# Value of data[] for a cell with no section (unknown, wall or furniture).
+int16 NO_SECTION=-1
+
+std_msgs/Header header       # frame_id: map
+nav_msgs/MapMetaData info    # same geometry as the /map it was computed from
+string method                # segmentation method that produced it (voting, rooms)
+string[] names               # section names; data[] value i means names[i] (e.g. bedroom_2)
+int16[] data                 # row-major labels, index y * width + x; NO_SECTION or an index

@@ -1,0 +1,37 @@
+"""The Jazzy ``main()`` idiom shared by every ESNI node executable."""
+
+import sys
+from typing import Callable, Optional
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+
+
+def run_node(make_node: Callable[[], Node], args: Optional[list[str]] = None,
+             threads: int = 4) -> int:
+    """Init rclpy, build the node, spin a multithreaded executor until Ctrl-C or shutdown.
+
+    A node that cannot start (bad parameters, unreadable home file) logs why and the process
+    exits with code 1 instead of a traceback.
+
+    :returns: the process exit code.
+    """
+    rclpy.init(args=args if args is not None else sys.argv)
+    node = None
+    try:
+        node = make_node()
+        executor = MultiThreadedExecutor(num_threads=threads)
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as error:
+        # Bad configuration: the constructor raises ValueError with a precise message.
+        rclpy.logging.get_logger('esni').fatal(f'cannot start: {error}')
+        return 1
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

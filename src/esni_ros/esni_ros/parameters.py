@@ -1,0 +1,60 @@
+"""Declare a node's parameters once, from a table, with descriptions and ranges."""
+
+from dataclasses import dataclass
+from typing import Any, Optional
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.node import Node
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter: name (dots group), default, description with unit, optional range."""
+
+    name: str
+    default: Any
+    description: str
+    range: Optional[tuple[float, float]] = None  # inclusive [low, high]
+    read_only: bool = False
+    choices: tuple[str, ...] = ()  # accepted strings, listed in the description
+
+    def descriptor(self) -> ParameterDescriptor:
+        """Return the ParameterDescriptor that ``ros2 param describe`` shows."""
+        description = self.description
+        if self.choices:
+            description += f' (one of: {", ".join(self.choices)})'
+        descriptor = ParameterDescriptor(description=description, read_only=self.read_only)
+        if self.range is not None:
+            low, high = self.range
+            if isinstance(self.default, bool) or not isinstance(self.default, (int, float)):
+                raise TypeError(f'parameter {self.name}: a range needs a numeric default')
+            if isinstance(self.default, int):
+                descriptor.integer_range = [IntegerRange(from_value=int(low), to_value=int(high),
+                                                         step=0)]
+            else:
+                descriptor.floating_point_range = [FloatingPointRange(
+                    from_value=float(low), to_value=float(high), step=0.0)]
+        return descriptor
+
+
+def declare_parameters(node: Node, table: list[Param]) -> dict[str, Any]:
+    """Declare every parameter of ``table`` on ``node``; return their current values.
+
+    Values from a params file or ``-p`` overrides are range-checked by rclpy on declaration;
+    string choices are checked here.
+
+    :raises ValueError: naming the parameter, the value and what is accepted.
+    """
+    values = {}
+    for param in table:
+        value = node.declare_parameter(param.name, param.default, param.descriptor()).value
+        check_choice(param, value)
+        values[param.name] = value
+    return values
+
+
+def check_choice(param: Param, value: Any) -> None:
+    """Raise ValueError if ``param`` has choices and ``value`` is not one of them."""
+    if param.choices and value not in param.choices:
+        raise ValueError(f'parameter {param.name}: {value!r} is not accepted; use one of '
+                         f'{", ".join(param.choices)}')

@@ -1,0 +1,19 @@
+"""QoS profiles used across ESNI, named for what they are for."""
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+# Maps, section maps, graphs and object memory: a late subscriber gets the last one at once,
+# like map_server's /map.
+LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# Commands, statuses, replies and per-step events: none may be dropped, none replayed.
+EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                    reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.VOLATILE)
+
+# Commands may arrive in bursts (200 at once in the load test): keep them all until read.
+COMMANDS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
