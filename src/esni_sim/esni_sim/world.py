@@ -1,0 +1,549 @@
+"""
+The simulated world: the truth about a home, the robot in it and what the robot sees.
+
+Pure Python (numpy), no rclpy. The World owns the home grid, the ground-truth sections, every
+object with a stable id (1..n in the home's object order), the robot's cell and what it
+holds.
+
+Rules:
+
+- The robot moves one cell UP (+y), DOWN, LEFT or RIGHT. Walls and furniture (immovable
+  objects, one cell each) cannot be entered, nor can cells outside the map. A refused move
+  changes nothing and is not counted as a step.
+- Perception: every cell within Euclidean ``sensor_radius`` of the robot whose straight line
+  (``esni_core.grid.line_of_sight``) passes no wall. Walls block sight, furniture does not;
+  a seen wall is reported, what lies behind it is not. Objects on seen cells are reported.
+- The robot holds at most one movable object. It picks up an object on its own cell or a
+  4-neighbour. A held object travels with the robot: its cell is the robot's cell, and it
+  is reported in every observation.
+- It drops the held object on its own cell or a 4-neighbour that is in the map, not a wall,
+  not furniture and holds no other object (one movable object per cell at drop time).
+
+Refusals return ``success=False`` and a message naming the cell or the object.
+"""
+
+from dataclasses import dataclass, replace
+from typing import Optional, Union
+
+from esni_core.grid import Cell, Direction, disc_offsets, in_bounds, line_cells
+from esni_core.home import Home, PlacedObject
+from esni_core.knowledge import KnowledgeBase
+import numpy as np
+
+OBJECT_MODES = ('home', 'sampled')
+
+
+@dataclass(frozen=True)
+class WorldObject:
+    """An object of the world. Frozen: the world replaces it when the object moves."""
+
+    id: int  # noqa: A003 (the field name of esni_interfaces/Object)
+    name: str
+    cell: Cell
+    movable: bool
+    category: str
+
+    def label(self) -> str:
+        """Return ``the banana (id 5)``, the way messages name an object."""
+        return f'the {self.name} (id {self.id})'
+
+
+@dataclass
+class Observation:
+    """What the robot sees from its cell. The arrays are the caller's own copies."""
+
+    step: int
+    robot: Cell
+    shape: tuple[int, int]        # (height, width) of the grid [cells]
+    free_cells: np.ndarray        # (N, 2) int32 x, y: seen cells the robot can walk on
+    occupied_cells: np.ndarray    # (M, 2) int32 x, y: seen walls and furniture
+    objects: list[WorldObject]    # objects on seen cells (nearest first), held one included
+
+
+@dataclass
+class MoveResult:
+    """The outcome of a move: the robot's cell after it and what it sees from there."""
+
+    success: bool
+    message: str                  # why it was refused; '' on success
+    cell: Cell
+    observation: Observation
+
+
+@dataclass
+class ActionResult:
+    """The outcome of a pickup or drop."""
+
+    success: bool
+    message: str                  # why it was refused; '' on success
+    # the object held (pickup) or as it now lies (drop)
+    object: Optional[WorldObject]  # noqa: A003 (the srv field name)
+
+
+@dataclass
+class GroundTruth:
+    """The truth for viewers and evaluation; agents must never see it."""
+
+    occupancy: np.ndarray         # int8 (height, width): 0 free, 100 wall or furniture
+    sections: np.ndarray          # int16 (height, width): index into section_names or -1
+    section_names: list[str]
+    objects: list[WorldObject]    # every object where it is now, in id order
+    robot: Cell
+    held_id: int                  # 0 for none
+    step: int
+    resolution: float             # [m/cell]
+    origin: tuple[float, float]   # [m]
+
+
+class _Visibility:
+    """
+    Visible cells per robot cell for fixed walls and radius, computed once, looked up.
+
+    Bresenham lines are translation invariant, so the cells strictly between the robot and
+    each disc offset are the same relative offsets everywhere: one shifted-wall test per
+    (offset, intermediate cell) over the whole grid gives visibility from every cell at once.
+    """
+
+    def __init__(self, walls: np.ndarray, walkable: np.ndarray, radius: float):
+        self.shape = walls.shape
+        height, width = walls.shape
+        offsets = disc_offsets(radius)
+        self.offsets = np.array(offsets, dtype=np.int32).reshape(-1, 2)
+        pad = int(np.floor(radius)) + 1
+        padded_walls = np.pad(walls, pad, constant_values=False)
+        padded_inside = np.pad(np.ones(walls.shape, dtype=bool), pad, constant_values=False)
+
+        def shifted(array: np.ndarray, dx: int, dy: int) -> np.ndarray:
+            return array[pad + dy:pad + dy + height, pad + dx:pad + dx + width]
+
+        visible = np.empty((height, width, len(offsets)), dtype=bool)
+        for k, (dx, dy) in enumerate(offsets):
+            seen = shifted(padded_inside, dx, dy).copy()
+            for mx, my in line_cells((0, 0), (dx, dy))[1:-1]:
+                seen &= ~shifted(padded_walls, mx, my)
+            visible[:, :, k] = seen
+        self._visible = visible
+        self._walkable = walkable
+        self._cache: dict[Cell, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+    def matches(self, walls: np.ndarray, walkable: np.ndarray, radius_offsets: int) -> bool:
+        """Return whether this table serves a world with these walls and furniture."""
+        return (walls.shape == self.shape and len(self.offsets) == radius_offsets
+                and np.array_equal(walkable, self._walkable))
+
+    def lookup(self, cell: Cell) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return ``(free_cells, occupied_cells, flat indices of all seen cells)`` (shared)."""
+        entry = self._cache.get(cell)
+        if entry is None:
+            x, y = cell
+            seen = self.offsets[self._visible[y, x]] + np.array([x, y], dtype=np.int32)
+            walkable = self._walkable[seen[:, 1], seen[:, 0]]
+            flat = seen[:, 1].astype(np.intp) * self.shape[1] + seen[:, 0]
+            entry = (seen[walkable], seen[~walkable], flat)
+            for array in entry:
+                array.setflags(write=False)
+            self._cache[cell] = entry
+        return entry
+
+
+def _fmt(cell: Cell) -> str:
+    return f'({int(cell[0])}, {int(cell[1])})'
+
+
+class World:
+    """
+    The true world of one home: motion, perception, pickup and drop.
+
+    :param home: the home (objects get ids 1..n in its object order).
+    :param knowledge_base: tells which objects are movable and their category.
+    :param sensor_radius: Euclidean sensing radius [cells], > 0.
+    :param spawn: the robot's start cell; None for the home's spawn.
+    :param objects: ``home`` or ``sampled``: how ``reset`` places objects.
+    :param seed: seed for sampled objects on ``reset``.
+    :param source: the home's name or file, reloaded by ``reset``; '' when built in memory.
+    :raises ValueError: on a bad radius, spawn, object or objects mode, naming the value.
+    """
+
+    def __init__(self, home: Home, knowledge_base: KnowledgeBase, sensor_radius: float = 3.0,
+                 spawn: Optional[Cell] = None, *, objects: str = 'home', seed: int = 0,
+                 source: str = ''):
+        if objects not in OBJECT_MODES:
+            raise ValueError(f'objects {objects!r} is not accepted; use one of '
+                             f'{", ".join(OBJECT_MODES)}')
+        try:
+            radius = float(sensor_radius)
+        except (TypeError, ValueError):
+            raise ValueError(f'sensor_radius {sensor_radius!r} is not a number') from None
+        if not np.isfinite(radius) or radius <= 0:
+            raise ValueError(f'sensor_radius {sensor_radius!r} must be a number of cells > 0')
+        self.knowledge_base = knowledge_base
+        self._vocabulary = knowledge_base.vocabulary()
+        self.sensor_radius = radius
+        self.objects_mode = objects
+        self.seed = int(seed)
+        self.source = source
+        self._spawn_override = None if spawn is None else (int(spawn[0]), int(spawn[1]))
+        self._visibility: Optional[_Visibility] = None
+        self._base_home = home  # what reset() restores or resamples when there is no source
+        self._setup(home)
+
+    @classmethod
+    def load(cls, home: str = 'paper', knowledge_base: Optional[KnowledgeBase] = None,
+             seed: int = 0, sensor_radius: float = 3.0, objects: str = 'home',
+             spawn: Optional[Cell] = None) -> 'World':
+        """
+        Load a built-in home by name or a home file, and build its world.
+
+        :raises ValueError: for an unknown home, a malformed file or a bad parameter.
+        """
+        from esni_core.home_io import load_home
+        from esni_core.knowledge import load_knowledge_base
+        if objects not in OBJECT_MODES:
+            raise ValueError(f'objects {objects!r} is not accepted; use one of '
+                             f'{", ".join(OBJECT_MODES)}')
+        kb = knowledge_base if knowledge_base is not None else load_knowledge_base()
+        loaded = load_home(home, kb, seed=int(seed), objects=objects)
+        return cls(loaded, kb, sensor_radius, spawn, objects=objects, seed=seed, source=home)
+
+    # --- set-up ---------------------------------------------------------------------------
+
+    def _setup(self, home: Home) -> None:
+        shape = home.walls.shape
+        walls = np.asarray(home.walls, dtype=bool)
+        objects: dict[int, WorldObject] = {}
+        furniture: dict[Cell, WorldObject] = {}
+        for index, placed in enumerate(home.objects, start=1):
+            cell = (int(placed.cell[0]), int(placed.cell[1]))
+            try:
+                info = self.knowledge_base.object(placed.name)
+            except KeyError as error:
+                raise ValueError(f'home {home.name}: object {index} {placed.name!r} at '
+                                 f'{_fmt(cell)}: {error.args[0]}') from None
+            if not in_bounds(cell, shape):
+                raise ValueError(f'home {home.name}: the {placed.name} (id {index}) at '
+                                 f'{_fmt(cell)} is outside the {shape[1]}x{shape[0]} map')
+            if walls[cell[1], cell[0]]:
+                raise ValueError(f'home {home.name}: the {placed.name} (id {index}) at '
+                                 f'{_fmt(cell)} is on a wall')
+            obj = WorldObject(index, placed.name, cell, bool(info.movable), info.category)
+            if not obj.movable:
+                if cell in furniture:
+                    raise ValueError(f'home {home.name}: {obj.label()} and '
+                                     f'{furniture[cell].label()} share {_fmt(cell)}')
+                furniture[cell] = obj
+            objects[index] = obj
+        for obj in objects.values():
+            if obj.movable and obj.cell in furniture:
+                raise ValueError(f'home {home.name}: {obj.label()} at {_fmt(obj.cell)} lies on '
+                                 f'{furniture[obj.cell].label()}')
+        walkable = ~walls
+        for cell in furniture:
+            walkable[cell[1], cell[0]] = False
+        walkable.setflags(write=False)
+        spawn = self._spawn_override or (int(home.spawn[0]), int(home.spawn[1]))
+        self._check_spawn(spawn, shape, walls, furniture, home.name)
+
+        self.home = home
+        self._walls = walls
+        self._walkable = walkable
+        self._furniture = furniture
+        self._objects = objects
+        self._ids_by_name: dict[str, list[int]] = {}
+        for obj in objects.values():
+            self._ids_by_name.setdefault(obj.name, []).append(obj.id)
+        self._count = np.zeros(shape[0] * shape[1], dtype=np.int32)
+        self._at: dict[Cell, list[int]] = {}
+        for obj in objects.values():
+            self._place(obj.id, obj.cell)
+        self._robot = spawn
+        self._held: Optional[int] = None
+        self._step = 0
+        n_offsets = len(disc_offsets(self.sensor_radius))
+        if self._visibility is None or not self._visibility.matches(walls, walkable, n_offsets):
+            self._visibility = _Visibility(walls, walkable, self.sensor_radius)
+
+    @staticmethod
+    def _check_spawn(spawn: Cell, shape: tuple[int, int], walls: np.ndarray,
+                     furniture: dict[Cell, WorldObject], name: str) -> None:
+        if not in_bounds(spawn, shape):
+            raise ValueError(f'spawn {_fmt(spawn)} is outside the {shape[1]}x{shape[0]} map of '
+                             f'home {name}')
+        if walls[spawn[1], spawn[0]]:
+            raise ValueError(f'spawn {_fmt(spawn)} is a wall in home {name}')
+        if spawn in furniture:
+            raise ValueError(f'spawn {_fmt(spawn)} is occupied by {furniture[spawn].label()} in '
+                             f'home {name}')
+
+    def _place(self, object_id: int, cell: Cell) -> None:
+        self._at.setdefault(cell, []).append(object_id)
+        self._count[cell[1] * self.home.walls.shape[1] + cell[0]] += 1
+
+    def _unplace(self, object_id: int, cell: Cell) -> None:
+        ids = self._at[cell]
+        ids.remove(object_id)
+        if not ids:
+            del self._at[cell]
+        self._count[cell[1] * self.home.walls.shape[1] + cell[0]] -= 1
+
+    # --- state ----------------------------------------------------------------------------
+
+    @property
+    def robot(self) -> Cell:
+        """Return the robot's cell."""
+        return self._robot
+
+    @property
+    def step_count(self) -> int:
+        """Return the number of successful moves since the last reset [steps]."""
+        return self._step
+
+    @property
+    def held(self) -> Optional[WorldObject]:
+        """Return the held object (lying on the robot's cell), or None."""
+        return self._objects[self._held] if self._held is not None else None
+
+    @property
+    def objects(self) -> dict[int, WorldObject]:
+        """Return a new dict id -> object of every object, held one included."""
+        return dict(self._objects)
+
+    @property
+    def walkable(self) -> np.ndarray:
+        """Return the read-only bool (height, width) mask: not wall, not furniture."""
+        return self._walkable
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """Return ``(height, width)`` in cells."""
+        return self._walls.shape
+
+    def objects_at(self, cell: Cell) -> list[WorldObject]:
+        """Return the objects lying on ``cell`` (furniture, movables, the held one)."""
+        return [self._objects[i] for i in self._at.get((int(cell[0]), int(cell[1])), ())]
+
+    # --- motion and perception ------------------------------------------------------------
+
+    def move(self, direction: Union[Direction, str, int]) -> MoveResult:
+        """
+        Move the robot one cell; refuse walls, furniture and the map's edge.
+
+        :param direction: a Direction, its name (``'UP'``) or value (0-3).
+        """
+        if not isinstance(direction, Direction):
+            try:
+                direction = Direction.parse(direction)
+            except ValueError as error:
+                return MoveResult(False, f'cannot move: {error}', self._robot, self.observe())
+        x, y = self._robot
+        dx, dy = direction.delta
+        target = (x + dx, y + dy)
+        height, width = self._walls.shape
+        if not (0 <= target[0] < width and 0 <= target[1] < height):
+            reason = f'is outside the {width}x{height} map'
+        elif self._walkable[target[1], target[0]]:
+            self._robot = target
+            if self._held is not None:
+                self._unplace(self._held, (x, y))
+                self._place(self._held, target)
+                self._objects[self._held] = replace(self._objects[self._held], cell=target)
+            self._step += 1
+            return MoveResult(True, '', target, self.observe())
+        elif self._walls[target[1], target[0]]:
+            reason = 'is a wall'
+        else:
+            reason = f'is occupied by {self._furniture[target].label()}'
+        return MoveResult(False, f'cannot move {direction.name} from {_fmt(self._robot)}: '
+                          f'{_fmt(target)} {reason}', self._robot, self.observe())
+
+    def observe(self) -> Observation:
+        """Return what the robot sees from its cell (a lookup: walls never change)."""
+        free, occupied, flat = self._visibility.lookup(self._robot)
+        objects = []
+        hits = flat[self._count[flat] > 0]
+        if hits.size:
+            width = self._walls.shape[1]
+            for index in hits.tolist():
+                for object_id in sorted(self._at[(index % width, index // width)]):
+                    objects.append(self._objects[object_id])
+        return Observation(self._step, self._robot, self._walls.shape, free.copy(),
+                           occupied.copy(), objects)
+
+    def visible_cells(self, cell: Optional[Cell] = None) -> np.ndarray:
+        """Return the (K, 2) x, y cells seen from ``cell`` (default: the robot's), a copy."""
+        cell = self._robot if cell is None else (int(cell[0]), int(cell[1]))
+        free, occupied, _ = self._visibility.lookup(cell)
+        return np.concatenate([free, occupied])
+
+    # --- pickup and drop ------------------------------------------------------------------
+
+    def _adjacent_cells(self) -> list[Cell]:
+        x, y = self._robot
+        return [(x, y), (x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)]
+
+    def _adjacent_objects(self) -> list[WorldObject]:
+        found = []
+        for cell in self._adjacent_cells():
+            found.extend(self._objects[i] for i in sorted(self._at.get(cell, ()))
+                         if i != self._held)
+        return found
+
+    def _resolve_name(self, name: str) -> str:
+        word = name.strip().lower()
+        if word in self.knowledge_base.objects:
+            return word
+        entry = self._vocabulary.get(word) or self._vocabulary.get(word.replace('_', ' '))
+        if entry is not None and entry[0] == 'object':
+            return entry[1]
+        return word
+
+    def _describe_adjacent(self) -> str:
+        adjacent = self._adjacent_objects()
+        if not adjacent:
+            return f'nothing is on or next to the robot at {_fmt(self._robot)}'
+        listed = ', '.join(f'{o.name} (id {o.id}) at {_fmt(o.cell)}' for o in adjacent)
+        return f'on or next to the robot at {_fmt(self._robot)}: {listed}'
+
+    def pickup(self, name_or_id: Union[str, int]) -> ActionResult:
+        """
+        Pick up an object on the robot's cell or a 4-neighbour, by id or by name.
+
+        By name, the adjacent one of that name is taken (own cell first, then UP, DOWN, LEFT,
+        RIGHT; movable before immovable); knowledge-base synonyms are understood.
+        """
+        if isinstance(name_or_id, (int, np.integer)) and not isinstance(name_or_id, bool):
+            object_id = int(name_or_id)
+            if object_id not in self._objects:
+                return ActionResult(False, f'no object with id {object_id}: ids are '
+                                    f'1..{len(self._objects)}', None)
+            target = self._objects[object_id]
+        elif isinstance(name_or_id, str):
+            if not name_or_id.strip():
+                return ActionResult(False, 'cannot pick up: give an object id or name', None)
+            name = self._resolve_name(name_or_id)
+            ids = self._ids_by_name.get(name, [])
+            if not ids:
+                return ActionResult(False, f'no object named {name_or_id!r} in this world; '
+                                    f'{self._describe_adjacent()}', None)
+            adjacent = [o for o in self._adjacent_objects() if o.name == name]
+            others = [self._objects[i] for i in ids if i != self._held]
+            if adjacent:
+                target = next((o for o in adjacent if o.movable), adjacent[0])
+            elif not others:
+                target = self._objects[self._held]  # the only one of that name is held
+            else:
+                target = min(others, key=lambda o: (abs(o.cell[0] - self._robot[0])
+                                                    + abs(o.cell[1] - self._robot[1]), o.id))
+        else:
+            return ActionResult(False, f'cannot pick up {name_or_id!r}: give an object id '
+                                f'(int) or name (str)', None)
+        if self._held is not None:
+            held = self._objects[self._held]
+            if held.id == target.id:
+                return ActionResult(False, f'already holding {held.label()}', held)
+            return ActionResult(False, f'cannot pick up {target.label()}: already holding '
+                                f'{held.label()}; drop it first', None)
+        if not target.movable:
+            return ActionResult(False, f'{target.label()} cannot be moved', None)
+        if target.cell not in self._adjacent_cells():
+            return ActionResult(False, f'{target.label()} at {_fmt(target.cell)} is not on or '
+                                f'next to the robot at {_fmt(self._robot)}', None)
+        self._unplace(target.id, target.cell)
+        held = replace(target, cell=self._robot)
+        self._objects[target.id] = held
+        self._place(target.id, self._robot)
+        self._held = target.id
+        return ActionResult(True, '', held)
+
+    def drop(self, cell: Optional[Cell] = None) -> ActionResult:
+        """
+        Put the held object on the robot's cell (default) or a free 4-neighbour.
+
+        Refused with empty hands, outside the map, onto a wall, furniture or a cell that
+        already holds another object, and onto a cell that is not the robot's or a
+        4-neighbour.
+        """
+        if self._held is None:
+            return ActionResult(False, 'cannot drop: not holding anything', None)
+        held = self._objects[self._held]
+        if cell is None:
+            target = self._robot
+        else:
+            try:
+                target = (int(cell[0]), int(cell[1]))
+            except (TypeError, ValueError, IndexError):
+                return ActionResult(False, f'cannot drop {held.label()}: {cell!r} is not a '
+                                    f'cell (x, y)', None)
+        where = f'cannot drop {held.label()} on {_fmt(target)}'
+        height, width = self._walls.shape
+        if target not in self._adjacent_cells():
+            return ActionResult(False, f"{where}: it is not the robot's cell "
+                                f'{_fmt(self._robot)} or one of its 4-neighbours', None)
+        if not in_bounds(target, self._walls.shape):
+            return ActionResult(False, f'{where}: it is outside the {width}x{height} map', None)
+        if self._walls[target[1], target[0]]:
+            return ActionResult(False, f'{where}: it is a wall', None)
+        if target in self._furniture:
+            return ActionResult(False, f'{where}: it is occupied by '
+                                f'{self._furniture[target].label()}', None)
+        others = [i for i in self._at.get(target, ()) if i != self._held]
+        if others:
+            return ActionResult(False, f'{where}: it already holds '
+                                f'{self._objects[min(others)].label()}', None)
+        self._unplace(held.id, held.cell)
+        dropped = replace(held, cell=target)
+        self._objects[held.id] = dropped
+        self._place(held.id, target)
+        self._held = None
+        return ActionResult(True, '', dropped)
+
+    # --- reset and truth ------------------------------------------------------------------
+
+    def reset(self, home: Union[Home, str, None] = None, seed: Optional[int] = None) -> None:
+        """
+        Start again: robot at spawn, nothing held, step 0, objects placed anew.
+
+        :param home: a Home, a built-in name or a file; None keeps the current home. The
+            ``spawn`` override is kept only when the home is kept.
+        :param seed: seed for sampled objects; None keeps the current one.
+        :raises ValueError: for an unknown home or a malformed file (the world is unchanged).
+        """
+        seed = self.seed if seed is None else int(seed)
+        source, base, spawn_override = self.source, self._base_home, self._spawn_override
+        if home is not None:
+            spawn_override = None
+            if isinstance(home, Home):
+                source, base = '', home
+            else:
+                source = str(home)
+        if source:
+            new_home = self._load(source, seed)
+        elif self.objects_mode == 'sampled':
+            new_home = self._sampled(base, seed)
+        else:
+            new_home = base
+        previous = self._spawn_override
+        self._spawn_override = spawn_override
+        try:
+            self._setup(new_home)  # validates before it changes anything
+        except ValueError:
+            self._spawn_override = previous
+            raise
+        self.seed, self.source, self._base_home = seed, source, base
+
+    def _load(self, source: str, seed: int) -> Home:
+        from esni_core.home_io import load_home
+        return load_home(source, self.knowledge_base, seed=seed, objects=self.objects_mode)
+
+    def _sampled(self, home: Home, seed: int) -> Home:
+        from esni_core.placement import sample_objects
+        placed = sample_objects(home, self.knowledge_base, seed)
+        return replace(home, objects=[PlacedObject(o.name, o.cell) for o in placed])
+
+    def ground_truth(self) -> GroundTruth:
+        """Return the truth: occupancy, sections, every object, robot, held id, step."""
+        occupancy = np.where(self._walkable, 0, 100).astype(np.int8)
+        return GroundTruth(occupancy, np.array(self.home.sections, dtype=np.int16),
+                           list(self.home.section_names),
+                           [self._objects[i] for i in sorted(self._objects)], self._robot,
+                           self._held or 0, self._step, float(self.home.resolution),
+                           (float(self.home.origin[0]), float(self.home.origin[1])))
