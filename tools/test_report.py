@@ -1,4 +1,5 @@
-"""Summarise colcon's JUnit results and fail on packages that ran no test.
+"""
+Summarise colcon's JUnit results and fail on packages that ran no test.
 
 colcon treats pytest's exit code 5 (no tests collected) as success, so a package whose tests
 all vanished would pass silently. This reads every result file under build/, prints a line

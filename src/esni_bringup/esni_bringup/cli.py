@@ -1,4 +1,5 @@
-"""The ``esni`` command line: one sub-command per module of ``esni_bringup.commands``.
+"""
+The ``esni`` command line: one sub-command per module of ``esni_bringup.commands``.
 
 Each command module defines ``HELP`` (one line), ``add_arguments(parser)`` and
 ``run(args) -> int`` (the exit code). Adding a command is adding a module and its name here.

@@ -1,4 +1,5 @@
-"""Grid geometry shared by every ESNI package: cells, moves, line of sight, BFS and A*.
+"""
+Grid geometry shared by every ESNI package: cells, moves, line of sight, BFS and A*.
 
 Cells are ``(x, y)`` tuples, x = column, y = row, row 0 at the map origin (bottom). Arrays
 are indexed ``[y, x]`` so that ``array.ravel()`` is the row-major order of
@@ -30,7 +31,8 @@ class Direction(enum.IntEnum):
 
     @classmethod
     def parse(cls, value: 'str | int | Direction') -> 'Direction':
-        """Return the direction named by ``value`` (UP/up/0, …).
+        """
+        Return the direction named by ``value`` (UP/up/0, …).
 
         :raises ValueError: naming the value and the accepted ones.
         """
@@ -59,7 +61,8 @@ def step(cell: Cell, direction: Direction) -> Cell:
 
 
 def direction_between(a: Cell, b: Cell) -> Direction:
-    """Return the move that takes 4-neighbour ``a`` to ``b``.
+    """
+    Return the move that takes 4-neighbour ``a`` to ``b``.
 
     :raises ValueError: if the cells are not 4-neighbours.
     """
@@ -84,7 +87,8 @@ def neighbours4(cell: Cell, shape: tuple[int, int]) -> Iterator[Cell]:
 
 
 def line_cells(a: Cell, b: Cell) -> list[Cell]:
-    """Return the Bresenham line from ``a`` to ``b``, both ends included.
+    """
+    Return the Bresenham line from ``a`` to ``b``, both ends included.
 
     The line is traced from ``a``; it is not always the reverse of the line from ``b``.
     """
@@ -107,7 +111,8 @@ def line_cells(a: Cell, b: Cell) -> list[Cell]:
 
 
 def line_of_sight(blocked: np.ndarray, a: Cell, b: Cell) -> bool:
-    """Return whether ``b`` is visible from ``a``: no blocked cell strictly between them.
+    """
+    Return whether ``b`` is visible from ``a``: no blocked cell strictly between them.
 
     The end cells themselves may be blocked: a wall is seen, what lies behind it is not.
     """
@@ -123,7 +128,8 @@ def disc_offsets(radius: float) -> list[Cell]:
 
 
 def bfs_distances(walkable: np.ndarray, start: Cell) -> np.ndarray:
-    """Return 4-connected step distances from ``start`` over ``walkable`` cells.
+    """
+    Return 4-connected step distances from ``start`` over ``walkable`` cells.
 
     :returns: an int32 array shaped like ``walkable``, -1 where unreachable.
     """
@@ -145,7 +151,8 @@ def bfs_distances(walkable: np.ndarray, start: Cell) -> np.ndarray:
 
 
 def path_from_distances(distances: np.ndarray, goal: Cell) -> Optional[list[Cell]]:
-    """Walk back from ``goal`` down a ``bfs_distances`` field to its start.
+    """
+    Walk back from ``goal`` down a ``bfs_distances`` field to its start.
 
     :returns: the cells from start to goal, or None if ``goal`` is unreachable.
     """
@@ -170,7 +177,8 @@ def bfs_path(walkable: np.ndarray, start: Cell, goal: Cell) -> Optional[list[Cel
 
 
 def astar(walkable: np.ndarray, start: Cell, goal: Cell) -> Optional[list[Cell]]:
-    """Return a shortest 4-connected path by A* with the Manhattan heuristic, or None.
+    """
+    Return a shortest 4-connected path by A* with the Manhattan heuristic, or None.
 
     Ties are broken towards larger g (deeper nodes first), which keeps the open list small on
     open floors.

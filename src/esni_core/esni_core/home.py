@@ -1,4 +1,5 @@
-"""The home model: walls, ground-truth sections, objects and the robot's spawn cell.
+"""
+The home model: walls, ground-truth sections, objects and the robot's spawn cell.
 
 A Home is plain data. Files are read and written by ``esni_core.home_io``; built-in homes
 are found by ``esni_core.homes``. Arrays are indexed ``[y, x]``, row 0 at the bottom.
@@ -24,7 +25,8 @@ class PlacedObject:
 
 @dataclass
 class Home:
-    """A grid home.
+    """
+    A grid home.
 
     ``walls`` is True for walls. Furniture is not in ``walls``: an immovable object occupies
     its cell (see ``blocked``). ``sections`` holds the ground-truth section index per cell

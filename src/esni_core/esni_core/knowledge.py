@@ -1,4 +1,5 @@
-"""The knowledge base: sections, objects and the words for them, loaded from one YAML file.
+"""
+The knowledge base: sections, objects and the words for them, loaded from one YAML file.
 
 The simulator places objects by it, segmentation votes with it and the parser takes its
 vocabulary from it; nothing else in ESNI keeps a word list.
@@ -65,7 +66,8 @@ class KnowledgeBase:
         return None
 
     def object(self, name: str) -> ObjectInfo:
-        """Return the object kind ``name``.
+        """
+        Return the object kind ``name``.
 
         :raises KeyError: naming the object and the file.
         """
@@ -88,7 +90,8 @@ class KnowledgeBase:
         return [obj.name for obj in self.objects.values() if obj.movable]
 
     def vocabulary(self) -> dict[str, tuple[str, str]]:
-        """Return every word or phrase (lower case) -> ``(kind, name)``.
+        """
+        Return every word or phrase (lower case) -> ``(kind, name)``.
 
         ``kind`` is ``section``, ``object`` or ``category``; names map to themselves and
         underscores are also said as spaces (``living room``).
@@ -112,7 +115,8 @@ def default_knowledge_base_path() -> pathlib.Path:
 
 
 def load_knowledge_base(path: Union[str, pathlib.Path, None] = None) -> KnowledgeBase:
-    """Load and validate a knowledge base YAML file (the shipped one by default).
+    """
+    Load and validate a knowledge base YAML file (the shipped one by default).
 
     :raises ValueError: naming the file, the entry and what is wrong with it.
     """
@@ -127,7 +131,8 @@ def load_knowledge_base(path: Union[str, pathlib.Path, None] = None) -> Knowledg
 
 
 def parse_knowledge_base(data: object, source: str = '<memory>') -> KnowledgeBase:
-    """Build a KnowledgeBase from already-loaded YAML data.
+    """
+    Build a KnowledgeBase from already-loaded YAML data.
 
     :raises ValueError: naming ``source``, the entry and what is wrong with it.
     """

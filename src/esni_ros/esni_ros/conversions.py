@@ -1,4 +1,5 @@
-"""Conversions between ESNI messages and esni_core's numpy arrays and tuples.
+"""
+Conversions between ESNI messages and esni_core's numpy arrays and tuples.
 
 Occupancy grids are numpy arrays indexed ``[y, x]`` whose ``ravel()`` is the row-major order
 of ``nav_msgs/OccupancyGrid`` (index ``y * width + x``). Cell centres are at
@@ -62,7 +63,8 @@ def map_info(shape: tuple[int, int], resolution: float,
 def grid_to_occupancy(grid: np.ndarray, resolution: float,
                       origin: tuple[float, float] = (0.0, 0.0),
                       stamp: Optional[Time] = None) -> OccupancyGrid:
-    """Return an OccupancyGrid for an int8-compatible array of -1/0/100 values.
+    """
+    Return an OccupancyGrid for an int8-compatible array of -1/0/100 values.
 
     ``data`` is assigned from a typed array: the list path checks every element in Python.
     """
@@ -74,7 +76,8 @@ def grid_to_occupancy(grid: np.ndarray, resolution: float,
 
 
 def occupancy_to_grid(msg: OccupancyGrid) -> np.ndarray:
-    """Return the ``(height, width)`` int8 array of an OccupancyGrid.
+    """
+    Return the ``(height, width)`` int8 array of an OccupancyGrid.
 
     :raises ValueError: if ``data`` does not hold width * height values.
     """
@@ -101,7 +104,8 @@ def labels_to_section_map(labels: np.ndarray, names: list[str], info: MapMetaDat
 
 
 def section_map_to_labels(msg: SectionMap) -> np.ndarray:
-    """Return the ``(height, width)`` int16 label array of a SectionMap.
+    """
+    Return the ``(height, width)`` int16 label array of a SectionMap.
 
     :raises ValueError: if ``data`` does not hold width * height values.
     """

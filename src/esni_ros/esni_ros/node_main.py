@@ -10,7 +10,8 @@ from rclpy.node import Node
 
 def run_node(make_node: Callable[[], Node], args: Optional[list[str]] = None,
              threads: int = 4) -> int:
-    """Init rclpy, build the node, spin a multithreaded executor until Ctrl-C or shutdown.
+    """
+    Init rclpy, build the node, spin a multithreaded executor until Ctrl-C or shutdown.
 
     A node that cannot start (bad parameters, unreadable home file) logs why and the process
     exits with code 1 instead of a traceback.

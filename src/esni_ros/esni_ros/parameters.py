@@ -9,12 +9,12 @@ from rclpy.node import Node
 
 @dataclass(frozen=True)
 class Param:
-    """One parameter: name (dots group), default, description with unit, optional range."""
+    """One parameter: name (dots group), default, description with unit, optional bounds."""
 
     name: str
     default: Any
     description: str
-    range: Optional[tuple[float, float]] = None  # inclusive [low, high]
+    bounds: Optional[tuple[float, float]] = None  # inclusive [low, high]
     read_only: bool = False
     choices: tuple[str, ...] = ()  # accepted strings, listed in the description
 
@@ -24,10 +24,10 @@ class Param:
         if self.choices:
             description += f' (one of: {", ".join(self.choices)})'
         descriptor = ParameterDescriptor(description=description, read_only=self.read_only)
-        if self.range is not None:
-            low, high = self.range
+        if self.bounds is not None:
+            low, high = self.bounds
             if isinstance(self.default, bool) or not isinstance(self.default, (int, float)):
-                raise TypeError(f'parameter {self.name}: a range needs a numeric default')
+                raise TypeError(f'parameter {self.name}: bounds need a numeric default')
             if isinstance(self.default, int):
                 descriptor.integer_range = [IntegerRange(from_value=int(low), to_value=int(high),
                                                          step=0)]
@@ -38,7 +38,8 @@ class Param:
 
 
 def declare_parameters(node: Node, table: list[Param]) -> dict[str, Any]:
-    """Declare every parameter of ``table`` on ``node``; return their current values.
+    """
+    Declare every parameter of ``table`` on ``node``; return their current values.
 
     Values from a params file or ``-p`` overrides are range-checked by rclpy on declaration;
     string choices are checked here.

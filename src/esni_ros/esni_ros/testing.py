@@ -1,5 +1,5 @@
-"""Helpers for tests that talk over real DDS: an own ROS domain, spinning with a deadline,
-and node processes that are always cleaned up.
+"""
+Helpers for tests over real DDS: an own ROS domain, deadlines, node processes.
 
 Call ``claim_domain_id()`` before ``rclpy.init`` (each package's ``test/conftest.py`` does it
 at import): it gives the test process a ROS_DOMAIN_ID no other running test process holds,
@@ -20,7 +20,8 @@ _held_lock = None
 
 
 def claim_domain_id(first: int = 20, last: int = 100) -> int:
-    """Set ROS_DOMAIN_ID to an id no other live process holds, and LOCALHOST discovery.
+    """
+    Set ROS_DOMAIN_ID to an id no other live process holds, and LOCALHOST discovery.
 
     The claim is an flock on a file per id, released when this process exits (also when it
     is killed), so a crashed test never blocks an id. Calling it again returns the same id.
@@ -45,7 +46,8 @@ def claim_domain_id(first: int = 20, last: int = 100) -> int:
 
 def wait_for(predicate: Callable[[], bool], timeout: float, spin: Callable[[], None],
              what: str = 'condition') -> None:
-    """Call ``spin`` until ``predicate()`` is true.
+    """
+    Call ``spin`` until ``predicate()`` is true.
 
     :raises TimeoutError: naming ``what`` after ``timeout`` seconds.
     """
@@ -57,7 +59,8 @@ def wait_for(predicate: Callable[[], bool], timeout: float, spin: Callable[[], N
 
 
 class NodeProcess:
-    """A node executable started as its own process, stopped with SIGINT (then SIGKILL).
+    """
+    A node executable started as its own process, stopped with SIGINT (then SIGKILL).
 
     Output goes to a temporary file so that a failing test can show it (``output()``).
     """

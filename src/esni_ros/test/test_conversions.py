@@ -1,0 +1,63 @@
+"""Message conversions keep OccupancyGrid's row-major layout and cell-centre convention."""
+
+from esni_interfaces.msg import SectionMap
+from esni_ros.conversions import (cell_to_pose, from_cell_msg, grid_to_occupancy,
+                                  labels_to_section_map, map_info, occupancy_to_grid, pose_to_cell,
+                                  section_map_to_labels, to_cell_msg, to_cell_msgs,
+                                  to_object_msg)
+from nav_msgs.msg import OccupancyGrid
+import numpy as np
+import pytest
+
+
+def test_grid_round_trip_keeps_row_major_order():
+    grid = np.array([[0, 100, -1], [100, 0, 0]], dtype=np.int8)  # row 0 is the bottom
+    msg = grid_to_occupancy(grid, resolution=0.5, origin=(1.0, 2.0))
+    assert (msg.info.width, msg.info.height) == (3, 2)
+    assert msg.header.frame_id == 'map'
+    assert list(msg.data) == [0, 100, -1, 100, 0, 0]
+    assert msg.data[1 * 3 + 0] == grid[1, 0]  # data[y * width + x]
+    assert np.array_equal(occupancy_to_grid(msg), grid)
+    assert msg.info.origin.position.x == 1.0 and msg.info.origin.position.y == 2.0
+
+
+def test_occupancy_with_wrong_size_is_refused_with_both_numbers():
+    msg = OccupancyGrid()
+    msg.info.width, msg.info.height = 4, 3
+    msg.data = [0] * 5
+    with pytest.raises(ValueError, match=r'5 values, expected width \* height = 4 \* 3 = 12'):
+        occupancy_to_grid(msg)
+
+
+def test_section_map_round_trip():
+    labels = np.array([[-1, 0], [1, 1]], dtype=np.int16)
+    msg = labels_to_section_map(labels, ['kitchen', 'studio'], map_info(labels.shape, 0.25),
+                                'rooms')
+    assert msg.method == 'rooms' and list(msg.names) == ['kitchen', 'studio']
+    assert list(msg.data) == [SectionMap.NO_SECTION, 0, 1, 1]
+    assert np.array_equal(section_map_to_labels(msg), labels)
+
+
+def test_section_map_with_wrong_size_is_refused():
+    msg = SectionMap()
+    msg.info.width, msg.info.height = 2, 2
+    msg.data = [0]
+    with pytest.raises(ValueError, match='1 values'):
+        section_map_to_labels(msg)
+
+
+def test_cells_and_objects():
+    assert from_cell_msg(to_cell_msg((3, 4))) == (3, 4)
+    assert [from_cell_msg(c) for c in to_cell_msgs(np.array([[1, 2], [3, 4]]))] == [(1, 2), (3, 4)]
+    obj = to_object_msg(7, 'banana', (2, 5), True, 'fruit')
+    assert (obj.id, obj.name, obj.cell.x, obj.cell.y, obj.movable, obj.category) == \
+        (7, 'banana', 2, 5, True, 'fruit')
+
+
+@pytest.mark.parametrize('cell', [(0, 0), (3, 7), (39, 0)])
+def test_pose_is_the_cell_centre_and_maps_back(cell):
+    pose = cell_to_pose(cell, resolution=0.25, origin=(-1.0, 0.5))
+    assert pose.pose.position.x == pytest.approx(-1.0 + (cell[0] + 0.5) * 0.25)
+    assert pose.pose.position.y == pytest.approx(0.5 + (cell[1] + 0.5) * 0.25)
+    assert pose.header.frame_id == 'map'
+    assert pose_to_cell(pose, 0.25, (-1.0, 0.5)) == cell

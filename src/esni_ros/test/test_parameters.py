@@ -1,0 +1,62 @@
+"""Parameters declared from a table carry descriptions and ranges that rclpy enforces."""
+
+from esni_ros.parameters import check_choice, declare_parameters, Param
+import pytest
+import rclpy
+from rclpy.exceptions import InvalidParameterValueException
+from rclpy.node import Node
+
+TABLE = [
+    Param('sensor_radius', 3.0, 'Sensing radius [cells]', bounds=(0.5, 50.0)),
+    Param('seed', 0, 'Random seed', bounds=(0, 1000)),
+    Param('voting.method', 'rooms', 'Segmentation method', choices=('voting', 'rooms')),
+    Param('home', 'paper', 'Home name or file', read_only=True),
+]
+
+
+@pytest.fixture
+def context():
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.shutdown(context=ctx)
+
+
+def make_node(context, overrides=()):
+    return Node('param_test', context=context, parameter_overrides=list(overrides))
+
+
+def test_defaults_and_descriptors(context):
+    node = make_node(context)
+    try:
+        values = declare_parameters(node, TABLE)
+        assert values == {'sensor_radius': 3.0, 'seed': 0, 'voting.method': 'rooms',
+                          'home': 'paper'}
+        descriptor = node.describe_parameter('sensor_radius')
+        assert descriptor.description == 'Sensing radius [cells]'
+        assert descriptor.floating_point_range[0].from_value == 0.5
+        assert node.describe_parameter('seed').integer_range[0].to_value == 1000
+        assert 'one of: voting, rooms' in node.describe_parameter('voting.method').description
+        assert node.describe_parameter('home').read_only
+    finally:
+        node.destroy_node()
+
+
+def test_out_of_range_override_is_refused(context):
+    from rclpy.parameter import Parameter
+    node = make_node(context, [Parameter('sensor_radius', value=-1.0)])
+    try:
+        with pytest.raises(InvalidParameterValueException, match='sensor_radius'):
+            declare_parameters(node, TABLE)
+    finally:
+        node.destroy_node()
+
+
+def test_unknown_choice_names_the_value_and_the_choices():
+    with pytest.raises(ValueError, match="'kmeans' is not accepted; use one of voting, rooms"):
+        check_choice(TABLE[2], 'kmeans')
+
+
+def test_bounds_need_a_numeric_default():
+    with pytest.raises(TypeError, match='bounds need a numeric default'):
+        Param('name', 'text', 'A string', bounds=(0, 1)).descriptor()

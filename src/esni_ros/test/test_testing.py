@@ -1,0 +1,53 @@
+"""The test helpers isolate ROS domains and always clean up node processes."""
+
+import os
+import subprocess
+import sys
+import time
+
+from esni_ros.testing import claim_domain_id, NodeProcess, wait_for
+import pytest
+
+CLAIM = ('from esni_ros.testing import claim_domain_id; import time; '
+         'print(claim_domain_id(), flush=True); time.sleep(3)')
+
+
+def test_claim_sets_domain_and_localhost_and_is_stable():
+    first = claim_domain_id()
+    assert os.environ['ROS_DOMAIN_ID'] == str(first)
+    assert os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
+    assert claim_domain_id() == first
+
+
+def test_concurrent_processes_get_different_domains():
+    mine = claim_domain_id()
+    others = [subprocess.Popen([sys.executable, '-c', CLAIM], stdout=subprocess.PIPE, text=True)
+              for _ in range(2)]
+    ids = {int(process.stdout.readline()) for process in others}
+    for process in others:
+        process.wait()
+    assert len(ids) == 2 and mine not in ids
+
+
+def test_wait_for_times_out_with_the_condition_named():
+    with pytest.raises(TimeoutError, match='the moon not reached within 0 s'):
+        wait_for(lambda: False, 0.2, lambda: time.sleep(0.05), 'the moon')
+
+
+def test_node_process_stops_on_sigint_and_keeps_output():
+    script = ('import signal, sys, time\n'
+              'print("ready", flush=True)\n'
+              'try:\n    time.sleep(30)\nexcept KeyboardInterrupt:\n'
+              '    print("bye", flush=True); sys.exit(3)\n')
+    with NodeProcess([sys.executable, '-c', script]) as process:
+        wait_for(lambda: 'ready' in process.output(), 10, lambda: time.sleep(0.05), 'start')
+        assert process.stop() == 3
+        assert not process.alive()
+        assert 'bye' in process.output()
+
+
+def test_node_process_kill_ends_a_process_that_ignores_sigint():
+    script = 'import signal, time\nsignal.signal(signal.SIGINT, signal.SIG_IGN)\ntime.sleep(30)\n'
+    with NodeProcess([sys.executable, '-c', script]) as process:
+        time.sleep(0.3)
+        assert process.stop(timeout=0.5) == -9
