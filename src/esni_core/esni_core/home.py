@@ -7,9 +7,8 @@ are found by ``esni_core.homes``. Arrays are indexed ``[y, x]``, row 0 at the bo
 
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from esni_core.grid import Cell, in_bounds
+import numpy as np
 
 NO_SECTION = -1
 
@@ -20,7 +19,7 @@ class PlacedObject:
 
     name: str
     cell: Cell
-    id: int = 0  # 0 until the world assigns stable ids (1, 2, …)
+    id: int = 0  # noqa: A003; 0 until the world assigns stable ids (1, 2, …)
 
 
 @dataclass

@@ -65,7 +65,7 @@ class KnowledgeBase:
                 return section.name
         return None
 
-    def object(self, name: str) -> ObjectInfo:
+    def object(self, name: str) -> ObjectInfo:  # noqa: A003
         """
         Return the object kind ``name``.
 

@@ -1,0 +1,278 @@
+"""
+Object placement sampled from the knowledge base, deterministic for a seed.
+
+``sample_objects`` is how the paper instantiates a home: "we instantiate objects in the
+zones by sampling the attribute distributions in the knowledge dictionary". For a home
+with ground-truth sections:
+
+1. every section present gets its key objects (toilet, bed, gas cooker), against a wall;
+2. every other object kind of the knowledge base (furniture, then movable objects) is
+   placed once, in a section drawn by its section weights renormalised over the sections
+   present (kinds none of whose sections is present are left out);
+3. furniture goes on a cell against a wall, never on the spawn cell, never on or beside a
+   doorway (a free cell between two walls) and never where it would cut any free cell
+   off from the spawn (checked with ``grid.bfs_distances``); movable objects go on free,
+   reachable, not yet used cells.
+
+``count`` limits (or extends) the total: key objects first, then a seeded shuffle of the
+other kinds, then extra movable objects drawn at random.
+
+A home **without** ground-truth sections (a floor plan) is split into room-ish regions
+(``room_regions``: the cores of free space that are three cells wide or more, cut at
+doorways and narrow corridors, then grown back over the free cells) and each region gets a
+section drawn uniformly (distinct sections while they last, largest regions first). The
+home's ``sections`` stay NO_SECTION: the draw only decides where objects go.
+"""
+
+from collections import deque
+import random
+from typing import Optional
+
+from esni_core.grid import bfs_distances, Cell
+from esni_core.home import Home, NO_SECTION, PlacedObject
+from esni_core.knowledge import KnowledgeBase
+import numpy as np
+
+MIN_CORE_CELLS = 4      # smaller cores of free space are not rooms
+MAX_BFS_TRIES = 40      # connectivity checks per furniture before giving up on it
+
+
+def sample_objects(home: Home, knowledge_base: KnowledgeBase, seed: int = 0,
+                   count: Optional[int] = None) -> list[PlacedObject]:
+    """
+    Return objects sampled for ``home`` from the knowledge base (see the module doc).
+
+    :param seed: the same seed always gives the same objects for the same home and base.
+    :param count: total number of objects; None places every kind whose sections exist.
+    :returns: objects with id 0, furniture first.
+    """
+    rng = random.Random(seed)
+    walkable = ~home.walls
+    reachable = bfs_distances(walkable, home.spawn) >= 0
+    labels, names = _placement_sections(home, knowledge_base, reachable, rng)
+    cells: dict[str, list[Cell]] = {}
+    for index, name in enumerate(names):
+        ys, xs = np.nonzero((labels == index) & reachable)
+        section_cells = [(int(x), int(y)) for x, y in zip(xs, ys)
+                         if (int(x), int(y)) != home.spawn]
+        if section_cells:
+            cells.setdefault(name, []).extend(section_cells)
+    plan = _plan(knowledge_base, cells, count, rng)
+    placer = _Placer(home, walkable, reachable, rng)
+    placed = []
+    for name, section in plan:
+        if not knowledge_base.objects[name].movable:
+            cell = placer.place_furniture(cells[section])
+            if cell is not None:
+                placed.append(PlacedObject(name, cell))
+    for name, section in plan:
+        if knowledge_base.objects[name].movable:
+            cell = placer.place_movable(cells[section])
+            if cell is not None:
+                placed.append(PlacedObject(name, cell))
+    return placed
+
+
+def room_regions(walls: np.ndarray, start: Cell) -> np.ndarray:
+    """
+    Split the free space reachable from ``start`` into room-ish regions.
+
+    Cores are the free cells whose eight neighbours are all free; cores of at least
+    MIN_CORE_CELLS cells seed regions, which then grow over the reachable free cells (BFS,
+    nearest core wins). Without any core the whole reachable space is one region.
+
+    :returns: int32 region index per cell (0 = largest region), -1 elsewhere.
+    """
+    free = ~walls
+    reachable = bfs_distances(free, start) >= 0
+    height, width = walls.shape
+    padded = np.zeros((height + 2, width + 2), dtype=bool)
+    padded[1:-1, 1:-1] = reachable
+    core = reachable.copy()
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            core &= padded[1 + dy:1 + dy + height, 1 + dx:1 + dx + width]
+    labels = np.full(walls.shape, -1, dtype=np.int32)
+    seeds = []
+    for y, x in zip(*np.nonzero(core)):
+        if labels[y, x] >= 0:
+            continue
+        member = bfs_distances(core & (labels < 0), (int(x), int(y))) >= 0
+        if member.sum() >= MIN_CORE_CELLS:
+            labels[member] = len(seeds)
+            seeds.append(member)
+        else:
+            labels[member] = -2  # too small: grown over below
+    labels[labels == -2] = -1
+    if not seeds:
+        return np.where(reachable, 0, -1).astype(np.int32)
+    queue = deque((int(x), int(y)) for y, x in zip(*np.nonzero(labels >= 0)))
+    while queue:
+        x, y = queue.popleft()
+        for nx, ny in ((x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
+            if 0 <= nx < width and 0 <= ny < height and reachable[ny, nx] \
+                    and labels[ny, nx] < 0:
+                labels[ny, nx] = labels[y, x]
+                queue.append((nx, ny))
+    sizes = [int((labels == i).sum()) for i in range(len(seeds))]
+    order = sorted(range(len(seeds)), key=lambda i: (-sizes[i], i))
+    remap = np.full(len(seeds) + 1, -1, dtype=np.int32)
+    for new, old in enumerate(order):
+        remap[old] = new
+    return np.where(labels >= 0, remap[labels], -1).astype(np.int32)
+
+
+def _placement_sections(home, knowledge_base, reachable, rng):
+    """Return (label array, label names): ground truth if any, else sampled regions."""
+    if ((home.sections != NO_SECTION) & reachable).any():
+        return home.sections, list(home.section_names)
+    regions = room_regions(home.walls, home.spawn)
+    count = int(regions.max()) + 1 if (regions >= 0).any() else 0
+    sections = knowledge_base.section_names
+    names = rng.sample(sections, min(count, len(sections)))
+    names += [rng.choice(sections) for _ in range(count - len(names))]
+    return regions, names
+
+
+def _plan(knowledge_base: KnowledgeBase, cells: dict, count, rng) -> list[tuple[str, str]]:
+    """Return (object kind, section) pairs to place, key objects first."""
+    present = [name for name in knowledge_base.section_names if name in cells]
+    keys = [(obj.name, obj.key_section) for obj in knowledge_base.objects.values()
+            if obj.key and obj.key_section in cells]
+    keys.sort(key=lambda pair: present.index(pair[1]))
+    others = [obj for obj in knowledge_base.objects.values() if not obj.key]
+    others.sort(key=lambda obj: obj.movable)  # furniture first, then file order
+
+    def draw(obj):
+        options = [(s, w) for s, w in obj.sections.items() if s in cells]
+        if not options:
+            return None
+        return rng.choices([s for s, _ in options], weights=[w for _, w in options])[0]
+
+    if count is None:
+        plan = list(keys)
+        for obj in others:
+            section = draw(obj)
+            if section is not None:
+                plan.append((obj.name, section))
+        return plan
+    if count < 0:
+        raise ValueError(f'count {count} must be >= 0')
+    plan = keys[:count]
+    shuffled = list(others)
+    rng.shuffle(shuffled)
+    for obj in shuffled:
+        if len(plan) >= count:
+            break
+        section = draw(obj)
+        if section is not None:
+            plan.append((obj.name, section))
+    movable = [obj for obj in others if obj.movable and draw(obj) is not None]
+    while len(plan) < count and movable:
+        obj = rng.choice(movable)
+        plan.append((obj.name, draw(obj)))
+    return plan
+
+
+class _Placer:
+    """Keeps the cells taken so far and the free space reachable from spawn."""
+
+    def __init__(self, home: Home, walkable: np.ndarray, reachable: np.ndarray,
+                 rng: random.Random):
+        self.home = home
+        self.walls = home.walls
+        self.walkable = walkable & reachable
+        self.reachable_count = int(self.walkable.sum())
+        self.rng = rng
+        self.taken: set[Cell] = set()
+        self.no_furniture = self._doorway_zone()
+
+    def _doorway_zone(self) -> np.ndarray:
+        """Return cells on or beside a doorway: a free cell with walls on opposite sides."""
+        height, width = self.walls.shape
+        padded = np.ones((height + 2, width + 2), dtype=bool)
+        padded[1:-1, 1:-1] = self.walls
+        up, down = padded[2:, 1:-1], padded[:-2, 1:-1]
+        left, right = padded[1:-1, :-2], padded[1:-1, 2:]
+        doorway = ~self.walls & ((up & down) | (left & right))
+        zone = doorway.copy()
+        zone[1:, :] |= doorway[:-1, :]
+        zone[:-1, :] |= doorway[1:, :]
+        zone[:, 1:] |= doorway[:, :-1]
+        zone[:, :-1] |= doorway[:, 1:]
+        return zone
+
+    def _against_wall(self, cell: Cell) -> bool:
+        x, y = cell
+        height, width = self.walls.shape
+        return any(not (0 <= nx < width and 0 <= ny < height) or self.walls[ny, nx]
+                   for nx, ny in ((x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)))
+
+    def _locally_safe(self, cell: Cell) -> bool:
+        """Return True if the free 4-neighbours stay joined around the cell's 8-ring."""
+        x, y = cell
+        height, width = self.walls.shape
+        ring = [(0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1)]
+        free = [0 <= x + dx < width and 0 <= y + dy < height
+                and bool(self.walkable[y + dy, x + dx]) for dx, dy in ring]
+        sides = [i for i in (0, 2, 4, 6) if free[i]]
+        if len(sides) <= 1:
+            return True
+        if all(free):
+            return True
+        start = free.index(False)
+        runs = []
+        run = []
+        for k in range(1, 9):
+            i = (start + k) % 8
+            if free[i]:
+                run.append(i)
+            elif run:
+                runs.append(run)
+                run = []
+        if run:
+            runs.append(run)
+        return any(all(side in r for side in sides) for r in runs)
+
+    def _keeps_connected(self, cell: Cell) -> bool:
+        if self._locally_safe(cell):
+            return True
+        x, y = cell
+        self.walkable[y, x] = False
+        count = int((bfs_distances(self.walkable, self.home.spawn) >= 0).sum())
+        self.walkable[y, x] = True
+        return count == self.reachable_count - 1
+
+    def place_furniture(self, section_cells: list[Cell]) -> Optional[Cell]:
+        """Return a cell for a furniture in a section (taken), or None if none is safe."""
+        spawn = self.home.spawn
+        usable = [c for c in section_cells if c not in self.taken and c != spawn
+                  and self.walkable[c[1], c[0]] and not self.no_furniture[c[1], c[0]]]
+        against = [c for c in usable if self._against_wall(c)]
+        for candidates in (against, [c for c in usable if not self._against_wall(c)]):
+            candidates = list(candidates)
+            self.rng.shuffle(candidates)
+            tries = 0
+            for cell in candidates:
+                if self._locally_safe(cell):
+                    return self._take(cell, furniture=True)
+                if tries < MAX_BFS_TRIES:
+                    tries += 1
+                    if self._keeps_connected(cell):
+                        return self._take(cell, furniture=True)
+        return None
+
+    def place_movable(self, section_cells: list[Cell]) -> Optional[Cell]:
+        """Return a free reachable cell of a section for a movable object, or None."""
+        usable = [c for c in section_cells if c not in self.taken
+                  and self.walkable[c[1], c[0]]]
+        if not usable:
+            return None
+        return self._take(self.rng.choice(usable), furniture=False)
+
+    def _take(self, cell: Cell, furniture: bool) -> Cell:
+        self.taken.add(cell)
+        if furniture:
+            self.walkable[cell[1], cell[0]] = False
+            self.reachable_count -= 1
+        return cell
