@@ -188,13 +188,25 @@ class _Placer:
         self.no_furniture = self._doorway_zone()
 
     def _doorway_zone(self) -> np.ndarray:
-        """Return cells on or beside a doorway: a free cell with walls on opposite sides."""
+        """
+        Return cells on or beside a doorway.
+
+        A doorway cell is a free cell in a gap of one or two cells between walls, across
+        either axis (a door in a wall, a narrow corridor).
+        """
         height, width = self.walls.shape
-        padded = np.ones((height + 2, width + 2), dtype=bool)
-        padded[1:-1, 1:-1] = self.walls
-        up, down = padded[2:, 1:-1], padded[:-2, 1:-1]
-        left, right = padded[1:-1, :-2], padded[1:-1, 2:]
-        doorway = ~self.walls & ((up & down) | (left & right))
+        padded = np.ones((height + 4, width + 4), dtype=bool)
+        padded[2:-2, 2:-2] = self.walls
+
+        def wall(dx, dy):
+            return padded[2 + dy:2 + dy + height, 2 + dx:2 + dx + width]
+
+        doorway = np.zeros(self.walls.shape, dtype=bool)
+        for (ax, ay) in ((1, 0), (0, 1)):
+            before, after = wall(-ax, -ay), wall(ax, ay)
+            doorway |= (before & after) | (before & wall(2 * ax, 2 * ay)) \
+                | (wall(-2 * ax, -2 * ay) & after)
+        doorway &= ~self.walls
         zone = doorway.copy()
         zone[1:, :] |= doorway[:-1, :]
         zone[:-1, :] |= doorway[1:, :]
