@@ -1,0 +1,244 @@
+"""
+The simulator node: the true world behind topics and services.
+
+``ros2 run esni_sim sim_node --ros-args --params-file config/sim.yaml``
+
+Publishes ``esni/sim/map`` (true occupancy, latched), ``esni/pose`` (robot cell centre,
+latched) and ``esni/observation`` (after every step, pickup and drop, and once after start
+and each reset). Serves ``esni/sim/move``, ``esni/sim/pickup``, ``esni/sim/drop``,
+``esni/sim/reset`` and ``esni/sim/ground_truth`` (viewers and evaluation only).
+"""
+
+import sys
+import threading
+from typing import Any, Optional
+
+from esni_core.home_io import load_home
+from esni_core.knowledge import load_knowledge_base
+from esni_interfaces.msg import Observation as ObservationMsg
+from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
+from esni_ros.conversions import cell_to_pose, grid_to_occupancy, map_info, to_cell_msg
+from esni_ros.node_main import run_node
+from esni_ros.parameters import check_choice, Param
+from esni_ros.qos import EVENTS, LATCHED
+from esni_sim.conversions import (ground_truth_to_response, observation_to_msg,
+                                  world_object_to_msg)
+from esni_sim.world import OBJECT_MODES, World
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import OccupancyGrid
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.exceptions import ParameterException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+PARAMETERS = [
+    Param('home', 'paper', 'built-in home name (paper, flat, house) or the path of a home '
+          'YAML file', read_only=True),
+    Param('seed', 0, 'seed for sampled objects; also used by esni/sim/reset when its seed is -1',
+          bounds=(0, 2 ** 31 - 1)),
+    Param('sensor_radius', 3.0, 'Euclidean sensing radius [cells], > 0; walls block sight, '
+          'furniture does not', bounds=(0.0, 1000.0), read_only=True),
+    Param('spawn', Parameter.Type.INTEGER_ARRAY, 'robot start cell [x, y] [cells]; empty: the '
+          "home's spawn", read_only=True),
+    Param('objects', 'home', 'object placement: from the home file, or sampled from the '
+          'knowledge base with `seed`', read_only=True, choices=OBJECT_MODES),
+]
+
+# Parameters given as int where a double is declared (sensor_radius:=2) are accepted.
+_DYNAMIC_NUMBER = {'sensor_radius'}
+
+
+class SimNode(Node):
+    """The simulated grid robot and its true world, behind topics and services."""
+
+    def __init__(self, **kwargs: Any):
+        super().__init__('sim', **kwargs)
+        values = self._declare(PARAMETERS)
+        spawn = values['spawn']
+        if spawn is not None and len(spawn) not in (0, 2):
+            raise ValueError(f'parameter spawn: {list(spawn)} must be [x, y] or empty')
+        radius = values['sensor_radius']
+        if isinstance(radius, bool) or not isinstance(radius, (int, float)) or radius <= 0:
+            raise ValueError(f'parameter sensor_radius: {radius!r} must be a number of cells > 0')
+        self._knowledge_base = load_knowledge_base()
+        try:
+            home = load_home(values['home'], self._knowledge_base, seed=values['seed'],
+                             objects=values['objects'])
+        except ValueError as error:
+            raise ValueError(f'parameter home {values["home"]!r}: {error}') from None
+        # World names a bad spawn itself ("spawn (0, 0) is a wall in home paper").
+        self._world = World(home, self._knowledge_base, float(radius),
+                            tuple(spawn) if spawn else None, objects=values['objects'],
+                            seed=values['seed'], source=values['home'])
+        # Services may run on several executor threads at once: one lock for the world,
+        # held while a call changes it and publishes the result, so topics stay in order.
+        self._lock = threading.Lock()
+        group = ReentrantCallbackGroup()
+        self._map_pub = self.create_publisher(OccupancyGrid, 'esni/sim/map', LATCHED)
+        # Latched so that a late subscriber (a viewer, the explorer) knows where the robot is.
+        self._pose_pub = self.create_publisher(PoseStamped, 'esni/pose', LATCHED)
+        self._observation_pub = self.create_publisher(ObservationMsg, 'esni/observation', EVENTS)
+        self.create_service(Move, 'esni/sim/move', self._on_move, callback_group=group)
+        self.create_service(Pickup, 'esni/sim/pickup', self._on_pickup, callback_group=group)
+        self.create_service(Drop, 'esni/sim/drop', self._on_drop, callback_group=group)
+        self.create_service(Reset, 'esni/sim/reset', self._on_reset, callback_group=group)
+        self.create_service(GetGroundTruth, 'esni/sim/ground_truth', self._on_ground_truth,
+                            callback_group=group)
+        with self._lock:
+            self._publish_world()
+        self.get_logger().info(f'started: {self._summary()}')
+
+    # --- parameters -----------------------------------------------------------------------
+
+    def _declare(self, table: list[Param]) -> dict[str, Any]:
+        values = {}
+        for param in table:
+            descriptor = param.descriptor()
+            descriptor.dynamic_typing = param.name in _DYNAMIC_NUMBER
+            try:
+                value = self.declare_parameter(param.name, param.default, descriptor).value
+            except ParameterException as error:
+                # rclpy's message names the value and the expected type or range.
+                raise ValueError(f'parameter {param.name}: {error}') from None
+            check_choice(param, value)
+            values[param.name] = value
+        return values
+
+    # --- publishing -----------------------------------------------------------------------
+
+    def _stamp(self):
+        return self.get_clock().now().to_msg()
+
+    def _info(self):
+        home = self._world.home
+        return map_info(home.shape, home.resolution, home.origin)
+
+    def _observation_msg(self, observation) -> ObservationMsg:
+        return observation_to_msg(observation, self._info(), self._world.sensor_radius,
+                                  self._stamp())
+
+    def _publish_pose(self) -> None:
+        home = self._world.home
+        self._pose_pub.publish(cell_to_pose(self._world.robot, home.resolution, home.origin,
+                                            self._stamp()))
+
+    def _publish_world(self) -> None:
+        """Publish map, pose and observation of a new world (call with the lock held)."""
+        truth = self._world.ground_truth()
+        self._map_pub.publish(grid_to_occupancy(truth.occupancy, truth.resolution, truth.origin,
+                                                self._stamp()))
+        self._publish_pose()
+        self._observation_pub.publish(self._observation_msg(self._world.observe()))
+
+    def _summary(self) -> str:
+        world = self._world
+        return (f'home {world.source or world.home.name} ({world.home.width}x'
+                f'{world.home.height}, {len(world.objects)} objects {world.objects_mode}, '
+                f'seed {world.seed}), sensor radius {world.sensor_radius:g} cells, robot at '
+                f'({world.robot[0]}, {world.robot[1]})')
+
+    def _refused(self, what: str, message: str) -> None:
+        # Throttled: an agent probing walls can refuse many moves per second.
+        self.get_logger().info(f'{what} refused: {message}', throttle_duration_sec=1.0)
+
+    def _failed(self, what: str, error: Exception) -> str:
+        # The node never crashes on input: anything unexpected becomes a refusal.
+        self.get_logger().error(f'{what} failed: {type(error).__name__}: {error}')
+        return f'internal error in {what}: {type(error).__name__}: {error}'
+
+    # --- services -------------------------------------------------------------------------
+
+    def _on_move(self, request: Move.Request, response: Move.Response) -> Move.Response:
+        try:
+            with self._lock:
+                result = self._world.move(int(request.direction))
+                response.success = result.success
+                response.message = result.message
+                response.cell = to_cell_msg(result.cell)
+                response.observation = self._observation_msg(result.observation)
+                if result.success:
+                    self._publish_pose()
+                    self._observation_pub.publish(response.observation)
+                    self.get_logger().debug(f'step {result.observation.step}: robot at '
+                                            f'{result.cell}', throttle_duration_sec=1.0)
+            if not result.success:
+                self._refused('move', result.message)
+        except Exception as error:  # noqa: B902 (the node must survive any request)
+            response.success = False
+            response.message = self._failed('move', error)
+        return response
+
+    def _on_pickup(self, request: Pickup.Request, response: Pickup.Response) -> Pickup.Response:
+        try:
+            with self._lock:
+                result = self._world.pickup(int(request.id) if request.id else request.name)
+                self._fill_action(response, result)
+            if not result.success:
+                self._refused('pickup', result.message)
+        except Exception as error:  # noqa: B902
+            response.success = False
+            response.message = self._failed('pickup', error)
+        return response
+
+    def _on_drop(self, request: Drop.Request, response: Drop.Response) -> Drop.Response:
+        try:
+            with self._lock:
+                cell = (request.cell.x, request.cell.y) if request.use_cell else None
+                result = self._world.drop(cell)
+                self._fill_action(response, result)
+            if not result.success:
+                self._refused('drop', result.message)
+        except Exception as error:  # noqa: B902
+            response.success = False
+            response.message = self._failed('drop', error)
+        return response
+
+    def _fill_action(self, response, result) -> None:
+        """Fill a Pickup/Drop response; publish the changed view (call with the lock held)."""
+        response.success = result.success
+        response.message = result.message
+        response.object = world_object_to_msg(result.object)
+        if result.success:
+            self._observation_pub.publish(self._observation_msg(self._world.observe()))
+
+    def _on_reset(self, request: Reset.Request, response: Reset.Response) -> Reset.Response:
+        try:
+            seed = int(request.seed)
+            if seed == -1:
+                seed = int(self.get_parameter('seed').value)
+            elif seed < -1:
+                response.success = False
+                response.message = f'seed {seed} is not accepted: give a seed >= 0, or -1 ' \
+                    'for the node parameter'
+                self._refused('reset', response.message)
+                return response
+            home: Optional[str] = request.home.strip() or None
+            with self._lock:
+                self._world.reset(home, seed)
+                self._publish_world()
+                response.success = True
+                response.message = f'reset: {self._summary()}'
+            self.get_logger().info(response.message)
+        except ValueError as error:
+            response.success = False
+            response.message = f'reset refused: {error}'
+            self.get_logger().warning(response.message)
+        except Exception as error:  # noqa: B902
+            response.success = False
+            response.message = self._failed('reset', error)
+        return response
+
+    def _on_ground_truth(self, request: GetGroundTruth.Request,
+                         response: GetGroundTruth.Response) -> GetGroundTruth.Response:
+        with self._lock:
+            truth = self._world.ground_truth()
+        return ground_truth_to_response(truth, response, self._stamp())
+
+
+def main(args: Optional[list[str]] = None) -> int:
+    """Run the simulator node until Ctrl-C; return the exit code."""
+    return run_node(lambda: SimNode(), args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

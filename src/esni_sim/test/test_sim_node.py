@@ -1,0 +1,216 @@
+"""The sim node's topics and services, exercised from a second process, as a user would."""
+
+import pathlib
+import sys
+import tempfile
+
+from esni_core.home_io import save_home
+from esni_interfaces.msg import Cell, Observation
+from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
+from esni_ros.conversions import occupancy_to_grid, section_map_to_labels
+from esni_ros.qos import EVENTS, LATCHED
+from esni_ros.testing import NodeProcess, wait_for
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import OccupancyGrid
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from sim_test_homes import rooms_home
+
+TIMEOUT = 20.0
+
+
+class Client:
+    """A client node in the test process, with helpers to call and to wait."""
+
+    def __init__(self):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('sim_test_client', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.clients = {name: self.node.create_client(kind, f'esni/sim/{name}')
+                        for name, kind in (('move', Move), ('pickup', Pickup), ('drop', Drop),
+                                           ('reset', Reset), ('ground_truth', GetGroundTruth))}
+
+    def spin(self) -> None:
+        self.executor.spin_once(timeout_sec=0.05)
+
+    def wait(self, predicate, what: str) -> None:
+        wait_for(predicate, TIMEOUT, self.spin, what)
+
+    def call(self, name: str, request):
+        future = self.clients[name].call_async(request)
+        self.wait(future.done, f'a reply from esni/sim/{name}')
+        return future.result()
+
+    def subscribe(self, kind, topic: str, qos) -> list:
+        received = []
+        self.node.create_subscription(kind, topic, received.append, qos)
+        return received
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+@pytest.fixture(scope='module')
+def home_file():
+    with tempfile.TemporaryDirectory() as directory:
+        path = pathlib.Path(directory) / 'rooms.yaml'
+        save_home(rooms_home(), path)
+        yield path
+
+
+@pytest.fixture(scope='module')
+def sim(home_file):
+    command = [sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p',
+               f'home:={home_file}', '-p', 'sensor_radius:=3.0']
+    with NodeProcess(command) as process:
+        client = Client()
+        try:
+            for name, service in client.clients.items():
+                if not service.wait_for_service(timeout_sec=TIMEOUT):
+                    raise AssertionError(f'esni/sim/{name} never appeared:\n{process.output()}')
+            yield client, process
+        finally:
+            client.close()
+
+
+@pytest.fixture
+def client(sim, home_file):
+    client, process = sim
+    reply = client.call('reset', Reset.Request(home=str(home_file), seed=-1))
+    assert reply.success, reply.message
+    yield client
+    assert process.alive(), process.output()
+
+
+def move(client: Client, direction: int) -> Move.Response:
+    return client.call('move', Move.Request(direction=direction))
+
+
+def test_move_returns_the_observation_and_publishes_it(client):
+    observations = client.subscribe(Observation, 'esni/observation', EVENTS)
+    poses = client.subscribe(PoseStamped, 'esni/pose', LATCHED)
+    client.wait(lambda: poses, 'the latched pose')
+    assert poses[-1].pose.position.x == pytest.approx(8.5 * 0.25)
+    reply = move(client, Move.Request.LEFT)
+    assert reply.success and reply.message == ''
+    assert (reply.cell.x, reply.cell.y) == (7, 1)
+    seen = {(c.x, c.y) for c in reply.observation.free_cells}
+    assert (7, 2) in seen and reply.observation.step == 1
+    assert reply.observation.sensor_radius == pytest.approx(3.0)
+    assert (reply.observation.info.width, reply.observation.info.height) == (10, 9)
+    assert 'banana' in [o.name for o in reply.observation.objects]
+    client.wait(lambda: any(o.step == 1 for o in observations), 'the observation of step 1')
+    step1 = next(o for o in observations if o.step == 1)
+    assert (step1.robot.x, step1.robot.y) == (7, 1)
+    client.wait(lambda: poses[-1].pose.position.x == pytest.approx(7.5 * 0.25),
+                'the pose after the move')
+    assert poses[-1].header.frame_id == 'map'
+
+
+def test_refused_moves(client):
+    reply = move(client, Move.Request.RIGHT)
+    assert not reply.success
+    assert reply.message == 'cannot move RIGHT from (8, 1): (9, 1) is a wall'
+    assert (reply.cell.x, reply.cell.y) == (8, 1) and reply.observation.step == 0
+    reply = move(client, 7)
+    assert not reply.success and 'unknown direction 7' in reply.message
+
+
+def test_pickup_and_drop(client):
+    assert client.call('drop', Drop.Request()).message == 'cannot drop: not holding anything'
+    assert move(client, Move.Request.LEFT).success  # (7, 1), the banana (id 6) at (7, 2)
+    reply = client.call('pickup', Pickup.Request(id=3))
+    assert not reply.success and reply.message == 'the bed (id 3) cannot be moved'
+    reply = client.call('pickup', Pickup.Request(id=42))
+    assert not reply.success and reply.message == 'no object with id 42: ids are 1..8'
+    reply = client.call('pickup', Pickup.Request())
+    assert not reply.success and 'give an object id or name' in reply.message
+    reply = client.call('pickup', Pickup.Request(name='banana'))
+    assert reply.success, reply.message
+    assert reply.object.id == 6 and (reply.object.cell.x, reply.object.cell.y) == (7, 1)
+    assert reply.object.movable and reply.object.category == 'fruit'
+    reply = client.call('pickup', Pickup.Request(name='cup'))
+    assert not reply.success and 'already holding the banana (id 6)' in reply.message
+    truth = client.call('ground_truth', GetGroundTruth.Request())
+    assert truth.held_id == 6
+    reply = client.call('drop', Drop.Request(use_cell=True, cell=Cell(x=7, y=0)))
+    assert not reply.success and reply.message == \
+        'cannot drop the banana (id 6) on (7, 0): it is a wall'
+    reply = client.call('drop', Drop.Request(use_cell=True, cell=Cell(x=6, y=1)))
+    assert reply.success and (reply.object.cell.x, reply.object.cell.y) == (6, 1)
+    truth = client.call('ground_truth', GetGroundTruth.Request())
+    assert truth.held_id == 0
+    banana = next(o for o in truth.objects.objects if o.id == 6)
+    assert (banana.cell.x, banana.cell.y) == (6, 1)
+
+
+def test_ground_truth(client):
+    assert move(client, Move.Request.LEFT).success
+    truth = client.call('ground_truth', GetGroundTruth.Request())
+    grid = occupancy_to_grid(truth.map)
+    expected = np.where(rooms_home().walls, 100, 0)
+    for obj in rooms_home().objects[:3]:  # the furniture
+        expected[obj.cell[1], obj.cell[0]] = 100
+    assert (grid == expected).all()
+    assert truth.sections.method == 'ground_truth'
+    labels = section_map_to_labels(truth.sections)
+    home = rooms_home()
+    for y, x in np.ndindex(labels.shape):
+        name = truth.sections.names[labels[y, x]] if labels[y, x] >= 0 else ''
+        assert name == home.section_at((x, y)), (x, y)
+    assert [o.id for o in truth.objects.objects] == list(range(1, 9))
+    assert (truth.robot.x, truth.robot.y) == (7, 1) and truth.step == 1
+
+
+def test_latched_map_reaches_a_late_subscriber(client):
+    maps = client.subscribe(OccupancyGrid, 'esni/sim/map', LATCHED)
+    client.wait(lambda: maps, 'the latched map')
+    assert (maps[-1].info.width, maps[-1].info.height) == (10, 9)
+    assert set(np.unique(occupancy_to_grid(maps[-1]))) == {0, 100}
+
+
+def test_reset_to_another_home(client):
+    maps = client.subscribe(OccupancyGrid, 'esni/sim/map', LATCHED)
+    observations = client.subscribe(Observation, 'esni/observation', EVENTS)
+    reply = client.call('reset', Reset.Request(home='paper', seed=5))
+    assert reply.success and 'paper' in reply.message and 'seed 5' in reply.message
+    client.wait(lambda: maps and maps[-1].info.width == 40, 'the new map')
+    client.wait(lambda: any(o.info.width == 40 and o.step == 0 for o in observations),
+                'the observation after the reset')
+    reply = client.call('reset', Reset.Request(home='no_such_home', seed=-1))
+    assert not reply.success and 'no_such_home' in reply.message
+    truth = client.call('ground_truth', GetGroundTruth.Request())
+    assert truth.map.info.width == 40  # a failed reset keeps the world
+    reply = client.call('reset', Reset.Request(home='', seed=-2))
+    assert not reply.success and 'seed -2' in reply.message
+
+
+@pytest.mark.parametrize('override, words', [
+    ('sensor_radius:=-1', ['sensor_radius', '-1']),
+    ('sensor_radius:=-2.5', ['sensor_radius', '-2.5']),
+    ('home:=no_such_home', ['home', 'no_such_home']),
+    ('objects:=scattered', ['objects', 'scattered']),
+    ('spawn:=[0, 0]', ['spawn (0, 0) is a wall']),
+    ('MALFORMED', ['broken.yaml']),
+])
+def test_bad_parameters_stop_the_node_with_a_fatal_line(override, words, tmp_path):
+    if override == 'MALFORMED':
+        broken = tmp_path / 'broken.yaml'
+        broken.write_text('name: broken\nlayout: [unclosed\n')
+        override = f'home:={broken}'
+    command = [sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p', override]
+    with NodeProcess(command) as process:
+        code = process.process.wait(TIMEOUT)
+        output = process.output()
+    assert code == 1, output
+    fatal = [line for line in output.splitlines() if 'FATAL' in line]
+    assert fatal and 'cannot start' in fatal[0], output
+    for word in words:
+        assert word in fatal[0], output
+    assert 'Traceback' not in output
