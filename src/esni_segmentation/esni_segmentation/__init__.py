@@ -1,0 +1,1 @@
+"""Section segmentation of the agent's map: voting (the paper), rooms, boundary points, graph."""

@@ -1,0 +1,35 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>esni_segmentation</name>
+  <version>0.1.0</version>
+  <description>
+    Section segmentation of the agent's map: the paper's histogram voting and a geometric
+    room method, boundary points, the section connectivity graph, the segmentation node,
+    and the segmentation evaluation and experiment.
+  </description>
+  <maintainer email="maintainers@esni-robotics.org">ESNI maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>esni_core</exec_depend>
+  <exec_depend>esni_interfaces</exec_depend>
+  <exec_depend>esni_ros</exec_depend>
+  <exec_depend>esni_explorer</exec_depend>
+  <exec_depend>esni_sim</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-networkx</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+
+  <test_depend>ament_flake8</test_depend>
+  <test_depend>ament_pep257</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
