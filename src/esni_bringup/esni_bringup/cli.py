@@ -10,7 +10,7 @@ import importlib
 import sys
 from typing import Optional
 
-COMMANDS = ['demo']
+COMMANDS = ['demo', 'up', 'say', 'parse', 'evaluate', 'experiment']
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -24,9 +24,21 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         module = importlib.import_module(f'esni_bringup.commands.{name}')
         sub = subparsers.add_parser(name, help=module.HELP, description=module.HELP)
-        module.add_arguments(sub)
+        try:
+            module.add_arguments(sub)
+        except ImportError as error:  # a node package is not built (yet)
+            sub.set_defaults(run=_unavailable(name, error))
+            continue
         sub.set_defaults(run=module.run)
     return parser
+
+
+def _unavailable(name: str, error: ImportError):
+    def run(args: argparse.Namespace) -> int:
+        print(f'esni {name}: not available ({error}); build the workspace with ./esni build',
+              file=sys.stderr)
+        return 1
+    return run
 
 
 def main(argv: Optional[list[str]] = None) -> int:

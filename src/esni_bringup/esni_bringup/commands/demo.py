@@ -2,8 +2,8 @@
 
 import argparse
 
-from esni_core.homes import DEFAULT_HOME
 from esni_core.home_io import describe_home, load_home
+from esni_core.homes import DEFAULT_HOME
 from esni_core.knowledge import load_knowledge_base
 
 HELP = 'run the main demo (for now: load a home and print it with its sections and objects)'

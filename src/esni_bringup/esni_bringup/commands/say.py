@@ -1,0 +1,77 @@
+"""``esni say "TEXT"`` / ``esni say --wav FILE``: give the robot a command and follow it."""
+
+import argparse
+import sys
+import threading
+
+from esni_bringup.task_client import STATE_NAMES, TaskClient
+from std_msgs.msg import String
+
+HELP = 'publish a command on /esni/command and follow it until the task ends'
+
+EXIT_CODES = {'SUCCEEDED': 0, 'FAILED': 1, 'REFUSED': 2, 'CANCELED': 3}
+EXIT_NO_COMMANDER = 4
+EXIT_TIMEOUT = 5
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``say``."""
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument('text', nargs='?', help='the command, e.g. "bring me a banana"')
+    source.add_argument('--wav', metavar='FILE', help='a WAV recording of the command '
+                        '(transcribed with esni_language, then published)')
+    parser.add_argument('--timeout', type=float, default=600.0, metavar='S',
+                        help='give up after S seconds (default: 600)')
+
+
+def run(args: argparse.Namespace) -> int:
+    """
+    Send the command and print its statuses and reply.
+
+    :returns: 0 succeeded, 1 failed, 2 refused, 3 canceled, 4 no commander, 5 timeout.
+    """
+    text = args.text
+    if args.wav:
+        from esni_core.knowledge import load_knowledge_base
+        from esni_language.transcribe import Transcriber
+        try:
+            text = Transcriber(load_knowledge_base()).transcribe_wav(args.wav)
+        except (OSError, ValueError) as error:
+            print(f'esni say: cannot transcribe {args.wav}: {error}', file=sys.stderr)
+            return 2
+        print(f'heard: "{text}"')
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = Node('esni_say', context=context, start_parameter_services=False)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
+    try:
+        client = TaskClient(node)
+        node.create_subscription(String, 'esni/reply', lambda msg: print(f'reply: {msg.data}'),
+                                 10)
+        client.on_status = lambda outcome, status: print(_status_line(status), flush=True)
+        if not client.wait_for_commander(10.0):
+            print('esni say: nothing subscribes /esni/command: start the robot with ./esni up',
+                  file=sys.stderr)
+            return EXIT_NO_COMMANDER
+        outcome = client.send(text)
+        if not client.wait(outcome, args.timeout):
+            print(f'esni say: no final status within {args.timeout:.0f} s', file=sys.stderr)
+            return EXIT_TIMEOUT
+        return EXIT_CODES[STATE_NAMES[outcome.final.state]]
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def _status_line(status) -> str:
+    step = f' [{status.step_index + 1}/{status.step_count}] {status.current_step}' \
+        if status.current_step else ''
+    message = f': {status.message}' if status.message else ''
+    return f'task {status.task_id} {STATE_NAMES.get(status.state, status.state)}{step}{message}'

@@ -1,0 +1,69 @@
+"""``esni up``: start every node of the graph, stream their logs, stop them on Ctrl-C."""
+
+import argparse
+import signal
+import sys
+import threading
+import time
+
+from esni_bringup.graph import load_graph
+from esni_bringup.supervisor import Supervisor
+
+HELP = 'start the whole ESNI graph (one process per node) until Ctrl-C'
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``up``."""
+    parser.add_argument('--home', help='home for the sim: built-in name or home file')
+    parser.add_argument('--params', action='append', default=[], metavar='FILE',
+                        help='extra ROS params file for every node (keys: node names); '
+                        'may be repeated, later files win')
+    parser.add_argument('--graph', help='graph description (default: config/graph.yaml)')
+    parser.add_argument('--restart', action='store_true',
+                        help='restart a node that dies (default: report it and keep going)')
+    parser.add_argument('--ready-timeout', type=float, default=60.0, metavar='S',
+                        help='seconds to wait for every node to be ready (default: 60)')
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the graph until SIGINT/SIGTERM; return 0 on a clean stop, 1 if it failed to start."""
+    lock = threading.Lock()
+
+    def sink(name: str, line: str) -> None:
+        with lock:
+            print(f'[{name}] {line}', flush=True)
+
+    def say(text: str) -> None:
+        sink('esni', text)
+
+    stop = threading.Event()
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stop.set())
+    try:
+        graph = load_graph(args.graph)
+        supervisor = Supervisor(graph, sink, home=args.home, params_files=tuple(args.params),
+                                restart=args.restart)
+        supervisor.start()
+    except (ValueError, LookupError) as error:
+        print(f'esni up: {error}', file=sys.stderr)
+        return 1
+    code = 0
+    try:
+        say(f'starting {len(graph.nodes)} nodes: {", ".join(s.name for s in graph.nodes)}')
+        try:
+            supervisor.wait_ready(args.ready_timeout,
+                                  lambda spec, seconds: say(f'ready: {spec.name} '
+                                                            f'({seconds:.1f} s)'))
+        except RuntimeError as error:
+            say(f'error: {error}')
+            return 1
+        say('all nodes ready; Ctrl-C stops them')
+        while not stop.is_set():
+            for message in supervisor.check():
+                say(message)
+            time.sleep(0.2)
+    finally:
+        say('stopping')
+        codes = supervisor.stop()
+        say('stopped: ' + ', '.join(f'{name} ({code})' for name, code in codes.items()))
+    return code

@@ -1,0 +1,126 @@
+"""
+Send a command on /esni/command and follow it through /esni/task_status to its end.
+
+Used by ``esni say`` and ``esni demo``; it speaks only the public topics, as any ROS user
+could. A command's statuses carry its text and task id; the final status's message is the
+sentence the commander also publishes on /esni/reply.
+"""
+
+import threading
+import time
+from typing import Callable, Optional
+
+from esni_interfaces.msg import TaskPlan, TaskStatus
+from esni_ros.qos import COMMANDS, EVENTS
+from rclpy.node import Node
+from std_msgs.msg import String
+
+STATE_NAMES = {TaskStatus.ACCEPTED: 'ACCEPTED', TaskStatus.STARTED: 'STARTED',
+               TaskStatus.RUNNING: 'RUNNING', TaskStatus.SUCCEEDED: 'SUCCEEDED',
+               TaskStatus.FAILED: 'FAILED', TaskStatus.CANCELED: 'CANCELED',
+               TaskStatus.REFUSED: 'REFUSED'}
+FINAL_STATES = {TaskStatus.SUCCEEDED, TaskStatus.FAILED, TaskStatus.CANCELED,
+                TaskStatus.REFUSED}
+
+
+class TaskOutcome:
+    """Everything seen of one command: its statuses, plan and reply."""
+
+    def __init__(self, command: str):
+        self.command = command
+        self.task_id: Optional[int] = None
+        self.statuses: list[TaskStatus] = []
+        self.plan: Optional[TaskPlan] = None
+
+    @property
+    def final(self) -> Optional[TaskStatus]:
+        """Return the final status, or None while the task runs."""
+        if self.statuses and self.statuses[-1].state in FINAL_STATES:
+            return self.statuses[-1]
+        return None
+
+    @property
+    def reply(self) -> str:
+        """Return the commander's closing sentence ('' while the task runs)."""
+        return self.final.message if self.final is not None else ''
+
+    @property
+    def succeeded(self) -> bool:
+        """Return whether the task ended in SUCCEEDED."""
+        return self.final is not None and self.final.state == TaskStatus.SUCCEEDED
+
+
+class TaskClient:
+    """Publishes commands and collects what the commander says about them."""
+
+    def __init__(self, node: Node):
+        self.node = node
+        self._lock = threading.Lock()
+        self._outcomes: list[TaskOutcome] = []
+        self._plans: list[TaskPlan] = []
+        self.on_status: Optional[Callable[[TaskOutcome, TaskStatus], None]] = None
+        self._publisher = node.create_publisher(String, 'esni/command', COMMANDS)
+        node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
+        node.create_subscription(TaskPlan, 'esni/task_plan', self._on_plan, EVENTS)
+
+    def wait_for_commander(self, timeout: float) -> bool:
+        """Wait until something subscribes /esni/command; return whether it did."""
+        deadline = time.monotonic() + timeout
+        while self._publisher.get_subscription_count() == 0:
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.05)
+        return True
+
+    def send(self, text: str) -> TaskOutcome:
+        """Publish ``text`` on /esni/command and return the outcome that will fill in."""
+        outcome = TaskOutcome(text)
+        with self._lock:
+            self._outcomes.append(outcome)
+        self._publisher.publish(String(data=text))
+        return outcome
+
+    def wait(self, outcome: TaskOutcome, timeout: float) -> bool:
+        """
+        Wait until ``outcome`` has a final status.
+
+        The caller's executor must be spinning the node in another thread.
+
+        :returns: whether a final status arrived within ``timeout`` s.
+        """
+        deadline = time.monotonic() + timeout
+        while outcome.final is None:
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.05)
+        return True
+
+    def _outcome_for(self, task_id: int, command: str) -> Optional[TaskOutcome]:
+        for outcome in self._outcomes:
+            if outcome.task_id == task_id:
+                return outcome
+        for outcome in self._outcomes:  # the first status of a command gives its id
+            if outcome.task_id is None and outcome.command == command:
+                outcome.task_id = task_id
+                for plan in self._plans:
+                    if plan.command == command and outcome.plan is None:
+                        outcome.plan = plan
+                return outcome
+        return None
+
+    def _on_status(self, status: TaskStatus) -> None:
+        with self._lock:
+            outcome = self._outcome_for(status.task_id, status.command)
+            if outcome is None:
+                return
+            outcome.statuses.append(status)
+        if self.on_status:
+            self.on_status(outcome, status)
+
+    def _on_plan(self, plan: TaskPlan) -> None:
+        with self._lock:
+            for outcome in self._outcomes:
+                if outcome.command == plan.command and outcome.plan is None:
+                    outcome.plan = plan
+                    return
+            self._plans.append(plan)
