@@ -1,0 +1,1 @@
+"""ESNI language: commands to contextual queries and task plans."""

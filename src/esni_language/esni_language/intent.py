@@ -1,0 +1,179 @@
+"""
+Which of the four contextual queries a sentence asks for, and which words it takes back.
+
+A ``NaiveBayesClassifier`` (NLTK) trained on the training part of the command corpus picks
+the query class (``Bring``, ``Navigate``, ``Find``, ``Swap``, or ``none`` for requests
+outside them) from stemmed words and the kinds of knowledge-base words present, never from
+the object or place names themselves. Rules then handle negation (``not the kitchen``,
+``don't bring the apple``) and corrections (``the kitchen, no, the bedroom``).
+"""
+
+from typing import Iterable, Sequence
+
+from esni_language import tokens
+from esni_language.lexicon import Mention
+from nltk.classify import NaiveBayesClassifier
+
+QUERY_KINDS = ('Bring', 'Navigate', 'Find', 'Swap')
+NONE = 'none'
+MENTION_TAGS = frozenset((tokens.OBJECT, tokens.SECTION, tokens.CATEGORY))
+# Kinds that a correction replaces with one another ("the cup, actually some fruit").
+_GROUPS = {'object': 'thing', 'category': 'thing', 'section': 'place'}
+
+
+BIGRAMS = True
+
+
+def features(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention],
+             skip: Iterable[int] = ()) -> dict[str, bool]:
+    """
+    Return the classifier features of one sentence (or several, concatenated).
+
+    Words become their Porter stems (``w:bring``); knowledge-base words only say their kind
+    (``m:object``), so that the classifier generalises over names; unknown words (typos
+    that could not be corrected, names ESNI does not know) say nothing. Adjacent pairs give
+    bigrams (``b:come_to``).
+
+    :param skip: token indices to leave out (a location statement, already understood).
+    """
+    skip = set(skip)
+    mentions = list(mentions)
+    result: dict[str, bool] = {}
+    sequence = []
+    by_start = {mention.start: mention for mention in mentions}
+    index = 0
+    while index < len(tagged):
+        if index in skip:
+            index += 1
+            continue
+        if index in by_start:
+            mention = by_start[index]
+            sequence.append(f'<{mention.kind}>')
+            result[f'm:{mention.kind}'] = True
+            index = mention.end
+            continue
+        word, tag = tagged[index]
+        index += 1
+        if tag in (tokens.PUNCT, tokens.UNKNOWN):
+            continue
+        stemmed = tokens.stem(word)
+        result[f'w:{stemmed}'] = True
+        if tag != tokens.DET:
+            sequence.append(stemmed)
+    for first, second in zip(sequence, sequence[1:]) if BIGRAMS else ():
+        result[f'b:{first}_{second}'] = True
+    things = {mention.name for mention in mentions if mention.kind != 'section'}
+    if len(things) >= 2:
+        result['things:2+'] = True
+    return result
+
+
+class IntentClassifier:
+    """
+    NaiveBayes over :func:`features`, trained on labelled feature sets.
+
+    The classes are balanced by repeating the examples of the smaller ones: NLTK's
+    expected-likelihood estimate gives a feature never seen with a label a probability
+    that shrinks with that label's example count, so an unbalanced corpus would pull every
+    unusual sentence towards the smallest class (Swap).
+    """
+
+    def __init__(self, labelled: list[tuple[dict[str, bool], str]], balance: bool = True):
+        if not labelled:
+            raise ValueError('the intent classifier needs at least one training command')
+        if balance:
+            by_label: dict[str, list] = {}
+            for item in labelled:
+                by_label.setdefault(item[1], []).append(item)
+            largest = max(len(items) for items in by_label.values())
+            labelled = [items[index % len(items)] for items in by_label.values()
+                        for index in range(largest)]
+        self._classifier = NaiveBayesClassifier.train(labelled)
+
+    def classify(self, featureset: dict[str, bool]) -> tuple[str, float]:
+        """Return the most probable label and its probability."""
+        distribution = self._classifier.prob_classify(featureset)
+        label = distribution.max()
+        return label, distribution.prob(label)
+
+    def labels(self) -> list[str]:
+        """Return the labels the classifier knows."""
+        return list(self._classifier.labels())
+
+
+def clauses(tagged: Sequence[tuple[str, str]]) -> list[tuple[int, int]]:
+    """Return the token spans of a sentence's clauses, split at commas and ``but``."""
+    spans, start = [], 0
+    for index, (word, tag) in enumerate(tagged):
+        if word in (',', ':', '--', '...') or (tag == tokens.CONJ and word == 'but'):
+            if index > start:
+                spans.append((start, index))
+            start = index + 1
+    if start < len(tagged):
+        spans.append((start, len(tagged)))
+    return spans
+
+
+def negated(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention]) -> set[Mention]:
+    """
+    Return the mentions a negation takes back, in one sentence.
+
+    A ``not``/``n't``/``never`` (or ``instead of``, ``rather than``) rejects the mentions that
+    follow it in its clause: ``bring the banana, not the apple``, ``don't bring the apple``,
+    ``I don't want the orange``. Inability is not negation: ``I can't find my keys`` asks
+    to find them.
+    """
+    mentions = list(mentions)
+    rejected = set()
+    for start, end in clauses(tagged):
+        for index in range(start, end):
+            word, tag = tagged[index]
+            following = tagged[index + 1][0] if index + 1 < len(tagged) else ''
+            if tag == tokens.NEG:
+                previous = tagged[index - 1] if index > start else ('', '')
+                if previous[1] == tokens.MODAL \
+                        and previous[0] not in ('would', 'should', 'must'):
+                    continue  # can't / cannot / couldn't: the user cannot, not "do not"
+            elif not ((word == 'instead' and following == 'of')
+                      or (word == 'rather' and following == 'than')):
+                continue
+            rejected.update(mention for mention in mentions
+                            if index < mention.start < end)
+    return rejected
+
+
+def corrected(sequence: Sequence[tuple[Sequence[tuple[str, str]], Sequence[Mention]]]
+              ) -> set[tuple[int, Mention]]:
+    """
+    Return the mentions a later correction replaces, over consecutive sentences.
+
+    A correction marker (``actually``, ``I mean``, ``sorry``, ``rather``, ``instead``, or a
+    ``no`` opening a clause) followed by a mention of one group (things or places) takes
+    back the earlier mentions of that group: ``go to the kitchen, no, the bedroom``.
+
+    :param sequence: ``(tagged, mentions)`` per sentence, in order.
+    :returns: ``(sentence index, mention)`` pairs to reject.
+    """
+    positions = []  # (sentence, token, mention or None for a marker)
+    for number, (tagged, mentions) in enumerate(sequence):
+        starts = {start for start, _ in clauses(tagged)}
+        for index, (word, tag) in enumerate(tagged):
+            following = tagged[index + 1][0] if index + 1 < len(tagged) else ''
+            marker = tag == tokens.CORRECT and following not in ('of', 'than')
+            marker = marker or (tag == tokens.NO and (index in starts or following == ','))
+            if marker:
+                positions.append((number, index, None))
+        positions.extend((number, mention.start, mention) for mention in mentions)
+    positions.sort(key=lambda item: (item[0], item[1]))
+    rejected = set()
+    for place, (number, _, mention) in enumerate(positions):
+        if mention is None:
+            continue
+        markers = [at for at in range(place + 1, len(positions)) if positions[at][2] is None]
+        if not markers:
+            continue
+        later = {_GROUPS[item[2].kind] for item in positions[markers[0] + 1:]
+                 if item[2] is not None}
+        if _GROUPS[mention.kind] in later:
+            rejected.add((number, mention))
+    return rejected

@@ -1,0 +1,543 @@
+"""
+From a typed or transcribed command to a contextual query, or a refusal saying why.
+
+The pipeline (all pure Python, NLTK without downloaded data):
+
+1. :func:`esni_language.normalise.normalise` (case, accents, hyphens, spaces);
+2. sentences and words (``RegexpTokenizer``, ``TreebankWordTokenizer``), tags (a
+   ``UnigramTagger`` trained on the corpus, backed off to closed-class patterns);
+3. knowledge-base words (:class:`esni_language.lexicon.Lexicon`: phrases, plurals, typos);
+4. location statements ("I am in the study") give the user's place;
+5. the query class per sentence (:class:`esni_language.intent.IntentClassifier`);
+6. negations and corrections take mentions back; the arguments are filled by the roles of
+   the remaining mentions (``from the studio`` is a source, ``to the bedroom`` a
+   destination) and checked against the knowledge base (movable objects only in Bring and
+   Swap, two objects for Swap).
+
+``parse(text, kb)`` never raises: it returns a :class:`ParseResult` holding a
+:class:`ContextualQuery`, a :class:`Statement`, a :class:`Cancel` or a :class:`Refusal`.
+"""
+
+from collections import Counter
+from dataclasses import dataclass, field
+import functools
+from typing import Optional, Union
+
+from esni_core.knowledge import KnowledgeBase, load_knowledge_base
+from esni_language import tokens
+from esni_language.corpus import Corpus, load_corpus
+from esni_language.intent import (corrected, features, IntentClassifier, negated, NONE,
+                                  QUERY_KINDS)
+from esni_language.lexicon import find_typos, Lexicon, Mention
+from esni_language.normalise import normalise
+
+MAX_CHARACTERS = 2000  # longer input is refused before any work [characters]
+USER = 'user'          # the destination "wherever the user is", resolved at execution
+
+# Refusal codes (Refusal.code), one per reason the parser gives up.
+EMPTY = 'empty'                    # nothing but spaces and punctuation
+NOT_UNDERSTOOD = 'not_understood'  # no word ESNI knows
+OUTSIDE = 'outside'                # a request, but none of the four queries
+UNKNOWN_WORD = 'unknown_word'      # an object or place name the knowledge base lacks
+IMMOVABLE = 'immovable'            # Bring or Swap of furniture
+SWAP_ONE = 'swap_one'              # Swap with fewer than two objects
+MISSING = 'missing'                # a query without its object or place
+AMBIGUOUS = 'ambiguous'            # two objects where the query takes one
+TOO_LONG = 'too_long'              # over MAX_CHARACTERS
+INTERNAL = 'internal'              # a bug: reported as a refusal, never raised
+REFUSAL_CODES = (EMPTY, NOT_UNDERSTOOD, OUTSIDE, UNKNOWN_WORD, IMMOVABLE, SWAP_ONE, MISSING,
+                 AMBIGUOUS, TOO_LONG, INTERNAL)
+
+_SOURCE_WORDS = frozenset(('from', 'off', 'out'))
+_TO_WORDS = frozenset(('to', 'into', 'onto', 'towards', 'toward'))
+_STATEMENT_PREPOSITIONS = frozenset(('in', 'at', 'on', 'inside', 'by'))
+_CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'))
+_ARTICLES = frozenset(('a', 'an', 'the', 'some'))
+
+
+@dataclass(frozen=True)
+class ContextualQuery:
+    """
+    A query of the paper: ``Bring[banana, bedroom]``, ``Navigate[bedroom]``, ...
+
+    Bring takes (object or category, place), Navigate (place), Find (object or category),
+    Swap (object, object); a place is a section name, ``user``, or an object to go to.
+    """
+
+    kind: str
+    args: tuple[str, ...]
+
+    def __str__(self) -> str:
+        return f'{self.kind}[{", ".join(self.args)}]'
+
+
+@dataclass(frozen=True)
+class Refusal:
+    """The parser's refusal: a sentence for the user and a code for programs."""
+
+    reason: str
+    code: str = NOT_UNDERSTOOD
+
+    def __str__(self) -> str:
+        return self.reason
+
+
+@dataclass(frozen=True)
+class Statement:
+    """The user only said where they are ("I am in the bedroom")."""
+
+    location: str
+
+    def __str__(self) -> str:
+        return f'Statement[{self.location}]'
+
+
+@dataclass(frozen=True)
+class Cancel:
+    """The user wants the current task stopped ("stop", "never mind")."""
+
+    def __str__(self) -> str:
+        return 'Cancel'
+
+
+Outcome = Union[ContextualQuery, Refusal, Statement, Cancel]
+
+
+@dataclass(frozen=True)
+class ParseResult:
+    """
+    What :func:`parse` made of one command.
+
+    ``user_location`` is the section the user said they are in, if they did (also when the
+    outcome is a query or a refusal), so that a commander can remember it.
+    """
+
+    text: str
+    outcome: Outcome
+    user_location: Optional[str] = None
+
+    @property
+    def query(self) -> Optional[ContextualQuery]:
+        """Return the contextual query, or None."""
+        return self.outcome if isinstance(self.outcome, ContextualQuery) else None
+
+    @property
+    def refusal(self) -> Optional[Refusal]:
+        """Return the refusal, or None."""
+        return self.outcome if isinstance(self.outcome, Refusal) else None
+
+    @property
+    def is_statement(self) -> bool:
+        """Return whether the command only stated the user's location."""
+        return isinstance(self.outcome, Statement)
+
+    @property
+    def is_cancel(self) -> bool:
+        """Return whether the command asks to cancel."""
+        return isinstance(self.outcome, Cancel)
+
+    @property
+    def ok(self) -> bool:
+        """Return whether the command was understood (anything but a refusal)."""
+        return not isinstance(self.outcome, Refusal)
+
+    @property
+    def expect(self) -> str:
+        """Return the outcome in the corpus notation (``Refusal[outside]`` for refusals)."""
+        if isinstance(self.outcome, Refusal):
+            return f'Refusal[{self.outcome.code}]'
+        return str(self.outcome)
+
+    def message(self) -> str:
+        """Return a sentence for the user about this result."""
+        if isinstance(self.outcome, Refusal):
+            return self.outcome.reason
+        if isinstance(self.outcome, Statement):
+            return f'OK, you are in the {spoken(self.outcome.location)}.'
+        if isinstance(self.outcome, Cancel):
+            return 'OK, cancelled.'
+        return f'Understood: {self.outcome}.'
+
+
+def spoken(name: str) -> str:
+    """Return a knowledge base name as said (``living_room`` -> ``living room``)."""
+    return name.replace('_', ' ')
+
+
+@dataclass
+class _Sentence:
+    tagged: list[tuple[str, str]]
+    mentions: list[Mention]
+    statement: Optional[tuple[str, int, int]] = None  # (section, start, end) of "I am in X"
+    unknown_statement: Optional[str] = None            # "I am in the garage": garage
+    label: str = NONE
+    probability: float = 0.0
+    features: dict = field(default_factory=dict)
+
+    def in_statement(self, index: int) -> bool:
+        return self.statement is not None and self.statement[1] <= index < self.statement[2]
+
+    def request_mentions(self) -> list[Mention]:
+        return [mention for mention in self.mentions if not self.in_statement(mention.start)]
+
+    def words(self) -> list[str]:
+        return [word for index, (word, _) in enumerate(self.tagged)
+                if not self.in_statement(index)]
+
+
+class Parser:
+    """A parser bound to one knowledge base and trained on one command corpus."""
+
+    def __init__(self, knowledge_base: Optional[KnowledgeBase] = None,
+                 corpus: Optional[Corpus] = None):
+        self.knowledge_base = knowledge_base or load_knowledge_base()
+        self.corpus = corpus or load_corpus()
+        training = [example for example in self.corpus.train
+                    if not (example.kind == 'Refusal'
+                            and example.args[:1] in (('unknown_word',), ('not_understood',)))]
+        sentences = [tokens.tokenize(sentence) for example in training
+                     for sentence in tokens.split_sentences(normalise(example.text))]
+        vocabulary = Lexicon(self.knowledge_base).phrase_words
+        typos = find_typos(Counter(word for sentence in sentences for word in sentence),
+                           vocabulary)
+        self.tagger = tokens.Tagger(sentences, unknown=typos)
+        self.lexicon = Lexicon(self.knowledge_base, self.tagger.known_words)
+        labelled = []
+        for example in self.corpus.train:
+            label = example.kind if example.kind in QUERY_KINDS else (
+                NONE if example.kind == 'Refusal' and example.args == ('outside',) else None)
+            if label is None:
+                continue
+            sentences = self._analyse(normalise(example.text))
+            # Of a several-sentence command, learn from the sentences that name an argument
+            # ("Hey, I want to take a shower. Can you swap my cloth and toothbrush?" teaches
+            # Swap from its second sentence only).
+            naming = [sentence for sentence in sentences
+                      if {m.name for m in sentence.request_mentions()} & set(example.args)]
+            featureset: dict = {}
+            for sentence in naming or sentences:
+                featureset.update(sentence.features)
+            labelled.append((featureset, label))
+        self.classifier = IntentClassifier(labelled)
+
+    # --- analysis -----------------------------------------------------------------------
+    def _analyse(self, text: str) -> list[_Sentence]:
+        result = []
+        for raw in tokens.split_sentences(text):
+            words = self.lexicon.split_compounds(tokens.tokenize(raw))
+            tagged, mentions = self.lexicon.match(self.tagger.tag(words))
+            sentence = _Sentence(tagged, mentions)
+            self._find_statement(sentence)
+            skip = range(sentence.statement[1], sentence.statement[2]) \
+                if sentence.statement else ()
+            sentence.features = features(tagged, mentions, skip)
+            result.append(sentence)
+        return result
+
+    def _find_statement(self, sentence: _Sentence) -> None:
+        """Find "I am (now) in the X" / "we're on the terrace" / "I'm lying in bed"."""
+        tagged = sentence.tagged
+        starts = {mention.start: mention for mention in sentence.mentions}
+        for index in range(len(tagged) - 2):
+            if tagged[index][0] not in ('i', 'we') or tagged[index + 1][1] != tokens.BE:
+                continue
+            position = index + 2
+            fillers = 0
+            while position < len(tagged) and fillers < 3 \
+                    and tagged[position][0] not in _STATEMENT_PREPOSITIONS \
+                    and tagged[position][1] in (tokens.KNOWN, tokens.USER, tokens.UNKNOWN):
+                position += 1
+                fillers += 1
+            if position >= len(tagged) or tagged[position][0] not in _STATEMENT_PREPOSITIONS:
+                continue
+            position += 1
+            while position < len(tagged) and tagged[position][1] == tokens.DET:
+                position += 1
+            mention = starts.get(position)
+            if mention is not None:
+                section = mention.name if mention.kind == 'section' else None
+                if mention.kind == 'object':
+                    section = self.knowledge_base.objects[mention.name].key_section
+                if section:
+                    sentence.statement = (section, index, mention.end)
+                    return
+            elif position < len(tagged) and tagged[position][1] == tokens.UNKNOWN:
+                sentence.unknown_statement = tagged[position][0]
+
+    # --- parsing ------------------------------------------------------------------------
+    def parse(self, text: str) -> ParseResult:
+        """
+        Parse one command; never raises.
+
+        :param text: what the user typed or said (any string, any length).
+        :returns: a query, statement, cancel or refusal, with the user's stated location.
+        """
+        try:
+            return self._parse(text)
+        except Exception as error:  # noqa: B902 - a parser bug must not crash a node
+            return ParseResult(str(text), Refusal(
+                f'Sorry, something went wrong while reading that ({type(error).__name__}: '
+                f'{error}).', INTERNAL))
+
+    def _parse(self, text) -> ParseResult:
+        text = '' if text is None else str(text)
+        if len(text) > MAX_CHARACTERS:
+            return ParseResult(text, Refusal(
+                f'That command is too long ({len(text)} characters; at most '
+                f'{MAX_CHARACTERS}). Please say it in a sentence or two.', TOO_LONG))
+        clean = normalise(text)
+        if not any(char.isalnum() for char in clean):
+            return ParseResult(text, Refusal(
+                'I did not hear any words: the command is empty.', EMPTY))
+        sentences = self._analyse(clean)
+        statements = [s.statement[0] for s in sentences if s.statement]
+        location = statements[-1] if statements else None
+
+        def done(outcome: Outcome) -> ParseResult:
+            return ParseResult(text, outcome, location)
+
+        meaningful = (tokens.KNOWN, tokens.OBJECT, tokens.SECTION, tokens.CATEGORY,
+                      tokens.USER, tokens.CANCEL)
+        known = any(tag in meaningful for sentence in sentences for _, tag in sentence.tagged)
+        if not known:
+            return done(Refusal(f'I did not understand any word of {_quote(clean)}.',
+                                NOT_UNDERSTOOD))
+        request_mentions = [m for s in sentences for m in s.request_mentions()]
+        if self._cancel_asked(sentences) and not request_mentions:
+            return done(Cancel())
+        for sentence in sentences:
+            if self._is_request_like(sentence):
+                sentence.label, sentence.probability = \
+                    self.classifier.classify(sentence.features)
+        requests = [s for s in sentences if s.label in QUERY_KINDS]
+        if not requests:
+            if location:
+                return done(Statement(location))
+            unknown = next((s.unknown_statement for s in sentences if s.unknown_statement),
+                           None)
+            if unknown:
+                return done(self._unknown(unknown, ('section',)))
+            return done(Refusal(
+                f'Sorry, I cannot do that ({_quote(clean)}): I can bring you things, find '
+                'them, swap two of them, or go to a place.', OUTSIDE))
+        main = next((s for s in reversed(requests)
+                     if s.request_mentions() or tokens.USER in
+                     {tag for index, (_, tag) in enumerate(s.tagged)
+                      if not s.in_statement(index)}), requests[-1])
+        kind = main.label
+        taking_part = [s for s in sentences
+                       if s is main or not (s.label in QUERY_KINDS and s.label != kind
+                                            and s.request_mentions())]
+        return done(self._fill(kind, main, taking_part, location))
+
+    def _is_request_like(self, sentence: _Sentence) -> bool:
+        """Return whether a sentence says more than a location statement or a filler."""
+        if not any(key.startswith(('w:', 'm:')) for key in sentence.features):
+            return False
+        if sentence.statement is None:
+            return True
+        rest = [tag for index, (_, tag) in enumerate(sentence.tagged)
+                if not sentence.in_statement(index) and tag not in (tokens.PUNCT, tokens.UNKNOWN)]
+        # "I'm in the kitchen now": one stray word after a statement asks for nothing
+        return bool(sentence.request_mentions()) or tokens.USER in rest or \
+            sum(tag == tokens.KNOWN for tag in rest) >= 2
+
+    def _cancel_asked(self, sentences: list[_Sentence]) -> bool:
+        for sentence in sentences:
+            words = sentence.words()
+            if any(tag == tokens.CANCEL for _, tag in sentence.tagged):
+                return True
+            pairs = set(zip(words, words[1:]))
+            if any(phrase in pairs for phrase in _CANCEL_PHRASES):
+                return True
+        return False
+
+    # --- arguments ----------------------------------------------------------------------
+    def _fill(self, kind: str, main: _Sentence, taking_part: list[_Sentence],
+              location: Optional[str]) -> Outcome:
+        rejected = set()
+        for number, sentence in enumerate(taking_part):
+            rejected.update((number, mention)
+                            for mention in negated(sentence.tagged, sentence.mentions))
+        rejected |= corrected([(s.tagged, s.request_mentions()) for s in taking_part])
+        mentions = []  # (mention, role) in order
+        unknown = []   # (word, after a preposition "to")
+        user_said = False
+        for number, sentence in enumerate(taking_part):
+            for mention in sentence.request_mentions():
+                if sentence.label == NONE and mention.kind != 'section':
+                    continue  # "I want to take a shower.": no request, no object
+                if (number, mention) not in rejected:
+                    mentions.append((mention, _role(sentence.tagged, mention)))
+            for index, (word, tag) in enumerate(sentence.tagged):
+                if sentence.in_statement(index):
+                    continue
+                if tag == tokens.UNKNOWN and word.isalpha():
+                    unknown.append((word, _after_to(sentence.tagged, index)))
+                if tag == tokens.USER or (sentence is main and tokens.stem(word) == 'come'):
+                    user_said = True
+        objects = self.knowledge_base.objects
+        things = [(m, role) for m, role in mentions if m.kind in ('object', 'category')]
+        sections = [m.name for m, role in mentions
+                    if m.kind == 'section' and role != 'source']
+
+        def movable(name: str) -> bool:
+            if name in objects:
+                return objects[name].movable
+            return any(objects[n].movable for n in
+                       self.knowledge_base.objects_in_category(name))
+
+        def candidates(carried: bool) -> list[str]:
+            names = []
+            for mention, role in things:
+                locator = role in ('source', 'at', 'to') and not movable(mention.name)
+                if carried and locator:
+                    continue
+                if mention.name not in names:
+                    names.append(mention.name)
+            if not carried and len(names) > 1:
+                names = [name for name in names
+                         if movable(name) or not all(role in ('source', 'at', 'to')
+                                                     for m, role in things if m.name == name)]
+            return names
+
+        if kind == 'Bring':
+            names = candidates(carried=True)
+            if not names:
+                return self._missing_or_unknown(
+                    unknown, ('object', 'category'), 'What should I bring? I did not catch '
+                    'which object.')
+            if len(names) > 1:
+                return Refusal(f'I can bring one thing at a time: {_either(names)}?',
+                               AMBIGUOUS)
+            if not movable(names[0]):
+                return _immovable(names[0])
+            place = sections[-1] if sections else None
+            if place is None:
+                to_unknown = [word for word, after_to in unknown if after_to]
+                if to_unknown:
+                    return self._unknown(to_unknown[0], ('section',))
+                furniture = [m.name for m, role in things
+                             if role == 'to' and not movable(m.name)]
+                place = furniture[-1] if furniture else (location or USER)
+            return ContextualQuery('Bring', (names[0], place))
+        if kind == 'Navigate':
+            if sections:
+                return ContextualQuery('Navigate', (sections[-1],))
+            targets = [m.name for m, role in things if role != 'source']
+            if targets:
+                return ContextualQuery('Navigate', (targets[-1],))
+            if user_said or location:
+                return ContextualQuery('Navigate', (location or USER,))
+            return self._missing_or_unknown(
+                unknown, ('section',), 'Where should I go? Name a room or a piece of '
+                'furniture.')
+        if kind == 'Find':
+            names = candidates(carried=False)
+            if not names:
+                if sections:
+                    return ContextualQuery('Navigate', (sections[-1],))
+                return self._missing_or_unknown(
+                    unknown, ('object', 'category'), 'What should I look for? I did not '
+                    'catch which object.')
+            if len(names) > 1:
+                return Refusal(f'I can look for one thing at a time: {_either(names)}?',
+                               AMBIGUOUS)
+            return ContextualQuery('Find', (names[0],))
+        names = candidates(carried=True)  # Swap
+        if len(names) < 2:
+            if unknown:
+                return self._unknown(unknown[0][0], ('object', 'category'))
+            heard = f'I only understood {_the(names[0])}' if names else \
+                'I did not catch any object'
+            return Refusal(f'A swap needs two objects, and {heard}. Which two should I swap?',
+                           SWAP_ONE)
+        if len(names) > 2:
+            return Refusal(f'I can swap exactly two objects, but I heard '
+                           f'{len(names)}: {", ".join(spoken(n) for n in names)}.', AMBIGUOUS)
+        for name in names:
+            if not movable(name):
+                return _immovable(name)
+        return ContextualQuery('Swap', tuple(names))
+
+    def _missing_or_unknown(self, unknown: list[tuple[str, bool]], kinds: tuple[str, ...],
+                            missing: str) -> Refusal:
+        if unknown:
+            return self._unknown(unknown[0][0], kinds)
+        return Refusal(missing, MISSING)
+
+    def _unknown(self, word: str, kinds: tuple[str, ...]) -> Refusal:
+        closest = self.lexicon.closest(word, kinds)
+        if kinds == ('section',):
+            return Refusal(f"I don't know a place called {word!r}. The closest places I know "
+                           f'are {_listing(closest)}.', UNKNOWN_WORD)
+        return Refusal(f"I don't know what {word!r} is. The closest things I know are "
+                       f'{_listing(closest)}.', UNKNOWN_WORD)
+
+
+def _role(tagged: list[tuple[str, str]], mention: Mention) -> str:
+    """Return how a mention is attached: source, to, at or plain."""
+    index = mention.start - 1
+    while index >= 0 and tagged[index][1] == tokens.DET:
+        index -= 1
+    word = tagged[index][0] if index >= 0 else ''
+    if word == 'of' and index > 0 and tagged[index - 1][0] == 'out':
+        return 'source'
+    if word in _SOURCE_WORDS:
+        return 'source'
+    if word in _TO_WORDS:
+        return 'to'
+    if index >= 0 and tagged[index][1] == tokens.PREP and word != 'of':
+        return 'at'
+    return 'plain'
+
+
+def _after_to(tagged: list[tuple[str, str]], index: int) -> bool:
+    index -= 1
+    while index >= 0 and tagged[index][1] == tokens.DET:
+        index -= 1
+    return index >= 0 and tagged[index][0] in _TO_WORDS
+
+
+def _immovable(name: str) -> Refusal:
+    said = spoken(name)
+    subject = f'the {said}' if name != 'furniture' and name != 'appliance' else said
+    return Refusal(f"{subject[0].upper()}{subject[1:]} can't be moved: I can only carry "
+                   'small things.', IMMOVABLE)
+
+
+def _the(name: str) -> str:
+    return f'the {spoken(name)}'
+
+
+def _either(names: list[str]) -> str:
+    said = [_the(name) for name in names]
+    return ', '.join(said[:-1]) + ' or ' + said[-1]
+
+
+def _listing(names: list[str]) -> str:
+    if not names:
+        return 'none'
+    return ', '.join(names[:-1]) + ' and ' + names[-1] if len(names) > 1 else names[0]
+
+
+def _quote(text: str, limit: int = 60) -> str:
+    return repr(text if len(text) <= limit else text[:limit - 3] + '...')
+
+
+@functools.lru_cache(maxsize=8)
+def _parser_for(knowledge_base: Optional[KnowledgeBase]) -> Parser:
+    return Parser(knowledge_base)
+
+
+def parse(text: str, kb: Optional[KnowledgeBase] = None) -> ParseResult:
+    """
+    Parse one command with the shipped corpus; never raises.
+
+    The parser for ``kb`` (the shipped knowledge base when None) is built once and cached.
+    """
+    try:
+        parser = _parser_for(kb)
+    except ValueError as error:  # an invalid corpus or knowledge base file
+        return ParseResult(str(text), Refusal(f'The parser cannot start: {error}', INTERNAL))
+    return parser.parse(text)
