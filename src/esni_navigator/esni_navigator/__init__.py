@@ -1,0 +1,1 @@
+"""ESNI navigation: section paths, boundary-point waypoints, grid paths, Navigate action."""

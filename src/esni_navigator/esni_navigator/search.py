@@ -1,0 +1,149 @@
+"""
+Breadth-first searches on flat cell indices, the inner loops of the planners.
+
+``esni_core.grid`` has the reference BFS and A* on ``[y, x]`` arrays. The searches here add
+what the section planner needs and run on flat Python lists (index ``y * width + x``), which
+is several times faster than indexing numpy arrays cell by cell:
+
+- ``offset_bfs``: distances from several sources that start with different costs (Dial's
+  algorithm on a unit-weight grid: one pass for a whole layer of candidate boundary points);
+- ``walk_back``: the path down such a distance field to the source it came from;
+- ``spread_labels``: every unlabelled cell takes the label of the nearest labelled cell.
+"""
+
+from collections import deque
+from typing import Iterable, Optional
+
+from esni_core.grid import Cell
+import numpy as np
+
+
+def _neighbours(index: int, width: int, size: int) -> list[int]:
+    """Return the flat 4-neighbours of ``index`` in Direction order (up, down, left, right)."""
+    x = index % width
+    result = []
+    if index + width < size:
+        result.append(index + width)
+    if index >= width:
+        result.append(index - width)
+    if x > 0:
+        result.append(index - 1)
+    if x < width - 1:
+        result.append(index + 1)
+    return result
+
+
+def offset_bfs(mask: np.ndarray, sources: Iterable[tuple[int, Cell]]) -> list[int]:
+    """
+    Return 4-connected distances inside ``mask`` from sources with start costs.
+
+    A cell's distance is ``min over sources s of cost(s) + steps(s -> cell)``, steps taken
+    on ``mask`` cells only (a source itself counts as inside). Sources are processed in cost
+    order merged with the BFS queue, so each cell is settled once.
+
+    :param mask: bool ``[y, x]`` array of the cells the search may enter.
+    :param sources: ``(cost, (x, y))`` pairs, cost >= 0 [steps].
+    :returns: a flat list (index ``y * width + x``) of distances, -1 where unreached.
+    """
+    height, width = mask.shape
+    size = height * width
+    allowed = mask.ravel().tolist()
+    dist = [-1] * size
+    pending = sorted((int(cost), cell[1] * width + cell[0]) for cost, cell in sources)
+    queue: deque = deque()
+    next_source = 0
+    while queue or next_source < len(pending):
+        if next_source < len(pending) and (not queue or pending[next_source][0]
+                                           <= dist[queue[0]]):
+            cost, index = pending[next_source]
+            next_source += 1
+            if dist[index] != -1 and dist[index] <= cost:
+                continue
+            dist[index] = cost
+        else:
+            index = queue.popleft()
+        following = dist[index] + 1
+        x = index % width
+        for neighbour in (index + width, index - width, index - 1, index + 1):
+            if neighbour < 0 or neighbour >= size:
+                continue
+            if (neighbour == index - 1 and x == 0) or (neighbour == index + 1
+                                                       and x == width - 1):
+                continue
+            if allowed[neighbour] and dist[neighbour] == -1:
+                dist[neighbour] = following
+                queue.append(neighbour)
+    return dist
+
+
+def walk_back(dist: list[int], width: int, source_costs: dict[int, int],
+              target: int) -> Optional[list[int]]:
+    """
+    Return the flat cells from a source down to ``target`` along an ``offset_bfs`` field.
+
+    :param source_costs: flat index -> start cost of the sources of the search.
+    :returns: indices from the source to ``target``, or None if ``target`` is unreached.
+    """
+    if dist[target] < 0:
+        return None
+    size = len(dist)
+    path = [target]
+    index = target
+    while source_costs.get(index) != dist[index]:
+        want = dist[index] - 1
+        for neighbour in _neighbours(index, width, size):
+            if dist[neighbour] == want:
+                index = neighbour
+                break
+        else:  # pragma: no cover - a field from offset_bfs always leads down to a source
+            raise ValueError(f'distance field has no descent from flat cell {index}')
+        path.append(index)
+    path.reverse()
+    return path
+
+
+def spread_labels(labels: np.ndarray, passable: np.ndarray) -> np.ndarray:
+    """
+    Give every unlabelled passable cell the label of the nearest labelled passable cell.
+
+    Nearest is by 4-connected steps over ``passable`` cells; ties go to the label that
+    reaches the cell first in a BFS seeded in row-major order and expanded in Direction
+    order (deterministic). Cells that no label reaches stay -1; cells off ``passable`` keep
+    their label.
+
+    :returns: a new int16 array.
+    """
+    result = labels.astype(np.int16, copy=True)
+    unlabelled = passable & (result < 0)
+    if not unlabelled.any():
+        return result
+    height, width = labels.shape
+    size = height * width
+    flat = result.ravel().tolist()
+    todo = unlabelled.ravel().tolist()
+    seeds = np.flatnonzero(passable.ravel() & (result.ravel() >= 0)).tolist()
+    queue = deque(seeds)
+    while queue:
+        index = queue.popleft()
+        label = flat[index]
+        for neighbour in _neighbours(index, width, size):
+            if todo[neighbour]:
+                todo[neighbour] = False
+                flat[neighbour] = label
+                queue.append(neighbour)
+    return np.asarray(flat, dtype=np.int16).reshape(height, width)
+
+
+def distances_from(walkable: np.ndarray, start: Cell) -> np.ndarray:
+    """
+    Return BFS step distances from ``start`` over ``walkable`` as an int32 ``[y, x]`` array.
+
+    Same result as ``esni_core.grid.bfs_distances`` (-1 where unreachable, and everywhere if
+    ``start`` is off the map or not walkable), computed on flat lists.
+    """
+    height, width = walkable.shape
+    x, y = start
+    if not (0 <= x < width and 0 <= y < height) or not walkable[y, x]:
+        return np.full(walkable.shape, -1, dtype=np.int32)
+    dist = offset_bfs(walkable, [(0, start)])
+    return np.asarray(dist, dtype=np.int32).reshape(height, width)

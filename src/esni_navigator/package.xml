@@ -1,0 +1,34 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>esni_navigator</name>
+  <version>0.1.0</version>
+  <description>
+    ESNI navigation: the section of a cell, the section path by BFS on the section graph,
+    boundary-point waypoints and collision-free legs (the paper's planner) next to A*, goal
+    resolution (section, object, cell), an evaluation, and the /esni/navigate action server.
+  </description>
+  <maintainer email="maintainers@esni-robotics.org">ESNI maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>esni_core</exec_depend>
+  <exec_depend>esni_interfaces</exec_depend>
+  <exec_depend>esni_ros</exec_depend>
+  <exec_depend>esni_segmentation</exec_depend>
+  <exec_depend>python3-networkx</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+
+  <test_depend>ament_flake8</test_depend>
+  <test_depend>ament_pep257</test_depend>
+  <test_depend>esni_sim</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
