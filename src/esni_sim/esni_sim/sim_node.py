@@ -13,7 +13,6 @@ import sys
 import threading
 from typing import Any, Optional
 
-from esni_core.home_io import load_home
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.msg import Observation as ObservationMsg
 from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
@@ -23,7 +22,7 @@ from esni_ros.parameters import check_choice, Param
 from esni_ros.qos import EVENTS, LATCHED
 from esni_sim.conversions import (ground_truth_to_response, observation_to_msg,
                                   world_object_to_msg)
-from esni_sim.world import OBJECT_MODES, World
+from esni_sim.world import load_home_cached, OBJECT_MODES, World
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -62,8 +61,8 @@ class SimNode(Node):
             raise ValueError(f'parameter sensor_radius: {radius!r} must be a number of cells > 0')
         self._knowledge_base = load_knowledge_base()
         try:
-            home = load_home(values['home'], self._knowledge_base, seed=values['seed'],
-                             objects=values['objects'])
+            home = load_home_cached(values['home'], self._knowledge_base, values['seed'],
+                                    values['objects'])
         except ValueError as error:
             raise ValueError(f'parameter home {values["home"]!r}: {error}') from None
         # World names a bad spawn itself ("spawn (0, 0) is a wall in home paper").
@@ -110,8 +109,7 @@ class SimNode(Node):
         return self.get_clock().now().to_msg()
 
     def _info(self):
-        home = self._world.home
-        return map_info(home.shape, home.resolution, home.origin)
+        return self._map_info
 
     def _observation_msg(self, observation) -> ObservationMsg:
         return observation_to_msg(observation, self._info(), self._world.sensor_radius,
@@ -124,6 +122,8 @@ class SimNode(Node):
 
     def _publish_world(self) -> None:
         """Publish map, pose and observation of a new world (call with the lock held)."""
+        home = self._world.home
+        self._map_info = map_info(home.shape, home.resolution, home.origin)
         truth = self._world.ground_truth()
         self._map_pub.publish(grid_to_occupancy(truth.occupancy, truth.resolution, truth.origin,
                                                 self._stamp()))

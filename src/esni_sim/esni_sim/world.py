@@ -23,6 +23,7 @@ Refusals return ``success=False`` and a message naming the cell or the object.
 """
 
 from dataclasses import dataclass, replace
+import pathlib
 from typing import Optional, Union
 
 from esni_core.grid import Cell, Direction, disc_offsets, in_bounds, line_cells
@@ -33,7 +34,7 @@ import numpy as np
 OBJECT_MODES = ('home', 'sampled')
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class WorldObject:
     """An object of the world. Frozen: the world replaces it when the object moves."""
 
@@ -48,7 +49,7 @@ class WorldObject:
         return f'the {self.name} (id {self.id})'
 
 
-@dataclass
+@dataclass(slots=True)
 class Observation:
     """What the robot sees from its cell. The arrays are the caller's own copies."""
 
@@ -60,7 +61,7 @@ class Observation:
     objects: list[WorldObject]    # objects on seen cells (nearest first), held one included
 
 
-@dataclass
+@dataclass(slots=True)
 class MoveResult:
     """The outcome of a move: the robot's cell after it and what it sees from there."""
 
@@ -70,7 +71,7 @@ class MoveResult:
     observation: Observation
 
 
-@dataclass
+@dataclass(slots=True)
 class ActionResult:
     """The outcome of a pickup or drop."""
 
@@ -80,7 +81,7 @@ class ActionResult:
     object: Optional[WorldObject]  # noqa: A003 (the srv field name)
 
 
-@dataclass
+@dataclass(slots=True)
 class GroundTruth:
     """The truth for viewers and evaluation; agents must never see it."""
 
@@ -124,30 +125,75 @@ class _Visibility:
             visible[:, :, k] = seen
         self._visible = visible
         self._walkable = walkable
-        self._cache: dict[Cell, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._cache: dict[Cell, tuple[np.ndarray, np.ndarray, int]] = {}
 
     def matches(self, walls: np.ndarray, walkable: np.ndarray, radius_offsets: int) -> bool:
         """Return whether this table serves a world with these walls and furniture."""
         return (walls.shape == self.shape and len(self.offsets) == radius_offsets
                 and np.array_equal(walkable, self._walkable))
 
-    def lookup(self, cell: Cell) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Return ``(free_cells, occupied_cells, flat indices of all seen cells)`` (shared)."""
+    def lookup(self, cell: Cell) -> tuple[np.ndarray, np.ndarray, int]:
+        """
+        Return ``(free_cells, occupied_cells, mask)`` seen from ``cell`` (shared, read-only).
+
+        ``mask`` has bit ``y * width + x`` set for every seen cell: one AND with the mask of
+        cells holding objects finds the objects in view.
+        """
         entry = self._cache.get(cell)
         if entry is None:
             x, y = cell
             seen = self.offsets[self._visible[y, x]] + np.array([x, y], dtype=np.int32)
             walkable = self._walkable[seen[:, 1], seen[:, 0]]
             flat = seen[:, 1].astype(np.intp) * self.shape[1] + seen[:, 0]
-            entry = (seen[walkable], seen[~walkable], flat)
-            for array in entry:
-                array.setflags(write=False)
+            free, occupied = seen[walkable], seen[~walkable]
+            free.setflags(write=False)
+            occupied.setflags(write=False)
+            mask = 0
+            for index in flat.tolist():
+                mask |= 1 << index
+            entry = (free, occupied, mask)
             self._cache[cell] = entry
         return entry
 
 
 def _fmt(cell: Cell) -> str:
     return f'({int(cell[0])}, {int(cell[1])})'
+
+
+# Loaded homes by (file, modification time, size, knowledge base, objects mode, seed or None):
+# parsing a 40x40 home costs ~0.1 s, and an experiment resets the same home for every trial.
+# Homes are never modified by a World, so one loaded Home can serve many.
+_HOME_CACHE: dict[tuple, Home] = {}
+_HOME_CACHE_SIZE = 32
+
+
+def load_home_cached(source: str, knowledge_base: KnowledgeBase, seed: int,
+                     objects: str) -> Home:
+    """
+    Return ``esni_core.home_io.load_home(source, knowledge_base, seed, objects)``, memoised.
+
+    A file is read again when its modification time or size changes. The seed is part of
+    the key only when the objects are sampled.
+
+    :raises ValueError: as ``load_home`` does.
+    """
+    from esni_core.home_io import load_home
+    from esni_core.homes import BUILTIN_HOMES, builtin_home_path
+    path = builtin_home_path(source) if source in BUILTIN_HOMES else pathlib.Path(source)
+    try:
+        stat = path.stat()
+        file_key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        return load_home(source, knowledge_base, seed=seed, objects=objects)  # it explains
+    key = (file_key, knowledge_base, objects)
+    home = _HOME_CACHE.get(key + (None,)) or _HOME_CACHE.get(key + (seed,))
+    if home is None:
+        home = load_home(source, knowledge_base, seed=seed, objects=objects)
+        seeded = objects == 'sampled' or home.metadata.get('objects') == 'sampled'
+        while len(_HOME_CACHE) >= _HOME_CACHE_SIZE:
+            _HOME_CACHE.pop(next(iter(_HOME_CACHE)))
+        _HOME_CACHE[key + (seed if seeded else None,)] = home
+    return home
 
 
 class World:
@@ -196,13 +242,12 @@ class World:
 
         :raises ValueError: for an unknown home, a malformed file or a bad parameter.
         """
-        from esni_core.home_io import load_home
         from esni_core.knowledge import load_knowledge_base
         if objects not in OBJECT_MODES:
             raise ValueError(f'objects {objects!r} is not accepted; use one of '
                              f'{", ".join(OBJECT_MODES)}')
         kb = knowledge_base if knowledge_base is not None else load_knowledge_base()
-        loaded = load_home(home, kb, seed=int(seed), objects=objects)
+        loaded = load_home_cached(home, kb, int(seed), objects)
         return cls(loaded, kb, sensor_radius, spawn, objects=objects, seed=seed, source=home)
 
     # --- set-up ---------------------------------------------------------------------------
@@ -244,6 +289,7 @@ class World:
         self._check_spawn(spawn, shape, walls, furniture, home.name)
 
         self.home = home
+        self._width = shape[1]
         self._walls = walls
         self._walkable = walkable
         self._furniture = furniture
@@ -251,8 +297,8 @@ class World:
         self._ids_by_name: dict[str, list[int]] = {}
         for obj in objects.values():
             self._ids_by_name.setdefault(obj.name, []).append(obj.id)
-        self._count = np.zeros(shape[0] * shape[1], dtype=np.int32)
-        self._at: dict[Cell, list[int]] = {}
+        self._at: dict[Cell, list[int]] = {}  # cell -> ids of the objects lying there
+        self._object_mask = 0  # bit y * width + x set where an object lies
         for obj in objects.values():
             self._place(obj.id, obj.cell)
         self._robot = spawn
@@ -275,15 +321,19 @@ class World:
                              f'home {name}')
 
     def _place(self, object_id: int, cell: Cell) -> None:
-        self._at.setdefault(cell, []).append(object_id)
-        self._count[cell[1] * self.home.walls.shape[1] + cell[0]] += 1
+        ids = self._at.get(cell)
+        if ids is None:
+            self._at[cell] = [object_id]
+            self._object_mask |= 1 << (cell[1] * self._width + cell[0])
+        else:
+            ids.append(object_id)
 
     def _unplace(self, object_id: int, cell: Cell) -> None:
         ids = self._at[cell]
         ids.remove(object_id)
         if not ids:
             del self._at[cell]
-        self._count[cell[1] * self.home.walls.shape[1] + cell[0]] -= 1
+            self._object_mask &= ~(1 << (cell[1] * self._width + cell[0]))
 
     # --- state ----------------------------------------------------------------------------
 
@@ -357,14 +407,22 @@ class World:
 
     def observe(self) -> Observation:
         """Return what the robot sees from its cell (a lookup: walls never change)."""
-        free, occupied, flat = self._visibility.lookup(self._robot)
+        free, occupied, mask = self._visibility.lookup(self._robot)
+        hits = mask & self._object_mask
         objects = []
-        hits = flat[self._count[flat] > 0]
-        if hits.size:
-            width = self._walls.shape[1]
-            for index in hits.tolist():
-                for object_id in sorted(self._at[(index % width, index // width)]):
-                    objects.append(self._objects[object_id])
+        if hits:
+            width = self._width
+            rx, ry = self._robot
+            cells = []
+            while hits:
+                low = hits & -hits
+                index = low.bit_length() - 1
+                hits ^= low
+                x, y = index % width, index // width
+                cells.append(((x - rx) ** 2 + (y - ry) ** 2, x - rx, y - ry, (x, y)))
+            cells.sort()  # nearest first, in the order of disc_offsets
+            for *_, cell in cells:
+                objects.extend(self._objects[i] for i in sorted(self._at[cell]))
         return Observation(self._step, self._robot, self._walls.shape, free.copy(),
                            occupied.copy(), objects)
 
@@ -531,8 +589,7 @@ class World:
         self.seed, self.source, self._base_home = seed, source, base
 
     def _load(self, source: str, seed: int) -> Home:
-        from esni_core.home_io import load_home
-        return load_home(source, self.knowledge_base, seed=seed, objects=self.objects_mode)
+        return load_home_cached(source, self.knowledge_base, seed, self.objects_mode)
 
     def _sampled(self, home: Home, seed: int) -> Home:
         from esni_core.placement import sample_objects
