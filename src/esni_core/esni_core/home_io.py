@@ -15,6 +15,7 @@ file, the line/column, key or pixel, the bad value and what is accepted.
 """
 
 import difflib
+import functools
 import math
 import pathlib
 from typing import Optional, Union
@@ -28,6 +29,7 @@ import numpy as np
 import yaml
 
 PathLike = Union[str, pathlib.Path]
+_LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)  # libyaml when available: ~10x faster
 
 WALL = '#'
 FREE = '.'
@@ -87,7 +89,7 @@ def load_home(name_or_path: PathLike, knowledge_base: Optional[KnowledgeBase] = 
     :param size: ``(width, height)`` [cells] of the grid a floor-plan image is scaled to.
     :raises HomeFormatError: naming the file, the place and the bad value.
     """
-    knowledge_base = knowledge_base or load_knowledge_base()
+    knowledge_base = knowledge_base or _shipped_knowledge_base()
     if objects not in OBJECT_MODES:
         raise ValueError(f'objects={objects!r}: expected one of {", ".join(OBJECT_MODES)}')
     path = _resolve(name_or_path)
@@ -100,6 +102,9 @@ def load_home(name_or_path: PathLike, knowledge_base: Optional[KnowledgeBase] = 
     data = _parse_yaml(text, _source(path))
     if isinstance(data, dict) and 'image' in data and 'layout' not in data:
         return load_map_server_home(path, knowledge_base, seed, objects)
+    if isinstance(data, dict) and 'layout' not in data:
+        raise HomeFormatError(_source(path), 'not a home file: expected an ASCII home (a '
+                              '`layout` key) or a map_server YAML (an `image` key)')
     return parse_ascii_home(text, knowledge_base, seed, objects, source=_source(path),
                             default_name=path.stem)
 
@@ -140,7 +145,7 @@ def parse_ascii_home(text: str, knowledge_base: Optional[KnowledgeBase] = None,
     :param source: the file name used in error messages.
     :raises HomeFormatError: naming ``source``, the line/column or key and the bad value.
     """
-    knowledge_base = knowledge_base or load_knowledge_base()
+    knowledge_base = knowledge_base or _shipped_knowledge_base()
     data = _parse_yaml(text, source)
     lines = _key_lines(text)
     err = _Errors(source, lines)
@@ -277,7 +282,7 @@ def _legend(err, value, knowledge_base, key):
 
 
 def _default_legend(knowledge_base: Optional[KnowledgeBase]) -> dict[str, str]:
-    knowledge_base = knowledge_base or load_knowledge_base()
+    knowledge_base = knowledge_base or _shipped_knowledge_base()
     return {section.letter: section.name for section in knowledge_base.sections.values()}
 
 
@@ -310,7 +315,7 @@ def load_map_server_home(path: PathLike, knowledge_base: Optional[KnowledgeBase]
 
     :raises HomeFormatError: naming the file, the key or pixel and the bad value.
     """
-    knowledge_base = knowledge_base or load_knowledge_base()
+    knowledge_base = knowledge_base or _shipped_knowledge_base()
     path = pathlib.Path(path)
     source = _source(path)
     text = _read_text(path)
@@ -474,7 +479,7 @@ def load_floor_plan(image_path: PathLike, size: tuple[int, int] = (40, 40),
 
     :raises HomeFormatError: naming the file and what is wrong.
     """
-    knowledge_base = knowledge_base or load_knowledge_base()
+    knowledge_base = knowledge_base or _shipped_knowledge_base()
     path = pathlib.Path(image_path)
     source = _source(path)
     err = _Errors(source, {})
@@ -482,6 +487,8 @@ def load_floor_plan(image_path: PathLike, size: tuple[int, int] = (40, 40),
             or not all(isinstance(v, int) and v >= 3 for v in size)):
         raise ValueError(f'{source}: size {size!r} must be (width, height), integers >= 3')
     width, height = size
+    if not isinstance(threshold, int) or not 0 <= threshold <= 255:
+        raise ValueError(f'{source}: threshold {threshold!r} must be an integer 0..255')
     pixels, maxval = _read_image(path, err, None, rgba=True)
     white = image_io.white_mask(pixels, threshold, maxval)
     free = _area_sample(white, width, height)
@@ -610,7 +617,7 @@ def describe_home(home: Home, knowledge_base: Optional[KnowledgeBase] = None) ->
     The layout shows walls, section letters (``.`` where there is no ground-truth section),
     the spawn ``R`` and object markers (``!`` key object, ``+`` furniture, ``*`` movable).
     """
-    knowledge_base = knowledge_base or load_knowledge_base()
+    knowledge_base = knowledge_base or _shipped_knowledge_base()
     letters = _section_letters(home, knowledge_base)
     grid = [list(row) for row in layout_lines(home, letters)]
     top = home.height - 1
@@ -709,7 +716,7 @@ class _Errors:
 def _key_lines(text: str) -> dict:
     """Map top-level keys (and ``esni.`` keys, list items) to their 1-based file lines."""
     try:
-        root = yaml.compose(text)
+        root = yaml.compose(text, Loader=_LOADER)
     except yaml.YAMLError:
         return {}
     lines: dict = {}
@@ -881,6 +888,12 @@ def _suggest(name, knowledge_base: KnowledgeBase, words) -> str:
     return ' (not in the knowledge base; see esni_core/data/knowledge_base.yaml)'
 
 
+@functools.lru_cache(maxsize=1)
+def _shipped_knowledge_base() -> KnowledgeBase:
+    """Return the shipped knowledge base, parsed once (callers do not modify it)."""
+    return load_knowledge_base()
+
+
 def _resolve(name_or_path: PathLike) -> pathlib.Path:
     if isinstance(name_or_path, str) and name_or_path in BUILTIN_HOMES:
         return builtin_home_path(name_or_path)
@@ -910,7 +923,7 @@ def _read_text(path: pathlib.Path) -> str:
 
 def _parse_yaml(text: str, source: str):
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_LOADER)  # noqa: S506 (a safe loader)
     except yaml.YAMLError as error:
         mark = getattr(error, 'problem_mark', None)
         where = f'line {mark.line + 1}, column {mark.column + 1}: ' if mark else ''

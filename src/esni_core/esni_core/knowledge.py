@@ -146,6 +146,8 @@ def parse_knowledge_base(data: object, source: str = '<memory>') -> KnowledgeBas
     letters = set()
     for name, entry in data['sections'].items():
         entry = entry or {}
+        if not isinstance(entry, dict):
+            fail(f'section {name!r}: expected a mapping with `letter` and `synonyms`')
         if not NAME_PATTERN.match(str(name)):
             fail(f'section {name!r}: names are lower snake_case')
         letter = str(entry.get('letter', ''))
@@ -156,6 +158,8 @@ def parse_knowledge_base(data: object, source: str = '<memory>') -> KnowledgeBas
     section_names = {section.name for section in sections}
     categories = {}
     for name, entry in (data.get('categories') or {}).items():
+        if entry is not None and not isinstance(entry, dict):
+            fail(f'category {name!r}: expected a mapping with `synonyms`')
         categories[str(name)] = _words((entry or {}).get('synonyms'), fail, name)
     objects = []
     for name, entry in data['objects'].items():
@@ -168,7 +172,8 @@ def parse_knowledge_base(data: object, source: str = '<memory>') -> KnowledgeBas
             if section not in section_names:
                 fail(f'object {name}: unknown section {section!r} '
                      f'(known: {", ".join(sorted(section_names))})')
-            if not isinstance(weight, (int, float)) or not 0 < weight <= 1:
+            if (not isinstance(weight, (int, float)) or isinstance(weight, bool)
+                    or not 0 < weight <= 1):
                 fail(f'object {name}: weight {weight!r} for {section} must be in (0, 1]')
         if not math.isclose(sum(weights.values()), 1.0, abs_tol=1e-6):
             fail(f'object {name}: section weights sum to {sum(weights.values()):g}, not 1')

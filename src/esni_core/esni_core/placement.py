@@ -258,10 +258,15 @@ class _Placer:
     def place_furniture(self, section_cells: list[Cell]) -> Optional[Cell]:
         """Return a cell for a furniture in a section (taken), or None if none is safe."""
         spawn = self.home.spawn
-        usable = [c for c in section_cells if c not in self.taken and c != spawn
-                  and self.walkable[c[1], c[0]] and not self.no_furniture[c[1], c[0]]]
+        free = [c for c in section_cells if c not in self.taken and c != spawn
+                and self.walkable[c[1], c[0]]]
+        usable = [c for c in free if not self.no_furniture[c[1], c[0]]]
         against = [c for c in usable if self._against_wall(c)]
-        for candidates in (against, [c for c in usable if not self._against_wall(c)]):
+        # Last resort (tiny or narrow rooms): a doorway-zone cell, still only if nothing is
+        # cut off.
+        tiers = (against, [c for c in usable if not self._against_wall(c)],
+                 [c for c in free if self.no_furniture[c[1], c[0]]])
+        for candidates in tiers:
             candidates = list(candidates)
             self.rng.shuffle(candidates)
             tries = 0
