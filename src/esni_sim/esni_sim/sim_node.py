@@ -138,8 +138,12 @@ class SimNode(Node):
                 f'({world.robot[0]}, {world.robot[1]})')
 
     def _refused(self, what: str, message: str) -> None:
-        # Throttled: an agent probing walls can refuse many moves per second.
-        self.get_logger().info(f'{what} refused: {message}', throttle_duration_sec=1.0)
+        if what == 'move':
+            # Throttled (rclpy throttles per call site): an agent probing walls can have many
+            # moves refused per second.
+            self.get_logger().info(f'move refused: {message}', throttle_duration_sec=1.0)
+        else:
+            self.get_logger().info(f'{what} refused: {message}')
 
     def _failed(self, what: str, error: Exception) -> str:
         # The node never crashes on input: anything unexpected becomes a refusal.
@@ -230,9 +234,13 @@ class SimNode(Node):
 
     def _on_ground_truth(self, request: GetGroundTruth.Request,
                          response: GetGroundTruth.Response) -> GetGroundTruth.Response:
-        with self._lock:
-            truth = self._world.ground_truth()
-        return ground_truth_to_response(truth, response, self._stamp())
+        try:
+            with self._lock:
+                truth = self._world.ground_truth()
+            return ground_truth_to_response(truth, response, self._stamp())
+        except Exception as error:  # noqa: B902 (an empty response rather than a crash)
+            self._failed('ground_truth', error)
+            return GetGroundTruth.Response()
 
 
 def main(args: Optional[list[str]] = None) -> int:
