@@ -1,4 +1,5 @@
-"""The segmentation result and the one entry point that dispatches to the methods.
+"""
+The segmentation result and the one entry point that dispatches to the methods.
 
 Inputs are the agent's view of the home: an occupancy array (int8 ``[y, x]``: -1 unknown,
 0 free, 100 occupied) and the remembered objects (anything with ``.name`` and ``.cell``,
@@ -101,7 +102,8 @@ def is_movable(obj: Any, knowledge_base: KnowledgeBase) -> bool:
 
 def known_objects(objects: Iterable, knowledge_base: KnowledgeBase,
                   shape: tuple[int, int]) -> list:
-    """Return the objects segmentation uses, in a fixed order.
+    """
+    Return the objects segmentation uses, in a fixed order.
 
     Objects the knowledge base does not know carry no section weights and are left out.
     The order (name, cell) makes the floating-point sums independent of memory order.
@@ -120,7 +122,8 @@ def known_objects(objects: Iterable, knowledge_base: KnowledgeBase,
 
 
 def check_occupancy(occupancy: np.ndarray) -> np.ndarray:
-    """Return ``occupancy`` as a 2-D int array.
+    """
+    Return ``occupancy`` as a 2-D int array.
 
     :raises ValueError: if it is not 2-D.
     """
@@ -156,7 +159,8 @@ def free_mask(occupancy: np.ndarray) -> np.ndarray:
 
 
 def compact(labels: np.ndarray, names: list[str], method: str) -> Segmentation:
-    """Return a Segmentation keeping only the names that label at least one cell.
+    """
+    Return a Segmentation keeping only the names that label at least one cell.
 
     Labels are renumbered in the order of ``names``.
     """
@@ -172,7 +176,8 @@ def compact(labels: np.ndarray, names: list[str], method: str) -> Segmentation:
 
 def segment(method: str, occupancy: np.ndarray, objects: Iterable,
             knowledge_base: KnowledgeBase, **params: Any) -> Segmentation:
-    """Segment the agent's map into sections with ``method`` (``voting`` or ``rooms``).
+    """
+    Segment the agent's map into sections with ``method`` (``voting`` or ``rooms``).
 
     :param occupancy: int8 ``[y, x]`` array, -1 unknown / 0 free / 100 occupied.
     :param objects: remembered objects (``.name``, ``.cell``, optional ``.movable``), or a
@@ -201,7 +206,8 @@ def _keyword_names(function) -> set[str]:
 
 
 def occupancy_from_home(home: Any, knowledge_base: KnowledgeBase) -> np.ndarray:
-    """Return the occupancy a robot would have after seeing all of ``home`` (int8 -1/0/100).
+    """
+    Return the occupancy a robot would have after seeing all of ``home`` (int8 -1/0/100).
 
     Walls and furniture (immovable objects) are 100, every other cell is free.
     """
@@ -218,7 +224,7 @@ class KnownObject:
     name: str
     cell: Cell
     movable: bool
-    id: int = 0
+    id: int = 0  # noqa: A003 (the field name of esni_interfaces/Object)
     category: str = ''
 
 

@@ -1,4 +1,5 @@
-"""The paper's histogram voting, faithfully, vectorised with numpy.
+"""
+The paper's histogram voting, faithfully, vectorised with numpy.
 
 Every known free cell has one bin per knowledge-base section. Every remembered object o
 adds ``weight(o, s) / (N · d²)`` to the bin of each section s the knowledge base lists for
@@ -34,11 +35,10 @@ import math
 from typing import Iterable, Optional
 
 from esni_core.knowledge import KnowledgeBase
-import numpy as np
-from scipy import sparse
-
 from esni_segmentation.segmentation import (check_occupancy, compact, free_mask, known_objects,
                                             NO_SECTION, Segmentation, wall_mask)
+import numpy as np
+from scipy import sparse
 
 DEFAULT_DISCOUNT = 10.0
 DEFAULT_SIGHT_RANGE = 64   # [cells]
@@ -48,7 +48,8 @@ _CHUNK = 16                # objects per dense 1/d² block (memory: _CHUNK · H 
 
 @dataclass
 class SightLines:
-    """The Bresenham lines from (0, 0) to every offset within ``radius``.
+    """
+    The Bresenham lines from (0, 0) to every offset within ``radius``.
 
     ``matrix[t, j]`` is 1 if window cell j lies strictly between (0, 0) and offset t; window
     cell j is ``(j % side - half, j // side - half)`` with ``half = floor(radius)`` and
@@ -75,7 +76,8 @@ class SightLines:
 
 @functools.lru_cache(maxsize=4)
 def sight_lines(radius: float) -> SightLines:
-    """Return the sight lines for every offset with ``dx² + dy² <= radius²`` (cached).
+    """
+    Return the sight lines for every offset with ``dx² + dy² <= radius²`` (cached).
 
     The lines are ``esni_core.grid.line_cells((0, 0), offset)``, reproduced by running the
     same error-accumulating Bresenham for every offset at once.
@@ -116,7 +118,8 @@ def sight_lines(radius: float) -> SightLines:
 
 
 def sight_radius(sight_range: Optional[float], shape: tuple[int, int]) -> float:
-    """Return the sight radius [cells]: ``sight_range``, capped at the map diagonal.
+    """
+    Return the sight radius [cells]: ``sight_range``, capped at the map diagonal.
 
     0 or None means unlimited: the map diagonal (no two cells are farther apart).
     """
@@ -128,7 +131,8 @@ def sight_radius(sight_range: Optional[float], shape: tuple[int, int]) -> float:
 
 def visibility(walls: np.ndarray, cells: list[tuple[int, int]],
                lines: SightLines) -> np.ndarray:
-    """Return, per cell, which offsets of ``lines`` it sees: bool ``(len(cells), T)``.
+    """
+    Return, per cell, which offsets of ``lines`` it sees: bool ``(len(cells), T)``.
 
     A target off the map is reported visible; callers drop off-map targets.
     """
@@ -163,7 +167,8 @@ class Votes:
 def histograms(occupancy: np.ndarray, objects: Iterable, knowledge_base: KnowledgeBase, *,
                discount: float = DEFAULT_DISCOUNT,
                sight_range: Optional[float] = DEFAULT_SIGHT_RANGE) -> Votes:
-    """Return the voting histograms of every cell (see the module docstring).
+    """
+    Return the voting histograms of every cell (see the module docstring).
 
     :param discount: N, the factor dividing the vote of an object that does not see the
         cell (>= 1; 1 = no discount).
@@ -229,7 +234,8 @@ def histograms(occupancy: np.ndarray, objects: Iterable, knowledge_base: Knowled
 def segment_voting(occupancy: np.ndarray, objects: Iterable, knowledge_base: KnowledgeBase, *,
                    discount: float = DEFAULT_DISCOUNT,
                    sight_range: Optional[float] = DEFAULT_SIGHT_RANGE) -> Segmentation:
-    """Label every known free cell by histogram voting (the paper's method).
+    """
+    Label every known free cell by histogram voting (the paper's method).
 
     :returns: a Segmentation whose names are the knowledge-base sections that label at least
         one cell, in knowledge-base order; method ``voting``.

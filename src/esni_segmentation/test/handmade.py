@@ -6,9 +6,8 @@ import math
 from esni_core.grid import line_of_sight
 from esni_core.home import Home, NO_SECTION, PlacedObject
 from esni_core.knowledge import load_knowledge_base
-import numpy as np
-
 from esni_segmentation.segmentation import KnownObject, wall_mask
+import numpy as np
 
 KB = load_knowledge_base()
 MIN_D2 = 0.5  # the documented d² of an object on the cell itself
@@ -26,7 +25,8 @@ class Grid:
 
 def parse(rows: list[str], objects: dict[str, tuple[str, ...]] = None,
           sections: dict[str, str] = None) -> Grid:
-    """Parse rows (top row first): '#' wall, '.' free, other letters: object or section marks.
+    """
+    Parse rows (top row first): '#' wall, '.' free, other letters: object or section marks.
 
     ``objects`` maps a mark to object names placed on that mark's cells (one per cell, in
     row-major order from the top). ``sections`` maps a mark to the ground-truth section of
@@ -40,7 +40,7 @@ def parse(rows: list[str], objects: dict[str, tuple[str, ...]] = None,
     names = sorted(set(sections.values()))
     truth = np.full((height, width), NO_SECTION, dtype=np.int16)
     placed = []
-    counters = {mark: 0 for mark in objects}
+    counters = dict.fromkeys(objects, 0)
     for y in reversed(range(height)):
         for x, char in enumerate(rows[y]):
             if char == '#':

@@ -1,0 +1,240 @@
+"""
+``esni evaluate segmentation``: score a segmentation against a home's ground truth.
+
+Measures, over the **evaluated cells** = free cells (not wall, not furniture) that carry a
+ground-truth section (cells marked ``.``, like the house corridor, are left out):
+
+- **accuracy**: the fraction of evaluated cells whose predicted section kind equals the
+  ground truth. ``bedroom_2`` counts as ``bedroom``; a cell without a prediction (unknown to
+  the agent, or unlabelled) counts as **wrong**.
+- **iou**, per ground-truth section kind k: ``|pred = k ∧ truth = k| / |pred = k ∨ truth = k|``
+  over the evaluated cells.
+- **sections_recognised**: the number of ground-truth kinds with IoU >= ``iou_threshold``
+  (0.5 by default: most of the section is found and most of what is called k is k).
+
+Without ``--explore`` the agent knows the whole home (true occupancy, every object); with
+it, the agent first explores with the simulated World and that strategy for K steps and
+segments its own map and object memory.
+"""
+
+import argparse
+from dataclasses import asdict, dataclass
+import json
+import sys
+import time
+from typing import Any, Optional
+
+from esni_core.knowledge import KnowledgeBase, load_knowledge_base
+from esni_segmentation.segmentation import (kind, METHODS, objects_from_home,
+                                            occupancy_from_home, segment, Segmentation)
+import numpy as np
+
+IOU_THRESHOLD = 0.5
+
+
+@dataclass
+class Score:
+    """How well a segmentation matches the ground truth (see the module docstring)."""
+
+    accuracy: float
+    iou: dict[str, float]
+    sections_recognised: int
+    recognised: list[str]       # the ground-truth kinds counted in sections_recognised
+    sections_truth: int         # distinct ground-truth kinds
+    predicted: list[str]        # predicted section names (bedroom, bedroom_2, …)
+    evaluated_cells: int
+    unlabelled_cells: int       # evaluated cells without a prediction (counted wrong)
+
+
+def evaluated_mask(home: Any, knowledge_base: KnowledgeBase) -> np.ndarray:
+    """Return the evaluated cells: free (not wall, not furniture) with a ground-truth section."""
+    immovable = {name for name, info in knowledge_base.objects.items() if not info.movable}
+    return ~home.blocked(immovable) & (home.sections >= 0)
+
+
+def score(segmentation: Segmentation, home: Any, knowledge_base: KnowledgeBase,
+          iou_threshold: float = IOU_THRESHOLD) -> Score:
+    """
+    Score ``segmentation`` against ``home``'s ground-truth sections.
+
+    :raises ValueError: if the shapes differ.
+    """
+    if segmentation.labels.shape != home.shape:
+        raise ValueError(f'segmentation is {segmentation.labels.shape[1]}x'
+                         f'{segmentation.labels.shape[0]} but home {home.name} is '
+                         f'{home.width}x{home.height}')
+    mask = evaluated_mask(home, knowledge_base)
+    kinds = sorted({kind(name) for name in home.section_names},
+                   key=lambda k: _order(k, knowledge_base))
+    truth_names = np.array(home.section_names + [''], dtype=object)
+    predicted_names = np.array([kind(n) for n in segmentation.names] + [''], dtype=object)
+    truth = truth_names[home.sections[mask]]
+    predicted = predicted_names[segmentation.labels[mask]]
+    cells = int(mask.sum())
+    accuracy = float(np.mean(predicted == truth)) if cells else 0.0
+    iou = {}
+    for section in kinds:
+        union = int(np.sum((predicted == section) | (truth == section)))
+        if union:
+            iou[section] = float(np.sum((predicted == section) & (truth == section)) / union)
+    present = [k for k in kinds if k in iou]
+    recognised = [k for k in present if iou[k] >= iou_threshold]
+    return Score(accuracy, {k: iou[k] for k in present}, len(recognised), recognised,
+                 len(present), list(segmentation.names), cells,
+                 int(np.sum(segmentation.labels[mask] < 0)))
+
+
+def _order(section: str, knowledge_base: KnowledgeBase) -> tuple[int, str]:
+    names = knowledge_base.section_names
+    return (names.index(section) if section in names else len(names), section)
+
+
+def known_home(home: Any, knowledge_base: KnowledgeBase) -> tuple[np.ndarray, list]:
+    """Return (occupancy, objects) of an agent that has seen all of ``home``."""
+    return occupancy_from_home(home, knowledge_base), objects_from_home(home, knowledge_base)
+
+
+def explored_home(home: Any, knowledge_base: KnowledgeBase, strategy: str, max_steps: int,
+                  seed: int = 0, sensor_radius: float = 3.0) -> tuple[np.ndarray, list, Any]:
+    """
+    Explore ``home`` with the sim World and return (occupancy, objects, result).
+
+    :raises ValueError: for an unknown strategy or a bad parameter.
+    """
+    from esni_explorer.exploration import explore
+    from esni_explorer.strategies import make_strategy
+    from esni_sim.world import World
+    world = World(home, knowledge_base, sensor_radius=sensor_radius, seed=seed)
+    result = explore(world, make_strategy(strategy, seed), max_steps)
+    memory = result.memory
+    return np.array(memory.occupancy, copy=True), list(memory.objects.values()), result
+
+
+def method_params(args: argparse.Namespace, method: str) -> dict[str, Any]:
+    """Return the keyword parameters of ``method`` given on the command line."""
+    params: dict[str, Any] = {'discount': args.discount, 'sight_range': args.sight_range}
+    if method == 'rooms':
+        params['min_room_size'] = args.min_room_size
+    return params
+
+
+def add_method_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the segmentation parameters shared by evaluate and experiment."""
+    parser.add_argument('--discount', type=float, default=10.0,
+                        help='voting discount N for objects behind a wall (default 10)')
+    parser.add_argument('--sight-range', type=float, default=64.0,
+                        help='longest line of sight of the voting [cells]; 0 = unlimited '
+                             '(default 64)')
+    parser.add_argument('--min-room-size', type=int, default=16,
+                        help='rooms method: smaller rooms merge into a neighbour [cells] '
+                             '(default 16)')
+    parser.add_argument('--iou-threshold', type=float, default=IOU_THRESHOLD,
+                        help='a section is recognised when its IoU reaches this (default 0.5)')
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the arguments of ``esni evaluate segmentation``."""
+    parser.add_argument('--home', default='paper',
+                        help='built-in home (paper, flat, house) or a home file with '
+                             'ground-truth section letters (default paper)')
+    parser.add_argument('--method', choices=METHODS, default='rooms',
+                        help="segmentation method (default rooms; voting is the paper's)")
+    parser.add_argument('--explore', metavar='STRATEGY', default=None,
+                        help='explore first with this strategy (e.g. walking_value); '
+                             'default: the agent knows the whole home')
+    parser.add_argument('--max-steps', type=int, default=2000,
+                        help='steps of exploration with --explore (MAS, default 2000)')
+    parser.add_argument('--seed', type=int, default=0,
+                        help='seed of the exploration strategy and sampled objects')
+    parser.add_argument('--objects', choices=('home', 'sampled'), default='home',
+                        help='objects of the home file, or sampled from the knowledge base '
+                             'with --seed')
+    parser.add_argument('--sensor-radius', type=float, default=3.0,
+                        help='robot sensing radius with --explore [cells] (default 3)')
+    add_method_arguments(parser)
+    parser.add_argument('--json', action='store_true',
+                        help='print one JSON object (keys accuracy, iou, sections_recognised)')
+
+
+def evaluate(args: argparse.Namespace) -> dict[str, Any]:
+    """
+    Run the evaluation described by ``args`` and return the report as a dict.
+
+    :raises ValueError: for a bad home, strategy or parameter.
+    """
+    from esni_core.home_io import load_home
+    knowledge_base = load_knowledge_base()
+    home = load_home(args.home, knowledge_base, seed=args.seed, objects=args.objects)
+    if not (home.sections >= 0).any():
+        raise ValueError(f'home {args.home} has no ground-truth sections to evaluate against')
+    explored: Optional[dict[str, Any]] = None
+    if args.explore:
+        if args.max_steps < 0:
+            raise ValueError(f'--max-steps must be >= 0, got {args.max_steps}')
+        occupancy, objects, result = explored_home(home, knowledge_base, args.explore,
+                                                   args.max_steps, args.seed,
+                                                   args.sensor_radius)
+        explored = {'strategy': args.explore, 'max_steps': args.max_steps,
+                    'steps': int(getattr(result, 'steps', args.max_steps)),
+                    'known_cells': int(np.sum(occupancy >= 0)),
+                    'objects_known': len(objects)}
+    else:
+        occupancy, objects = known_home(home, knowledge_base)
+    start = time.perf_counter()
+    segmentation = segment(args.method, occupancy, objects, knowledge_base,
+                           **method_params(args, args.method))
+    seconds = time.perf_counter() - start
+    result_score = score(segmentation, home, knowledge_base, args.iou_threshold)
+    report = asdict(result_score)
+    report.update({'home': home.name, 'method': args.method, 'seed': args.seed,
+                   'explored': explored, 'seconds': round(seconds, 4),
+                   'iou_threshold': args.iou_threshold})
+    return report
+
+
+def format_report(report: dict[str, Any]) -> str:
+    """Return the human-readable text of an evaluation report."""
+    explored = report['explored']
+    how = 'fully known home' if explored is None else \
+        (f'after exploring with {explored["strategy"]} for {explored["max_steps"]} steps '
+         f'({explored["known_cells"]} cells known, {explored["objects_known"]} objects)')
+    lines = [f'home {report["home"]}, method {report["method"]}, {how}',
+             f'evaluated cells {report["evaluated_cells"]} (free, with a ground-truth section)',
+             f'accuracy        {100 * report["accuracy"]:.2f} %  '
+             f'({report["unlabelled_cells"]} unlabelled cells count as wrong)',
+             'section       IoU']
+    for section, value in report['iou'].items():
+        mark = '' if section in report['recognised'] else '   (not recognised)'
+        lines.append(f'  {section:<12}{value:.3f}{mark}')
+    lines.append(f'sections recognised {report["sections_recognised"]} of '
+                 f'{report["sections_truth"]} (IoU >= {report["iou_threshold"]:g})')
+    lines.append(f'predicted sections: {", ".join(report["predicted"]) or "none"}')
+    lines.append(f'segmentation time {1000 * report["seconds"]:.1f} ms')
+    return '\n'.join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``esni evaluate segmentation``; return the exit code."""
+    try:
+        report = evaluate(args)
+    except (ValueError, KeyError) as error:
+        message = error.args[0] if isinstance(error, KeyError) and error.args else error
+        print(f'esni evaluate segmentation: {message}', file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(report, sort_keys=False))
+    else:
+        print(format_report(report))
+    return 0
+
+
+def main(argv: Optional[list[str]] = None) -> int:
+    """Run the evaluation as ``python -m esni_segmentation.evaluation``."""
+    parser = argparse.ArgumentParser(prog='esni evaluate segmentation',
+                                     description=__doc__.splitlines()[0])
+    add_arguments(parser)
+    return run(parser.parse_args(argv))
+
+
+if __name__ == '__main__':
+    sys.exit(main())

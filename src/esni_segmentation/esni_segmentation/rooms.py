@@ -1,0 +1,318 @@
+"""
+The ``rooms`` method: split the known space into rooms geometrically, then label rooms.
+
+1. **Space** = known free cells and furniture cells (furniture stands inside rooms; it must
+   not split them). Walls and unknown cells are not space.
+2. **Cores** (the distance-transform method of Bormann et al., ICRA 2016, as in
+   ipa_room_segmentation, made hierarchical): with ``edt`` the Euclidean distance of each
+   space cell to the nearest non-space cell, the set ``edt >= t`` falls apart at doorways
+   and narrow passages as t grows (a 2-cell door disappears at t = 2). Starting from each
+   connected component of space, raise t one cell at a time; a component that splits into
+   two or more parts of at least ``min_core`` cells is split and each part followed on; a
+   component that only shrinks is followed until it vanishes. What is left at the end of each
+   branch is one room core. Each room thus gets the threshold that separates it, so a
+   narrow closet and a wide hall are both found.
+3. **Grow back** by flooding: from the highest level down to 1, every core grows (4-connected,
+   breadth first) into the unlabelled cells of ``edt >= t`` next to it: a watershed on the
+   distance transform, so rooms meet where the passage is narrowest (in the doorway).
+   Labels only grow through space: **no room crosses a wall**.
+4. **Merge** rooms smaller than ``min_room_size`` cells into the neighbour they share the
+   longest border with.
+5. **Label** each room with ONE section: key objects inside it decide (the most key objects;
+   ties by the summed weights); otherwise the section with the largest sum of
+   knowledge-base weights over the objects inside it; exact ties by the paper's voting
+   (majority of voted cells in the room). A room without objects gets the voting method's
+   majority section inside it (``empty_rooms='vote'``; it is then merged into an adjacent
+   room of that section if there is one, as an alcove of it) or stays unlabelled
+   (``empty_rooms='none'``).
+6. **Names**: one section per room; rooms of one kind are ``bedroom``, ``bedroom_2``, … (the
+   largest first).
+
+A room is never split between labels. Only free cells are labelled (furniture cells are -1
+like in voting).
+"""
+
+from collections import Counter
+from typing import Iterable, Optional
+
+from esni_core.knowledge import KnowledgeBase
+from esni_segmentation.segmentation import (check_occupancy, compact, free_mask,
+                                            furniture_mask, known_objects, NO_SECTION,
+                                            numbered_name, Segmentation)
+from esni_segmentation.voting import DEFAULT_DISCOUNT, DEFAULT_SIGHT_RANGE, histograms
+import numpy as np
+from scipy import ndimage
+
+DEFAULT_MIN_ROOM_SIZE = 16   # [cells]: 1 m² at 0.25 m/cell
+DEFAULT_MIN_CORE = 4         # [cells]
+EMPTY_ROOMS = ('vote', 'none')
+_FOUR = ndimage.generate_binary_structure(2, 1)
+
+
+def space_mask(occupancy: np.ndarray, objects: Iterable,
+               knowledge_base: KnowledgeBase) -> np.ndarray:
+    """Return the cells rooms are made of: known free cells and furniture cells."""
+    occupancy = check_occupancy(occupancy)
+    return free_mask(occupancy) | furniture_mask(occupancy, objects, knowledge_base)
+
+
+def distance_to_walls(space: np.ndarray) -> np.ndarray:
+    """
+    Return the Euclidean distance of each space cell to the nearest non-space cell.
+
+    Cells off the map count as non-space; non-space cells are 0.
+    """
+    return ndimage.distance_transform_edt(np.pad(space, 1))[1:-1, 1:-1]
+
+
+def room_cores(space: np.ndarray, edt: np.ndarray, min_core: int = DEFAULT_MIN_CORE
+               ) -> list[tuple[tuple[slice, slice], np.ndarray]]:
+    """
+    Return the room cores as ``(bbox slices, bool mask within the bbox)`` pairs.
+
+    Every connected component of ``space`` yields at least one core.
+    """
+    cores = []
+    labels, count = ndimage.label(space, structure=_FOUR)
+    stack = []
+    for index, box in enumerate(ndimage.find_objects(labels), start=1):
+        if box is not None:
+            stack.append((box, labels[box] == index, 1))
+    while stack:
+        box, mask, level = stack.pop()
+        deeper = mask & (edt[box] >= level + 1)
+        parts, count = ndimage.label(deeper, structure=_FOUR)
+        sizes = np.bincount(parts.ravel(), minlength=count + 1)
+        big = [i for i in range(1, count + 1) if sizes[i] >= min_core]
+        if not big:
+            cores.append((box, mask))
+            continue
+        for index, part_box in enumerate(ndimage.find_objects(parts), start=1):
+            if index in big:
+                absolute = tuple(slice(outer.start + inner.start, outer.start + inner.stop)
+                                 for outer, inner in zip(box, part_box))
+                stack.append((absolute, parts[part_box] == index, level + 1))
+    # Deterministic numbering: by the first cell of each core in row-major order.
+    cores.sort(key=lambda core: _first_cell(core))
+    return cores
+
+
+def _first_cell(core) -> tuple[int, int]:
+    box, mask = core
+    ys, xs = np.nonzero(mask)
+    return (int(ys[0]) + box[0].start, int(xs[0]) + box[1].start)
+
+
+def flood(seeds: np.ndarray, edt: np.ndarray, space: np.ndarray) -> np.ndarray:
+    """
+    Grow labelled seeds into ``space`` level by level of ``edt`` (highest first).
+
+    At each level, labels spread breadth first (4-connected) through the unlabelled space
+    cells with ``edt >= level``; a cell reached by two labels in the same wave takes the one
+    of its up, down, left, right neighbour, in that order.
+
+    :param seeds: int32 labels, 0 = unlabelled.
+    :returns: int32 labels; space cells connected to a seed are all labelled.
+    """
+    labels = seeds.copy()
+    top = int(np.floor(edt.max())) if edt.size else 0
+    for level in range(top, 0, -1):
+        allowed = space & (edt >= level)
+        while True:
+            open_cells = allowed & (labels == 0)
+            if not open_cells.any():
+                break
+            grown = np.zeros_like(labels)
+            # Neighbour above (y + 1), below, left (x - 1), right: Direction order.
+            grown[:-1, :] = labels[1:, :]
+            _fill(grown[1:, :], labels[:-1, :])
+            _fill(grown[:, 1:], labels[:, :-1])
+            _fill(grown[:, :-1], labels[:, 1:])
+            grown[~open_cells] = 0
+            if not grown.any():
+                break
+            labels = np.where(grown > 0, grown, labels)
+    return labels
+
+
+def _fill(target: np.ndarray, source: np.ndarray) -> None:
+    np.copyto(target, source, where=target == 0)
+
+
+def _adjacency(regions: np.ndarray) -> Counter:
+    """Return ``Counter({(a, b): shared 4-border length})`` for labels a != b, both > 0."""
+    pairs = Counter()
+    for here, there in ((regions[:-1, :], regions[1:, :]), (regions[:, :-1], regions[:, 1:])):
+        hit = (here > 0) & (there > 0) & (here != there)
+        a, b = here[hit], there[hit]
+        low, high = np.minimum(a, b), np.maximum(a, b)
+        keys, counts = np.unique(np.stack([low, high], axis=1), axis=0, return_counts=True) \
+            if low.size else (np.zeros((0, 2), int), np.zeros(0, int))
+        for (x, y), n in zip(keys.tolist(), counts.tolist()):
+            pairs[(x, y)] += n
+    return pairs
+
+
+def merge_small(regions: np.ndarray, min_room_size: int) -> np.ndarray:
+    """
+    Merge regions smaller than ``min_room_size`` cells into their longest-border neighbour.
+
+    The smallest region goes first; a small region without neighbours stays.
+    """
+    regions = regions.copy()
+    stuck = set()
+    while True:
+        sizes = np.bincount(regions.ravel(), minlength=int(regions.max()) + 1)
+        small = [(int(sizes[i]), i) for i in range(1, sizes.size)
+                 if 0 < sizes[i] < min_room_size and i not in stuck]
+        if not small:
+            return regions
+        _, region = min(small)
+        borders = {(b if a == region else a): n for (a, b), n in _adjacency(regions).items()
+                   if region in (a, b)}
+        if not borders:
+            stuck.add(region)
+            continue
+        target = max(borders, key=lambda r: (borders[r], -r))
+        regions[regions == region] = target
+
+
+def room_regions(space: np.ndarray, *, min_room_size: int = DEFAULT_MIN_ROOM_SIZE,
+                 min_core: int = DEFAULT_MIN_CORE) -> np.ndarray:
+    """
+    Return the rooms of ``space``: int32 labels 1..K (0 outside space), numbered 1..K.
+
+    :raises ValueError: for sizes below 1.
+    """
+    if min_room_size < 1 or min_core < 1:
+        raise ValueError(f'min_room_size ({min_room_size}) and min_core ({min_core}) must be '
+                         f'>= 1 cell')
+    space = np.asarray(space, dtype=bool)
+    edt = distance_to_walls(space)
+    seeds = np.zeros(space.shape, dtype=np.int32)
+    for number, (box, mask) in enumerate(room_cores(space, edt, min_core), start=1):
+        seeds[box][mask] = number
+    regions = merge_small(flood(seeds, edt, space), min_room_size)
+    # Renumber 1..K in order of first cell.
+    present = [int(r) for r in _unique_in_order(regions) if r > 0]
+    remap = np.zeros(int(regions.max()) + 1, dtype=np.int32)
+    remap[present] = np.arange(1, len(present) + 1, dtype=np.int32)
+    return remap[regions]
+
+
+def _unique_in_order(array: np.ndarray) -> np.ndarray:
+    values, first = np.unique(array.ravel(), return_index=True)
+    return values[np.argsort(first)]
+
+
+def segment_rooms(occupancy: np.ndarray, objects: Iterable, knowledge_base: KnowledgeBase, *,
+                  min_room_size: int = DEFAULT_MIN_ROOM_SIZE,
+                  min_core: int = DEFAULT_MIN_CORE, empty_rooms: str = 'vote',
+                  discount: float = DEFAULT_DISCOUNT,
+                  sight_range: Optional[float] = DEFAULT_SIGHT_RANGE) -> Segmentation:
+    """
+    Label every known free cell with the section of its room (see the module docstring).
+
+    :param min_room_size: rooms smaller than this are merged into a neighbour [cells].
+    :param min_core: a distance-transform part smaller than this is not a room [cells].
+    :param empty_rooms: ``vote`` (a room without objects takes the voting majority) or
+        ``none`` (it stays unlabelled).
+    :param discount: N of the voting used for ties and empty rooms.
+    :param sight_range: sight range of that voting [cells].
+    :returns: a Segmentation with method ``rooms``.
+    :raises ValueError: for a bad parameter or input.
+    """
+    if empty_rooms not in EMPTY_ROOMS:
+        raise ValueError(f'empty_rooms={empty_rooms!r}: use one of {", ".join(EMPTY_ROOMS)}')
+    occupancy = check_occupancy(occupancy)
+    objs = known_objects(objects, knowledge_base, occupancy.shape)
+    space = space_mask(occupancy, objs, knowledge_base)
+    regions = room_regions(space, min_room_size=min_room_size, min_core=min_core)
+    free = free_mask(occupancy)
+    sections = knowledge_base.section_names
+    count = int(regions.max())
+    votes_cache = []
+
+    def voted_labels() -> np.ndarray:
+        if not votes_cache:
+            votes = histograms(occupancy, objs, knowledge_base, discount=discount,
+                               sight_range=sight_range)
+            votes_cache.append(votes.labels(free))
+        return votes_cache[0]
+
+    def vote_majority(region: int, among: Optional[list[int]] = None) -> int:
+        labels = voted_labels()[(regions == region) & free]
+        labels = labels[labels >= 0]
+        if among is not None:
+            labels = labels[np.isin(labels, among)]
+        if labels.size == 0:
+            return NO_SECTION if among is None else min(among)
+        return int(np.argmax(np.bincount(labels, minlength=len(sections))))
+
+    keys = np.zeros((count + 1, len(sections)), dtype=np.int64)
+    weights = np.zeros((count + 1, len(sections)))
+    has_objects = np.zeros(count + 1, dtype=bool)
+    for obj in objs:
+        region = int(regions[int(obj.cell[1]), int(obj.cell[0])])
+        if region == 0:
+            continue
+        info = knowledge_base.objects[obj.name]
+        has_objects[region] = True
+        for section, weight in info.sections.items():
+            weights[region, sections.index(section)] += weight
+        if info.key:
+            keys[region, sections.index(info.key_section)] += 1
+
+    kind = np.full(count + 1, NO_SECTION, dtype=np.int64)
+    for region in range(1, count + 1):
+        if keys[region].any():
+            best = np.flatnonzero(keys[region] == keys[region].max())
+            if best.size > 1:
+                top = weights[region, best]
+                best = best[top == top.max()]
+            kind[region] = int(best[0])
+        elif weights[region].sum() > 0:
+            best = np.flatnonzero(weights[region] == weights[region].max())
+            kind[region] = int(best[0]) if best.size == 1 else \
+                vote_majority(region, best.tolist())
+        elif empty_rooms == 'vote':
+            kind[region] = vote_majority(region)
+
+    # An object-less room voted like an adjacent room is an alcove of it: merge.
+    parent = list(range(count + 1))
+
+    def root(r: int) -> int:
+        while parent[r] != r:
+            parent[r] = parent[parent[r]]
+            r = parent[r]
+        return r
+
+    borders = _adjacency(regions)
+    for region in range(1, count + 1):
+        if has_objects[region] or kind[region] == NO_SECTION:
+            continue
+        same = [(n, b if a == region else a) for (a, b), n in borders.items()
+                if region in (a, b) and kind[b if a == region else a] == kind[region]]
+        if same:
+            _, target = max(same, key=lambda item: (item[0], -item[1]))
+            parent[root(region)] = root(target)
+
+    # One section per merged room; rooms of one kind numbered by size (largest first).
+    rooms = {}
+    for region in range(1, count + 1):
+        rooms.setdefault(root(region), []).append(region)
+    area = np.bincount(regions[free], minlength=count + 1)
+    by_kind: dict[int, list[tuple[int, int]]] = {}
+    for top, members in rooms.items():
+        if kind[top] != NO_SECTION:
+            by_kind.setdefault(int(kind[top]), []).append(
+                (-int(area[members].sum()), min(members)))
+    names, section_of = [], np.full(count + 1, NO_SECTION, dtype=np.int16)
+    for section in sorted(by_kind):
+        for number, (_, first) in enumerate(sorted(by_kind[section])):
+            index = len(names)
+            names.append(numbered_name(sections[section], number))
+            for region in rooms[root(first)]:
+                section_of[region] = index
+    labels = np.where(free, section_of[regions], NO_SECTION).astype(np.int16)
+    return compact(labels, names, 'rooms')
