@@ -143,7 +143,7 @@ class Lexicon:
         """
         Return the known word closest to ``word`` within the typo threshold, or None.
 
-        Ties prefer a whole knowledge-base word (``towl`` -> ``towel``, not the ``bowl`` of
+        Beyond one edit the first letters must agree. Ties prefer a whole knowledge-base word (``towl`` -> ``towel``, not the ``bowl`` of
         "toilet bowl"), then any knowledge-base word, then the same first letter.
         """
         limit = typo_threshold(word)
@@ -153,7 +153,8 @@ class Lexicon:
         for length in range(len(word) - limit, len(word) + limit + 1):
             for target, letters in self._targets.get(length, ()):
                 distance = within(word, target, limit, letters)
-                if distance <= limit:
+                # beyond one edit, only words that start alike ("change" is not "orange")
+                if distance <= limit and (distance <= 1 or target[0] == word[0]):
                     key = (distance, (target,) not in self.phrases,
                            target not in self.phrase_words, target[0] != word[0], target)
                     if best is None or key < best:
@@ -230,6 +231,8 @@ class Lexicon:
                     index += length
                     break
             else:
+                if changed[index] and retagged[index][1] == tokens.UNKNOWN:
+                    retagged[index] = tagged[index]  # a guess that named nothing: undo it
                 index += 1
         return retagged, mentions
 

@@ -32,6 +32,7 @@ from esni_language.lexicon import find_typos, Lexicon, Mention
 from esni_language.normalise import normalise
 
 MAX_CHARACTERS = 2000  # longer input is refused before any work [characters]
+MIN_CONFIDENCE = 0.5   # least probability of a query class for a sentence naming nothing
 USER = 'user'          # the destination "wherever the user is", resolved at execution
 
 # Refusal codes (Refusal.code), one per reason the parser gives up.
@@ -198,8 +199,15 @@ class Parser:
         sentences = [tokens.tokenize(sentence) for example in training
                      for sentence in tokens.split_sentences(normalise(example.text))]
         vocabulary = Lexicon(self.knowledge_base).phrase_words
-        typos = find_typos(Counter(word for sentence in sentences for word in sentence),
-                           vocabulary)
+        counts = Counter(word for sentence in sentences for word in sentence)
+        typos = find_typos(counts, vocabulary)
+        # The corpus names things of the shipped knowledge base; with another one, those
+        # names must stay unknown words ("I don't know what 'banana' is").
+        shipped = load_knowledge_base()
+        if set(shipped.vocabulary()) != set(self.knowledge_base.vocabulary()):
+            foreign = Lexicon(shipped)
+            typos |= {word for word in counts
+                      if (foreign.singular(word) or word) in foreign.phrase_words - vocabulary}
         self.tagger = tokens.Tagger(sentences, unknown=typos)
         self.lexicon = Lexicon(self.knowledge_base, self.tagger.known_words)
         labelled = []
@@ -299,6 +307,10 @@ class Parser:
         meaningful = (tokens.KNOWN, tokens.OBJECT, tokens.SECTION, tokens.CATEGORY,
                       tokens.USER, tokens.CANCEL)
         known = any(tag in meaningful for sentence in sentences for _, tag in sentence.tagged)
+        unknown_place = next((s.unknown_statement for s in sentences if s.unknown_statement),
+                             None)
+        if not known and unknown_place:
+            return done(self._unknown(unknown_place, ('section',)))
         if not known:
             return done(Refusal(f'I did not understand any word of {_quote(clean)}.',
                                 NOT_UNDERSTOOD))
@@ -309,14 +321,17 @@ class Parser:
             if self._is_request_like(sentence):
                 sentence.label, sentence.probability = \
                     self.classifier.classify(sentence.features)
+                # Without an object, place or "me/here", a request must be a clear one:
+                # "hey" or "please" alone asks for nothing.
+                if sentence.probability < MIN_CONFIDENCE and not sentence.request_mentions() \
+                        and tokens.USER not in {tag for _, tag in sentence.tagged}:
+                    sentence.label = NONE
         requests = [s for s in sentences if s.label in QUERY_KINDS]
         if not requests:
             if location:
                 return done(Statement(location))
-            unknown = next((s.unknown_statement for s in sentences if s.unknown_statement),
-                           None)
-            if unknown:
-                return done(self._unknown(unknown, ('section',)))
+            if unknown_place:
+                return done(self._unknown(unknown_place, ('section',)))
             return done(Refusal(
                 f'Sorry, I cannot do that ({_quote(clean)}): I can bring you things, find '
                 'them, swap two of them, or go to a place.', OUTSIDE))

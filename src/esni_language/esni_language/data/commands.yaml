@@ -213,6 +213,19 @@ train:
   - {text: "clean the kitchen", expect: "Refusal[outside]"}
   - {text: "read me the newspaper", expect: "Refusal[outside]"}
   - {text: "open the window", expect: "Refusal[outside]"}
+  - {text: "clean the bathroom", expect: "Refusal[outside]"}
+  - {text: "read me a book", expect: "Refusal[outside]"}
+  - {text: "water the plants", expect: "Refusal[outside]"}
+  - {text: "turn on the tv", expect: "Refusal[outside]"}
+  - {text: "wash the cup", expect: "Refusal[outside]"}
+  - {text: "open the fridge", expect: "Refusal[outside]"}
+  - {text: "charge my phone", expect: "Refusal[outside]"}
+  - {text: "hey", expect: "Refusal[outside]"}
+  - {text: "hey robot", expect: "Refusal[outside]"}
+  - {text: "please", expect: "Refusal[outside]"}
+  - {text: "yes please", expect: "Refusal[outside]"}
+  - {text: "good morning", expect: "Refusal[outside]"}
+  - {text: "can you hear me", expect: "Refusal[outside]"}
   - {text: "bring me the xylophone", expect: "Refusal[unknown_word]"}
   - {text: "go to the garage", expect: "Refusal[unknown_word]"}
   - {text: "where is my umbrella", expect: "Refusal[unknown_word]"}
