@@ -1,0 +1,13 @@
+# Parameters of the segmentation node (esni_segmentation segmentation_node, node name
+# `segmentation`). Every parameter can be changed at run time (ros2 param set).
+segmentation:
+  ros__parameters:
+    method: rooms            # rooms (geometric rooms, one section each) or voting (the paper's)
+    voting:
+      discount: 10.0         # N: votes through a wall count weight / (N d^2), >= 1
+      sight_range: 64.0      # longest line of sight [cells]; 0 = unlimited
+    rooms:
+      min_room_size: 16      # smaller rooms merge into a neighbour [cells]
+      min_core: 4            # a distance-transform part smaller than this is no room [cells]
+      empty_rooms: vote      # a room without objects: vote (voting majority) or none
+    max_rate: 2.0            # most recomputations per second [Hz]

@@ -1,0 +1,218 @@
+"""
+The segmentation node: sections and the section graph of the agent's map.
+
+``ros2 run esni_segmentation segmentation_node --ros-args --params-file config/segmentation.yaml``
+
+Subscribes ``map`` (nav_msgs/OccupancyGrid) and ``esni/objects`` (esni_interfaces/ObjectArray),
+both latched; publishes ``esni/sections`` (esni_interfaces/SectionMap) and
+``esni/section_graph`` (esni_interfaces/SectionGraph), both latched. A new map, new objects
+or a parameter change marks the result dirty; a timer at ``max_rate`` Hz recomputes only
+when dirty, so a burst of map updates costs at most ``max_rate`` segmentations a second.
+"""
+
+import sys
+import threading
+import time
+from typing import Any, Optional
+
+from esni_core.knowledge import load_knowledge_base
+from esni_interfaces.msg import ObjectArray, SectionEdge, SectionGraph, SectionMap
+from esni_ros.conversions import (from_cell_msg, header, labels_to_section_map,
+                                  occupancy_to_grid, to_cell_msgs)
+from esni_ros.node_main import run_node
+from esni_ros.parameters import check_choice, Param
+from esni_ros.qos import LATCHED
+from esni_segmentation.graph import section_graph
+from esni_segmentation.rooms import EMPTY_ROOMS
+from esni_segmentation.segmentation import KnownObject, METHODS, segment, Segmentation
+from nav_msgs.msg import OccupancyGrid
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.exceptions import ParameterException
+from rclpy.node import Node
+
+PARAMETERS = [
+    Param('method', 'rooms', 'segmentation method: rooms (geometric rooms, one section each) '
+          "or voting (the paper's histogram voting)", choices=METHODS),
+    Param('voting.discount', 10.0, 'N: an object whose straight line to a cell crosses a wall '
+          'votes weight / (N d^2) instead of weight / d^2 [1]', bounds=(1.0, 1.0e6)),
+    Param('voting.sight_range', 64.0, 'longest line of sight for the discount and key objects '
+          '[cells]; 0 = unlimited', bounds=(0.0, 1.0e5)),
+    Param('rooms.min_room_size', 16, 'rooms smaller than this merge into the neighbour they '
+          'share the longest border with [cells]', bounds=(1, 10 ** 7)),
+    Param('rooms.min_core', 4, 'a distance-transform part smaller than this is not a room of '
+          'its own [cells]', bounds=(1, 10 ** 7)),
+    Param('rooms.empty_rooms', 'vote', 'a room without objects: vote (the voting majority '
+          'inside it) or none (unlabelled)', choices=EMPTY_ROOMS),
+    Param('max_rate', 2.0, 'most recomputations per second [Hz]', bounds=(0.01, 100.0)),
+]
+_CHOICES = {param.name: param for param in PARAMETERS if param.choices}
+# Parameters given as int where a double is declared (voting.discount:=5) are accepted.
+_DOUBLES = {param.name for param in PARAMETERS if isinstance(param.default, float)}
+
+
+def object_from_msg(msg) -> KnownObject:
+    """Return the remembered object of an esni_interfaces/Object."""
+    return KnownObject(msg.name, from_cell_msg(msg.cell), bool(msg.movable), int(msg.id),
+                       msg.category)
+
+
+def graph_to_msg(segmentation: Segmentation, stamp=None) -> SectionGraph:
+    """Return the esni_interfaces/SectionGraph of a segmentation."""
+    graph = section_graph(segmentation.labels, segmentation.names)
+    msg = SectionGraph(header=header(stamp), sections=list(segmentation.names))
+    order = {name: i for i, name in enumerate(segmentation.names)}
+    for a, b, data in sorted(graph.edges(data=True),
+                             key=lambda e: tuple(sorted((order[e[0]], order[e[1]])))):
+        if order[a] > order[b]:
+            a, b = b, a
+        msg.edges.append(SectionEdge(section_a=a, section_b=b,
+                                     boundary_a=to_cell_msgs(data['boundary'][a]),
+                                     boundary_b=to_cell_msgs(data['boundary'][b])))
+    return msg
+
+
+class SegmentationNode(Node):
+    """Segment the agent's map into sections whenever the map or the objects change."""
+
+    def __init__(self, **kwargs: Any):
+        super().__init__('segmentation', **kwargs)
+        self._values = self._declare(PARAMETERS)
+        self._knowledge_base = load_knowledge_base()
+        # Inputs arrive on the subscription group while the timer group computes: one lock
+        # for the inputs and the dirty flag.
+        self._lock = threading.Lock()
+        self._map: Optional[OccupancyGrid] = None
+        self._objects: list[KnownObject] = []
+        self._dirty = False
+        self.recomputes = 0       # number of segmentations published (tests, diagnostics)
+        self.last_error = ''
+        inputs = MutuallyExclusiveCallbackGroup()
+        self._compute_group = MutuallyExclusiveCallbackGroup()
+        self._sections_pub = self.create_publisher(SectionMap, 'esni/sections', LATCHED)
+        self._graph_pub = self.create_publisher(SectionGraph, 'esni/section_graph', LATCHED)
+        self.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED,
+                                 callback_group=inputs)
+        self.create_subscription(ObjectArray, 'esni/objects', self._on_objects, LATCHED,
+                                 callback_group=inputs)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._on_parameters_set)
+        self._timer = self._make_timer()
+        self.get_logger().info(f'started: method {self._values["method"]}, at most '
+                               f'{self._values["max_rate"]:g} recomputations/s')
+
+    # --- parameters -----------------------------------------------------------------------
+
+    def _declare(self, table: list[Param]) -> dict[str, Any]:
+        values = {}
+        for param in table:
+            descriptor = param.descriptor()
+            descriptor.dynamic_typing = param.name in _DOUBLES
+            try:
+                value = self.declare_parameter(param.name, param.default, descriptor).value
+            except ParameterException as error:
+                raise ValueError(f'parameter {param.name}: {error}') from None
+            value = self._checked(param.name, value)
+            check_choice(param, value)
+            values[param.name] = value
+        return values
+
+    @staticmethod
+    def _checked(name: str, value: Any) -> Any:
+        if name in _DOUBLES:
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f'parameter {name}: {value!r} is not a number')
+            return float(value)
+        return value
+
+    def _on_set_parameters(self, parameters) -> SetParametersResult:
+        """Reject unknown methods and choices with a reason (ranges are rclpy's)."""
+        for parameter in parameters:
+            try:
+                value = self._checked(parameter.name, parameter.value)
+                if parameter.name in _CHOICES:
+                    check_choice(_CHOICES[parameter.name], value)
+            except ValueError as error:
+                return SetParametersResult(successful=False, reason=str(error))
+        return SetParametersResult(successful=True)
+
+    def _on_parameters_set(self, parameters) -> None:
+        rate_changed = False
+        with self._lock:
+            for parameter in parameters:
+                if parameter.name in self._values:
+                    value = self._checked(parameter.name, parameter.value)
+                    rate_changed |= parameter.name == 'max_rate' and \
+                        value != self._values['max_rate']
+                    self._values[parameter.name] = value
+            self._dirty = self._map is not None
+        if rate_changed:
+            self._timer.timer_period_ns = int(1e9 / self._values['max_rate'])
+
+    def _make_timer(self):
+        return self.create_timer(1.0 / self._values['max_rate'], self._on_timer,
+                                 callback_group=self._compute_group)
+
+    def params(self) -> dict[str, Any]:
+        """Return the keyword parameters of the current method for ``segment``."""
+        values = self._values
+        params = {'discount': values['voting.discount'],
+                  'sight_range': values['voting.sight_range']}
+        if values['method'] == 'rooms':
+            params.update(min_room_size=values['rooms.min_room_size'],
+                          min_core=values['rooms.min_core'],
+                          empty_rooms=values['rooms.empty_rooms'])
+        return params
+
+    # --- inputs ---------------------------------------------------------------------------
+
+    def _on_map(self, msg: OccupancyGrid) -> None:
+        with self._lock:
+            self._map = msg
+            self._dirty = True
+
+    def _on_objects(self, msg: ObjectArray) -> None:
+        objects = [object_from_msg(obj) for obj in msg.objects]
+        with self._lock:
+            self._objects = objects
+            self._dirty = self._map is not None or self._dirty
+
+    # --- computing ------------------------------------------------------------------------
+
+    def _on_timer(self) -> None:
+        with self._lock:
+            if not self._dirty or self._map is None:
+                return
+            self._dirty = False
+            map_msg, objects = self._map, list(self._objects)
+            method, params = self._values['method'], self.params()
+        start = time.perf_counter()
+        try:
+            occupancy = occupancy_to_grid(map_msg)
+            # Objects off this map belong to another one (a reset in flight): left out.
+            height, width = occupancy.shape
+            kept = [o for o in objects if 0 <= o.cell[0] < width and 0 <= o.cell[1] < height]
+            result = segment(method, occupancy, kept, self._knowledge_base, **params)
+        except ValueError as error:
+            self.last_error = str(error)
+            self.get_logger().error(f'cannot segment: {error}', throttle_duration_sec=5.0)
+            return
+        stamp = map_msg.header.stamp
+        self._sections_pub.publish(labels_to_section_map(result.labels, result.names,
+                                                         map_msg.info, method, stamp))
+        self._graph_pub.publish(graph_to_msg(result, stamp))
+        seconds = time.perf_counter() - start
+        self.recomputes += 1
+        self.get_logger().info(
+            f'{method}: {len(result.names)} sections ({", ".join(result.names) or "none"}) '
+            f'from {len(kept)} objects on {width}x{height} in {1000 * seconds:.1f} ms',
+            throttle_duration_sec=2.0)
+
+
+def main(args: Optional[list[str]] = None) -> int:
+    """Run the segmentation node until Ctrl-C."""
+    return run_node(lambda: SegmentationNode(), args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,223 @@
+"""The segmentation node: in-process with a real context, and from another process over DDS."""
+
+import sys
+import time
+
+from esni_core.home_io import load_home
+from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
+from esni_ros.conversions import (from_cell_msg, grid_to_occupancy, header,
+                                  section_map_to_labels, to_object_msg)
+from esni_ros.qos import LATCHED
+from esni_ros.testing import NodeProcess, wait_for
+from esni_segmentation.evaluation import known_home
+from esni_segmentation.graph import section_graph
+from esni_segmentation.segmentation import segment
+from esni_segmentation.segmentation_node import SegmentationNode
+from handmade import KB
+from nav_msgs.msg import OccupancyGrid
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+
+TIMEOUT = 20.0
+
+
+@pytest.fixture(scope='module')
+def paper():
+    home = load_home('paper', KB)
+    occupancy, objects = known_home(home, KB)
+    return home, occupancy, objects
+
+
+def map_msg(occupancy, home) -> OccupancyGrid:
+    return grid_to_occupancy(occupancy, home.resolution, home.origin)
+
+
+def objects_msg(objects) -> ObjectArray:
+    return ObjectArray(header=header(), objects=[
+        to_object_msg(o.id or i + 1, o.name, o.cell, o.movable, o.category)
+        for i, o in enumerate(objects)])
+
+
+class Peer:
+    """A test node that publishes the inputs (latched) and records the outputs."""
+
+    def __init__(self, context):
+        self.node = rclpy.create_node('segmentation_test_peer', context=context)
+        self.map_pub = self.node.create_publisher(OccupancyGrid, 'map', LATCHED)
+        self.objects_pub = self.node.create_publisher(ObjectArray, 'esni/objects', LATCHED)
+        self.sections, self.graphs = [], []
+        self.node.create_subscription(SectionMap, 'esni/sections', self.sections.append, LATCHED)
+        self.node.create_subscription(SectionGraph, 'esni/section_graph', self.graphs.append,
+                                      LATCHED)
+
+
+def check_outputs(section_msg, graph_msg, expected, method):
+    assert section_msg.method == method
+    assert list(section_msg.names) == expected.names
+    assert np.array_equal(section_map_to_labels(section_msg), expected.labels)
+    assert list(graph_msg.sections) == expected.names
+    graph = section_graph(expected.labels, expected.names)
+    edges = {frozenset((e.section_a, e.section_b)): e for e in graph_msg.edges}
+    assert set(edges) == {frozenset(edge) for edge in graph.edges}
+    for a, b, data in graph.edges(data=True):
+        edge = edges[frozenset((a, b))]
+        assert [from_cell_msg(c) for c in edge.boundary_a] == data['boundary'][edge.section_a]
+        assert [from_cell_msg(c) for c in edge.boundary_b] == data['boundary'][edge.section_b]
+
+
+def settled(spin_until, node, peer, at_least):
+    """Spin until the node published ``at_least`` results and the peer got all of both."""
+    spin_until(lambda: node.recomputes >= at_least
+               and len(peer.sections) == len(peer.graphs) == node.recomputes,
+               f'{at_least} section maps and graphs')
+
+
+@pytest.fixture
+def in_process():
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    nodes = []
+    executor = SingleThreadedExecutor(context=context)
+
+    def make(**overrides):
+        node = SegmentationNode(context=context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in overrides.items()])
+        peer = Peer(context)
+        for each in (node, peer.node):
+            executor.add_node(each)
+            nodes.append(each)
+        return node, peer
+
+    def spin_until(predicate, what):
+        wait_for(predicate, TIMEOUT, lambda: executor.spin_once(timeout_sec=0.05), what)
+
+    def spin_for(seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.01)
+
+    spin_until.spin_for = spin_for
+    try:
+        yield make, spin_until
+    finally:
+        executor.shutdown()
+        for node in nodes:
+            node.destroy_node()
+        rclpy.shutdown(context=context)
+
+
+def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, paper):
+    home, occupancy, objects = paper
+    make, spin_until = in_process
+    node, peer = make(max_rate=20.0)
+    peer.objects_pub.publish(objects_msg(objects))
+    peer.map_pub.publish(map_msg(occupancy, home))
+    settled(spin_until, node, peer, 1)
+    check_outputs(peer.sections[-1], peer.graphs[-1],
+                  segment('rooms', occupancy, objects, KB), 'rooms')
+
+    # An unknown method is refused with a reason; the node keeps its method.
+    result = node.set_parameters([Parameter('method', value='magic')])[0]
+    assert not result.successful and "'magic' is not accepted" in result.reason
+    assert 'voting' in result.reason and node.get_parameter('method').value == 'rooms'
+    result = node.set_parameters([Parameter('rooms.empty_rooms', value='maybe')])[0]
+    assert not result.successful and 'vote, none' in result.reason
+
+    # A live change recomputes with the new method.
+    count = len(peer.sections)
+    assert node.set_parameters([Parameter('method', value='voting')])[0].successful
+    settled(spin_until, node, peer, count + 1)
+    check_outputs(peer.sections[-1], peer.graphs[-1],
+                  segment('voting', occupancy, objects, KB), 'voting')
+    assert node.set_parameters([Parameter('voting.discount', value=3)])[0].successful
+    settled(spin_until, node, peer, count + 2)
+    check_outputs(peer.sections[-1], peer.graphs[-1],
+                  segment('voting', occupancy, objects, KB, discount=3.0), 'voting')
+
+
+def test_recomputes_at_most_at_max_rate(in_process, paper):
+    home, occupancy, objects = paper
+    make, spin_until = in_process
+    node, peer = make(max_rate=2.0)
+    peer.objects_pub.publish(objects_msg(objects))
+    start = time.monotonic()
+    deadline = start + 1.2
+    while time.monotonic() < deadline:     # 20 map updates a second for 1.2 s
+        peer.map_pub.publish(map_msg(occupancy, home))
+        spin_until.spin_for(0.05)
+    elapsed = time.monotonic() - start
+    assert 1 <= node.recomputes <= int(elapsed * 2.0) + 1, (node.recomputes, elapsed)
+
+
+def test_no_output_before_a_map(in_process):
+    make, spin_until = in_process
+    node, peer = make(max_rate=50.0)
+    peer.objects_pub.publish(ObjectArray())
+    spin_until.spin_for(0.5)
+    assert node.recomputes == 0 and not peer.sections
+
+
+def test_node_over_dds_from_another_process(paper):
+    home, occupancy, objects = paper
+    command = [sys.executable, '-m', 'esni_segmentation.segmentation_node', '--ros-args',
+               '-p', 'method:=rooms', '-p', 'max_rate:=10.0']
+    with NodeProcess(command) as process:
+        context = rclpy.Context()
+        rclpy.init(context=context)
+        executor = SingleThreadedExecutor(context=context)
+        peer = Peer(context)
+        executor.add_node(peer.node)
+        try:
+            peer.map_pub.publish(map_msg(occupancy, home))
+            peer.objects_pub.publish(objects_msg(objects))
+            expected = segment('rooms', occupancy, objects, KB)
+
+            def complete():
+                return (peer.sections and peer.graphs
+                        and list(peer.sections[-1].names) == expected.names
+                        and len(peer.graphs[-1].edges) > 0)
+
+            try:
+                wait_for(complete, TIMEOUT, lambda: executor.spin_once(timeout_sec=0.05),
+                         'sections and graph from the node process')
+            except TimeoutError:
+                raise AssertionError(process.output()) from None
+            check_outputs(peer.sections[-1], peer.graphs[-1], expected, 'rooms')
+            assert peer.sections[-1].info.width == home.width
+            assert peer.sections[-1].header.frame_id == 'map'
+            # A late subscriber gets the latched results at once.
+            late = []
+            peer.node.create_subscription(SectionMap, 'esni/sections', late.append, LATCHED)
+            wait_for(lambda: late, TIMEOUT, lambda: executor.spin_once(timeout_sec=0.05),
+                     'the latched section map')
+            assert list(late[-1].names) == expected.names
+            assert process.alive(), process.output()
+        finally:
+            executor.shutdown()
+            peer.node.destroy_node()
+            rclpy.shutdown(context=context)
+        process.stop()
+        output = process.output()
+    assert 'Traceback' not in output, output
+    assert 'rooms: 6 sections' in output, output
+
+
+@pytest.mark.parametrize('override,words', [
+    ('method:=magic', ["'magic' is not accepted", 'voting, rooms']),
+    ('max_rate:=0.0', ['max_rate']),
+])
+def test_bad_parameters_stop_the_node_with_a_fatal_line(override, words):
+    command = [sys.executable, '-m', 'esni_segmentation.segmentation_node', '--ros-args',
+               '-p', override]
+    with NodeProcess(command) as process:
+        code = process.process.wait(TIMEOUT)
+        output = process.output()
+    assert code == 1, output
+    fatal = [line for line in output.splitlines() if 'FATAL' in line]
+    assert fatal and 'cannot start' in fatal[0], output
+    for word in words:
+        assert word in fatal[0], output
+    assert 'Traceback' not in output
