@@ -133,6 +133,8 @@ def main() -> int:
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--no-node', action='store_true', help='skip the node round trip')
     args = parser.parse_args()
+    print('load average (1, 5, 15 min): %.1f %.1f %.1f on %d cores'
+          % (*os.getloadavg(), os.cpu_count()))
     bench_world(args.home, args.steps, args.seed)
     if not args.no_node:
         bench_node(args.home, args.calls, args.seed)

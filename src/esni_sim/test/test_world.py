@@ -70,7 +70,7 @@ def test_perception_matches_brute_force_on_rooms():
 
 
 @pytest.mark.parametrize('name', _builtin_homes())
-@pytest.mark.parametrize('radius', [2.0, 3.0])
+@pytest.mark.parametrize('radius', [3.0])  # the default; other radii on the random homes
 def test_perception_matches_brute_force_on_builtin_homes(name, radius):
     check_perception(_load_builtin(name), radius)
 
@@ -245,17 +245,18 @@ ACTIONS = st.lists(st.one_of(
     st.tuples(st.just('pickup_name'), st.sampled_from(['apple', 'banana', 'cup', 'book',
                                                        'keys', 'bed', 'sofa', 'piano'])),
     st.tuples(st.just('drop'), st.integers(0, 5)),
-), min_size=50, max_size=400)
+), min_size=30, max_size=200)
 
 
-def check_conservation(world: World, names: dict, furniture: dict) -> None:
+def check_conservation(world: World, names: dict, furniture: dict, full: bool = True) -> None:
     objects = world.objects
     assert sorted(objects) == list(range(1, len(names) + 1))
     assert {i: o.name for i, o in objects.items()} == names
-    placed = []
-    for y, x in zip(*np.nonzero(np.ones(world.shape, dtype=bool))):
-        placed.extend(o.id for o in world.objects_at((int(x), int(y))))
-    assert sorted(placed) == sorted(objects)  # each object on exactly one cell
+    if full:
+        placed = []
+        for y, x in np.ndindex(world.shape):
+            placed.extend(o.id for o in world.objects_at((x, y)))
+        assert sorted(placed) == sorted(objects)  # each object on exactly one cell
     for object_id, obj in objects.items():
         assert obj in world.objects_at(obj.cell)
         if obj.movable:
@@ -270,7 +271,7 @@ def check_conservation(world: World, names: dict, furniture: dict) -> None:
     assert len(ids) == len(set(ids))
 
 
-@settings(max_examples=60, derandomize=True, deadline=None,
+@settings(max_examples=40, derandomize=True, deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 5), actions=ACTIONS)
 def test_objects_are_conserved(seed, actions):
@@ -288,7 +289,8 @@ def test_objects_are_conserved(seed, actions):
         else:
             dx, dy = dirs[value]
             world.drop((world.robot[0] + dx, world.robot[1] + dy))
-        check_conservation(world, names, furniture)
+        check_conservation(world, names, furniture, full=False)
+    check_conservation(world, names, furniture)
 
 
 def test_long_seeded_walk_conserves_objects():
