@@ -60,7 +60,8 @@ def result_to_plan(result: ParseResult,
 def fill_parse_response(response, result: ParseResult,
                         knowledge_base: Optional[KnowledgeBase] = None,
                         stamp: Optional[Time] = None):
-    """Fill an ``esni_interfaces/srv/ParseCommand`` response from a parse result.
+    """
+    Fill an ``esni_interfaces/srv/ParseCommand`` response from a parse result.
 
     ``success`` is false only for a refusal, whose sentence is the ``message``; otherwise
     the message is the reply for the user ("Understood: Bring[banana, bedroom].").

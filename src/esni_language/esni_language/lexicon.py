@@ -143,8 +143,9 @@ class Lexicon:
         """
         Return the known word closest to ``word`` within the typo threshold, or None.
 
-        Beyond one edit the first letters must agree. Ties prefer a whole knowledge-base word (``towl`` -> ``towel``, not the ``bowl`` of
-        "toilet bowl"), then any knowledge-base word, then the same first letter.
+        Beyond one edit the first letters must agree. Ties prefer a whole knowledge-base
+        word (``towl`` -> ``towel``, not the ``bowl`` of "toilet bowl"), then any
+        knowledge-base word, then the same first letter.
         """
         limit = typo_threshold(word)
         if limit == 0 or not word.isalpha():

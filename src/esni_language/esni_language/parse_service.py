@@ -9,7 +9,7 @@ from typing import Callable, Optional
 
 from esni_interfaces.srv import ParseCommand
 from esni_language.conversions import fill_parse_response
-from esni_language.parser import ParseResult, Parser
+from esni_language.parser import Parser, ParseResult
 
 SERVICE_NAME = 'esni/parse_command'
 

@@ -80,7 +80,8 @@ def task(action: int, target: str, target_type: int = TARGET_OBJECT) -> BasicTas
 
 
 def place_type(place: str, knowledge_base: Optional[KnowledgeBase] = None) -> int:
-    """Return the target type of a place argument: user, section or object.
+    """
+    Return the target type of a place argument: user, section or object.
 
     Without a knowledge base, names that are not ``user`` are taken for sections unless
     they are objects of the shipped knowledge base.
@@ -98,7 +99,8 @@ def _shipped_knowledge_base() -> KnowledgeBase:
 
 def plan_steps(query: ContextualQuery,
                knowledge_base: Optional[KnowledgeBase] = None) -> list[BasicTask]:
-    """Return the basic tasks of ``query`` in execution order.
+    """
+    Return the basic tasks of ``query`` in execution order.
 
     :raises ValueError: for an unknown query kind or the wrong number of arguments.
     """

@@ -160,8 +160,8 @@ def test_a_new_command_after_stop_is_the_command(parser):
 def test_module_level_parse_caches_one_parser_per_knowledge_base():
     assert str(parse('go to the kitchen').query) == 'Navigate[kitchen]'
     kb = parse_knowledge_base({
-        'sections': {'kitchen': {'letter': 'K'}, 'cellar': {'letter': 'C',
-                                                          'synonyms': ['basement']}},
+        'sections': {'kitchen': {'letter': 'K'},
+                     'cellar': {'letter': 'C', 'synonyms': ['basement']}},
         'objects': {'wine': {'sections': {'cellar': 1.0}, 'movable': True}}})
     assert str(parse('bring the wine to the basement', kb).query) == 'Bring[wine, cellar]'
     assert parse('bring me a banana', kb).refusal.code == language.UNKNOWN_WORD
