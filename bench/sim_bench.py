@@ -63,8 +63,14 @@ def bench_world(home: str, steps: int, seed: int) -> float:
     for _ in range(20):
         world.reset(seed=seed)
     reset = (time.perf_counter() - start) / 20
+    sampled = World.load(home, kb, seed=seed, objects='sampled')
+    start = time.perf_counter()
+    for trial in range(1, 6):
+        sampled.reset(seed=seed + trial)
+    resample = (time.perf_counter() - start) / 5
     print(f'World ({home}, {world.home.width}x{world.home.height}, sensor radius '
-          f'{world.sensor_radius:g}): load {built * 1000:.0f} ms, reset {reset * 1000:.1f} ms')
+          f'{world.sensor_radius:g}): load {built * 1000:.0f} ms, reset {reset * 1000:.1f} ms, '
+          f'reset with a new seed (objects sampled) {resample * 1000:.0f} ms')
     print(f'  random legal walk: {steps} steps in {elapsed:.2f} s = {rate:,.0f} steps/s '
           f'(move + observe)')
     print(f'  paper experiment, each (trial, MAS) a run: {PAPER_STEPS / 1e6:.1f} M steps / '

@@ -105,12 +105,23 @@ class _Visibility:
     (offset, intermediate cell) over the whole grid gives visibility from every cell at once.
     """
 
-    def __init__(self, walls: np.ndarray, walkable: np.ndarray, radius: float):
+    def __init__(self, walls: np.ndarray, walkable: np.ndarray, radius: float,
+                 visible: Optional[np.ndarray] = None):
         self.shape = walls.shape
-        height, width = walls.shape
+        self.radius = radius
+        self._walls = walls
+        self._walkable = walkable
+        self._cache: dict[Cell, tuple[np.ndarray, np.ndarray, int]] = {}
         offsets = disc_offsets(radius)
         self.offsets = np.array(offsets, dtype=np.int32).reshape(-1, 2)
-        pad = int(np.floor(radius)) + 1
+        self._visible = visible if visible is not None else self._compute(walls, offsets)
+
+    @staticmethod
+    def _compute(walls: np.ndarray, offsets: list[Cell]) -> np.ndarray:
+        """Return bool (height, width, K): offset k is seen from the cell at [y, x]."""
+        height, width = walls.shape
+        radius = max((max(abs(dx), abs(dy)) for dx, dy in offsets), default=0)
+        pad = radius + 1
         padded_walls = np.pad(walls, pad, constant_values=False)
         padded_inside = np.pad(np.ones(walls.shape, dtype=bool), pad, constant_values=False)
 
@@ -123,14 +134,16 @@ class _Visibility:
             for mx, my in line_cells((0, 0), (dx, dy))[1:-1]:
                 seen &= ~shifted(padded_walls, mx, my)
             visible[:, :, k] = seen
-        self._visible = visible
-        self._walkable = walkable
-        self._cache: dict[Cell, tuple[np.ndarray, np.ndarray, int]] = {}
+        return visible
 
-    def matches(self, walls: np.ndarray, walkable: np.ndarray, radius_offsets: int) -> bool:
-        """Return whether this table serves a world with these walls and furniture."""
-        return (walls.shape == self.shape and len(self.offsets) == radius_offsets
-                and np.array_equal(walkable, self._walkable))
+    def for_world(self, walls: np.ndarray, walkable: np.ndarray) -> '_Visibility':
+        """Return a table for new walls and furniture, reusing what still holds."""
+        if walls.shape != self.shape or not np.array_equal(walls, self._walls):
+            return _Visibility(walls, walkable, self.radius)
+        if np.array_equal(walkable, self._walkable):
+            return self
+        # Same walls, other furniture (sampled objects): sight holds, the split does not.
+        return _Visibility(walls, walkable, self.radius, self._visible)
 
     def lookup(self, cell: Cell) -> tuple[np.ndarray, np.ndarray, int]:
         """
@@ -254,7 +267,8 @@ class World:
 
     def _setup(self, home: Home) -> None:
         shape = home.walls.shape
-        walls = np.asarray(home.walls, dtype=bool)
+        walls = np.array(home.walls, dtype=bool)  # own copy: compared on reset
+        walls.setflags(write=False)
         objects: dict[int, WorldObject] = {}
         furniture: dict[Cell, WorldObject] = {}
         for index, placed in enumerate(home.objects, start=1):
@@ -304,9 +318,10 @@ class World:
         self._robot = spawn
         self._held: Optional[int] = None
         self._step = 0
-        n_offsets = len(disc_offsets(self.sensor_radius))
-        if self._visibility is None or not self._visibility.matches(walls, walkable, n_offsets):
+        if self._visibility is None:
             self._visibility = _Visibility(walls, walkable, self.sensor_radius)
+        else:
+            self._visibility = self._visibility.for_world(walls, walkable)
 
     @staticmethod
     def _check_spawn(spawn: Cell, shape: tuple[int, int], walls: np.ndarray,

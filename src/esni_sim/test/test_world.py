@@ -371,8 +371,17 @@ def test_visibility_table_is_reused_when_walls_stay():
     table = world._visibility
     world.reset()
     assert world._visibility is table
+    moved = rooms_home()
+    moved.objects.append(PlacedObject('desk', (7, 1)))  # same walls, other furniture
+    world.reset(moved)
+    assert world._visibility is not table and world._visibility._visible is table._visible
+    obs = world.observe()  # from (8, 1): the desk is now occupied, still seen through
+    assert (7, 1) in {tuple(c) for c in obs.occupied_cells.tolist()}
+    assert (6, 1) in {tuple(c) for c in obs.free_cells.tolist()}
+    assert world.move('LEFT').message == \
+        'cannot move LEFT from (8, 1): (7, 1) is occupied by the desk (id 9)'
     world.reset(random_home(1))
-    assert world._visibility is not table
+    assert world._visibility._visible is not table._visible
 
 
 def test_ground_truth():
