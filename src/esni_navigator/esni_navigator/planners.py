@@ -10,19 +10,29 @@ walkable (the robot stands on it; the node marks its own cell free).
 ``esni`` (the paper, "Navigation Trajectory"):
 
 1. The start and goal sections (``SectionLayout.section_of``), then the section path by BFS
-   on the section graph (``sections.section_path``).
-2. Waypoints: for each consecutive pair of sections a boundary crossing ``(p, q)`` (``p``
-   the last cell in one section, ``q`` the first in the next). The crossings are chosen
-   together so that the *whole* route is shortest: a layered shortest path over all
-   candidate crossings, where a layer is one section of the section path and the cost
-   inside it is the BFS distance *within that section* (from the start, or the previous
-   entry ``q``, to each exit ``p``). One multi-source BFS per section does a whole layer
-   (``search.offset_bfs``). ``choice='first'`` takes the first crossing of each edge that
-   can be reached instead: the naive reading of the paper, kept for comparison.
-3. Legs between consecutive waypoints: the Manhattan path (x first, else y first) when
-   every cell of it is walkable; a leg that a wall or furniture blocks is the BFS path on
-   the grid restricted to the section(s) the leg joins (the path the layer found). Then
-   loops are cut.
+   on the unweighted section graph: fewest hops, as in the paper. When several section
+   paths have the fewest hops, up to ``max_section_paths`` of them (lexicographic order,
+   ``sections.shortest_section_paths``) are planned and the shortest route wins (ties: the
+   first): the BFS decides how many sections to pass, the route decides between equals.
+2. Waypoints: for each consecutive pair of sections a boundary crossing ``(p, q)``: ``p``
+   a boundary point of one section, ``q`` its 4-neighbour in the next (the paper's boundary
+   points, from the graph edge's ``boundary``). The crossings are chosen together so that
+   the *whole* route is shortest, by a layered shortest path (a DP): layer i is section i
+   of the section path, its entries are the start or the cells ``q`` of the previous
+   crossing with the cost of the best route to them, its exits the cells ``p`` towards
+   the next section (or the goal). A leg entry -> exit costs what step 3 will make of it:
+   the Manhattan distance when one of the two Manhattan paths is free, else the BFS
+   distance inside the section. The minimum over all entries is exact and cheap: one BFS
+   per section seeded with the entry costs (``search.offset_bfs``) plus a vectorised test
+   of every (entry, exit) pair's Manhattan paths with prefix sums.
+   ``choice='first'`` takes the first reachable crossing of each edge and the first
+   section path instead: the naive reading of the paper, kept for comparison.
+3. Legs between consecutive waypoints: the paper's Manhattan path (x first, else y first)
+   when all its cells are walkable; a leg that a wall or furniture blocks is the BFS path
+   on the grid restricted to the section it crosses (the one the DP found). The crossing
+   step ``p -> q`` joins the legs. Finally loops are cut (a Manhattan leg may touch a
+   cell of the previous one), which can only shorten the path; ``Plan.route_length`` is
+   the DP's length before that.
 
 Fallbacks, each recorded in ``Plan.notes``: a section that cannot be crossed inside itself
 (split by furniture, or a fragment of a segmentation) has its layer searched on the whole
@@ -39,13 +49,14 @@ from typing import Optional
 from esni_core.grid import astar, Cell, in_bounds
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.search import offset_bfs, walk_back
-from esni_navigator.sections import section_path, SectionLayout, sections_along
+from esni_navigator.sections import SectionLayout, sections_along, shortest_section_paths
 import networkx as nx
 import numpy as np
 
 PLANNERS = ('esni', 'astar')
 DEFAULT_PLANNER = 'esni'
 CHOICES = ('shortest', 'first')
+MAX_SECTION_PATHS = 8
 
 
 @dataclass
@@ -74,7 +85,7 @@ class Plan:
 
 def plan(planner: str, walkable: np.ndarray, labels: Optional[np.ndarray],
          names: Optional[list[str]], graph: Optional[nx.Graph], start: Cell, goal: Cell,
-         choice: str = 'shortest') -> Plan:
+         choice: str = 'shortest', max_section_paths: int = MAX_SECTION_PATHS) -> Plan:
     """
     Plan a route from ``start`` to ``goal`` with ``planner`` (one of ``PLANNERS``).
 
@@ -86,16 +97,18 @@ def plan(planner: str, walkable: np.ndarray, labels: Optional[np.ndarray],
     :param names: section names for the labels.
     :param graph: section connectivity graph; may be None for ``astar``.
     :param choice: ``esni`` only: ``shortest`` (default) or ``first`` boundary crossings.
+    :param max_section_paths: ``esni`` only: how many fewest-hops section paths to try.
     :raises PlanningError: UNKNOWN_PLANNER, NO_MAP, INVALID_GOAL or UNREACHABLE.
     """
     layout = None
     if labels is not None and names is not None:
         layout = SectionLayout(walkable, labels, names, graph)
-    return plan_on(planner, walkable, layout, start, goal, choice)
+    return plan_on(planner, walkable, layout, start, goal, choice, max_section_paths)
 
 
 def plan_on(planner: str, walkable: np.ndarray, layout: Optional[SectionLayout], start: Cell,
-            goal: Cell, choice: str = 'shortest') -> Plan:
+            goal: Cell, choice: str = 'shortest',
+            max_section_paths: int = MAX_SECTION_PATHS) -> Plan:
     """
     Plan like ``plan`` with a prepared ``SectionLayout`` (None: no section map).
 
@@ -112,7 +125,7 @@ def plan_on(planner: str, walkable: np.ndarray, layout: Optional[SectionLayout],
     if layout is None or layout.graph is None:
         raise PlanningError(ErrorCode.NO_MAP, 'the esni planner needs a section map and a '
                             'section graph; none yet (the astar planner needs only /map)')
-    return _esni_plan(walkable, layout, start, goal, choice)
+    return _esni_plan(walkable, layout, start, goal, choice, max_section_paths)
 
 
 def check_cells(walkable: np.ndarray, start: Cell, goal: Cell) -> None:
@@ -144,7 +157,7 @@ def _astar_plan(walkable: np.ndarray, layout: Optional[SectionLayout], start: Ce
 
 
 def _esni_plan(walkable: np.ndarray, layout: SectionLayout, start: Cell, goal: Cell,
-               choice: str) -> Plan:
+               choice: str, max_section_paths: int) -> Plan:
     notes: list[str] = []
     start_section, goal_section = layout.section_of(start), layout.section_of(goal)
     if not start_section or not goal_section:
@@ -152,20 +165,29 @@ def _esni_plan(walkable: np.ndarray, layout: SectionLayout, start: Cell, goal: C
         cell = start if not start_section else goal
         notes.append(f'{which} cell {cell} has no section: A* on the known map')
         return _astar_plan(walkable, layout, start, goal, notes, 'esni')
+    limit = 1 if choice == 'first' else max_section_paths
     try:
-        sections = section_path(layout.graph, start_section, goal_section)
+        candidates = shortest_section_paths(layout.graph, start_section, goal_section, limit)
     except PlanningError as error:
-        sections = None
+        candidates = []
         notes.append(error.message)
-    if sections is None:
+    if not candidates:
         notes.append(f'no section path {start_section} -> {goal_section}: A* on the known map')
         return _astar_plan(walkable, layout, start, goal, notes, 'esni')
-    route = _route(walkable, layout, sections, start, goal, choice, notes)
-    if route is None:
-        return _astar_plan(walkable, layout, start, goal, notes, 'esni')
-    path, waypoints, route_length = route
+    best = None
+    failures: list[str] = []
+    for sections in candidates:
+        attempt: list[str] = []
+        route = _route(walkable, layout, sections, start, goal, choice, attempt)
+        if route is None:
+            failures += attempt
+        elif best is None or route[2] < best[1][2]:
+            best = (sections, route, attempt)
+    if best is None:
+        return _astar_plan(walkable, layout, start, goal, notes + failures, 'esni')
+    sections, (path, waypoints, route_length), attempt = best
     return Plan(path=path, section_path=sections, waypoints=waypoints, length=len(path) - 1,
-                planner='esni', notes=notes, route_length=route_length)
+                planner='esni', notes=notes + attempt, route_length=route_length)
 
 
 def _route(walkable: np.ndarray, layout: SectionLayout, sections: list[str], start: Cell,
@@ -195,11 +217,12 @@ def _route(walkable: np.ndarray, layout: SectionLayout, sections: list[str], sta
             return None
         layer = _leg_costs(walkable, layout, layout.mask(name), entries, exits)
         if not layer[0]:
-            what = 'the goal' if last else f'no boundary point to {sections[i + 1]}'
-            notes.append(f'{what} not reached inside {name}: searched the whole known map')
+            what = 'goal not' if last else f'no boundary point to {sections[i + 1]}'
+            notes.append(f'{what} reached inside {name} (split section): searched the whole '
+                         'known map')
             layer = _leg_costs(walkable, layout, walkable, entries, exits)
             if not layer[0]:
-                notes.append(f'{what} not reached from {name}: A* on the known map')
+                notes.append(f'{what} reached from {name}: A* on the known map')
                 return None
         layers.append(layer)
         if last:

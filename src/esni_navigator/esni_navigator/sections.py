@@ -63,11 +63,27 @@ def section_path(graph: nx.Graph, start_section: str, goal_section: str) -> Opti
     """
     Return the fewest-hops section path from ``start_section`` to ``goal_section``.
 
-    The paper's unweighted BFS on the section connectivity graph. Neighbours are expanded in
-    sorted name order, so among equally short paths the lexicographically first is returned
-    (deterministic, independent of the graph's insertion order).
+    The paper's unweighted BFS on the section connectivity graph. Among equally short paths
+    the lexicographically first (by section names) is returned: deterministic, independent
+    of the graph's insertion order. It is the first of ``shortest_section_paths``.
 
     :returns: the sections from start to goal inclusive, or None if they are not connected.
+    :raises PlanningError: UNKNOWN_TARGET if a section is not in the graph.
+    """
+    paths = shortest_section_paths(graph, start_section, goal_section, limit=1)
+    return paths[0] if paths else None
+
+
+def shortest_section_paths(graph: nx.Graph, start_section: str, goal_section: str,
+                           limit: int = 8) -> list[list[str]]:
+    """
+    Return up to ``limit`` fewest-hops section paths, in lexicographic order of names.
+
+    One BFS from the goal gives every section's hop count to it; the paths are then the
+    descents from the start, enumerated depth first with neighbours in sorted order.
+
+    :returns: a list of paths (each a list of sections, start to goal); empty if the
+        sections are not connected.
     :raises PlanningError: UNKNOWN_TARGET if a section is not in the graph.
     """
     for name in (start_section, goal_section):
@@ -76,20 +92,27 @@ def section_path(graph: nx.Graph, start_section: str, goal_section: str) -> Opti
             raise PlanningError(ErrorCode.UNKNOWN_TARGET,
                                 f'section {name!r} is not in the section graph (sections: '
                                 f'{known})')
-    parent = {start_section: None}
-    queue = deque([start_section])
-    while queue:
+    hops = {goal_section: 0}
+    queue = deque([goal_section])
+    while queue and start_section not in hops:
         current = queue.popleft()
-        if current == goal_section:
-            path = [current]
-            while parent[path[-1]] is not None:
-                path.append(parent[path[-1]])
-            return path[::-1]
-        for neighbour in sorted(graph.neighbors(current)):
-            if neighbour not in parent:
-                parent[neighbour] = current
+        for neighbour in graph.neighbors(current):
+            if neighbour not in hops:
+                hops[neighbour] = hops[current] + 1
                 queue.append(neighbour)
-    return None
+    if start_section not in hops:
+        return []
+    paths: list[list[str]] = []
+    stack = [[start_section]]
+    while stack and len(paths) < limit:
+        path = stack.pop()
+        here = path[-1]
+        if here == goal_section:
+            paths.append(path)
+            continue
+        steps = sorted(n for n in graph.neighbors(here) if hops.get(n) == hops[here] - 1)
+        stack.extend(path + [n] for n in reversed(steps))
+    return paths
 
 
 class SectionLayout:

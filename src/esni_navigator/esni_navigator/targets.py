@@ -3,21 +3,27 @@ Resolve a navigation goal (a section, a remembered object or a cell) to one goal
 
 Pure Python (numpy, scipy), no rclpy.
 
-**Section** ``name``: the goal is the cell *well inside* the section: among the section's
-walkable cells (with the spread labels of ``SectionLayout.filled``), the one farthest from
-the section's border, i.e. the maximum of the city-block distance transform of the
-section's free cells (the border is every cell that is not a free cell of the section:
-walls, furniture, other sections, unknown, off the map). Ties go to the cell nearest to
-the centroid of the section, then to the lowest ``(y, x)``. If the robot cannot reach
-that cell, the best-ranked cell it can reach is taken.
-Why not the section's nearest cell: "come to my bedroom" means being in the bedroom, not
-on its threshold; the well-inside cell does not depend on where the robot starts (the
-same request always ends in the same place, predictable for the user); it keeps the
-robot out of doorways; and it is the cell of the section least likely to be wrongly
-labelled, since segmentations err near borders. The price is a longer path, which the
-evaluation measures like any other. A name with no exact match also matches the numbered
-sections of that kind (``bedroom`` -> ``bedroom_1``, ``bedroom_2``); the one nearest to
-the robot by path distance wins.
+**Section** ``name``, two choices (``SECTION_GOALS``); the default is ``inside``:
+
+- ``inside``: the cell *well inside* the section: among the section's walkable cells (with
+  the spread labels of ``SectionLayout.filled``), the one farthest from the section's
+  border, i.e. the maximum of the city-block distance transform of the section's free
+  cells (the border is every cell that is not a free cell of the section: walls,
+  furniture, other sections, unknown, off the map). Ties go to the cell nearest to the
+  centroid of the section, then to the lowest ``(y, x)``. If the robot cannot reach that
+  cell, the best-ranked cell it can reach is taken.
+  Why the default: "come to my bedroom" means being in the bedroom, not on its threshold;
+  the cell does not depend on where the robot starts (the same request always ends in the
+  same place, predictable for the user); it keeps the robot and what it drops out of
+  doorways; and it is the cell least likely to be wrongly labelled, since segmentations
+  err near borders. The price is a longer path, which the evaluation measures.
+- ``nearest``: the section's cell nearest to the robot by path distance (ties: lowest
+  ``(y, x)``), i.e. the robot stops as soon as it "reached the destination section", the
+  paper's reading (its example trajectory ends at the studio/balcony boundary point).
+  Without a robot cell it falls back to ``inside``.
+
+A name with no exact match also matches the numbered sections of that kind (``bedroom`` ->
+``bedroom_1``, ``bedroom_2``); the one nearest to the robot by path distance wins.
 
 **Object**: by ``object_id`` that object, else by name the remembered object of that
 name nearest to the robot by path distance (ties: lowest id). The goal is the object's own
@@ -43,6 +49,7 @@ import numpy as np
 from scipy import ndimage
 
 TARGET_KINDS = ('section', 'object', 'cell')
+SECTION_GOALS = ('inside', 'nearest')
 
 
 class KnownObject(Protocol):
@@ -75,7 +82,7 @@ def robot_distances(walkable: np.ndarray, robot: Optional[Cell]) -> Optional[np.
 def resolve(kind: str, walkable: np.ndarray, layout: Optional[SectionLayout] = None,
             objects: Iterable[KnownObject] = (), robot: Optional[Cell] = None, name: str = '',
             object_id: int = 0, cell: Optional[Cell] = None,
-            distances: Optional[np.ndarray] = None) -> Target:
+            distances: Optional[np.ndarray] = None, section_goal: str = 'inside') -> Target:
     """
     Resolve a goal of ``kind`` (one of ``TARGET_KINDS``) to a goal cell.
 
@@ -84,6 +91,7 @@ def resolve(kind: str, walkable: np.ndarray, layout: Optional[SectionLayout] = N
     :param objects: remembered objects (for objects).
     :param robot: the robot's cell; None to resolve without path distances.
     :param distances: BFS distances from the robot, if already computed.
+    :param section_goal: ``inside`` or ``nearest`` (module docstring).
     :raises PlanningError: see the module docstring; NO_MAP for a section without a
         section map, INVALID_GOAL for an unknown kind.
     """
@@ -93,7 +101,7 @@ def resolve(kind: str, walkable: np.ndarray, layout: Optional[SectionLayout] = N
         if layout is None:
             raise PlanningError(ErrorCode.NO_MAP, f'no section map yet: cannot find section '
                                 f'{name!r}')
-        return resolve_section(layout, name, distances)
+        return resolve_section(layout, name, distances, section_goal)
     if kind == 'object':
         return resolve_object(walkable, list(objects), name, object_id, distances)
     if kind == 'cell':
@@ -122,13 +130,17 @@ def section_goal_order(mask: np.ndarray) -> list[Cell]:
     return [(int(xs[i]), int(ys[i])) for i in order]
 
 
-def resolve_section(layout: SectionLayout, name: str,
-                    distances: Optional[np.ndarray] = None) -> Target:
+def resolve_section(layout: SectionLayout, name: str, distances: Optional[np.ndarray] = None,
+                    section_goal: str = 'inside') -> Target:
     """
-    Resolve section ``name`` to its well-inside cell (module docstring).
+    Resolve section ``name`` to its well-inside or nearest cell (module docstring).
 
     :raises PlanningError: UNKNOWN_TARGET naming the known sections, UNREACHABLE.
+    :raises ValueError: for an unknown ``section_goal``.
     """
+    if section_goal not in SECTION_GOALS:
+        raise ValueError(f'unknown section goal {section_goal!r}: use one of '
+                         f'{", ".join(SECTION_GOALS)}')
     names = [name] if name in layout.index else matching_sections(layout.names, name)
     if not names:
         known = ', '.join(layout.names) or 'none'
@@ -136,7 +148,11 @@ def resolve_section(layout: SectionLayout, name: str,
                             f'unknown section {name!r} (known sections: {known})')
     best: Optional[tuple[int, str, Cell]] = None
     for candidate in sorted(names):
-        order = section_goal_order(layout.mask(candidate))
+        mask = layout.mask(candidate)
+        if section_goal == 'nearest' and distances is not None:
+            order = nearest_order(mask, distances)
+        else:
+            order = section_goal_order(mask)
         for cell in order:
             if distances is None or distances[cell[1], cell[0]] >= 0:
                 cost = 0 if distances is None else int(distances[cell[1], cell[0]])
@@ -148,6 +164,13 @@ def resolve_section(layout: SectionLayout, name: str,
                             'robot can reach on the known map')
     _, chosen, cell = best
     return Target(cell=cell, kind='section', name=chosen, description=f'section {chosen}')
+
+
+def nearest_order(mask: np.ndarray, distances: np.ndarray) -> list[Cell]:
+    """Return the reachable cells of ``mask`` nearest first (ties: lowest ``(y, x)``)."""
+    ys, xs = np.nonzero(mask & (distances >= 0))
+    order = np.lexsort((xs, ys, distances[ys, xs]))
+    return [(int(xs[i]), int(ys[i])) for i in order]
 
 
 def matching_sections(names: list[str], name: str) -> list[str]:

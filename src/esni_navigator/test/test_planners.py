@@ -175,7 +175,6 @@ def check_all_planners(walkable, layout, start, goal):
     if not results['esni'].notes and not results['first'].notes:
         # The waypoint choice: the route through the chosen boundary points is never longer
         # than through the first-found ones (cutting loops may shorten either afterwards).
-        assert results['esni'].section_path == results['first'].section_path
         assert results['esni'].route_length <= results['first'].route_length
 
 
