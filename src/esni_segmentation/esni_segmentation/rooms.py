@@ -231,23 +231,27 @@ def segment_rooms(occupancy: np.ndarray, objects: Iterable, knowledge_base: Know
     free = free_mask(occupancy)
     sections = knowledge_base.section_names
     count = int(regions.max())
-    votes_cache = []
+    counts_cache = []
 
-    def voted_labels() -> np.ndarray:
-        if not votes_cache:
+    def voted_counts() -> np.ndarray:
+        """Return the voting method's cell count per (room, section), computed once."""
+        if not counts_cache:
             votes = histograms(occupancy, objs, knowledge_base, discount=discount,
                                sight_range=sight_range)
-            votes_cache.append(votes.labels(free))
-        return votes_cache[0]
+            labels = votes.labels(free)
+            voted = (labels >= 0) & (regions > 0)
+            counts = np.bincount(regions[voted] * len(sections) + labels[voted],
+                                 minlength=(count + 1) * len(sections))
+            counts_cache.append(counts.reshape(count + 1, len(sections)))
+        return counts_cache[0]
 
     def vote_majority(region: int, among: Optional[list[int]] = None) -> int:
-        labels = voted_labels()[(regions == region) & free]
-        labels = labels[labels >= 0]
+        counts = voted_counts()[region]
         if among is not None:
-            labels = labels[np.isin(labels, among)]
-        if labels.size == 0:
+            counts = np.where(np.isin(np.arange(len(sections)), among), counts, -1)
+        if counts.max() <= 0:
             return NO_SECTION if among is None else min(among)
-        return int(np.argmax(np.bincount(labels, minlength=len(sections))))
+        return int(np.argmax(counts))
 
     keys = np.zeros((count + 1, len(sections)), dtype=np.int64)
     weights = np.zeros((count + 1, len(sections)))

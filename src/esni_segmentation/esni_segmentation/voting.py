@@ -5,8 +5,8 @@ Every known free cell has one bin per knowledge-base section. Every remembered o
 adds ``weight(o, s) / (N · d²)`` to the bin of each section s the knowledge base lists for
 it, where d is the Euclidean distance between cell and object [cells] and N is 1 if the
 object *sees* the cell and ``discount`` otherwise. The cell takes the section of the largest
-bin (ties: the section first in the knowledge base), except that a key object (toilet, bed,
-gas cooker) that sees the cell decides it outright.
+bin, except that a key object (toilet, bed, gas cooker) that sees the cell decides it
+outright.
 
 Decisions where the paper is silent (documented in the package README too):
 
@@ -21,12 +21,16 @@ Decisions where the paper is silent (documented in the package README too):
 - **Two key objects of different sections see one cell**: the nearer one decides; at equal
   distance the section first in the knowledge base.
 - **No votes at all** (no known object): the cell gets no section.
+- **Equal bins**: bins are computed up to rounding (below), so two bins equal in exact
+  arithmetic (a symmetric placement) go to either section.
 
 Cost: the lines from a cell to every offset within ``sight_range`` are the same for every
 object (Bresenham depends only on the offset), so they are built once as a sparse matrix
 ``lines`` (offsets × window cells). For an object, ``lines @ window_walls`` counts the walls
-on every line at once; zero means visible. The ``1 / d²`` field of all objects is a dense
-broadcast per chunk of objects, folded into the bins by one matrix product.
+on every line at once; zero means visible. The discounted votes of all objects everywhere
+are, per section, the objects' weights convolved with the ``1 / d²`` kernel: one FFT
+convolution per section; the visible cells (within ``sight_range``) are then topped up per
+object. Bins therefore match the direct sums up to rounding (~1e-12 relative).
 """
 
 from dataclasses import dataclass
@@ -38,12 +42,11 @@ from esni_core.knowledge import KnowledgeBase
 from esni_segmentation.segmentation import (check_occupancy, compact, free_mask, known_objects,
                                             NO_SECTION, Segmentation, wall_mask)
 import numpy as np
-from scipy import sparse
+from scipy import fft, sparse
 
 DEFAULT_DISCOUNT = 10.0
 DEFAULT_SIGHT_RANGE = 64   # [cells]
 MIN_D2 = 0.5               # d² used for an object on the cell itself [cells²]
-_CHUNK = 16                # objects per dense 1/d² block (memory: _CHUNK · H · W doubles)
 
 
 @dataclass
@@ -115,6 +118,36 @@ def sight_lines(radius: float) -> SightLines:
                                shape=(dx.size, side * side))
     d2 = (dx * dx + dy * dy).astype(np.float64)
     return SightLines(float(radius), dx, dy, 1.0 / np.maximum(d2, MIN_D2), d2, matrix)
+
+
+@functools.lru_cache(maxsize=4)
+def _kernel_spectrum(shape: tuple[int, int]) -> tuple[tuple[int, int], np.ndarray]:
+    """
+    Return the FFT size and the spectrum of ``1 / max(d², MIN_D2)`` for a map (cached).
+
+    The kernel covers every offset between two cells of the map, ``(2H - 1) x (2W - 1)``;
+    a circular convolution of that size is exact on the map's cells (no wrap-around).
+    """
+    height, width = shape
+    size = (fft.next_fast_len(2 * height - 1, real=True),
+            fft.next_fast_len(2 * width - 1, real=True))
+    dy = np.arange(-(height - 1), height, dtype=np.float64)
+    dx = np.arange(-(width - 1), width, dtype=np.float64)
+    kernel = 1.0 / np.maximum(dy[:, None] ** 2 + dx[None, :] ** 2, MIN_D2)
+    return size, fft.rfft2(kernel, s=size)
+
+
+def far_field(density: np.ndarray) -> np.ndarray:
+    """
+    Return ``Σ_o density[o] / max(|c - o|², MIN_D2)`` for every cell c, per layer.
+
+    :param density: ``(S, H, W)``: the summed weights of the objects on each cell, per section.
+    :returns: ``(S, H, W)`` float64.
+    """
+    _, height, width = density.shape
+    size, spectrum = _kernel_spectrum((height, width))
+    full = fft.irfft2(fft.rfft2(density, s=size) * spectrum, s=size)
+    return full[:, height - 1:2 * height - 1, width - 1:2 * width - 1]
 
 
 def sight_radius(sight_range: Optional[float], shape: tuple[int, int]) -> float:
@@ -196,17 +229,13 @@ def histograms(occupancy: np.ndarray, objects: Iterable, knowledge_base: Knowled
             weights[section_index[section], column] = weight
     cells = [(int(o.cell[0]), int(o.cell[1])) for o in objs]
 
-    # Far field: every object votes w / (N d²) on every cell.
-    ys = np.arange(height, dtype=np.float64)
-    xs = np.arange(width, dtype=np.float64)
-    for start in range(0, len(objs), _CHUNK):
-        chunk = cells[start:start + _CHUNK]
-        ox = np.array([c[0] for c in chunk], dtype=np.float64)
-        oy = np.array([c[1] for c in chunk], dtype=np.float64)
-        d2 = (ys[None, :, None] - oy[:, None, None]) ** 2 + \
-            (xs[None, None, :] - ox[:, None, None]) ** 2
-        inverse = 1.0 / np.maximum(d2, MIN_D2).reshape(len(chunk), -1)
-        bins += (weights[:, start:start + len(chunk)] / discount) @ inverse
+    # Far field: every object votes w / (N d²) on every cell: per section, the weights
+    # placed on their cells convolved with the 1 / d² kernel (by FFT: one pass per section,
+    # whatever the number of objects).
+    density = np.zeros((len(sections), height, width))
+    for column, (ox, oy) in enumerate(cells):
+        density[:, oy, ox] += weights[:, column]
+    bins += far_field(density).reshape(len(sections), -1) / discount
 
     # Near field: where the object sees the cell, top the vote up from w / (N d²) to w / d².
     lines = sight_lines(sight_radius(sight_range, shape))
