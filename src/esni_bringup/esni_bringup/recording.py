@@ -1,0 +1,492 @@
+"""
+Record ESNI topics into an MCAP file that Foxglove and ``ros2 bag`` open.
+
+The file follows the MCAP ``ros2`` profile the way rosbag2's MCAP storage plugin (Jazzy)
+writes it:
+
+- messages are the serialized CDR bytes as received (``raw=True`` subscriptions), message
+  encoding ``cdr``, log time = receive time, publish time = the publisher's source time;
+- one schema per type, named ``pkg/msg/Type``, encoding ``ros2msg``, holding the full
+  definition: the type's ``.msg`` text, then for each nested type (depth first, each once,
+  sorted by name within a file) a line of 80 ``=``, a line ``MSG: pkg/Type`` and its text,
+  read from ``share/<pkg>/msg/`` of the ament index (``AMENT_PREFIX_PATH``);
+- channel metadata ``offered_qos_profiles`` (the publishers' QoS as rosbag2 serializes it,
+  YAML with policy names) and ``topic_type_hash`` (``RIHS01_...``).
+
+Subscriptions ask for what every publisher offers, like ``ros2 bag record``: reliable if all
+publishers are reliable, transient local if all are, so the last message of a latched topic
+is recorded even when it was published before recording began. The graph is searched again
+every ``DISCOVERY_PERIOD`` seconds, so topics that appear later are recorded too.
+"""
+
+import importlib
+import os
+import re
+import threading
+import time
+from typing import Callable, Iterable, Optional
+
+from esni_bringup.topic_snapshot import RosSession
+from mcap.writer import CompressionType, Writer
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
+                       ReliabilityPolicy)
+
+PROFILE = 'ros2'
+MESSAGE_ENCODING = 'cdr'
+SCHEMA_ENCODING = 'ros2msg'
+IDL_SCHEMA_ENCODING = 'ros2idl'
+LIBRARY = 'esni-recorder/0.1.0'
+DEFINITION_SEPARATOR = '=' * 80
+DISCOVERY_PERIOD = 0.25  # [s] how often the graph is searched for new topics
+
+# "foo_msgs/Bar" or "foo_msgs/msg/Bar", as rosbag2's message definition cache accepts them.
+_TYPE_NAME = re.compile(r'^([a-zA-Z][a-zA-Z0-9_]*)/((?:msg|srv)/)?([a-zA-Z][a-zA-Z0-9_]*)$')
+# The field type at the start of a .msg line ("esni_interfaces/Cell" in "Cell[] free_cells").
+_MSG_FIELD_TYPE = re.compile(r'(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+')
+_IDL_INCLUDE = re.compile(r'(?:^|\n)#include\s+(?:"|<)([a-zA-Z0-9_/]+)\.idl(?:"|>)')
+_PRIMITIVES = frozenset(('bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8',
+                         'int16', 'uint16', 'int32', 'uint32', 'int64', 'uint64', 'string',
+                         'wstring'))
+
+
+class DefinitionNotFoundError(LookupError):
+    """No interface file for a type in the ament index."""
+
+
+# Message definitions -------------------------------------------------------------------
+
+def ament_prefixes() -> list[str]:
+    """Return the ``AMENT_PREFIX_PATH`` entries, in order."""
+    return [entry for entry in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep)
+            if entry]
+
+
+def package_share(package: str, prefixes: Optional[Iterable[str]] = None) -> str:
+    """
+    Return the share directory of a package registered in the ament index.
+
+    :raises DefinitionNotFoundError: if no prefix registers the package.
+    """
+    prefixes = ament_prefixes() if prefixes is None else list(prefixes)
+    for prefix in prefixes:
+        marker = os.path.join(prefix, 'share', 'ament_index', 'resource_index', 'packages',
+                              package)
+        if os.path.isfile(marker):
+            return os.path.join(prefix, 'share', package)
+    raise DefinitionNotFoundError(f'package {package!r} is not in the ament index '
+                                  f'(AMENT_PREFIX_PATH: {os.pathsep.join(prefixes)})')
+
+
+def _read_interface(type_name: str, extension: str, prefixes) -> tuple[str, str]:
+    """Return ``(text, package)`` of a type's interface file."""
+    match = _TYPE_NAME.match(type_name)
+    if not match:
+        raise ValueError(f'type name {type_name!r} is not pkg/Type or pkg/msg/Type')
+    package, namespace, name = match.group(1), (match.group(2) or 'msg/')[:-1], match.group(3)
+    path = os.path.join(package_share(package, prefixes), namespace, name + extension)
+    try:
+        with open(path, encoding='utf-8') as handle:
+            return handle.read(), package
+    except OSError:
+        raise DefinitionNotFoundError(f'no {extension} file for {type_name}: {path}') from None
+
+
+def _dependencies(text: str, package: str, idl: bool) -> list[str]:
+    """Return the sorted nested type names a definition refers to."""
+    if idl:
+        return sorted(set(_IDL_INCLUDE.findall(text)))
+    found = set()
+    for field_type in _MSG_FIELD_TYPE.findall(text):
+        if field_type in _PRIMITIVES:
+            continue
+        found.add(field_type if '/' in field_type else f'{package}/{field_type}')
+    return sorted(found)
+
+
+def message_definition(type_name: str,
+                       prefixes: Optional[Iterable[str]] = None) -> tuple[str, str]:
+    """
+    Return ``(schema encoding, full definition)`` of a message type, as rosbag2 writes it.
+
+    The definition is the type's ``.msg`` text followed, for each nested type not yet
+    written, by a separator line of 80 ``=``, ``MSG: pkg/Type`` and that type's text
+    (depth first). Where no ``.msg`` exists, the ``.idl`` files are used (``ros2idl``).
+
+    :param type_name: ``pkg/msg/Type`` (or ``pkg/Type``).
+    :raises DefinitionNotFoundError: if an interface file is missing.
+    """
+    prefixes = ament_prefixes() if prefixes is None else list(prefixes)
+
+    def expand(name: str, extension: str, seen: set, depth: int) -> str:
+        if depth <= 0:
+            raise DefinitionNotFoundError(f'definition of {type_name} nests too deep')
+        text, package = _read_interface(name, extension, prefixes)
+        parts = [text]
+        for dependency in _dependencies(text, package, extension == '.idl'):
+            if dependency not in seen:
+                seen.add(dependency)
+                label = 'IDL' if extension == '.idl' else 'MSG'
+                parts.append(f'\n{DEFINITION_SEPARATOR}\n{label}: {dependency}\n')
+                parts.append(expand(dependency, extension, seen, depth - 1))
+        return ''.join(parts)
+
+    try:
+        return SCHEMA_ENCODING, expand(type_name, '.msg', set(), 50)
+    except DefinitionNotFoundError:
+        idl_name = type_name if '/msg/' in type_name else type_name.replace('/', '/msg/', 1)
+        text = expand(idl_name, '.idl', set(), 50)
+        return IDL_SCHEMA_ENCODING, f'{DEFINITION_SEPARATOR}\nIDL: {idl_name}\n{text}'
+
+
+def import_message_type(type_name: str):
+    """
+    Return the Python class of ``pkg/msg/Type``.
+
+    :raises ValueError: if the name is malformed or the type cannot be imported.
+    """
+    match = _TYPE_NAME.match(type_name)
+    if not match:
+        raise ValueError(f'type name {type_name!r} is not pkg/msg/Type')
+    package, namespace, name = match.group(1), (match.group(2) or 'msg/')[:-1], match.group(3)
+    try:
+        return getattr(importlib.import_module(f'{package}.{namespace}'), name)
+    except (ImportError, AttributeError) as error:
+        raise ValueError(f'cannot import {type_name}: {error}') from None
+
+
+# QoS -----------------------------------------------------------------------------------
+
+def _duration_yaml(duration, indent: str) -> str:
+    nanoseconds = int(duration.nanoseconds)
+    seconds, rest = divmod(nanoseconds, 1_000_000_000)
+    return f'{indent}  sec: {seconds}\n{indent}  nsec: {rest}'
+
+
+def _policy_name(policy) -> str:
+    """Return rmw's string for a QoS policy value (``keep_last``, ``transient_local``)."""
+    return policy.short_key if hasattr(policy, 'short_key') else str(policy).lower()
+
+
+def qos_profiles_yaml(profiles: Iterable[QoSProfile]) -> str:
+    """
+    Return QoS profiles as rosbag2 serializes ``offered_qos_profiles`` (metadata version 9).
+
+    A YAML sequence of mappings: history, depth, reliability, durability, deadline,
+    lifespan, liveliness, liveliness_lease_duration ({sec, nsec}) and
+    avoid_ros_namespace_conventions; policies by name; ``[]`` for no profile.
+    """
+    entries = []
+    for profile in profiles:
+        entries.append('\n'.join([
+            f'- history: {_policy_name(profile.history)}',
+            f'  depth: {int(profile.depth)}',
+            f'  reliability: {_policy_name(profile.reliability)}',
+            f'  durability: {_policy_name(profile.durability)}',
+            '  deadline:', _duration_yaml(profile.deadline, '  '),
+            '  lifespan:', _duration_yaml(profile.lifespan, '  '),
+            f'  liveliness: {_policy_name(profile.liveliness)}',
+            '  liveliness_lease_duration:',
+            _duration_yaml(profile.liveliness_lease_duration, '  '),
+            '  avoid_ros_namespace_conventions: '
+            f'{"true" if profile.avoid_ros_namespace_conventions else "false"}']))
+    return '\n'.join(entries) if entries else '[]'
+
+
+def subscription_qos(offered: list[QoSProfile], depth: int = 100) -> QoSProfile:
+    """
+    Return the QoS to subscribe with, given the publishers' offers (as ``ros2 bag record``).
+
+    Reliable only if every publisher is reliable, transient local only if every publisher
+    is (then the last latched message arrives); the rest never hinders matching.
+    """
+    reliable = bool(offered) and all(p.reliability == ReliabilityPolicy.RELIABLE
+                                     for p in offered)
+    latched = bool(offered) and all(p.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                                    for p in offered)
+    if not offered:
+        reliable = True
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=ReliabilityPolicy.RELIABLE if reliable
+                      else ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
+                      else DurabilityPolicy.VOLATILE,
+                      liveliness=LivelinessPolicy.SYSTEM_DEFAULT)
+
+
+# Topic selection -----------------------------------------------------------------------
+
+def is_hidden(topic: str) -> bool:
+    """Return whether a topic is hidden (a name token starts with ``_``, e.g. actions)."""
+    return any(token.startswith('_') for token in topic.split('/') if token)
+
+
+def default_topic_filter(topic: str) -> bool:
+    """Return whether ``esni record`` records a topic by default: ``/esni/*`` and ``/map``."""
+    return (topic == '/map' or topic.startswith('/esni/')) and not is_hidden(topic)
+
+
+# The MCAP side ---------------------------------------------------------------------------
+
+class McapTopicWriter:
+    """
+    Write raw CDR messages of ROS 2 topics into an MCAP file (``ros2`` profile).
+
+    Not thread-safe by itself: ``Recorder`` calls it from one executor thread.
+    """
+
+    def __init__(self, path: str, compression: Optional[CompressionType] = None,
+                 prefixes: Optional[Iterable[str]] = None):
+        """Open ``path`` for writing (its directory is created)."""
+        directory = os.path.dirname(os.path.abspath(path))
+        os.makedirs(directory, exist_ok=True)
+        self.path = path
+        self._prefixes = None if prefixes is None else list(prefixes)
+        self._stream = open(path, 'wb')
+        if compression is None:
+            compression = _best_compression()
+        self._writer = Writer(self._stream, compression=compression)
+        self._writer.start(profile=PROFILE, library=LIBRARY)
+        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, int] = {}
+        self.types: dict[str, str] = {}
+        self.counts: dict[str, int] = {}
+        self.first_time: Optional[int] = None
+        self.last_time: Optional[int] = None
+        self._closed = False
+
+    def add_topic(self, topic: str, type_name: str, offered_qos: str = '[]',
+                  type_hash: str = '') -> None:
+        """
+        Register a topic (its channel, and its type's schema once per type).
+
+        :raises DefinitionNotFoundError: if the type's definition is not in the ament index.
+        """
+        if topic in self._channels:
+            return
+        schema_id = self._schemas.get(type_name)
+        if schema_id is None:
+            encoding, text = message_definition(type_name, self._prefixes)
+            schema_id = self._writer.register_schema(name=type_name, encoding=encoding,
+                                                     data=text.encode('utf-8'))
+            self._schemas[type_name] = schema_id
+        metadata = {'offered_qos_profiles': offered_qos, 'topic_type_hash': type_hash}
+        self._channels[topic] = self._writer.register_channel(
+            topic=topic, message_encoding=MESSAGE_ENCODING, schema_id=schema_id,
+            metadata=metadata)
+        self.types[topic] = type_name
+        self.counts[topic] = 0
+
+    def write(self, topic: str, data: bytes, log_time: int,
+              publish_time: Optional[int] = None) -> None:
+        """Write one serialized message of a registered topic (times in ns since epoch)."""
+        if self._closed:
+            return
+        sequence = self.counts[topic]
+        self._writer.add_message(channel_id=self._channels[topic], log_time=int(log_time),
+                                 data=bytes(data), sequence=sequence,
+                                 publish_time=int(publish_time or log_time))
+        self.counts[topic] = sequence + 1
+        if self.first_time is None or log_time < self.first_time:
+            self.first_time = log_time
+        if self.last_time is None or log_time > self.last_time:
+            self.last_time = log_time
+
+    def close(self) -> None:
+        """Write the summary and footer and close the file (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._writer.finish()
+        finally:
+            self._stream.close()
+
+
+def _best_compression() -> CompressionType:
+    """Return zstd when the zstandard module is there (maps compress well), else none."""
+    try:
+        import zstandard  # noqa: F401
+    except ImportError:
+        return CompressionType.NONE
+    return CompressionType.ZSTD
+
+
+# The ROS side ------------------------------------------------------------------------------
+
+class Recorder:
+    """
+    Subscribe every selected topic on a node (raw CDR) and write it to an MCAP file.
+
+    Call ``discover()`` now and then (``esni record`` does it on a timer); each new topic
+    with a single type is subscribed with the QoS its publishers offer.
+    """
+
+    def __init__(self, node, writer: McapTopicWriter,
+                 topic_filter: Callable[[str], bool] = default_topic_filter,
+                 log: Callable[[str], None] = print):
+        """Record on ``node`` into ``writer`` the topics for which ``topic_filter`` holds."""
+        self.node = node
+        self.writer = writer
+        self.topic_filter = topic_filter
+        self.log = log
+        self._subscriptions: dict[str, object] = {}
+        self._skipped: set[str] = set()
+        self._lock = threading.Lock()
+
+    @property
+    def topics(self) -> list[str]:
+        """Return the topics subscribed so far."""
+        return sorted(self._subscriptions)
+
+    def discover(self) -> list[str]:
+        """Subscribe every new matching topic that has a publisher; return the new ones."""
+        new = []
+        for topic, types in self.node.get_topic_names_and_types():
+            if topic in self._subscriptions or topic in self._skipped:
+                continue
+            if not self.topic_filter(topic):
+                continue
+            if len(types) != 1:
+                self.log(f'skipping {topic}: more than one type ({", ".join(types)})')
+                self._skipped.add(topic)
+                continue
+            publishers = self.node.get_publishers_info_by_topic(topic)
+            if not publishers:
+                continue  # only subscribers so far: the offered QoS is not known yet
+            if self._subscribe(topic, types[0], publishers):
+                new.append(topic)
+        return new
+
+    def _subscribe(self, topic: str, type_name: str, publishers) -> bool:
+        try:
+            msg_type = import_message_type(type_name)
+            offered = [info.qos_profile for info in publishers]
+            type_hash = str(publishers[0].topic_type_hash)
+            self.writer.add_topic(topic, type_name, qos_profiles_yaml(offered),
+                                  '' if type_hash == 'INVALID' else type_hash)
+        except (ValueError, LookupError) as error:
+            self.log(f'skipping {topic}: {error}')
+            self._skipped.add(topic)
+            return False
+        qos = subscription_qos(offered)
+        self._subscriptions[topic] = self.node.create_subscription(
+            msg_type, topic, self._callback(topic), qos, raw=True)
+        self.log(f'recording {topic} ({type_name}, {_policy_name(qos.reliability)}, '
+                 f'{_policy_name(qos.durability)})')
+        return True
+
+    def _callback(self, topic: str) -> Callable:
+        def _on_message(data: bytes, info: dict) -> None:
+            received = info.get('received_timestamp') or time.time_ns()
+            with self._lock:
+                self.writer.write(topic, data, received, info.get('source_timestamp'))
+        return _on_message
+
+    def stop(self) -> None:
+        """Destroy the subscriptions (messages already taken are written)."""
+        with self._lock:
+            for subscription in self._subscriptions.values():
+                self.node.destroy_subscription(subscription)
+
+
+def summary(writer: McapTopicWriter) -> str:
+    """Return a table of the recorded topics: name, type, message count; and the totals."""
+    lines = []
+    if writer.counts:
+        width = max(len(topic) for topic in writer.counts)
+        for topic in sorted(writer.counts):
+            lines.append(f'  {topic:<{width}}  {writer.counts[topic]:>6}  {writer.types[topic]}')
+    total = sum(writer.counts.values())
+    span = 0.0
+    if writer.first_time is not None:
+        span = (writer.last_time - writer.first_time) / 1e9
+    lines.append(f'{total} messages on {len(writer.counts)} topics over {span:.1f} s '
+                 f'in {writer.path}')
+    return '\n'.join(lines)
+
+
+def record(output: str, duration: Optional[float] = None,
+           topics: Optional[list[str]] = None, log: Callable[[str], None] = print,
+           session: Optional[RosSession] = None,
+           on_ready: Optional[Callable[[], None]] = None) -> McapTopicWriter:
+    """
+    Record until ``duration`` seconds passed, or Ctrl-C / SIGTERM; return the closed writer.
+
+    :param output: the MCAP file to write.
+    :param topics: record exactly these topics (when they appear); default: every ``/esni/*``
+        topic and ``/map``.
+    :param session: the ROS session to record in (default: a new one, closed at the end).
+    :param on_ready: called once the file is open, before the first discovery.
+    """
+    wanted = None if not topics else {t if t.startswith('/') else '/' + t for t in topics}
+    topic_filter = default_topic_filter if wanted is None else (lambda name: name in wanted)
+    if session is None:
+        with RosSession('esni_record') as own:
+            return record(output, duration, topics, log, own, on_ready)
+    writer = McapTopicWriter(output)
+    try:
+        recorder = Recorder(session.node, writer, topic_filter, log)
+        if on_ready is not None:
+            on_ready()
+        recorder.discover()
+        timer = session.node.create_timer(DISCOVERY_PERIOD, recorder.discover)
+        session.spin_until(None if duration is None else time.monotonic() + duration)
+        session.node.destroy_timer(timer)
+        session.drain()  # what is already delivered is written too
+        recorder.stop()
+    finally:
+        writer.close()
+    return writer
+
+
+# Reading back ----------------------------------------------------------------------------
+
+def topic_counts(path: str) -> dict[str, tuple[str, int]]:
+    """
+    Return ``topic -> (type, message count)`` of an MCAP file, from its summary.
+
+    Files without a summary (a recording cut short) are scanned.
+
+    :raises OSError: if the file cannot be read; ``mcap`` errors if it is no MCAP file.
+    """
+    from mcap.reader import make_reader
+    with open(path, 'rb') as stream:
+        reader = make_reader(stream)
+        summary_record = reader.get_summary()
+        if summary_record is not None and summary_record.statistics is not None:
+            counts = summary_record.statistics.channel_message_counts
+            return {channel.topic: (summary_record.schemas[channel.schema_id].name
+                                    if channel.schema_id in summary_record.schemas else '',
+                                    counts.get(channel_id, 0))
+                    for channel_id, channel in summary_record.channels.items()}
+    result: dict[str, tuple[str, int]] = {}
+    with open(path, 'rb') as stream:
+        for schema, channel, _ in make_reader(stream).iter_messages(log_time_order=False):
+            name, count = result.get(channel.topic, (schema.name if schema else '', 0))
+            result[channel.topic] = (name, count + 1)
+    return result
+
+
+def iter_recording(path: str, topics: Optional[Iterable[str]] = None):
+    """
+    Yield ``(topic, type name, log time [ns], message)`` from an MCAP file in log-time order.
+
+    Messages are deserialized with the installed ROS types (``rclpy.serialization``);
+    messages of a type that cannot be imported are yielded as their raw CDR bytes.
+    """
+    from mcap.reader import make_reader
+    from rclpy.serialization import deserialize_message
+    classes: dict[str, object] = {}
+    with open(path, 'rb') as stream:
+        reader = make_reader(stream)
+        for schema, channel, message in reader.iter_messages(topics=topics):
+            name = schema.name if schema is not None else ''
+            if name not in classes:
+                try:
+                    classes[name] = import_message_type(name)
+                except ValueError:
+                    classes[name] = None
+            msg_type = classes[name]
+            value = message.data if msg_type is None else \
+                deserialize_message(message.data, msg_type)
+            yield channel.topic, name, message.log_time, value
