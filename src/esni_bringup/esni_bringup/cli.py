@@ -10,7 +10,8 @@ import importlib
 import sys
 from typing import Optional
 
-COMMANDS = ['demo', 'up', 'say', 'parse', 'evaluate', 'experiment']
+COMMANDS = ['demo', 'up', 'say', 'parse', 'evaluate', 'experiment', 'render', 'record', 'replay',
+            'watch']
 
 
 def build_parser() -> argparse.ArgumentParser:
