@@ -1,0 +1,111 @@
+"""
+Measure esni_language: parse latency over the command corpus, and speech real-time factor.
+
+Usage: source env.sh && python3 bench/language_bench.py [--repeat N] [--wavs N]
+       [--modes ngram jsgf default]
+Runs from the sources (every src/* package goes first on the path, as tools/dev-pytest does).
+Prints:
+- the parser's build time (knowledge base, corpus, tagger, classifier), then the latency of
+  ``Parser.parse`` over every corpus command (train and held-out), N times each: median,
+  p95 and max [ms], and the held-out exact accuracy;
+- for each speech mode: the language model build time (a fresh cache), the decoder start,
+  and over N commands synthesised with espeak-ng (16 kHz, noise floor -36 dB): real-time
+  factor (processing time / audio duration), word error rate and intent accuracy (the parse
+  of the transcript equals the parse of the text).
+"""
+
+import argparse
+import pathlib
+import statistics
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
+sys.path[:0] = SOURCES
+
+SPOKEN = [
+    'bring me a banana', 'I want a banana. I am at bedroom', 'where is my computer',
+    'can you swap my cloth and toothbrush', 'go to the kitchen', 'find my keys',
+    'bring my medicine to the bedroom', 'take the book to the studio', 'come here',
+    'I am in the bathroom', 'fetch my phone', 'navigate to the balcony',
+]
+
+
+def percentile(values: list[float], share: float) -> float:
+    """Return the ``share`` quantile of ``values`` (nearest rank)."""
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, max(0, round(share * len(ordered)) - 1))]
+
+
+def bench_parser(repeat: int) -> None:
+    """Print the parser's build time, parse latency and held-out accuracy."""
+    from esni_language.parser import Parser
+    start = time.perf_counter()
+    parser = Parser()
+    print(f'parser build: {time.perf_counter() - start:.2f} s')
+    texts = [example.text for example in parser.corpus.train + parser.corpus.heldout]
+    latencies = []
+    for _ in range(repeat):
+        for text in texts:
+            start = time.perf_counter()
+            parser.parse(text)
+            latencies.append((time.perf_counter() - start) * 1000)
+    print(f'parse latency over {len(texts)} commands x {repeat}: median '
+          f'{statistics.median(latencies):.2f} ms, p95 {percentile(latencies, 0.95):.2f} ms, '
+          f'max {max(latencies):.2f} ms')
+    heldout = parser.corpus.heldout
+    exact = sum(parser.parse(example.text).expect == example.expect for example in heldout)
+    print(f'held-out exact: {exact}/{len(heldout)} ({exact / len(heldout):.1%})')
+
+
+def bench_speech(count: int, modes: list[str]) -> None:
+    """Print the speech model build time, real-time factor, WER and intent accuracy."""
+    from esni_core.knowledge import load_knowledge_base
+    from esni_language.language_model import words_of
+    from esni_language.parser import Parser
+    from esni_language.speech_synth import synthesise
+    from esni_language.transcribe import read_wav, Transcriber
+    from nltk.metrics.distance import edit_distance
+    parser = Parser()
+    knowledge_base = load_knowledge_base()
+    texts = (SPOKEN * (count // len(SPOKEN) + 1))[:count]
+    with tempfile.TemporaryDirectory() as directory:
+        wavs = [synthesise(text, pathlib.Path(directory) / f'{n}.wav', seed=n)
+                for n, text in enumerate(texts)]
+        audio = sum(read_wav(path)[0].size / read_wav(path)[1] for path in wavs)
+        for mode in modes:
+            start = time.perf_counter()
+            transcriber = Transcriber(knowledge_base, mode, pathlib.Path(directory) / mode)
+            built = time.perf_counter() - start
+            processing = errors = words = right = 0
+            for text, path in zip(texts, wavs):
+                start = time.perf_counter()
+                heard = transcriber.transcribe_wav(path)
+                processing += time.perf_counter() - start
+                reference = words_of(text)
+                errors += edit_distance(reference, heard.split())
+                words += len(reference)
+                right += parser.parse(heard).expect == parser.parse(text).expect
+            print(f'speech {mode}: model + decoder {built:.2f} s; {len(wavs)} commands, '
+                  f'{audio:.1f} s of audio: real-time factor {processing / audio:.3f}, '
+                  f'WER {errors / words:.1%}, intent {right}/{len(wavs)}')
+
+
+def main() -> int:
+    """Run the benchmarks and print their figures."""
+    arguments = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    arguments.add_argument('--repeat', type=int, default=5, help='parses per command')
+    arguments.add_argument('--wavs', type=int, default=12, help='synthesised commands')
+    arguments.add_argument('--modes', nargs='+', default=['ngram'],
+                           choices=['ngram', 'jsgf', 'default'], help='speech models')
+    args = arguments.parse_args()
+    bench_parser(args.repeat)
+    if args.wavs > 0:
+        bench_speech(args.wavs, args.modes)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
