@@ -4,6 +4,7 @@ from dataclasses import dataclass
 from typing import Any, Optional
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 
 
@@ -41,17 +42,37 @@ def declare_parameters(node: Node, table: list[Param]) -> dict[str, Any]:
     """
     Declare every parameter of ``table`` on ``node``; return their current values.
 
-    Values from a params file or ``-p`` overrides are range-checked by rclpy on declaration;
-    string choices are checked here.
+    A floating-point parameter also takes an integer (``sensor_radius:=2``), as users
+    expect; its value is returned as a float. Bounds and string choices are checked here,
+    so the message is the same whatever the value's type.
 
     :raises ValueError: naming the parameter, the value and what is accepted.
     """
     values = {}
     for param in table:
-        value = node.declare_parameter(param.name, param.default, param.descriptor()).value
+        descriptor = param.descriptor()
+        is_float = isinstance(param.default, float)
+        descriptor.dynamic_typing = is_float
+        try:
+            value = node.declare_parameter(param.name, param.default, descriptor).value
+        except ParameterException as error:
+            raise ValueError(f'parameter {param.name}: {error}') from None
+        if is_float:
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f'parameter {param.name}: {value!r} is not a number')
+            value = float(value)
+        check_bounds(param, value)
         check_choice(param, value)
         values[param.name] = value
     return values
+
+
+def check_bounds(param: Param, value: Any) -> None:
+    """Raise ValueError if ``param`` has bounds and ``value`` lies outside them."""
+    if param.bounds is not None and not param.bounds[0] <= value <= param.bounds[1]:
+        low, high = param.bounds
+        raise ValueError(f'parameter {param.name}: {value!r} is out of range; accepted: '
+                         f'{low} to {high}')
 
 
 def check_choice(param: Param, value: Any) -> None:

@@ -3,8 +3,8 @@
 from esni_ros.parameters import check_choice, declare_parameters, Param
 import pytest
 import rclpy
-from rclpy.exceptions import InvalidParameterValueException
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 TABLE = [
     Param('sensor_radius', 3.0, 'Sensing radius [cells]', bounds=(0.5, 50.0)),
@@ -42,12 +42,27 @@ def test_defaults_and_descriptors(context):
         node.destroy_node()
 
 
-def test_out_of_range_override_is_refused(context):
-    from rclpy.parameter import Parameter
-    node = make_node(context, [Parameter('sensor_radius', value=-1.0)])
+@pytest.mark.parametrize('name, value, message', [
+    ('sensor_radius', -1.0, r'parameter sensor_radius: .*0\.5.*50\.0.*-1\.0'),
+    ('sensor_radius', -1, r'parameter sensor_radius: -1.0 is out of range'),
+    ('sensor_radius', 'far', r"parameter sensor_radius: 'far' is not a number"),
+    ('seed', 5000, r'parameter seed: .*5000'),
+    ('seed', 'x', r'parameter seed: '),
+])
+def test_bad_override_is_refused_naming_parameter_and_value(context, name, value, message):
+    node = make_node(context, [Parameter(name, value=value)])
     try:
-        with pytest.raises(InvalidParameterValueException, match='sensor_radius'):
+        with pytest.raises(ValueError, match=message):
             declare_parameters(node, TABLE)
+    finally:
+        node.destroy_node()
+
+
+def test_integer_for_a_float_parameter_is_accepted_as_float(context):
+    node = make_node(context, [Parameter('sensor_radius', value=2)])
+    try:
+        value = declare_parameters(node, TABLE)['sensor_radius']
+        assert value == 2.0 and isinstance(value, float)
     finally:
         node.destroy_node()
 

@@ -18,7 +18,7 @@ from esni_interfaces.msg import Observation as ObservationMsg
 from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
 from esni_ros.conversions import cell_to_pose, grid_to_occupancy, map_info, to_cell_msg
 from esni_ros.node_main import run_node
-from esni_ros.parameters import check_choice, Param
+from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import EVENTS, LATCHED
 from esni_sim.conversions import (ground_truth_to_response, observation_to_msg,
                                   world_object_to_msg)
@@ -26,7 +26,6 @@ from esni_sim.world import load_home_cached, OBJECT_MODES, World
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
@@ -43,16 +42,13 @@ PARAMETERS = [
           'knowledge base with `seed`', read_only=True, choices=OBJECT_MODES),
 ]
 
-# Parameters given as int where a double is declared (sensor_radius:=2) are accepted.
-_DYNAMIC_NUMBER = {'sensor_radius'}
-
 
 class SimNode(Node):
     """The simulated grid robot and its true world, behind topics and services."""
 
     def __init__(self, **kwargs: Any):
         super().__init__('sim', **kwargs)
-        values = self._declare(PARAMETERS)
+        values = declare_parameters(self, PARAMETERS)
         spawn = values['spawn']
         if spawn is not None and len(spawn) not in (0, 2):
             raise ValueError(f'parameter spawn: {list(spawn)} must be [x, y] or empty')
@@ -88,20 +84,6 @@ class SimNode(Node):
         self.get_logger().info(f'started: {self._summary()}')
 
     # --- parameters -----------------------------------------------------------------------
-
-    def _declare(self, table: list[Param]) -> dict[str, Any]:
-        values = {}
-        for param in table:
-            descriptor = param.descriptor()
-            descriptor.dynamic_typing = param.name in _DYNAMIC_NUMBER
-            try:
-                value = self.declare_parameter(param.name, param.default, descriptor).value
-            except ParameterException as error:
-                # rclpy's message names the value and the expected type or range.
-                raise ValueError(f'parameter {param.name}: {error}') from None
-            check_choice(param, value)
-            values[param.name] = value
-        return values
 
     # --- publishing -----------------------------------------------------------------------
 
