@@ -1,27 +1,84 @@
-"""``esni demo``: the main demonstration."""
+"""
+``esni demo``: the main job, end to end, through the running graph.
+
+Starts every node, explores the unseen home with the best strategy, lets segmentation
+finish, runs the paper's five example commands through /esni/command, prints what happened
+to each and a short report, writes pictures under out/demo/, and shuts the graph down.
+"""
 
 import argparse
+import pathlib
+import sys
+import threading
 
-from esni_core.home_io import describe_home, load_home
+from esni_bringup.demo_session import run_session, Stopwatch
+from esni_bringup.graph import load_graph
+from esni_bringup.supervisor import Supervisor
+from esni_core.home_io import load_home
 from esni_core.homes import DEFAULT_HOME
 from esni_core.knowledge import load_knowledge_base
 
-HELP = 'run the main demo (for now: load a home and print it with its sections and objects)'
+HELP = ("run the main demo: explore, segment, then the paper's five commands "
+        '(pictures in out/demo/)')
+
+PAPER_COMMANDS = [
+    'I want a banana. I am at bedroom',
+    'Can you come to my bedroom to serve me?',
+    "Hey, where is my computer? I can't find it.",
+    'Hey, I want to take a shower. Can you swap my cloth and toothbrush?',
+    'There are guests in the balcony, can you carry some fruits to serve our guests?',
+]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the demo's options."""
     parser.add_argument('--home', default=DEFAULT_HOME,
                         help=f'built-in home name or home file (default: {DEFAULT_HOME})')
+    parser.add_argument('--strategy', default='nearest_unvisited',
+                        help='exploration strategy (default: nearest_unvisited)')
+    parser.add_argument('--max-steps', type=int, default=0, metavar='N',
+                        help='exploration budget (default: 20 x the walkable cells)')
+    parser.add_argument('--out', default='out/demo', help='picture folder (default: out/demo)')
+    parser.add_argument('--command', action='append', dest='commands', metavar='TEXT',
+                        help="a command to run instead of the paper's five (repeatable)")
+    parser.add_argument('--task-timeout', type=float, default=300.0, metavar='S',
+                        help='seconds allowed per command (default: 300)')
 
 
 def run(args: argparse.Namespace) -> int:
-    """Load the home and print it; return 0, or 1 if it cannot be loaded."""
+    """Run the demo; return 0 only if every stage and every command succeeded."""
     knowledge_base = load_knowledge_base()
     try:
         home = load_home(args.home, knowledge_base)
+        graph = load_graph()
     except ValueError as error:
-        print(f'esni demo: {error}')
+        print(f'esni demo: {error}', file=sys.stderr)
         return 1
-    print(describe_home(home, knowledge_base))
-    return 0
+    out = pathlib.Path(args.out)
+    (out / 'logs').mkdir(parents=True, exist_ok=True)
+    logs = {spec.name: open(out / 'logs' / f'{spec.name}.log', 'w') for spec in graph.nodes}
+    logs_lock = threading.Lock()
+
+    def sink(name: str, line: str) -> None:
+        with logs_lock:
+            logs[name].write(line + '\n')
+            logs[name].flush()
+
+    clock = Stopwatch()
+    print(f'ESNI demo on home {home.name!r} ({home.width} x {home.height} cells); '
+          f'node logs in {out / "logs"}')
+    supervisor = Supervisor(graph, sink, home=args.home)
+    try:
+        supervisor.start()
+        supervisor.wait_ready(120, lambda spec, s: print(f'  ready: {spec.name} ({s:.1f} s)'))
+    except (LookupError, RuntimeError) as error:
+        print(f'esni demo: the graph did not start: {error}', file=sys.stderr)
+        supervisor.stop()
+        return 1
+    clock.lap('start-up')
+    try:
+        return run_session(args, home, knowledge_base, out, clock, supervisor)
+    finally:
+        supervisor.stop()
+        for handle in logs.values():
+            handle.close()
