@@ -18,6 +18,7 @@ import zlib
 from matplotlib import colors, patheffects
 # The Agg canvas directly, not pyplot: no display, no global figure state, no backend switch.
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -275,44 +276,62 @@ def _draw_boundary(axes, boundary_points, cell_pt: float) -> list:
                    label='boundary point')]
 
 
-def _path_arrows(axes, points: np.ndarray, colour: str, count: int, cell_pt: float,
-                 zorder: float) -> None:
-    """Draw ``count`` arrowheads spread along a polyline, the last one at its end."""
-    if len(points) < 2:
+def _arrow_indices(count: int, arrows: int) -> list[int]:
+    """Return the end indices of ``arrows`` segments spread along ``count`` points."""
+    if count < 2:
+        return []
+    return sorted(set(np.linspace(1, count - 1, num=min(arrows, count - 1))
+                      .round().astype(int).tolist()))
+
+
+def _arrow(axes, start, end, colour, cell_pt: float, zorder: float) -> None:
+    """Draw an arrowhead on the segment from ``start`` to ``end``."""
+    if np.allclose(start, end):
         return
     head = max(6.0, 0.55 * cell_pt)
-    indices = np.unique(np.linspace(1, len(points) - 1, num=min(count, len(points) - 1))
-                        .round().astype(int))
-    for index in indices:
-        start, end = points[index - 1], points[index]
-        if np.allclose(start, end):
-            continue
-        axes.annotate('', xy=end, xytext=start, zorder=zorder,
-                      arrowprops={'arrowstyle': f'-|>,head_length={head / 10:.2f},'
-                                                f'head_width={head / 20:.2f}',
-                                  'color': colour, 'linewidth': 0, 'shrinkA': 0,
-                                  'shrinkB': 0})
+    axes.annotate('', xy=end, xytext=start, zorder=zorder,
+                  arrowprops={'arrowstyle': f'-|>,head_length={head / 10:.2f},'
+                                            f'head_width={head / 20:.2f}',
+                              'color': colour, 'linewidth': 0, 'shrinkA': 0, 'shrinkB': 0})
 
 
 def _draw_trajectory(axes, trajectory, cell_pt: float) -> list:
-    """Draw the trajectory: a line with arrows, a start dot and an end square."""
+    """
+    Draw the trajectory: a line shaded from light (early) to dark (late), with arrows.
+
+    The start is a green dot, the end a square; the shading keeps a long run that crosses
+    itself readable.
+    """
     if not trajectory:
         return []
     points = _centres(trajectory)
     width = max(1.6, 0.22 * cell_pt)
-    axes.plot(points[:, 0], points[:, 1], color=TRAJECTORY_COLOUR, linewidth=width,
-              alpha=0.85, solid_capstyle='round', solid_joinstyle='round', zorder=4)
-    _path_arrows(axes, points, TRAJECTORY_COLOUR, 8, cell_pt, zorder=4.1)
+    shades = _trajectory_colours(max(1, len(points) - 1))
+    if len(points) > 1:
+        segments = np.stack([points[:-1], points[1:]], axis=1)
+        axes.add_collection(LineCollection(segments, colors=shades, linewidths=width,
+                                           capstyle='round', joinstyle='round', zorder=4))
+        for index in _arrow_indices(len(points), 8):
+            _arrow(axes, points[index - 1], points[index], shades[index - 1], cell_pt, 4.1)
     marker = max(7.0, 0.75 * cell_pt)
     axes.plot(*points[0], marker='o', markersize=marker, color=START_COLOUR,
               markeredgecolor='white', markeredgewidth=1.0, zorder=4.2)
     axes.plot(*points[-1], marker='s', markersize=marker * 0.8, color=TRAJECTORY_COLOUR,
               markeredgecolor='white', markeredgewidth=1.0, zorder=4.2)
-    return [Line2D([], [], color=TRAJECTORY_COLOUR, linewidth=2.5, label='trajectory'),
+    return [Line2D([], [], color=TRAJECTORY_COLOUR, linewidth=2.5,
+                   label='trajectory (light: early)'),
             Line2D([], [], linestyle='none', marker='o', markersize=7, color=START_COLOUR,
                    markeredgecolor='white', label='trajectory start'),
             Line2D([], [], linestyle='none', marker='s', markersize=6,
                    color=TRAJECTORY_COLOUR, markeredgecolor='white', label='trajectory end')]
+
+
+def _trajectory_colours(count: int) -> np.ndarray:
+    """Return ``count`` RGBA colours from a light to the full trajectory colour."""
+    light = np.array(colors.to_rgba('#d7c3f0'))
+    dark = np.array(colors.to_rgba(TRAJECTORY_COLOUR))
+    weights = np.linspace(0.0, 1.0, count)[:, None] if count > 1 else np.ones((1, 1))
+    return light + (dark - light) * weights
 
 
 def _draw_plan(axes, plan, cell_pt: float) -> list:
@@ -323,7 +342,8 @@ def _draw_plan(axes, plan, cell_pt: float) -> list:
     width = max(1.5, 0.18 * cell_pt)
     axes.plot(points[:, 0], points[:, 1], color=PLAN_COLOUR, linewidth=width,
               linestyle=(0, (2.5, 1.5)), dash_capstyle='round', zorder=5)
-    _path_arrows(axes, points, PLAN_COLOUR, 5, cell_pt, zorder=5.1)
+    for index in _arrow_indices(len(points), 5):
+        _arrow(axes, points[index - 1], points[index], PLAN_COLOUR, cell_pt, 5.1)
     axes.plot(*points[-1], marker='*', markersize=max(10.0, 1.1 * cell_pt), color=PLAN_COLOUR,
               markeredgecolor='white', markeredgewidth=0.8, zorder=5.2)
     return [Line2D([], [], color=PLAN_COLOUR, linewidth=2.0, linestyle='--',
