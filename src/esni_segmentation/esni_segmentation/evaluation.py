@@ -7,8 +7,9 @@ ground-truth section (cells marked ``.``, like the house corridor, are left out)
 - **accuracy**: the fraction of evaluated cells whose predicted section kind equals the
   ground truth. ``bedroom_2`` counts as ``bedroom``; a cell without a prediction (unknown to
   the agent, or unlabelled) counts as **wrong**.
-- **iou**, per ground-truth section kind k: ``|pred = k ∧ truth = k| / |pred = k ∨ truth = k|``
-  over the evaluated cells.
+- **iou**, per section kind k of the truth or the prediction:
+  ``|pred = k ∧ truth = k| / |pred = k ∨ truth = k|`` over the evaluated cells (a kind the
+  home does not have, when predicted, has IoU 0).
 - **sections_recognised**: the number of ground-truth kinds with IoU >= ``iou_threshold``
   (0.5 by default: most of the section is found and most of what is called k is k).
 
@@ -19,6 +20,7 @@ segments its own map and object memory.
 
 import argparse
 from dataclasses import asdict, dataclass
+import importlib
 import json
 import sys
 import time
@@ -40,7 +42,8 @@ class Score:
     iou: dict[str, float]
     sections_recognised: int
     recognised: list[str]       # the ground-truth kinds counted in sections_recognised
-    sections_truth: int         # distinct ground-truth kinds
+    sections_truth: int         # distinct ground-truth kinds (on evaluated cells)
+    truth: list[str]            # those kinds
     predicted: list[str]        # predicted section names (bedroom, bedroom_2, …)
     evaluated_cells: int
     unlabelled_cells: int       # evaluated cells without a prediction (counted wrong)
@@ -64,7 +67,8 @@ def score(segmentation: Segmentation, home: Any, knowledge_base: KnowledgeBase,
                          f'{segmentation.labels.shape[0]} but home {home.name} is '
                          f'{home.width}x{home.height}')
     mask = evaluated_mask(home, knowledge_base)
-    kinds = sorted({kind(name) for name in home.section_names},
+    truth_kinds = {kind(name) for name in home.section_names}
+    kinds = sorted(truth_kinds | {kind(name) for name in segmentation.names},
                    key=lambda k: _order(k, knowledge_base))
     truth_names = np.array(home.section_names + [''], dtype=object)
     predicted_names = np.array([kind(n) for n in segmentation.names] + [''], dtype=object)
@@ -77,10 +81,10 @@ def score(segmentation: Segmentation, home: Any, knowledge_base: KnowledgeBase,
         union = int(np.sum((predicted == section) | (truth == section)))
         if union:
             iou[section] = float(np.sum((predicted == section) & (truth == section)) / union)
-    present = [k for k in kinds if k in iou]
-    recognised = [k for k in present if iou[k] >= iou_threshold]
-    return Score(accuracy, {k: iou[k] for k in present}, len(recognised), recognised,
-                 len(present), list(segmentation.names), cells,
+    truth_present = [k for k in kinds if k in truth_kinds and np.any(truth == k)]
+    recognised = [k for k in truth_present if iou[k] >= iou_threshold]
+    return Score(accuracy, iou, len(recognised), recognised, len(truth_present),
+                 truth_present, list(segmentation.names), cells,
                  int(np.sum(segmentation.labels[mask] < 0)))
 
 
@@ -180,6 +184,7 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
                     'objects_known': len(objects)}
     else:
         occupancy, objects = known_home(home, knowledge_base)
+    importlib.import_module(f'esni_segmentation.{args.method}')   # imports are not timed
     start = time.perf_counter()
     segmentation = segment(args.method, occupancy, objects, knowledge_base,
                            **method_params(args, args.method))
@@ -204,7 +209,8 @@ def format_report(report: dict[str, Any]) -> str:
              f'({report["unlabelled_cells"]} unlabelled cells count as wrong)',
              'section       IoU']
     for section, value in report['iou'].items():
-        mark = '' if section in report['recognised'] else '   (not recognised)'
+        mark = '' if section in report['recognised'] else \
+            '   (not recognised)' if section in report['truth'] else '   (not in the home)'
         lines.append(f'  {section:<12}{value:.3f}{mark}')
     lines.append(f'sections recognised {report["sections_recognised"]} of '
                  f'{report["sections_truth"]} (IoU >= {report["iou_threshold"]:g})')
