@@ -7,8 +7,10 @@ one JSON object: ``{"query": "Bring", "args": ["banana", "bedroom"], "steps": [.
 """
 
 import argparse
+import functools
 import json
 import sys
+from typing import Optional
 
 from esni_core.knowledge import load_knowledge_base
 from esni_language.conversions import result_to_plan
@@ -29,8 +31,7 @@ def run(args: argparse.Namespace) -> int:
     """Parse ``args.text`` and print the result; return 0, or 1 for a refusal."""
     text = ' '.join(args.text) if isinstance(args.text, list) else str(args.text)
     try:
-        knowledge_base = load_knowledge_base(getattr(args, 'knowledge_base', None))
-        parser = Parser(knowledge_base)
+        parser = _parser(getattr(args, 'knowledge_base', None))
     except ValueError as error:
         if args.json:
             print(json.dumps({'query': None, 'error': str(error)}))
@@ -38,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
             print(f'esni parse: {error}', file=sys.stderr)
         return 1
     result = parser.parse(text)
-    plan = result_to_plan(result, knowledge_base)
+    plan = result_to_plan(result, parser.knowledge_base)
     if args.json:
         if result.refusal is not None:
             data = {'query': None, 'error': result.refusal.reason}
@@ -63,6 +64,12 @@ def run(args: argparse.Namespace) -> int:
     if result.user_location and not result.is_statement:
         print(f'user location: {spoken(result.user_location)}')
     return 0 if result.ok else 1
+
+
+@functools.lru_cache(maxsize=4)
+def _parser(knowledge_base_path: Optional[str]) -> Parser:
+    """Return a parser for a knowledge base file, built once per process."""
+    return Parser(load_knowledge_base(knowledge_base_path))
 
 
 def main() -> int:

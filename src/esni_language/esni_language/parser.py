@@ -491,7 +491,12 @@ class Parser:
 
 
 def _role(tagged: list[tuple[str, str]], mention: Mention) -> str:
-    """Return how a mention is attached: source, to, at or plain."""
+    """
+    Return how a mention is attached: source, to, at or plain.
+
+    ``from``/``off``/``out of`` and "<thing> is in" mark a source; ``to``/``into`` a
+    destination; other prepositions where something is or should be.
+    """
     index = mention.start - 1
     while index >= 0 and tagged[index][1] == tokens.DET:
         index -= 1
@@ -503,6 +508,13 @@ def _role(tagged: list[tuple[str, str]], mention: Mention) -> str:
     if word in _TO_WORDS:
         return 'to'
     if index >= 0 and tagged[index][1] == tokens.PREP and word != 'of':
+        # "my phone is in the bedroom": where a thing is, not where it should go
+        before = index - 2
+        while before >= 0 and tagged[before][1] == tokens.DET:
+            before -= 1
+        if index >= 2 and tagged[index - 1][1] == tokens.BE and before >= 0 \
+                and tagged[before][1] in (tokens.OBJECT, tokens.CATEGORY):
+            return 'source'
         return 'at'
     return 'plain'
 

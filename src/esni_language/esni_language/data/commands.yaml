@@ -331,6 +331,47 @@ heldout:
   - {text: "bring me the sofa", expect: "Refusal[immovable]"}
   - {text: "swap the bed and the wardrobe", expect: "Refusal[immovable]"}
   - {text: "swap the book", expect: "Refusal[swap_one]"}
+  # --- written after the parser was tuned, scored once before any change (39/40) -------
+  - {text: "would you be so kind as to bring me the newspaper", expect: "Bring[newspaper, user]"}
+  - {text: "I'd like my glasses please", expect: "Bring[glasses, user]"}
+  - {text: "can you bring a cup to the living room", expect: "Bring[cup, living_room]"}
+  - {text: "robot please fetch my toothbrush from the bathroom", expect: "Bring[toothbrush, user]"}
+  - {text: "bring the keys to the kitchen please", expect: "Bring[keys, kitchen]"}
+  - {text: "my phone is in the bedroom, bring it to me", expect: "Bring[phone, user]"}
+  - {text: "I'm in the lounge. Can you get me a banana?", expect: "Bring[banana, living_room]"}
+  - {text: "take these towels to the balcony", expect: "Bring[towel, balcony]"}
+  - {text: "bring me an orange, not an apple", expect: "Bring[orange, user]"}
+  - {text: "please carry my laptop into the office", expect: "Bring[computer, studio]"}
+  - {text: "I need something to drink", expect: "Bring[drink, user]"}
+  - {text: "get the blanket for me", expect: "Bring[blanket, user]"}
+  - {text: "brng my medcine", expect: "Bring[medicine, user]"}
+  - {text: "go into the kitchen", expect: "Navigate[kitchen]"}
+  - {text: "please move to the bedroom", expect: "Navigate[bedroom]"}
+  - {text: "come to the balcony please", expect: "Navigate[balcony]"}
+  - {text: "robot, come here please", expect: "Navigate[user]"}
+  - {text: "I'm in the studio, please come", expect: "Navigate[studio]"}
+  - {text: "go to the veranda", expect: "Navigate[balcony]"}
+  - {text: "can you go to the sitting room", expect: "Navigate[living_room]"}
+  - {text: "drive over to the wardrobe", expect: "Navigate[wardrobe]"}
+  - {text: "no, not the bathroom, the kitchen", expect: "Navigate[kitchen]"}
+  - {text: "where did my keys go", expect: "Find[keys]"}
+  - {text: "do you know where the remote is", expect: "Find[remote]"}
+  - {text: "find the book please", expect: "Find[book]"}
+  - {text: "I can't see my glasses anywhere", expect: "Find[glasses]"}
+  - {text: "where's my mobile", expect: "Find[phone]"}
+  - {text: "look for some fruit", expect: "Find[fruit]"}
+  - {text: "search the house for my phone", expect: "Find[phone]"}
+  - {text: "swap the cup with the book", expect: "Swap[cup, book]"}
+  - {text: "could you switch my towel and my clothes", expect: "Swap[towel, cloth]"}
+  - {text: "exchange the newspaper and the remote please", expect: "Swap[newspaper, remote]"}
+  - {text: "I am sitting in the living room", expect: "Statement[living_room]"}
+  - {text: "we're in the bedroom", expect: "Statement[bedroom]"}
+  - {text: "cancel it", expect: "Cancel"}
+  - {text: "stop please", expect: "Cancel"}
+  - {text: "what's your name", expect: "Refusal[outside]"}
+  - {text: "play some music", expect: "Refusal[outside]"}
+  - {text: "bring me the dog", expect: "Refusal[unknown_word]"}
+  - {text: "move the wardrobe to the studio", expect: "Refusal[immovable]"}
 
 templates:
   - "bring me the {object}"
