@@ -1,0 +1,17 @@
+# Parameters of the commander node (esni_language commander_node, node name `commander`).
+commander:
+  ros__parameters:
+    queue_size: 10                  # most commands waiting behind the running task
+    default_user_place: living_room  # where the user is until they say ("I am in the bedroom")
+    planner: ''                     # navigate goals: esni or astar; empty: the navigator's default
+    explore:
+      max_steps: 2000               # step budget of a find's exploration [steps]
+      strategy: ''                  # explore goals' strategy; empty: the explorer's default
+      memory_wait: 2.0              # wait for a seen object to reach esni/objects [s]
+    timeouts:
+      server: 5.0                   # wait for an action server or service to appear [s]
+      service: 5.0                  # pickup/drop answer, goal acceptance, cancel [s]
+      navigate: 300.0               # longest navigate goal [s]
+      explore: 600.0                # longest explore goal [s]
+    knowledge_base: ''              # knowledge base YAML; empty: the one shipped with esni_core
+    corpus: ''                      # command corpus YAML; empty: the one shipped with esni_language
