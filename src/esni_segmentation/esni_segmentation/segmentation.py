@@ -229,10 +229,15 @@ class KnownObject:
 
 
 def objects_from_home(home: Any, knowledge_base: KnowledgeBase) -> list[KnownObject]:
-    """Return every object of ``home`` as remembered objects (movable from the kb)."""
+    """
+    Return every object of ``home`` as remembered objects (movable from the kb).
+
+    Ids are the home's, or 1..n in the home's order where it has none (as ``World`` does).
+    """
     result = []
-    for obj in home.objects:
+    for index, obj in enumerate(home.objects, start=1):
         info: Optional[Any] = knowledge_base.objects.get(obj.name)
         result.append(KnownObject(obj.name, tuple(obj.cell), bool(info.movable) if info else True,
-                                  int(getattr(obj, 'id', 0)), info.category if info else ''))
+                                  int(getattr(obj, 'id', 0)) or index,
+                                  info.category if info else ''))
     return result
