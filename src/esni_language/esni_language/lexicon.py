@@ -244,14 +244,30 @@ class Lexicon:
         :param kinds: which kinds to consider (object, section, category).
         :returns: names in the spoken form (``living room``), closest first.
         """
-        kinds = set(kinds)
-        best: dict[str, tuple[float, str]] = {}
+        return list(self._closest(word, tuple(sorted(set(kinds))), count))
+
+    @functools.lru_cache(maxsize=1024)
+    def _closest(self, word: str, kinds: tuple[str, ...], count: int) -> tuple[str, ...]:
+        # Candidates in the order of a cheap lower bound of their normalised distance; the
+        # exact (slow) distance only while the bound can still beat the count-th best.
+        letters = _letters(word)
+        candidates = []
         for phrase, (kind, name) in self.phrases.items():
-            if kind not in kinds:
-                continue
-            said = ' '.join(phrase)
-            score = edit_distance(word, said) / max(len(word), len(said))
-            if name not in best or score < best[name][0]:
-                best[name] = (score, name)
-        ranked = sorted(best.values())[:count]
-        return [name.replace('_', ' ') for _, name in ranked]
+            if kind in kinds:
+                said = ' '.join(phrase)
+                other = _letters(said)
+                unshared = sum(((letters - other) + (other - letters)).values())
+                bound = max(abs(len(word) - len(said)), (unshared + 1) // 2)
+                longest = max(len(word), len(said))
+                candidates.append((bound / longest, said, name, longest))
+        candidates.sort()
+        best: dict[str, float] = {}
+        for bound, said, name, longest in candidates:
+            ranked = sorted(best.values())
+            if len(ranked) >= count and bound > ranked[count - 1]:
+                break
+            score = edit_distance(word, said) / longest
+            if score < best.get(name, 2.0):
+                best[name] = score
+        ranked_names = sorted(best, key=lambda name: (best[name], name))[:count]
+        return tuple(name.replace('_', ' ') for name in ranked_names)
