@@ -21,9 +21,10 @@ The pipeline (all pure Python, NLTK without downloaded data):
 from collections import Counter
 from dataclasses import dataclass, field
 import functools
+import pathlib
 from typing import Optional, Union
 
-from esni_core.knowledge import KnowledgeBase, load_knowledge_base
+from esni_core.knowledge import default_knowledge_base_path, KnowledgeBase, load_knowledge_base
 from esni_language import tokens
 from esni_language.corpus import Corpus, load_corpus
 from esni_language.intent import (corrected, features, IntentClassifier, negated, NONE,
@@ -203,7 +204,9 @@ class Parser:
         typos = find_typos(counts, vocabulary)
         # The corpus names things of the shipped knowledge base; with another one, those
         # names must stay unknown words ("I don't know what 'banana' is").
-        shipped = load_knowledge_base()
+        shipped = self.knowledge_base
+        if pathlib.Path(self.knowledge_base.source) != default_knowledge_base_path():
+            shipped = load_knowledge_base()
         if set(shipped.vocabulary()) != set(self.knowledge_base.vocabulary()):
             foreign = Lexicon(shipped)
             typos |= {word for word in counts
