@@ -441,27 +441,52 @@ def record(output: str, duration: Optional[float] = None,
 
 # Reading back ----------------------------------------------------------------------------
 
+def _summary(stream):
+    """Return the summary of an MCAP stream, or None if it has none (a recording cut short)."""
+    from mcap.reader import make_reader
+    try:
+        return make_reader(stream).get_summary()
+    except Exception:  # noqa: B902  the reader raises its own and struct errors on a bad end
+        return None
+    finally:
+        stream.seek(0)
+
+
+def _scan(stream):
+    """Yield ``(schema, channel, message)`` in file order, up to where a cut file ends."""
+    from mcap.reader import NonSeekingReader
+    iterator = NonSeekingReader(stream).iter_messages()
+    while True:
+        try:
+            item = next(iterator)
+        except StopIteration:
+            return
+        except Exception:  # noqa: B902  a truncated last record ends the file
+            return
+        yield item
+
+
 def topic_counts(path: str) -> dict[str, tuple[str, int]]:
     """
     Return ``topic -> (type, message count)`` of an MCAP file, from its summary.
 
-    Files without a summary (a recording cut short) are scanned.
+    Files without a readable summary (a recording cut short) are scanned up to their end.
 
     :raises OSError: if the file cannot be read; ``mcap`` errors if it is no MCAP file.
     """
-    from mcap.reader import make_reader
     with open(path, 'rb') as stream:
-        reader = make_reader(stream)
-        summary_record = reader.get_summary()
+        summary_record = _summary(stream)
         if summary_record is not None and summary_record.statistics is not None:
             counts = summary_record.statistics.channel_message_counts
             return {channel.topic: (summary_record.schemas[channel.schema_id].name
                                     if channel.schema_id in summary_record.schemas else '',
                                     counts.get(channel_id, 0))
                     for channel_id, channel in summary_record.channels.items()}
-    result: dict[str, tuple[str, int]] = {}
-    with open(path, 'rb') as stream:
-        for schema, channel, _ in make_reader(stream).iter_messages(log_time_order=False):
+        from mcap.reader import read_magic, ReadDataStream
+        read_magic(ReadDataStream(stream))  # no MCAP at all: raise
+        stream.seek(0)
+        result: dict[str, tuple[str, int]] = {}
+        for schema, channel, _ in _scan(stream):
             name, count = result.get(channel.topic, (schema.name if schema else '', 0))
             result[channel.topic] = (name, count + 1)
     return result
@@ -472,14 +497,21 @@ def iter_recording(path: str, topics: Optional[Iterable[str]] = None):
     Yield ``(topic, type name, log time [ns], message)`` from an MCAP file in log-time order.
 
     Messages are deserialized with the installed ROS types (``rclpy.serialization``);
-    messages of a type that cannot be imported are yielded as their raw CDR bytes.
+    messages of a type that cannot be imported are yielded as their raw CDR bytes. A file cut
+    short (no summary) is read in file order up to its end.
     """
     from mcap.reader import make_reader
     from rclpy.serialization import deserialize_message
     classes: dict[str, object] = {}
+    wanted = None if topics is None else set(topics)
     with open(path, 'rb') as stream:
-        reader = make_reader(stream)
-        for schema, channel, message in reader.iter_messages(topics=topics):
+        if _summary(stream) is not None:
+            items = make_reader(stream).iter_messages(topics=topics)
+        else:
+            items = _scan(stream)
+        for schema, channel, message in items:
+            if wanted is not None and channel.topic not in wanted:
+                continue
             name = schema.name if schema is not None else ''
             if name not in classes:
                 try:

@@ -159,5 +159,13 @@ def test_watcher_lines_use_state_names():
     watcher.state.ingest('/esni/sections', sections)
     watcher.on_snapshot('/esni/sections', sections)  # the geometry arrives: the cell
     assert lines[3].endswith('pose    (3, 4) kitchen')
-    watcher.on_snapshot('/esni/pose', pose)  # same cell: no line
+    watcher.on_snapshot('/esni/pose', pose)  # same cell and section: no line
     assert len(lines) == 4
+    watcher = Watcher(lines.append, SceneState())
+    watcher.state.ingest('/map', grid_to_occupancy(occupancy, RESOLUTION))
+    watcher.state.ingest('/esni/pose', pose)
+    watcher.on_snapshot('/esni/pose', pose)
+    assert lines[4].endswith('pose    (3, 4)')  # no section map yet
+    watcher.state.ingest('/esni/sections', sections)
+    watcher.on_snapshot('/esni/sections', sections)
+    assert lines[5].endswith('pose    (3, 4) kitchen')

@@ -82,10 +82,11 @@ class Watcher:
 
     def on_snapshot(self, topic: str, msg) -> None:
         """
-        Print a pose change (``state`` has already taken the message in).
+        Print a change of the robot's cell or of its section (``state`` has the message).
 
         Until a map or section map gives the grid geometry, poses are printed in metres; the
-        cell is printed as soon as the geometry arrives.
+        cell is printed as soon as the geometry arrives, and again with its section name once
+        the section map names it (or renames it).
         """
         from esni_bringup.topic_snapshot import POSE
         cell = self.state.robot_cell()
@@ -96,10 +97,10 @@ class Watcher:
                     self._last_point = point
                     self._line('pose', f'({point[0]:.2f}, {point[1]:.2f}) m')
             return
-        if cell == self._last_cell:
-            return
-        self._last_cell = cell
         section = self.state.section_at(cell)
+        if (cell, section) == self._last_cell:
+            return
+        self._last_cell = (cell, section)
         self._line('pose', f'{cell}' + (f' {section}' if section else ''))
 
 
