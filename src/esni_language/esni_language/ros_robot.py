@@ -13,7 +13,8 @@ The executor's :class:`esni_language.execution.Robot` over the ESNI nodes' ROS i
 Every call blocks the calling thread (the commander's worker, never an executor thread)
 and waits for its answer on the node's executor threads, with a timeout: a server that is
 not there, does not accept a goal, or does not answer in time ends the call with a message
-saying which and how long it waited. Moves are counted from the action results; when a
+saying which and how long it waited; so does a server that leaves the graph while its
+goal runs (its process died). Moves are counted from the action results; when a
 goal gives none (a timeout), from the pose changes seen meanwhile.
 """
 
@@ -293,8 +294,16 @@ class RosRobot(Robot):
         result_future.add_done_callback(lambda _: done.set())
         deadline = time.monotonic() + timeout
         cancel_deadline = None
+        gone_since = None  # when the server left the graph (its process died)
         while not done.wait(_POLL):
             now = time.monotonic()
+            if client.server_is_ready():
+                gone_since = None
+            elif gone_since is None:
+                gone_since = now
+            elif now - gone_since > settings.server_timeout:
+                return None, unknown, f'{what} stopped answering (gone for ' \
+                    f'{settings.server_timeout:g} s)'
             if cancel.is_set() and cancel_deadline is None:
                 handle.cancel_goal_async()
                 cancel_deadline = now + settings.service_timeout
