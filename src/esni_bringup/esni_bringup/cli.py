@@ -14,8 +14,13 @@ COMMANDS = ['demo', 'up', 'say', 'parse', 'evaluate', 'experiment', 'render', 'r
             'watch']
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Return the argument parser with every command's sub-parser."""
+def build_parser(selected: Optional[str] = None) -> argparse.ArgumentParser:
+    """
+    Return the argument parser with every command's sub-parser.
+
+    Only the ``selected`` command's options are added: some pull in heavy libraries (NLTK,
+    matplotlib), and ``esni --help`` or ``esni up`` should not wait for them.
+    """
     parser = argparse.ArgumentParser(
         prog='esni', description='ESNI: a household robot that explores, segments, navigates '
         'and follows instructions (ROS 2 Jazzy).')
@@ -25,6 +30,8 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         module = importlib.import_module(f'esni_bringup.commands.{name}')
         sub = subparsers.add_parser(name, help=module.HELP, description=module.HELP)
+        if name != selected:
+            continue
         try:
             module.add_arguments(sub)
         except ImportError as error:  # a node package is not built (yet)
@@ -44,7 +51,8 @@ def _unavailable(name: str, error: ImportError):
 
 def main(argv: Optional[list[str]] = None) -> int:
     """Run the command named on the command line; return its exit code."""
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
+    parser = build_parser(next((word for word in argv if not word.startswith('-')), None))
     args = parser.parse_args(argv)
     if not getattr(args, 'run', None):
         parser.print_help()

@@ -18,6 +18,14 @@ from esni_core.home import Home
 from esni_core.knowledge import KnowledgeBase
 import numpy as np
 
+PAPER_COMMANDS = [
+    'I want a banana. I am at bedroom',
+    'Can you come to my bedroom to serve me?',
+    "Hey, where is my computer? I can't find it.",
+    'Hey, I want to take a shower. Can you swap my cloth and toothbrush?',
+    'There are guests in the balcony, can you carry some fruits to serve our guests?',
+]
+
 
 class Stopwatch:
     """Wall time per demo stage, for the closing report."""
@@ -133,8 +141,10 @@ def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotCli
     quality = score(segmentation, home, knowledge_base)
     print(f'  {sections.method}: {len(sections.names)} sections ({", ".join(sections.names)}), '
           f'accuracy {100 * quality.accuracy:.1f} % against the ground truth')
-    scene = dict(occupancy=robot.occupancy(), labels=labels, section_names=list(sections.names),
-                 boundary_points=robot.boundary_points(), objects=robot.remembered_objects())
+    scene = {'occupancy': robot.occupancy(), 'labels': labels,
+             'section_names': list(sections.names),
+             'boundary_points': robot.boundary_points(),
+             'objects': robot.remembered_objects()}
     render_scene(out / 'map.png', **scene, robot=robot.take_trajectory()[-1:] or None,
                  title=f'{home.name}: explored map, {sections.method} sections')
     clock.lap('segmentation')

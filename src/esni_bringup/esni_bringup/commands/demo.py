@@ -21,14 +21,6 @@ from esni_core.knowledge import load_knowledge_base
 HELP = ("run the main demo: explore, segment, then the paper's five commands "
         '(pictures in out/demo/)')
 
-PAPER_COMMANDS = [
-    'I want a banana. I am at bedroom',
-    'Can you come to my bedroom to serve me?',
-    "Hey, where is my computer? I can't find it.",
-    'Hey, I want to take a shower. Can you swap my cloth and toothbrush?',
-    'There are guests in the balcony, can you carry some fruits to serve our guests?',
-]
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the demo's options."""
