@@ -248,10 +248,13 @@ class RosRobot(Robot):
                 return False
         return True
 
-    def _wait_for_server(self, ready, timeout: float) -> bool:
+    def _wait_for_server(self, ready, timeout: float,
+                         cancel: Optional[threading.Event] = None) -> bool:
         deadline = time.monotonic() + timeout
         while not ready():
             if self.closing or time.monotonic() > deadline:
+                return False
+            if cancel is not None and cancel.is_set():
                 return False
             time.sleep(_POLL)
         return True
@@ -276,7 +279,9 @@ class RosRobot(Robot):
         """
         settings = self.settings
         unknown = GoalStatus.STATUS_UNKNOWN
-        if not self._wait_for_server(client.server_is_ready, settings.server_timeout):
+        if not self._wait_for_server(client.server_is_ready, settings.server_timeout, cancel):
+            if cancel.is_set():
+                return None, GoalStatus.STATUS_CANCELED, 'canceled'
             return None, unknown, f'{what} is not available (waited ' \
                 f'{settings.server_timeout:g} s)'
         sent = client.send_goal_async(goal)

@@ -146,9 +146,8 @@ def test_parse_command_is_served(graph):
     wait_for(future.done, TIMEOUT, lambda: time.sleep(0.05), 'the parse answer')
     response = future.result()
     assert response.success
-    assert [step.text for step in response.plan.steps][:3] == ['find(banana)',
-                                                                'navigate(banana)',
-                                                                'pickup(banana)']
+    texts = [step.text for step in response.plan.steps]
+    assert texts[:3] == ['find(banana)', 'navigate(banana)', 'pickup(banana)']
     # parsing alone executes nothing and remembers nothing
     assert commander.task_executor.user_place == 'studio'
 
@@ -174,3 +173,71 @@ def test_a_bad_default_user_place_stops_the_node():
                           parameter_overrides=[Parameter('default_user_place', value='attic')])
     finally:
         rclpy.shutdown(context=context)
+
+
+def send_goal(client, command):
+    sent = client.execute.send_goal_async(ExecuteTask.Goal(command=command))
+    wait_for(sent.done, TIMEOUT, lambda: time.sleep(0.02), 'goal acceptance')
+    return sent.result()
+
+
+def result_of(handle):
+    future = handle.get_result_async()
+    wait_for(future.done, TIMEOUT, lambda: time.sleep(0.02), 'the result')
+    return future.result()
+
+
+def test_canceling_goals_running_and_waiting(graph):
+    commander, client = graph
+    # no navigator: the running goal waits timeouts.server for it, long enough to cancel
+    commander.set_parameters([Parameter('timeouts.server', value=3.0)])
+    try:
+        running = send_goal(client, 'go to the kitchen')
+        waiting = send_goal(client, 'go to the bathroom')
+        wait_for(lambda: commander.commander.waiting == 1, TIMEOUT, lambda: time.sleep(0.02),
+                 'the second goal waiting')
+        cancel = waiting.cancel_goal_async()
+        wait_for(cancel.done, TIMEOUT, lambda: time.sleep(0.02), 'the cancel answer')
+        assert len(cancel.result().goals_canceling) == 1
+        response = result_of(waiting)
+        assert response.status == GoalStatus.STATUS_CANCELED
+        assert response.result.error_code == ExecuteTask.Result.CANCELED
+        assert response.result.message == 'Canceled before it started.'
+        start = time.monotonic()
+        running.cancel_goal_async()
+        response = result_of(running)
+        assert time.monotonic() - start < 2.0  # not the 3 s server wait
+        assert response.status == GoalStatus.STATUS_CANCELED
+        assert response.result.error_code == ExecuteTask.Result.CANCELED
+        assert response.result.message == 'I stopped where I am.'
+    finally:
+        commander.set_parameters([Parameter('timeouts.server', value=0.5)])
+
+
+def test_a_full_queue_refuses_over_the_action(graph):
+    commander, client = graph
+    commander.set_parameters([Parameter('timeouts.server', value=2.0)])
+    try:
+        handles = [send_goal(client, text) for text in
+                   ('go to the kitchen', 'go to the bathroom', 'go to the studio',
+                    'go to the balcony')]
+        refused = result_of(handles[3])
+        assert refused.status == GoalStatus.STATUS_ABORTED
+        assert refused.result.error_code == ExecuteTask.Result.QUEUE_FULL
+        assert 'queue is full (2 commands' in refused.result.message
+        for handle in handles[:3]:
+            handle.cancel_goal_async()
+        for handle in handles[:3]:
+            assert result_of(handle).status == GoalStatus.STATUS_CANCELED
+    finally:
+        commander.set_parameters([Parameter('timeouts.server', value=0.5)])
+
+
+def test_live_parameters_are_checked(graph):
+    commander, client = graph
+    results = commander.set_parameters([Parameter('default_user_place', value='garage')])
+    assert not results[0].successful and 'garage' in results[0].reason
+    results = commander.set_parameters([Parameter('planner', value='dijkstra')])
+    assert not results[0].successful
+    assert commander.set_parameters([Parameter('planner', value='astar')])[0].successful
+    assert commander.robot.settings.planner == 'astar'
