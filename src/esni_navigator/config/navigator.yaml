@@ -3,7 +3,6 @@ navigator:
   ros__parameters:
     planner: esni            # goals without a planner: esni (the paper's) or astar
     section_goal: inside     # section targets: inside (deepest cell) or nearest (to the robot)
-    max_section_paths: 8     # esni: fewest-hops section paths tried when several tie
     move_timeout: 5.0        # longest wait for esni/sim/move to appear or answer [s]
     max_replans: 10          # replans after refused moves before a goal ends BLOCKED
     feedback_rate: 10.0      # highest rate of action feedback [Hz]

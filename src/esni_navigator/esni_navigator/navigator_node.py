@@ -34,7 +34,7 @@ from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_interfaces.srv import Move
 from esni_navigator.conversions import graph_from_msg, objects_from_msg, path_to_msg
 from esni_navigator.errors import ErrorCode, PlanningError
-from esni_navigator.planners import DEFAULT_PLANNER, MAX_SECTION_PATHS, plan_on, PLANNERS
+from esni_navigator.planners import DEFAULT_PLANNER, plan_on, PLANNERS
 from esni_navigator.sections import SectionLayout, sections_along
 from esni_navigator.targets import resolve, SECTION_GOALS
 from esni_ros.conversions import (from_cell_msg, map_origin, occupancy_to_grid, pose_to_cell,
@@ -58,8 +58,6 @@ PARAMETERS = [
     Param('section_goal', 'inside', 'goal cell of a section target: inside = the cell '
           'farthest from its border, nearest = its cell nearest to the robot',
           choices=SECTION_GOALS),
-    Param('max_section_paths', MAX_SECTION_PATHS, 'esni: fewest-hops section paths tried '
-          'when several tie; the shortest route wins', bounds=(1, 64)),
     Param('move_timeout', 5.0, 'longest wait for the esni/sim/move service to appear or '
           'answer [s]', bounds=(0.1, 300.0)),
     Param('max_replans', 10, 'replans after refused moves before a goal ends BLOCKED',
@@ -367,8 +365,7 @@ class NavigatorNode(Node):
                          cell=from_cell_msg(goal.target_cell),
                          section_goal=self._values['section_goal'])
         try:
-            result = plan_on(planner, snapshot.walkable, snapshot.layout, robot, target.cell,
-                             max_section_paths=int(self._values['max_section_paths']))
+            result = plan_on(planner, snapshot.walkable, snapshot.layout, robot, target.cell)
         except PlanningError as error:
             if error.code == ErrorCode.UNREACHABLE:
                 raise PlanningError(error.code, f'{target.description}: {error.message}')

@@ -11,22 +11,25 @@ walkable (the robot stands on it; the node marks its own cell free).
 
 1. The start and goal sections (``SectionLayout.section_of``), then the section path by BFS
    on the unweighted section graph: fewest hops, as in the paper. When several section
-   paths have the fewest hops, up to ``max_section_paths`` of them (lexicographic order,
-   ``sections.shortest_section_paths``) are planned and the shortest route wins (ties: the
-   first): the BFS decides how many sections to pass, the route decides between equals.
+   paths have the fewest hops, the route decides between them: the DP of step 2 runs over
+   all of them at once (``sections.section_layers``: layer k holds every section k hops
+   from the start on some fewest-hops path), so the BFS decides how many sections to pass
+   and the route length which ones.
 2. Waypoints: for each consecutive pair of sections a boundary crossing ``(p, q)``: ``p``
    a boundary point of one section, ``q`` its 4-neighbour in the next (the paper's boundary
    points, from the graph edge's ``boundary``). The crossings are chosen together so that
    the *whole* route is shortest, by a layered shortest path (a DP): layer i is section i
    of the section path, its entries are the start or the cells ``q`` of the previous
    crossing with the cost of the best route to them, its exits the cells ``p`` towards
-   the next section (or the goal). A leg entry -> exit costs what step 3 will make of it:
+   the next section (or the goal); every section of a layer of ``section_layers`` is done
+   once. A leg entry -> exit costs what step 3 will make of it:
    the Manhattan distance when one of the two Manhattan paths is free, else the BFS
    distance inside the section. The minimum over all entries is exact and cheap: one BFS
    per section seeded with the entry costs (``search.offset_bfs``) plus a vectorised test
    of every (entry, exit) pair's Manhattan paths with prefix sums.
-   ``choice='first'`` takes the first reachable crossing of each edge and the first
-   section path instead: the naive reading of the paper, kept for comparison.
+   ``choice='first'`` takes the first reachable crossing of each edge on the first section
+   path (``sections.section_path``) instead: the naive reading of the paper, kept for
+   comparison.
 3. Legs between consecutive waypoints: the paper's Manhattan path (x first, else y first)
    when all its cells are walkable; a leg that a wall or furniture blocks is the BFS path
    on the grid restricted to the section it crosses (the one the DP found). The crossing
@@ -48,15 +51,14 @@ from typing import Optional
 
 from esni_core.grid import astar, Cell, in_bounds
 from esni_navigator.errors import ErrorCode, PlanningError
-from esni_navigator.search import offset_bfs, walk_back
-from esni_navigator.sections import SectionLayout, sections_along, shortest_section_paths
+from esni_navigator.search import Region, region_bfs, walk_back
+from esni_navigator.sections import section_layers, section_path, SectionLayout, sections_along
 import networkx as nx
 import numpy as np
 
 PLANNERS = ('esni', 'astar')
 DEFAULT_PLANNER = 'esni'
 CHOICES = ('shortest', 'first')
-MAX_SECTION_PATHS = 8
 
 
 @dataclass
@@ -85,7 +87,7 @@ class Plan:
 
 def plan(planner: str, walkable: np.ndarray, labels: Optional[np.ndarray],
          names: Optional[list[str]], graph: Optional[nx.Graph], start: Cell, goal: Cell,
-         choice: str = 'shortest', max_section_paths: int = MAX_SECTION_PATHS) -> Plan:
+         choice: str = 'shortest') -> Plan:
     """
     Plan a route from ``start`` to ``goal`` with ``planner`` (one of ``PLANNERS``).
 
@@ -97,18 +99,16 @@ def plan(planner: str, walkable: np.ndarray, labels: Optional[np.ndarray],
     :param names: section names for the labels.
     :param graph: section connectivity graph; may be None for ``astar``.
     :param choice: ``esni`` only: ``shortest`` (default) or ``first`` boundary crossings.
-    :param max_section_paths: ``esni`` only: how many fewest-hops section paths to try.
     :raises PlanningError: UNKNOWN_PLANNER, NO_MAP, INVALID_GOAL or UNREACHABLE.
     """
     layout = None
     if labels is not None and names is not None:
         layout = SectionLayout(walkable, labels, names, graph)
-    return plan_on(planner, walkable, layout, start, goal, choice, max_section_paths)
+    return plan_on(planner, walkable, layout, start, goal, choice)
 
 
 def plan_on(planner: str, walkable: np.ndarray, layout: Optional[SectionLayout], start: Cell,
-            goal: Cell, choice: str = 'shortest',
-            max_section_paths: int = MAX_SECTION_PATHS) -> Plan:
+            goal: Cell, choice: str = 'shortest') -> Plan:
     """
     Plan like ``plan`` with a prepared ``SectionLayout`` (None: no section map).
 
@@ -125,7 +125,7 @@ def plan_on(planner: str, walkable: np.ndarray, layout: Optional[SectionLayout],
     if layout is None or layout.graph is None:
         raise PlanningError(ErrorCode.NO_MAP, 'the esni planner needs a section map and a '
                             'section graph; none yet (the astar planner needs only /map)')
-    return _esni_plan(walkable, layout, start, goal, choice, max_section_paths)
+    return _esni_plan(walkable, layout, start, goal, choice)
 
 
 def check_cells(walkable: np.ndarray, start: Cell, goal: Cell) -> None:
@@ -157,7 +157,7 @@ def _astar_plan(walkable: np.ndarray, layout: Optional[SectionLayout], start: Ce
 
 
 def _esni_plan(walkable: np.ndarray, layout: SectionLayout, start: Cell, goal: Cell,
-               choice: str, max_section_paths: int) -> Plan:
+               choice: str) -> Plan:
     notes: list[str] = []
     start_section, goal_section = layout.section_of(start), layout.section_of(goal)
     if not start_section or not goal_section:
@@ -165,118 +165,123 @@ def _esni_plan(walkable: np.ndarray, layout: SectionLayout, start: Cell, goal: C
         cell = start if not start_section else goal
         notes.append(f'{which} cell {cell} has no section: A* on the known map')
         return _astar_plan(walkable, layout, start, goal, notes, 'esni')
-    limit = 1 if choice == 'first' else max_section_paths
     try:
-        candidates = shortest_section_paths(layout.graph, start_section, goal_section, limit)
+        if choice == 'first':
+            path = section_path(layout.graph, start_section, goal_section)
+            layers = [[name] for name in path] if path else []
+        else:
+            layers = section_layers(layout.graph, start_section, goal_section)
     except PlanningError as error:
-        candidates = []
+        layers = []
         notes.append(error.message)
-    if not candidates:
+    if not layers:
         notes.append(f'no section path {start_section} -> {goal_section}: A* on the known map')
         return _astar_plan(walkable, layout, start, goal, notes, 'esni')
-    best = None
-    failures: list[str] = []
-    for sections in candidates:
-        attempt: list[str] = []
-        route = _route(walkable, layout, sections, start, goal, choice, attempt)
-        if route is None:
-            failures += attempt
-        elif best is None or route[2] < best[1][2]:
-            best = (sections, route, attempt)
-    if best is None:
-        return _astar_plan(walkable, layout, start, goal, notes + failures, 'esni')
-    sections, (path, waypoints, route_length), attempt = best
+    route = _route(walkable, layout, layers, start, goal, choice, notes)
+    if route is None:
+        return _astar_plan(walkable, layout, start, goal, notes, 'esni')
+    path, sections, waypoints, route_length = route
     return Plan(path=path, section_path=sections, waypoints=waypoints, length=len(path) - 1,
-                planner='esni', notes=notes + attempt, route_length=route_length)
+                planner='esni', notes=notes, route_length=route_length)
 
 
-def _route(walkable: np.ndarray, layout: SectionLayout, sections: list[str], start: Cell,
+def _route(walkable: np.ndarray, layout: SectionLayout, layers: list[list[str]], start: Cell,
            goal: Cell, choice: str, notes: list[str]):
     """
-    Return ``(path, waypoints, route_length)`` through ``sections`` or None (see notes).
+    Return ``(path, section_path, waypoints, route_length)``, or None (reason in notes).
 
-    A layered shortest path. Layer i is ``sections[i]``: its entries are the start (layer
-    0) or the cells ``q`` just across the previous boundary, each with the cost of the best
-    route to it; its exits are the boundary points ``p`` towards the next section (or the
-    goal). The cost of a leg entry -> exit is the Manhattan distance when a Manhattan path
-    is free, else the BFS distance inside the section; both minima over all entries are
-    exact: the BFS term is one multi-source search seeded with the entry costs, the
+    The layered shortest path over the sections of ``layers`` (layer k: the sections k hops
+    from the start on a fewest-hops section path; layer 0 holds the start section, the last
+    one the goal section). A section's entries are the start, or the cells ``q`` across
+    a boundary from a section of the previous layer, each with the cost of the best route
+    to it; its exits are its boundary points ``p`` towards sections of the next layer (or
+    the goal). The cost of a leg entry -> exit is the Manhattan distance when a Manhattan
+    path is free, else the BFS distance inside the section; both minima over all entries
+    are exact: the BFS term is one multi-source search seeded with the entry costs, the
     Manhattan term a vectorised test of every (entry, exit) pair with prefix sums.
+    Sections are taken in name order and only a strictly cheaper route replaces a found
+    one, so ties go to the first (deterministic).
     """
-    width = walkable.shape[1]
-    layers = []       # per section: (exit -> (cost, kind, entry), dist field, source costs)
-    parents = []      # per boundary: entry q -> exit p of the previous section
-    entries = {start: 0}
-    for i, name in enumerate(sections):
-        last = i + 1 == len(sections)
-        candidates = [] if last else layout.crossings(name, sections[i + 1])
-        exits = [goal] if last else list(dict.fromkeys(p for p, _ in candidates))
-        if not exits:
-            notes.append(f'no walkable boundary points {name} -> {sections[i + 1]}: A* on the '
-                         'known map')
-            return None
-        layer = _leg_costs(walkable, layout, layout.mask(name), entries, exits)
-        if not layer[0]:
-            what = 'goal not' if last else f'no boundary point to {sections[i + 1]}'
-            notes.append(f'{what} reached inside {name} (split section): searched the whole '
-                         'known map')
-            layer = _leg_costs(walkable, layout, walkable, entries, exits)
-            if not layer[0]:
-                notes.append(f'{what} reached from {name}: A* on the known map')
-                return None
-        layers.append(layer)
-        if last:
-            break
-        reached = [(p, q) for p, q in candidates if p in layer[0]]
-        if choice == 'first':
-            reached = reached[:1]
-        entries, parent = {}, {}
-        for p, q in reached:
-            cost = layer[0][p][0] + 1
-            if q not in entries or cost < entries[q]:
-                entries[q], parent[q] = cost, p
-        parents.append(parent)
-    route_length = layers[-1][0][goal][0]
+    entries: dict[str, dict[Cell, int]] = {layers[0][0]: {start: 0}}
+    parents: dict[tuple[str, Cell], tuple[str, Cell]] = {}  # (section, q) -> (section, p)
+    fields: dict[str, tuple] = {}  # section -> (exit -> (cost, kind, entry), field)
+    for k, layer in enumerate(layers):
+        following = layers[k + 1] if k + 1 < len(layers) else []
+        for name in layer:
+            if not entries.get(name):
+                continue
+            crossings = {t: layout.crossings(name, t) for t in following
+                         if layout.graph.has_edge(name, t)}
+            if following:
+                exits = list(dict.fromkeys(p for found in crossings.values() for p, _ in found))
+                what = f'no boundary point to {" or ".join(crossings)}'
+            else:
+                exits, what = [goal], 'goal not'
+            if not exits:
+                notes.append(f'no walkable boundary points from {name} to '
+                             f'{" or ".join(crossings) or "the next sections"}')
+                continue
+            layer_costs = _leg_costs(walkable, layout, name, entries[name], exits)
+            if not layer_costs[0]:
+                notes.append(f'{what} reached inside {name} (split section): searched the whole '
+                             'known map')
+                layer_costs = _leg_costs(walkable, layout, None, entries[name], exits)
+                if not layer_costs[0]:
+                    notes.append(f'{what} reached from {name}')
+                    continue
+            fields[name] = layer_costs
+            costs = layer_costs[0]
+            for t, found in crossings.items():
+                reached = [(p, q) for p, q in found if p in costs]
+                if choice == 'first':
+                    reached = reached[:1]
+                targets = entries.setdefault(t, {})
+                for p, q in reached:
+                    cost = costs[p][0] + 1
+                    if q not in targets or cost < targets[q]:
+                        targets[q] = cost
+                        parents[t, q] = (name, p)
+    goal_section = layers[-1][0]
+    if goal_section not in fields or goal not in fields[goal_section][0]:
+        notes.append(f'the sections give no route to {goal}: A* on the known map')
+        return None
+    route_length = fields[goal_section][0][goal][0]
     legs: list[list[Cell]] = []
     waypoints: list[Cell] = []
-    target = goal
-    for i in range(len(sections) - 1, -1, -1):
-        costs, dist, source_costs = layers[i]
+    sections = [goal_section]
+    section, target = goal_section, goal
+    while True:
+        costs, field = fields[section]
         _, kind, entry = costs[target]
-        if kind == 'manhattan':
-            leg = manhattan_leg(walkable, entry, target)
-        else:
-            leg = [(index % width, index // width)
-                   for index in walk_back(dist, width, source_costs, target[1] * width
-                                          + target[0])]
+        leg = manhattan_leg(walkable, entry, target) if kind == 'manhattan' else \
+            field.path_to(target)
         legs.append(leg)
-        if i == 0:
-            break
-        entry = leg[0]
-        exit_cell = parents[i - 1][entry]
-        waypoints[:0] = [exit_cell, entry]
-        target = exit_cell
+        if (section, leg[0]) not in parents:
+            break  # leg[0] is the start
+        section, target = parents[section, leg[0]]
+        waypoints[:0] = [target, leg[0]]
+        sections.insert(0, section)
     legs.reverse()
     path = [start]
     for i, leg in enumerate(legs):
         if i:
             path.append(leg[0])  # the step p -> q across the boundary
         path.extend(leg[1:])
-    return _cut_loops(path), waypoints, route_length
+    return _cut_loops(path), sections, waypoints, route_length
 
 
-def _leg_costs(walkable: np.ndarray, layout: SectionLayout, mask: np.ndarray,
+def _leg_costs(walkable: np.ndarray, layout: SectionLayout, section: Optional[str],
                entries: dict[Cell, int], exits: list[Cell]):
     """
-    Return ``(exit -> (cost, kind, entry), dist, source_costs)`` for reachable exits.
+    Return ``(exit -> (cost, kind, entry), field)`` for the reachable exits.
 
     ``kind`` is ``manhattan`` (the leg is the free Manhattan path from ``entry``) or
-    ``bfs`` (the leg is the walk back down ``dist``, the search inside ``mask``).
+    ``bfs`` (the leg walks back down ``field``, the search inside ``section``'s region;
+    None: the whole walkable map).
     """
-    width = walkable.shape[1]
+    region = layout.region(section)
     sources = [(cost, cell) for cell, cost in entries.items()]
-    source_costs = {cell[1] * width + cell[0]: cost for cell, cost in entries.items()}
-    dist = offset_bfs(mask, sources)
+    field = _Field(region, region_bfs(region, sources), entries)
     entry_cells = np.array(list(entries), dtype=np.int64).reshape(-1, 2)
     entry_costs = np.array(list(entries.values()), dtype=np.int64)
     exit_cells = np.array(exits, dtype=np.int64).reshape(-1, 2)
@@ -288,13 +293,32 @@ def _leg_costs(walkable: np.ndarray, layout: SectionLayout, mask: np.ndarray,
     best_total = total[best_entry, np.arange(len(exits))]
     result = {}
     for j, cell in enumerate(exits):
-        searched = dist[cell[1] * width + cell[0]]
+        searched = field.at(cell)
         if clear[best_entry[j], j] and (searched < 0 or best_total[j] <= searched):
             entry = tuple(int(v) for v in entry_cells[best_entry[j]])
             result[cell] = (int(best_total[j]), 'manhattan', entry)
         elif searched >= 0:
             result[cell] = (searched, 'bfs', None)
-    return result, dist, source_costs
+    return result, field
+
+
+class _Field:
+    """An ``offset_bfs`` distance field on a region, with the walk back to its sources."""
+
+    def __init__(self, region: Region, dist: list[int], entries: dict[Cell, int]):
+        self.region = region
+        self.dist = dist
+        self.source_costs = {region.index(cell): cost for cell, cost in entries.items()
+                             if region.index(cell) >= 0}
+
+    def at(self, cell: Cell) -> int:
+        index = self.region.index(cell)
+        return self.dist[index] if index >= 0 else -1
+
+    def path_to(self, cell: Cell) -> list[Cell]:
+        indices = walk_back(self.dist, self.region.width, self.source_costs,
+                            self.region.index(cell))
+        return [self.region.cell(index) for index in indices]
 
 
 def manhattan_leg(walkable: np.ndarray, a: Cell, b: Cell) -> Optional[list[Cell]]:

@@ -7,6 +7,7 @@ is several times faster than indexing numpy arrays cell by cell:
 
 - ``offset_bfs``: distances from several sources that start with different costs (Dial's
   algorithm on a unit-weight grid: one pass for a whole layer of candidate boundary points);
+  ``region_bfs`` runs it on a ``Region``, the bounding rectangle of a section;
 - ``walk_back``: the path down such a distance field to the source it came from;
 - ``spread_labels``: every unlabelled cell takes the label of the nearest labelled cell.
 """
@@ -33,23 +34,84 @@ def _neighbours(index: int, width: int, size: int) -> list[int]:
     return result
 
 
+class Region:
+    """
+    The bounding rectangle of a mask, with the mask's cells inside it as a flat list.
+
+    Searches inside one section run on its rectangle only, so their cost is the section's
+    size, not the map's.
+
+    :param mask: bool ``[y, x]`` cells a search may enter.
+    :param extra: cells the rectangle must contain too (e.g. sources).
+    """
+
+    def __init__(self, mask: np.ndarray, extra: Iterable[Cell] = ()):
+        ys, xs = np.nonzero(mask)
+        extra = list(extra)
+        xs = np.concatenate([xs, [c[0] for c in extra]]).astype(np.int64)
+        ys = np.concatenate([ys, [c[1] for c in extra]]).astype(np.int64)
+        if xs.size == 0:
+            self.x0 = self.y0 = self.width = self.height = 0
+            self.allowed: list[bool] = []
+            return
+        self.x0, self.y0 = int(xs.min()), int(ys.min())
+        self.width, self.height = int(xs.max()) - self.x0 + 1, int(ys.max()) - self.y0 + 1
+        self.allowed = mask[self.y0:self.y0 + self.height,
+                            self.x0:self.x0 + self.width].ravel().tolist()
+
+    def index(self, cell: Cell) -> int:
+        """Return the flat index of ``cell`` in the rectangle, or -1 outside it."""
+        x, y = cell[0] - self.x0, cell[1] - self.y0
+        if 0 <= x < self.width and 0 <= y < self.height:
+            return y * self.width + x
+        return -1
+
+    def cell(self, index: int) -> Cell:
+        """Return the map cell of a flat index of the rectangle."""
+        return (self.x0 + index % self.width, self.y0 + index // self.width)
+
+
 def offset_bfs(mask: np.ndarray, sources: Iterable[tuple[int, Cell]]) -> list[int]:
     """
     Return 4-connected distances inside ``mask`` from sources with start costs.
 
     A cell's distance is ``min over sources s of cost(s) + steps(s -> cell)``, steps taken
-    on ``mask`` cells only (a source itself counts as inside). Sources are processed in cost
-    order merged with the BFS queue, so each cell is settled once.
+    on ``mask`` cells only (a source itself counts as inside).
 
     :param mask: bool ``[y, x]`` array of the cells the search may enter.
     :param sources: ``(cost, (x, y))`` pairs, cost >= 0 [steps].
     :returns: a flat list (index ``y * width + x``) of distances, -1 where unreached.
     """
     height, width = mask.shape
+    flat = [(int(cost), cell[1] * width + cell[0]) for cost, cell in sources]
+    return flat_offset_bfs(mask.ravel().tolist(), width, height, flat)
+
+
+def region_bfs(region: Region, sources: Iterable[tuple[int, Cell]]) -> list[int]:
+    """
+    Return ``offset_bfs`` distances on a ``Region``, as a flat list of the rectangle.
+
+    Sources outside the rectangle are ignored.
+    """
+    flat = []
+    for cost, cell in sources:
+        index = region.index(cell)
+        if index >= 0:
+            flat.append((int(cost), index))
+    return flat_offset_bfs(region.allowed, region.width, region.height, flat)
+
+
+def flat_offset_bfs(allowed: list, width: int, height: int,
+                    sources: list[tuple[int, int]]) -> list[int]:
+    """
+    Return distances from ``(cost, flat index)`` sources over the ``allowed`` flat cells.
+
+    Sources are taken in cost order merged with the BFS queue (Dial's algorithm for unit
+    steps), so each cell is settled once.
+    """
     size = height * width
-    allowed = mask.ravel().tolist()
     dist = [-1] * size
-    pending = sorted((int(cost), cell[1] * width + cell[0]) for cost, cell in sources)
+    pending = sorted(sources)
     queue: deque = deque()
     next_source = 0
     while queue or next_source < len(pending):
@@ -64,15 +126,18 @@ def offset_bfs(mask: np.ndarray, sources: Iterable[tuple[int, Cell]]) -> list[in
             index = queue.popleft()
         following = dist[index] + 1
         x = index % width
-        for neighbour in (index + width, index - width, index - 1, index + 1):
-            if neighbour < 0 or neighbour >= size:
-                continue
-            if (neighbour == index - 1 and x == 0) or (neighbour == index + 1
-                                                       and x == width - 1):
-                continue
-            if allowed[neighbour] and dist[neighbour] == -1:
-                dist[neighbour] = following
-                queue.append(neighbour)
+        if index + width < size and allowed[index + width] and dist[index + width] == -1:
+            dist[index + width] = following
+            queue.append(index + width)
+        if index >= width and allowed[index - width] and dist[index - width] == -1:
+            dist[index - width] = following
+            queue.append(index - width)
+        if x > 0 and allowed[index - 1] and dist[index - 1] == -1:
+            dist[index - 1] = following
+            queue.append(index - 1)
+        if x < width - 1 and allowed[index + 1] and dist[index + 1] == -1:
+            dist[index + 1] = following
+            queue.append(index + 1)
     return dist
 
 

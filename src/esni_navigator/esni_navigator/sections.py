@@ -20,7 +20,7 @@ from typing import Optional
 
 from esni_core.grid import Cell, in_bounds, neighbours4
 from esni_navigator.errors import ErrorCode, PlanningError
-from esni_navigator.search import spread_labels
+from esni_navigator.search import Region, spread_labels
 import networkx as nx
 import numpy as np
 
@@ -65,25 +65,31 @@ def section_path(graph: nx.Graph, start_section: str, goal_section: str) -> Opti
 
     The paper's unweighted BFS on the section connectivity graph. Among equally short paths
     the lexicographically first (by section names) is returned: deterministic, independent
-    of the graph's insertion order. It is the first of ``shortest_section_paths``.
+    of the graph's insertion order. (The esni planner chooses among all of them by route
+    length: ``section_layers``.)
 
     :returns: the sections from start to goal inclusive, or None if they are not connected.
     :raises PlanningError: UNKNOWN_TARGET if a section is not in the graph.
     """
-    paths = shortest_section_paths(graph, start_section, goal_section, limit=1)
-    return paths[0] if paths else None
+    layers = section_layers(graph, start_section, goal_section)
+    if not layers:
+        return None
+    path = [start_section]
+    for layer in layers[1:]:
+        path.append(next(name for name in layer if graph.has_edge(path[-1], name)))
+    return path
 
 
-def shortest_section_paths(graph: nx.Graph, start_section: str, goal_section: str,
-                           limit: int = 8) -> list[list[str]]:
+def section_layers(graph: nx.Graph, start_section: str, goal_section: str) -> list[list[str]]:
     """
-    Return up to ``limit`` fewest-hops section paths, in lexicographic order of names.
+    Return the sections on fewest-hops section paths, by their hop count from the start.
 
-    One BFS from the goal gives every section's hop count to it; the paths are then the
-    descents from the start, enumerated depth first with neighbours in sorted order.
+    Layer k holds (in name order) every section ``s`` with ``hops(start, s) = k`` and
+    ``hops(start, s) + hops(s, goal) = hops(start, goal)``: every fewest-hops section path
+    takes one section of each layer, moving along graph edges. Layer 0 is the start
+    section, the last layer the goal section.
 
-    :returns: a list of paths (each a list of sections, start to goal); empty if the
-        sections are not connected.
+    :returns: the layers, or [] if the sections are not connected.
     :raises PlanningError: UNKNOWN_TARGET if a section is not in the graph.
     """
     for name in (start_section, goal_section):
@@ -92,27 +98,16 @@ def shortest_section_paths(graph: nx.Graph, start_section: str, goal_section: st
             raise PlanningError(ErrorCode.UNKNOWN_TARGET,
                                 f'section {name!r} is not in the section graph (sections: '
                                 f'{known})')
-    hops = {goal_section: 0}
-    queue = deque([goal_section])
-    while queue and start_section not in hops:
-        current = queue.popleft()
-        for neighbour in graph.neighbors(current):
-            if neighbour not in hops:
-                hops[neighbour] = hops[current] + 1
-                queue.append(neighbour)
-    if start_section not in hops:
+    from_start = nx.single_source_shortest_path_length(graph, start_section)
+    if goal_section not in from_start:
         return []
-    paths: list[list[str]] = []
-    stack = [[start_section]]
-    while stack and len(paths) < limit:
-        path = stack.pop()
-        here = path[-1]
-        if here == goal_section:
-            paths.append(path)
-            continue
-        steps = sorted(n for n in graph.neighbors(here) if hops.get(n) == hops[here] - 1)
-        stack.extend(path + [n] for n in reversed(steps))
-    return paths
+    to_goal = nx.single_source_shortest_path_length(graph, goal_section)
+    total = from_start[goal_section]
+    layers: list[list[str]] = [[] for _ in range(total + 1)]
+    for name, hops in from_start.items():
+        if hops + to_goal.get(name, total + 1) == total:
+            layers[hops].append(name)
+    return [sorted(layer) for layer in layers]
 
 
 class SectionLayout:
@@ -143,6 +138,7 @@ class SectionLayout:
         self.graph = graph
         self.filled = spread_labels(labels, walkable)
         self._masks: dict[str, np.ndarray] = {}
+        self._regions: dict[Optional[str], Region] = {}
         self._crossings: dict[tuple[str, str], list[Crossing]] = {}
         blocked = (~walkable).astype(np.int32)
         height, width = walkable.shape
@@ -194,6 +190,17 @@ class SectionLayout:
             else:
                 self._masks[name] = self.walkable & (self.filled == self.index[name])
         return self._masks[name]
+
+    def region(self, name: Optional[str]) -> Region:
+        """Return the search ``Region`` of section ``name``; None: the whole walkable map."""
+        if name not in self._regions:
+            if name is None:
+                region = Region(np.ones(self.walkable.shape, dtype=bool))
+                region.allowed = self.walkable.ravel().tolist()
+            else:
+                region = Region(self.mask(name))
+            self._regions[name] = region
+        return self._regions[name]
 
     def crossings(self, a: str, b: str) -> list[Crossing]:
         """

@@ -3,7 +3,8 @@
 from esni_core.grid import bfs_distances
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.search import distances_from, offset_bfs, spread_labels, walk_back
-from esni_navigator.sections import section_of, section_path, SectionLayout, sections_along
+from esni_navigator.sections import (section_layers, section_of, section_path, SectionLayout,
+                                     sections_along)
 from helpers import adjacency_graph, ascii_grid
 from hypothesis import given, settings, strategies as st
 import networkx as nx
@@ -47,6 +48,16 @@ def test_section_path_tie_break_is_by_name_whatever_the_insertion_order():
         assert section_path(graph, 's', 'g') == ['s', 'a', 'g']
 
 
+def test_section_layers_hold_every_section_on_a_fewest_hops_path():
+    graph = nx.Graph()
+    graph.add_edges_from([('s', 'b'), ('s', 'a'), ('a', 'g'), ('b', 'g'), ('s', 'x'),
+                          ('x', 'y'), ('y', 'g'), ('a', 'b')])
+    assert section_layers(graph, 's', 'g') == [['s'], ['a', 'b'], ['g']]
+    assert section_layers(graph, 's', 's') == [['s']]
+    graph.add_node('lonely')
+    assert section_layers(graph, 's', 'lonely') == []
+
+
 def test_section_path_disconnected_is_none():
     graph = nx.Graph()
     graph.add_edges_from([('a', 'b'), ('c', 'd')])
@@ -83,6 +94,12 @@ def test_section_path_is_a_shortest_path(seed, nodes, density):
         return
     assert len(path) - 1 == nx.shortest_path_length(graph, 'n0', f'n{nodes - 1}')
     assert all(graph.has_edge(a, b) for a, b in zip(path, path[1:]))
+    # The lexicographically first of all fewest-hops paths; every one runs through the
+    # layers.
+    every = sorted(nx.all_shortest_paths(graph, 'n0', f'n{nodes - 1}'))
+    assert path == every[0]
+    layers = section_layers(graph, 'n0', f'n{nodes - 1}')
+    assert layers == [sorted({p[k] for p in every}) for k in range(len(path))]
 
 
 ROOMS = [
