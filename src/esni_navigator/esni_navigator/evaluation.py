@@ -156,6 +156,9 @@ def evaluate_pairs(known: KnownHome, pairs: list, planners: tuple[str, ...],
     """
     Plan every pair with every planner; return the measures (module docstring).
 
+    A pair is ``(start, (kind, name))`` with kind ``section`` or ``object``, or
+    ``(start, ('cell', (x, y)))``.
+
     :returns: ``{'pairs': …, 'reachable': …, 'unreachable': …, 'resolve_ms': {…},
         'planners': {planner: {…}}}``.
     """
@@ -173,8 +176,10 @@ def evaluate_pairs(known: KnownHome, pairs: list, planners: tuple[str, ...],
         distances = distance_cache[start]
         began = time.perf_counter()
         try:
+            cell = name if kind == 'cell' else None
             target = resolve(kind, known.walkable, known.layout, known.objects, start,
-                             name=name, distances=distances, section_goal=section_goal)
+                             name='' if cell else name, cell=cell, distances=distances,
+                             section_goal=section_goal)
         except PlanningError as error:
             if error.code != ErrorCode.UNREACHABLE:
                 raise
