@@ -17,3 +17,9 @@ EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
 COMMANDS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
+
+# The sim's per-step observations: none dropped, and a node that starts late (or restarts)
+# still receives the recent ones, so it learns what the robot sees now without a move.
+OBSERVATIONS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -19,7 +19,7 @@ from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
 from esni_ros.conversions import cell_to_pose, grid_to_occupancy, map_info, to_cell_msg
 from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
-from esni_ros.qos import EVENTS, LATCHED
+from esni_ros.qos import LATCHED, OBSERVATIONS
 from esni_sim.conversions import (ground_truth_to_response, observation_to_msg,
                                   world_object_to_msg)
 from esni_sim.world import load_home_cached, OBJECT_MODES, World
@@ -72,7 +72,8 @@ class SimNode(Node):
         self._map_pub = self.create_publisher(OccupancyGrid, 'esni/sim/map', LATCHED)
         # Latched so that a late subscriber (a viewer, the explorer) knows where the robot is.
         self._pose_pub = self.create_publisher(PoseStamped, 'esni/pose', LATCHED)
-        self._observation_pub = self.create_publisher(ObservationMsg, 'esni/observation', EVENTS)
+        self._observation_pub = self.create_publisher(ObservationMsg, 'esni/observation',
+                                                    OBSERVATIONS)
         self.create_service(Move, 'esni/sim/move', self._on_move, callback_group=group)
         self.create_service(Pickup, 'esni/sim/pickup', self._on_pickup, callback_group=group)
         self.create_service(Drop, 'esni/sim/drop', self._on_drop, callback_group=group)

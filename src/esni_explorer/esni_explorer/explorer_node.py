@@ -1,0 +1,253 @@
+"""
+The explorer node: the `/esni/explore` action, and the agent's map and object memory.
+
+It drives the robot through `/esni/sim/move` with a strategy of ``esni_explorer.strategies``
+and publishes what the robot has seen on `/map` and `/esni/objects` (latched). It also
+follows every observation the sim publishes, so moves made by others (the navigator) keep
+the map and the object memory current. The memory persists across goals; a sim reset
+(an observation of step 0 after later ones) clears it.
+"""
+
+import threading
+import time
+from typing import Any, Optional
+
+from esni_explorer.exploration import explore, stop_when_seen
+from esni_explorer.memory import AgentMemory
+from esni_explorer.ros_world import observation_from_msg, PerceivedObservation, RosWorld, \
+    SimUnavailable
+from esni_explorer.strategies import DEFAULT_STRATEGY, make_strategy, STRATEGIES
+from esni_interfaces.action import Explore
+from esni_interfaces.msg import ObjectArray
+from esni_interfaces.msg import Observation as ObservationMsg
+from esni_ros.conversions import grid_to_occupancy, header, to_object_msg
+from esni_ros.node_main import run_node
+from esni_ros.parameters import check_bounds, check_choice, declare_parameters, Param
+from esni_ros.qos import LATCHED, OBSERVATIONS
+from nav_msgs.msg import OccupancyGrid
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.node import Node
+
+PARAMETERS = [
+    Param('default_strategy', DEFAULT_STRATEGY, 'strategy for goals that name none',
+          choices=STRATEGIES),
+    Param('seed', 0, "seed of the strategies' random tie-breaks (per goal)",
+          bounds=(0, 2**31 - 1)),
+    Param('feedback_rate', 10.0, 'maximum rate of action feedback [Hz]', bounds=(0.1, 1000.0)),
+    Param('publish_rate', 5.0, 'maximum rate of /map and /esni/objects while exploring [Hz]',
+          bounds=(0.1, 1000.0)),
+    Param('move_timeout', 5.0, 'time allowed for one /esni/sim/move call [s]',
+          bounds=(0.1, 600.0)),
+    Param('sim_wait', 10.0, 'time a goal waits for the sim to appear [s]', bounds=(0.0, 600.0)),
+    Param('move_service', 'esni/sim/move', 'the Move service that drives the robot',
+          read_only=True),
+]
+LIVE = {param.name: param for param in PARAMETERS if not param.read_only}
+
+
+class ExplorerNode(Node):
+    """Explores on request and keeps the agent's map and object memory published."""
+
+    def __init__(self, **kwargs: Any):
+        super().__init__('explorer', **kwargs)
+        self._params = declare_parameters(self, PARAMETERS)
+        self._lock = threading.Lock()
+        self._memory: Optional[AgentMemory] = None
+        self._geometry = (1.0, (0.0, 0.0))  # resolution [m], origin [m], from observations
+        self._busy = False        # a goal is accepted or running: one at a time
+        self._exploring = False   # the goal's loop owns the memory
+        self._published = (None, None)  # (map_version, objects) last published
+        group = ReentrantCallbackGroup()
+        self._world = RosWorld(self, self._params['move_service'], self._params['move_timeout'],
+                               group)
+        self._map_pub = self.create_publisher(OccupancyGrid, 'map', LATCHED)
+        self._objects_pub = self.create_publisher(ObjectArray, 'esni/objects', LATCHED)
+        self.create_subscription(ObservationMsg, 'esni/observation', self._on_observation,
+                                 OBSERVATIONS, callback_group=group)
+        self._server = ActionServer(self, Explore, 'esni/explore',
+                                    execute_callback=self._execute,
+                                    goal_callback=self._on_goal,
+                                    cancel_callback=self._on_cancel, callback_group=group)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.get_logger().info(f'ready: strategies {", ".join(STRATEGIES)} (default '
+                               f'{self._params["default_strategy"]})')
+
+    # --- memory ---------------------------------------------------------------------------
+
+    def _is_stale(self, observation: PerceivedObservation) -> bool:
+        """Return whether an observation repeats one already merged (late topic delivery)."""
+        last = self._memory.last_step if self._memory is not None else None
+        return last is not None and 0 < observation.step <= last
+
+    def _remember(self, observation: PerceivedObservation) -> None:
+        """Merge an observation into the memory (call with the lock held)."""
+        if self._memory is None or self._memory.shape != observation.shape:
+            self._memory = AgentMemory(observation.shape)
+        resets = self._memory.resets
+        self._memory.update(observation)
+        self._geometry = (observation.resolution, observation.origin)
+        if self._memory.resets != resets:
+            self.get_logger().info('the sim was reset: memory cleared')
+
+    def _on_observation(self, msg: ObservationMsg) -> None:
+        observation = observation_from_msg(msg)
+        with self._lock:
+            if self._is_stale(observation):
+                return
+            self._world.last = observation
+            if self._exploring:
+                return  # the goal's loop merges the same observations from its moves
+            self._remember(observation)
+            self._publish()
+
+    def _publish(self, force: bool = False) -> None:
+        """Publish /map and /esni/objects if they changed (call with the lock held)."""
+        memory = self._memory
+        if memory is None:
+            return
+        state = (memory.map_version, dict(memory.objects))
+        if not force and state == self._published:
+            return
+        self._published = state
+        stamp = self.get_clock().now().to_msg()
+        resolution, origin = self._geometry
+        self._map_pub.publish(grid_to_occupancy(memory.occupancy, resolution, origin, stamp))
+        objects = [to_object_msg(o.id, o.name, o.cell, o.movable, o.category)
+                   for o in sorted(memory.objects.values(), key=lambda o: o.id)]
+        self._objects_pub.publish(ObjectArray(header=header(stamp), objects=objects))
+
+    # --- the action -------------------------------------------------------------------------
+
+    def _on_goal(self, goal: Explore.Goal) -> GoalResponse:
+        with self._lock:
+            if self._busy:
+                self.get_logger().warning('rejected an Explore goal: another one is running')
+                return GoalResponse.REJECT
+            self._busy = True
+        return GoalResponse.ACCEPT
+
+    def _on_cancel(self, goal_handle) -> CancelResponse:
+        self.get_logger().info('cancel requested')
+        return CancelResponse.ACCEPT
+
+    def _execute(self, goal_handle) -> Explore.Result:
+        try:
+            return self._run_goal(goal_handle)
+        finally:
+            with self._lock:
+                self._busy = False
+
+    def _run_goal(self, goal_handle) -> Explore.Result:
+        goal = goal_handle.request
+        name = goal.strategy.strip() or self._params['default_strategy']
+        if goal.max_steps == 0:
+            return self._abort(goal_handle, Explore.Result.INVALID_GOAL,
+                               'max_steps is 0: give the maximum allowed steps (MAS), > 0')
+        try:
+            strategy = make_strategy(name, self._params['seed'])
+        except ValueError as error:
+            return self._abort(goal_handle, Explore.Result.UNKNOWN_STRATEGY, str(error))
+        service = self._params['move_service']
+        wait = self._params['sim_wait']
+        if not self._world.wait_for_sim(wait) or not self._wait_for_observation(wait):
+            return self._abort(goal_handle, Explore.Result.SIM_UNAVAILABLE,
+                               f'no {service} service or observation within {wait:g} s: '
+                               f'is sim_node running?')
+        targets = [word for word in goal.stop_when_seen if word.strip()]
+        self.get_logger().info(f'exploring with {name} for at most {goal.max_steps} steps'
+                               + (f' or until a {", ".join(targets)} is seen' if targets else ''))
+        with self._lock:
+            self._exploring = True
+            self._remember(self._world.last)
+            memory = self._memory
+        on_step = self._step_callback(goal_handle)
+        started = time.monotonic()
+        try:
+            outcome = explore(self._world, strategy, goal.max_steps, memory=memory,
+                              on_step=on_step, stop=stop_when_seen(targets))
+        except SimUnavailable as error:
+            return self._abort(goal_handle, Explore.Result.SIM_UNAVAILABLE, str(error))
+        finally:
+            with self._lock:
+                self._exploring = False
+                self._publish(force=True)
+        result = Explore.Result(steps=outcome.steps, visited_fraction=outcome.visited_fraction,
+                                seen_fraction=outcome.seen_fraction,
+                                objects_found=outcome.objects_found, complete=outcome.complete,
+                                target_seen=outcome.target_seen)
+        summary = (f'{outcome.steps} steps in {time.monotonic() - started:.1f} s, '
+                   f'{100 * outcome.visited_fraction:.1f} % visited, '
+                   f'{outcome.objects_found} objects')
+        if goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+            result.error_code = Explore.Result.CANCELED
+            result.error_msg = f'canceled after {outcome.steps} steps'
+            self.get_logger().info(f'canceled: {summary}')
+            return result
+        goal_handle.succeed()
+        self.get_logger().info(f'done: {summary}'
+                               + (' (complete)' if outcome.complete else ''))
+        return result
+
+    def _wait_for_observation(self, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while self._world.last is None:
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.05)
+        return True
+
+    def _step_callback(self, goal_handle):
+        """Return explore()'s on_step: feedback and publishing at bounded rates, cancel."""
+        last_feedback = last_publish = 0.0
+
+        def on_step(step: int, memory: AgentMemory, move_result) -> bool:
+            nonlocal last_feedback, last_publish
+            now = time.monotonic()
+            if now - last_feedback >= 1.0 / self._params['feedback_rate']:
+                last_feedback = now
+                goal_handle.publish_feedback(Explore.Feedback(
+                    step=step, visited_fraction=memory.visited_fraction(),
+                    seen_fraction=memory.seen_fraction(), objects_found=len(memory.objects)))
+            if now - last_publish >= 1.0 / self._params['publish_rate']:
+                last_publish = now
+                with self._lock:
+                    self._publish()
+            return goal_handle.is_cancel_requested
+        return on_step
+
+    def _abort(self, goal_handle, code: int, message: str) -> Explore.Result:
+        self.get_logger().error(f'Explore goal aborted: {message}')
+        goal_handle.abort()
+        return Explore.Result(error_code=code, error_msg=message)
+
+    # --- live parameters --------------------------------------------------------------------
+
+    def _on_set_parameters(self, parameters) -> SetParametersResult:
+        for parameter in parameters:
+            spec = LIVE.get(parameter.name)
+            if spec is None:
+                continue
+            value = parameter.value
+            if isinstance(spec.default, float) and isinstance(value, int):
+                value = float(value)
+            try:
+                check_bounds(spec, value)
+                check_choice(spec, value)
+            except (ValueError, TypeError) as error:
+                return SetParametersResult(successful=False, reason=str(error))
+        for parameter in parameters:
+            if parameter.name in LIVE:
+                self._params[parameter.name] = parameter.value
+        return SetParametersResult(successful=True)
+
+
+def main(args: Optional[list[str]] = None) -> int:
+    """Run the explorer node until Ctrl-C."""
+    return run_node(ExplorerNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,101 @@
+"""
+The explorer's view of the simulated robot over ROS: `/esni/sim/move` as a World.
+
+``explore()`` drives anything with ``observe()`` and ``move(direction)``; this class gives
+it exactly that on top of the Move service, whose response carries the observation made
+after the move. Observation messages become plain data that ``AgentMemory`` reads.
+"""
+
+from dataclasses import dataclass
+import threading
+from typing import Optional
+
+from esni_core.grid import Cell, Direction
+from esni_explorer.memory import RememberedObject
+from esni_interfaces.msg import Observation as ObservationMsg
+from esni_interfaces.srv import Move
+from esni_ros.conversions import from_cell_msg, map_origin
+import numpy as np
+from rclpy.node import Node
+
+
+class SimUnavailable(RuntimeError):
+    """The Move service did not answer: the sim is not running or not responding."""
+
+
+@dataclass
+class PerceivedObservation:
+    """An Observation message as the agent's memory reads it."""
+
+    step: int
+    robot: Cell
+    shape: tuple[int, int]
+    resolution: float
+    origin: tuple[float, float]
+    free_cells: np.ndarray       # (N, 2) of x, y
+    occupied_cells: np.ndarray   # (M, 2) of x, y
+    objects: list[RememberedObject]
+
+
+@dataclass
+class MoveOutcome:
+    """What ``explore()`` needs of one move."""
+
+    success: bool
+    message: str
+    cell: Cell
+    observation: PerceivedObservation
+
+
+def observation_from_msg(msg: ObservationMsg) -> PerceivedObservation:
+    """Return the plain-data form of an Observation message."""
+    def cells(cell_msgs) -> np.ndarray:
+        return np.array([(c.x, c.y) for c in cell_msgs], dtype=np.int64).reshape(-1, 2)
+    return PerceivedObservation(
+        step=int(msg.step), robot=from_cell_msg(msg.robot),
+        shape=(int(msg.info.height), int(msg.info.width)), resolution=msg.info.resolution,
+        origin=map_origin(msg.info), free_cells=cells(msg.free_cells),
+        occupied_cells=cells(msg.occupied_cells),
+        objects=[RememberedObject(int(o.id), o.name, from_cell_msg(o.cell), bool(o.movable),
+                                  o.category) for o in msg.objects])
+
+
+class RosWorld:
+    """``observe()`` / ``move()`` through the sim's Move service."""
+
+    def __init__(self, node: Node, service: str, timeout: float, callback_group=None):
+        self._client = node.create_client(Move, service, callback_group=callback_group)
+        self._service = service
+        self._timeout = timeout
+        self.last: Optional[PerceivedObservation] = None
+
+    def wait_for_sim(self, timeout: float) -> bool:
+        """Return whether the Move service appeared within ``timeout`` s."""
+        return self._client.wait_for_service(timeout_sec=timeout)
+
+    def observe(self) -> PerceivedObservation:
+        """
+        Return what the robot sees now: the latest observation, from a move or the topic.
+
+        :raises SimUnavailable: if no observation has arrived yet.
+        """
+        if self.last is None:
+            raise SimUnavailable('no observation from the sim yet')
+        return self.last
+
+    def move(self, direction: Direction) -> MoveOutcome:
+        """
+        Ask the sim for one step.
+
+        :raises SimUnavailable: if the service does not answer within the timeout.
+        """
+        future = self._client.call_async(Move.Request(direction=int(direction)))
+        done = threading.Event()
+        future.add_done_callback(lambda _: done.set())
+        if not done.wait(self._timeout) or future.result() is None:
+            future.cancel()
+            raise SimUnavailable(f'{self._service} did not answer within {self._timeout:g} s')
+        response = future.result()
+        self.last = observation_from_msg(response.observation)
+        return MoveOutcome(response.success, response.message, from_cell_msg(response.cell),
+                           self.last)

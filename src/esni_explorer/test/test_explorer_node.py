@@ -1,0 +1,160 @@
+"""explorer_node over real DDS: sim_node and explorer_node as processes, this test the client."""
+
+import sys
+import time
+
+from esni_interfaces.action import Explore
+from esni_interfaces.msg import ObjectArray
+from esni_interfaces.srv import GetGroundTruth, Reset
+from esni_ros.conversions import occupancy_to_grid
+from esni_ros.qos import LATCHED
+from esni_ros.testing import NodeProcess, wait_for
+from nav_msgs.msg import OccupancyGrid
+import numpy as np
+import pytest
+import rclpy
+from rclpy.action import ActionClient
+from rclpy.executors import SingleThreadedExecutor
+
+FREE, OCCUPIED, UNKNOWN = 0, 100, -1
+
+
+@pytest.fixture(scope='module')
+def graph():
+    """sim_node on the flat home and explorer_node, shared by the module's tests."""
+    sim = NodeProcess([sys.executable, '-m', 'esni_sim.sim_node', '--ros-args',
+                       '-r', '__node:=sim', '-p', 'home:=flat'])
+    explorer = NodeProcess([sys.executable, '-m', 'esni_explorer.explorer_node', '--ros-args',
+                            '-p', 'feedback_rate:=50.0'])
+    yield sim, explorer
+    for process in (explorer, sim):
+        process.stop()
+
+
+@pytest.fixture
+def client(graph):
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('explore_client', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    action = ActionClient(node, Explore, 'esni/explore')
+
+    def spin():
+        executor.spin_once(timeout_sec=0.05)
+        for process in graph:
+            assert process.alive(), process.output()
+
+    wait_for(lambda: action.server_is_ready(), 60, spin, 'the Explore action server')
+    yield node, action, spin
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+
+
+def call(node, spin, srv_type, name, request, timeout=30.0):
+    client = node.create_client(srv_type, name)
+    wait_for(client.service_is_ready, timeout, spin, name)
+    future = client.call_async(request)
+    wait_for(future.done, timeout, spin, f'{name} answer')
+    return future.result()
+
+
+def run_goal(action, spin, goal, cancel_after=None, timeout=120.0):
+    feedback = []
+    sent = action.send_goal_async(goal, feedback_callback=lambda m: feedback.append(m.feedback))
+    wait_for(sent.done, 30, spin, 'goal response')
+    handle = sent.result()
+    if not handle.accepted:
+        return handle, None, feedback
+    if cancel_after is not None:
+        wait_for(lambda: len(feedback) >= cancel_after, timeout, spin, 'feedback')
+        canceled = handle.cancel_goal_async()
+        wait_for(canceled.done, 30, spin, 'cancel response')
+    result = handle.get_result_async()
+    wait_for(result.done, timeout, spin, 'result')
+    return handle, result.result(), feedback
+
+
+def reset(node, spin):
+    response = call(node, spin, Reset, 'esni/sim/reset', Reset.Request(home='', seed=-1))
+    assert response.success, response.message
+    time.sleep(0.5)  # the step-0 observation reaches the explorer, which clears its memory
+
+
+def test_exploration_to_the_end_with_feedback_and_a_true_map(client):
+    node, action, spin = client
+    reset(node, spin)
+    handle, response, feedback = run_goal(action, spin, Explore.Goal(max_steps=5000))
+    result = response.result
+    assert response.status == 4, result.error_msg  # SUCCEEDED
+    assert result.error_code == Explore.Result.NONE and result.complete
+    assert result.visited_fraction == pytest.approx(1.0)
+    assert feedback and all(b.step >= a.step for a, b in zip(feedback, feedback[1:]))
+    assert feedback[-1].step <= result.steps
+    truth = call(node, spin, GetGroundTruth, 'esni/sim/ground_truth', GetGroundTruth.Request())
+    assert result.objects_found == len(truth.objects.objects)
+
+    maps, objects = [], []  # a late subscriber gets the current map and objects at once
+    node.create_subscription(OccupancyGrid, 'map', maps.append, LATCHED)
+    node.create_subscription(ObjectArray, 'esni/objects', objects.append, LATCHED)
+    wait_for(lambda: maps and objects, 30, spin, 'latched /map and /esni/objects')
+    agent = occupancy_to_grid(maps[-1])
+    true_map = occupancy_to_grid(truth.map)
+    known = agent != UNKNOWN
+    assert np.array_equal(agent[known], true_map[known])  # never a cell it could not know
+    assert maps[-1].header.frame_id == 'map'
+    assert {o.id for o in objects[-1].objects} == {o.id for o in truth.objects.objects}
+
+
+def test_cancel_stops_early_and_reports_canceled(client):
+    node, action, spin = client
+    reset(node, spin)
+    handle, response, feedback = run_goal(action, spin, Explore.Goal(max_steps=5000),
+                                          cancel_after=3)
+    assert response.status == 5  # CANCELED
+    assert response.result.error_code == Explore.Result.CANCELED
+    assert 0 < response.result.steps < 150
+    assert not response.result.complete
+
+
+def test_stop_when_seen_ends_once_the_object_is_remembered(client):
+    node, action, spin = client
+    reset(node, spin)
+    handle, response, feedback = run_goal(action, spin, Explore.Goal(
+        max_steps=5000, stop_when_seen=['toothbrush']))
+    result = response.result
+    assert result.target_seen and not result.complete
+    objects = []
+    node.create_subscription(ObjectArray, 'esni/objects', objects.append, LATCHED)
+    wait_for(lambda: objects and any(o.name == 'toothbrush' for o in objects[-1].objects), 30,
+             spin, 'a toothbrush in /esni/objects')
+
+
+@pytest.mark.parametrize('goal, code, words', [
+    (Explore.Goal(max_steps=0), Explore.Result.INVALID_GOAL, 'max_steps is 0'),
+    (Explore.Goal(max_steps=10, strategy='spiral'), Explore.Result.UNKNOWN_STRATEGY,
+     "unknown strategy 'spiral': use one of walking_value"),
+])
+def test_bad_goals_abort_with_a_reason_and_the_node_keeps_serving(client, goal, code, words):
+    node, action, spin = client
+    handle, response, feedback = run_goal(action, spin, goal)
+    assert response.status == 6  # ABORTED
+    assert response.result.error_code == code
+    assert words in response.result.error_msg
+    handle, response, feedback = run_goal(action, spin, Explore.Goal(max_steps=3))
+    assert response.status == 4 and response.result.steps <= 3
+
+
+def test_a_second_goal_while_one_runs_is_rejected(client):
+    node, action, spin = client
+    reset(node, spin)
+    first = action.send_goal_async(Explore.Goal(max_steps=5000, strategy='walking_value'))
+    wait_for(first.done, 30, spin, 'first goal response')
+    assert first.result().accepted
+    handle, response, feedback = run_goal(action, spin, Explore.Goal(max_steps=10))
+    assert not handle.accepted
+    canceled = first.result().cancel_goal_async()
+    wait_for(canceled.done, 30, spin, 'cancel response')
+    result = first.result().get_result_async()
+    wait_for(result.done, 60, spin, 'first result')
