@@ -316,10 +316,10 @@ class NavigatorNode(Node):
             if self._robot is None:
                 raise PlanningError(ErrorCode.SIM_UNAVAILABLE, 'no robot pose on /esni/pose '
                                     'yet')
+            self._plan(run, planner, kind, goal)
             if not self._move_client.wait_for_service(timeout_sec=self._values['move_timeout']):
                 raise PlanningError(ErrorCode.SIM_UNAVAILABLE, 'service /esni/sim/move is not '
                                     f'available (waited {self._values["move_timeout"]:g} s)')
-            self._plan(run, planner, kind, goal)
             run.visit(self._robot, run.layout)
             self._feedback(run, force=True)
             while run.index < len(run.path) - 1:
@@ -377,7 +377,8 @@ class NavigatorNode(Node):
         self._plan_pub.publish(path_to_msg(result.path, snapshot.info,
                                            self.get_clock().now().to_msg()))
         self.get_logger().info(
-            f'{planner} plan to {target.description} at {target.cell}: {result.length} moves'
+            f'{planner} plan to {target.description}, goal cell {target.cell}: '
+            f'{result.length} moves'
             + (f' through {" -> ".join(result.section_path)}' if result.section_path else '')
             + (f' ({"; ".join(result.notes)})' if result.notes else ''))
 
@@ -471,8 +472,8 @@ class NavigatorNode(Node):
             return result
         if code == ErrorCode.NONE:
             goal_handle.succeed()
-            self.get_logger().info(f'reached {run.target.description} at {self._robot} in '
-                                   f'{run.steps} moves')
+            self.get_logger().info(f'reached {run.target.description}: the robot is at '
+                                   f'{self._robot} after {run.steps} moves')
         elif code == ErrorCode.CANCELED and goal_handle.is_cancel_requested:
             goal_handle.canceled()
             self.get_logger().info(f'canceled after {run.steps} moves at {self._robot}')

@@ -17,8 +17,8 @@ from esni_interfaces.action import Navigate
 from esni_interfaces.msg import Cell, ObjectArray
 from esni_navigator.evaluation import known_home
 from esni_navigator.search import distances_from
-from esni_ros.conversions import (grid_to_occupancy, header, labels_to_section_map, map_info,
-                                  pose_to_cell, to_object_msg)
+from esni_ros.conversions import (cell_to_pose, grid_to_occupancy, header,
+                                  labels_to_section_map, map_info, pose_to_cell, to_object_msg)
 from esni_ros.qos import LATCHED
 from esni_ros.testing import NodeProcess, wait_for
 from esni_segmentation.segmentation import Segmentation
@@ -286,8 +286,9 @@ def test_moves_that_keep_failing_end_blocked(system, client):
         client.settle(MAP_SETTLE)
 
 
-def test_no_map_and_no_sim(tmp_path):
-    # A second navigator in its own namespace: nothing publishes its map, no sim serves it.
+def test_no_map_no_sections_and_no_sim():
+    # A second navigator in its own namespace: only this test publishes its inputs, and no
+    # sim serves its esni/sim/move.
     navigator = NodeProcess([sys.executable, '-m', 'esni_navigator.navigator_node',
                              '--ros-args', '-r', '__ns:=/lonely', '-p', 'move_timeout:=0.5',
                              '-p', 'input_wait:=0.5'])
@@ -299,10 +300,21 @@ def test_no_map_and_no_sim(tmp_path):
         assert result.error_code == Navigate.Result.NO_MAP and '/map' in result.error_msg
         home = load_home('paper', KB)
         client.map_pub.publish(grid_to_occupancy(known_home(home, KB).occupancy, 0.25))
-        client.settle(0.5)
+        client.settle(MAP_SETTLE)
         status, result, _ = client.navigate(section_goal('kitchen'))
         assert result.error_code == Navigate.Result.SIM_UNAVAILABLE  # no pose: no sim
         assert 'pose' in result.error_msg
+        pose_pub = client.node.create_publisher(PoseStamped, 'esni/pose', LATCHED)
+        pose_pub.publish(cell_to_pose((37, 1), 0.25))
+        client.settle(MAP_SETTLE)
+        # The esni planner needs a section map; astar plans on /map alone (then finds no sim).
+        status, result, _ = client.navigate(cell_goal(30, 5))
+        assert result.error_code == Navigate.Result.NO_MAP
+        assert 'section map' in result.error_msg and 'astar' in result.error_msg
+        status, result, _ = client.navigate(cell_goal(30, 5, planner='astar'))
+        assert result.error_code == Navigate.Result.SIM_UNAVAILABLE
+        assert 'esni/sim/move' in result.error_msg
+        assert client.plans and len(client.plans[0].poses) == 7 + 4 + 1  # (37,1) -> (30,5)
     finally:
         client.close()
         navigator.stop()
