@@ -6,8 +6,8 @@ commander:
     planner: ''                     # navigate goals: esni or astar; empty: the navigator's default
     explore:
       max_steps: 2000               # step budget of a find's exploration [steps]
-      strategy: ''                  # explore goals' strategy; empty: the explorer's default
-      memory_wait: 2.0              # wait for a seen object to reach esni/objects [s]
+      strategy: frontier            # explore goals' strategy (frontier sees most per step); '': the explorer's default
+      memory_wait: 2.0              # wait for memory to catch up (esni/objects, the navigator's) [s]
     timeouts:
       server: 5.0                   # wait for an action server or service to appear [s]
       service: 5.0                  # pickup/drop answer, goal acceptance, cancel [s]

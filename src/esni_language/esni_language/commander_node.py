@@ -56,10 +56,12 @@ PARAMETERS = [
           "astar); empty: the navigator's default", choices=PLANNERS),
     Param('explore.max_steps', 2000, 'step budget of the exploration a find starts when no '
           'matching object is remembered [steps]', bounds=(1, 1000000)),
-    Param('explore.strategy', '', "strategy of those explorations; empty: the explorer's "
-          'default'),
-    Param('explore.memory_wait', 2.0, 'after an exploration saw the object, longest wait for '
-          'it to appear on esni/objects [s]', bounds=(0.0, 60.0)),
+    Param('explore.strategy', 'frontier', 'strategy of those explorations (frontier sees '
+          "the most per step); empty: the explorer's default"),
+    Param('explore.memory_wait', 2.0, 'longest wait for memory to catch up: an object an '
+          'exploration saw to reach esni/objects, a navigate goal the navigator answers '
+          'UNKNOWN_TARGET or NO_MAP (it has not heard yet) to be sent again [s]',
+          bounds=(0.0, 60.0)),
     Param('timeouts.server', 5.0, 'longest wait for an action server or service to be '
           'available [s]', bounds=(0.1, 600.0)),
     Param('timeouts.service', 5.0, 'longest wait for a pickup or drop answer, a goal '

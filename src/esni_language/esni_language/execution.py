@@ -37,6 +37,10 @@ from esni_language.plans import (BasicTask, DROP, FIND, NAVIGATE, PICKUP, TARGET
                                  TARGET_ORIGIN, TARGET_SECTION, TARGET_USER, TaskPlan)
 import numpy as np
 
+# Navigation errors that mean "the navigator has not heard yet" (of a just-seen object or
+# section): retried until ExecutorConfig.memory_wait has passed.
+RETRY_CODES = frozenset(('UNKNOWN_TARGET', 'NO_MAP'))
+
 # Final states of a task, mirroring esni_interfaces/msg/TaskStatus (checked by a test).
 SUCCEEDED = 4
 FAILED = 5
@@ -44,6 +48,7 @@ CANCELED = 6
 
 FREE = 0  # known-map value of a free cell (OccupancyGrid convention)
 _POLL = 0.05  # how often the object memory is looked at while waiting for it [s]
+_RETRY = 0.25  # pause before a navigate goal is sent again [s]
 
 
 @dataclass(frozen=True)
@@ -78,6 +83,7 @@ class Outcome:
     item: Optional[KnownObject] = None     # pickup / drop: the object as it now lies
     seen: bool = False                     # explore: a wanted object is remembered
     complete: bool = False                 # explore: nothing is left to explore
+    code: str = ''                         # the node's error code name (UNKNOWN_TARGET, ...)
 
 
 class Robot(abc.ABC):
@@ -123,7 +129,7 @@ class ExecutorConfig:
 
     default_user_place: str = 'living_room'  # where the user is until they say [section]
     explore_max_steps: int = 2000             # step budget of one find's exploration [steps]
-    memory_wait: float = 2.0                  # wait for memory to show a seen object [s]
+    memory_wait: float = 2.0                  # wait for memory to catch up (see RETRY_CODES) [s]
 
 
 @dataclass(frozen=True)
@@ -352,10 +358,20 @@ class Executor:
         else:
             raise StepFailed(f'I cannot do {step.text}: unknown target type '
                              f'{step.target_type}.', f'unknown target type {step.target_type}')
-        outcome = self.robot.navigate(goal, run.cancel)
-        run.steps += outcome.steps
-        if outcome.canceled or run.cancel.is_set():
-            raise _Canceled()
+        waited = 0.0
+        while True:
+            outcome = self.robot.navigate(goal, run.cancel)
+            run.steps += outcome.steps
+            if outcome.canceled or run.cancel.is_set():
+                raise _Canceled()
+            if outcome.success or outcome.code not in RETRY_CODES or \
+                    waited >= self.config.memory_wait:
+                break
+            # Memory reaches each node on its own: the navigator may not have the object
+            # (or section) this executor has just seen.
+            if run.cancel.wait(_RETRY):
+                raise _Canceled()
+            waited += _RETRY
         if not outcome.success:
             raise StepFailed(f'I could not go to {where} ({step.text}): '
                              f'{_clause(outcome.message)}.', _clause(outcome.message))
@@ -438,8 +454,13 @@ class Executor:
     def _where(self, cell: Optional[Cell]) -> str:
         if cell is None:
             return 'where I am'
-        section = self.robot.section_at(cell)
-        return f'in the {spoken(section)}' if section else f'at ({cell[0]}, {cell[1]})'
+        # A cell seen a moment ago may not be segmented yet: its neighbours may be.
+        x, y = cell
+        for near in ((x, y), (x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
+            section = self.robot.section_at(near)
+            if section:
+                return f'in the {spoken(section)}'
+        return f'at ({x}, {y})'
 
     def _hands(self, run: _Run) -> tuple[str, Optional[KnownObject], str]:
         """Put down what was picked up for this task: (its name, how it lies, why not)."""

@@ -123,10 +123,12 @@ class FakeRobot(Robot):
         walkable[self.robot[1], self.robot[0]] = True
         target = self._goal_cell(goal, walkable)
         if target is None:
-            return Outcome(False, f'unknown target {goal} (UNKNOWN_TARGET)')
+            return Outcome(False, f'unknown target {goal} (UNKNOWN_TARGET)',
+                           code='UNKNOWN_TARGET')
         path = bfs_path(walkable, self.robot, target)
         if path is None:
-            return Outcome(False, f'no path from {self.robot} to {target} (UNREACHABLE)')
+            return Outcome(False, f'no path from {self.robot} to {target} (UNREACHABLE)',
+                           code='UNREACHABLE')
         steps = 0
         for cell in path[1:]:
             if cancel.is_set():

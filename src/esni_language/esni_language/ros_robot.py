@@ -194,9 +194,11 @@ class RosRobot(Robot):
             return Outcome(False, failure, self.pose_moves - moves, canceled=cancel.is_set())
         canceled = status == GoalStatus.STATUS_CANCELED or \
             result.error_code == Navigate.Result.CANCELED
-        message = '' if result.success else \
-            f'{result.error_msg} ({_NAVIGATE_CODES.get(result.error_code, result.error_code)})'
-        return Outcome(bool(result.success), message, int(result.steps), canceled=canceled)
+        code = '' if result.success else \
+            str(_NAVIGATE_CODES.get(result.error_code, result.error_code))
+        message = f'{result.error_msg} ({code})' if code else ''
+        return Outcome(bool(result.success), message, int(result.steps), canceled=canceled,
+                       code=code)
 
     def explore(self, names: Sequence[str], max_steps: int,
                 cancel: threading.Event) -> Outcome:
@@ -211,10 +213,10 @@ class RosRobot(Robot):
         canceled = status == GoalStatus.STATUS_CANCELED or \
             result.error_code == Explore.Result.CANCELED
         success = result.error_code == Explore.Result.NONE
-        message = '' if success else \
-            f'{result.error_msg} ({_EXPLORE_CODES.get(result.error_code, result.error_code)})'
+        code = '' if success else str(_EXPLORE_CODES.get(result.error_code, result.error_code))
+        message = f'{result.error_msg} ({code})' if code else ''
         return Outcome(success, message, int(result.steps), canceled=canceled,
-                       seen=bool(result.target_seen), complete=bool(result.complete))
+                       seen=bool(result.target_seen), complete=bool(result.complete), code=code)
 
     def pickup(self, object_id: int) -> Outcome:
         """Call esni/sim/pickup by id."""

@@ -6,7 +6,7 @@ from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.action import ExecuteTask
 from esni_interfaces.msg import TaskStatus
 from esni_language import execution, task_queue
-from esni_language.execution import Executor, ExecutorConfig, NavGoal
+from esni_language.execution import Executor, ExecutorConfig, NavGoal, Outcome
 from esni_language.fake_robot import FakeObject, FakeRobot
 from esni_language.parser import ContextualQuery
 from esni_language.plans import make_plan, NAVIGATE, TARGET_ORIGIN, task, TaskPlan
@@ -160,8 +160,8 @@ def test_find_says_when_it_has_not_seen_one(kb):
     assert result.message == 'I could not find a computer: I have not seen one.'
     assert result.failed_step == 0
     assert ('explore', ('computer',)) in robot.calls
-    category = executor.execute(plan_of(kb, 'Find', 'reading'))
-    assert category.message == 'I could not find any reading: I have not seen one.'
+    category = executor.execute(plan_of(kb, 'Find', 'drink'))
+    assert category.message == 'I could not find any drink: I have not seen one.'
 
 
 def test_find_says_when_the_budget_ran_out(kb):
@@ -304,3 +304,34 @@ def test_origin_without_a_pickup_fails(kb):
     assert result.state == execution.FAILED
     assert result.message == ('I could not go back to where the cloth was (navigate(cloth '
                               'origin)): I did not pick it up.')
+
+
+class LaggingNavigator(FakeRobot):
+    """A robot whose navigator has not heard of objects for the first ``lag`` goals."""
+
+    def __init__(self, *args, lag=2, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.lag = lag
+
+    def navigate(self, goal, cancel):
+        if self.lag > 0:
+            self.lag -= 1
+            self.calls.append(('navigate', goal))
+            return Outcome(False, 'no remembered object (UNKNOWN_TARGET)', code='UNKNOWN_TARGET')
+        return super().navigate(goal, cancel)
+
+
+def test_a_navigator_that_has_not_heard_yet_is_asked_again(kb):
+    robot = LaggingNavigator(PLAN, SECTIONS, objects(), START, lag=2)
+    executor = Executor(robot, kb, ExecutorConfig(memory_wait=2.0))
+    result = executor.execute(plan_of(kb, 'Find', 'computer'))
+    assert result.success, result.message
+    assert [call[0] for call in robot.calls] == ['navigate'] * 3
+
+
+def test_a_target_unknown_for_good_fails_after_the_wait(kb):
+    robot = LaggingNavigator(PLAN, SECTIONS, objects(), START, lag=100)
+    executor = Executor(robot, kb, ExecutorConfig(memory_wait=0.5))
+    result = executor.execute(plan_of(kb, 'Find', 'computer'))
+    assert result.state == execution.FAILED
+    assert 'UNKNOWN_TARGET' in result.message and len(robot.calls) == 3
