@@ -14,9 +14,10 @@ Drives the robot through :class:`esni_language.ros_robot.RosRobot` (``esni/navig
 ``esni/explore``, ``esni/sim/pickup``, ``esni/sim/drop``; knows only ``map``,
 ``esni/objects``, ``esni/sections`` and ``esni/pose``). The queue and the plan executor
 are pure (:mod:`esni_language.task_queue`, :mod:`esni_language.execution`); this module
-only converts messages and wires callbacks. Everything runs on one ReentrantCallbackGroup
-under a MultiThreadedExecutor; plans run on the commander's own worker thread, which waits
-for service and action answers handled by the executor threads.
+only converts messages and wires callbacks. Callbacks run on one ReentrantCallbackGroup
+under a MultiThreadedExecutor (the command subscription on its own mutually exclusive
+group, so that commands are numbered in arrival order); plans run on the commander's own
+worker thread, which waits for service and action answers handled by the executor threads.
 """
 
 import sys
@@ -41,7 +42,7 @@ from esni_ros.qos import COMMANDS, EVENTS
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
-from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 from std_msgs.msg import Header, String
 
@@ -140,9 +141,10 @@ class CommanderNode(Node):
                                    values['queue_size'])
         self._goals: dict[bytes, _Goal] = {}
         self._goals_lock = threading.Lock()
-        # Bursts of commands are kept by the COMMANDS QoS depth until read.
+        # Bursts of commands are kept by the COMMANDS QoS depth until read; a mutually
+        # exclusive group takes them one at a time, so task ids follow the arrival order.
         self.create_subscription(String, 'esni/command', self._on_command, COMMANDS,
-                                 callback_group=group)
+                                 callback_group=MutuallyExclusiveCallbackGroup())
         self.parse_service = ParseCommandService(self, self.parser, callback_group=group)
         self._action = ActionServer(self, ExecuteTask, 'esni/execute',
                                     execute_callback=self._execute,
