@@ -1,10 +1,12 @@
 """The Jazzy ``main()`` idiom shared by every ESNI node executable."""
 
+import re
 import sys
 from typing import Callable, Optional
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 
 
@@ -13,12 +15,19 @@ def run_node(make_node: Callable[[], Node], args: Optional[list[str]] = None,
     """
     Init rclpy, build the node, spin a multithreaded executor until Ctrl-C or shutdown.
 
-    A node that cannot start (bad parameters, unreadable home file) logs why and the process
-    exits with code 1 instead of a traceback.
+    A node that cannot start (bad parameters, unreadable home file, a missing or malformed
+    params file) logs why and the process exits with code 1 instead of a traceback.
 
     :returns: the process exit code.
     """
-    rclpy.init(args=args if args is not None else sys.argv)
+    try:
+        rclpy.init(args=args if args is not None else sys.argv)
+    except _rclpy.RCLError as error:
+        # A missing or malformed --params-file (or other bad --ros-args): rcl names the file
+        # and the line; its own source locations (", at .../parser.c:271") are dropped.
+        reason = re.sub(r', at \S+:\d+', '', str(error))
+        rclpy.logging.get_logger('esni').fatal(f'cannot start: {reason}')
+        return 1
     node = None
     try:
         node = make_node()
