@@ -269,14 +269,17 @@ class Executor:
 
     def _locate(self, run: _Run, target: str) -> KnownObject:
         """Return the nearest remembered match of ``target``, exploring if none is known."""
-        found = self._nearest(target)
+        # An object the plan picks up must be movable ("electronics": not the tv).
+        movable = any(step.action == PICKUP and step.target == target
+                      for step in run.plan.steps)
+        found = self._nearest(target, movable)
         if found is not None:
             return found
         outcome = self.robot.explore([target], int(self.config.explore_max_steps), run.cancel)
         run.steps += outcome.steps
         if outcome.canceled or run.cancel.is_set():
             raise _Canceled()
-        found = self._wait_for(target, run.cancel,
+        found = self._wait_for(target, movable, run.cancel,
                                self.config.memory_wait if outcome.seen else 0.0)
         if found is not None:
             return found
@@ -289,12 +292,12 @@ class Executor:
                              'steps.', 'not seen within the exploration budget')
         raise StepFailed(f'{not_seen}.', 'not seen')
 
-    def _wait_for(self, target: str, cancel: threading.Event,
+    def _wait_for(self, target: str, movable: bool, cancel: threading.Event,
                   timeout: float) -> Optional[KnownObject]:
         """Look for ``target`` in memory until found or ``timeout`` [s] (memory may lag)."""
         waited = 0.0
         while True:
-            found = self._nearest(target)
+            found = self._nearest(target, movable)
             if found is not None or waited >= timeout:
                 return found
             if cancel.wait(_POLL):
@@ -307,11 +310,12 @@ class Executor:
         return target in self.knowledge_base.categories and \
             obj.name in self.knowledge_base.objects_in_category(target)
 
-    def _nearest(self, target: str) -> Optional[KnownObject]:
+    def _nearest(self, target: str, movable: bool = False) -> Optional[KnownObject]:
         """Return the remembered match of ``target`` nearest by path, or None."""
         held = self.held.id if self.held is not None else None
         candidates = [obj for obj in self.robot.objects()
-                      if obj.id != held and self._matches(obj, target)]
+                      if obj.id != held and self._matches(obj, target)
+                      and (obj.movable or not movable)]
         if not candidates:
             return None
         robot = self.robot.cell()
@@ -378,7 +382,7 @@ class Executor:
 
     def _pickup(self, run: _Run, step: BasicTask) -> None:
         said = spoken(step.target)
-        obj = run.bindings.get(step.target) or self._nearest(step.target)
+        obj = run.bindings.get(step.target) or self._nearest(step.target, movable=True)
         if obj is None:
             raise StepFailed(f'I could not pick up the {said} ({step.text}): I do not know '
                              'where one is.', 'unknown object')

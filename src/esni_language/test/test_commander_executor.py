@@ -335,3 +335,15 @@ def test_a_target_unknown_for_good_fails_after_the_wait(kb):
     result = executor.execute(plan_of(kb, 'Find', 'computer'))
     assert result.state == execution.FAILED
     assert 'UNKNOWN_TARGET' in result.message and len(robot.calls) == 3
+
+
+def test_a_category_to_carry_skips_furniture(kb):
+    world = objects() + [FakeObject(8, 'tv', (2, 3), False, 'electronics')]
+    robot = FakeRobot(PLAN, SECTIONS, world, START)
+    executor = Executor(robot, kb)
+    result = executor.execute(plan_of(kb, 'Bring', 'electronics', 'kitchen'))
+    assert result.success, result.message
+    assert result.message == 'I brought the computer to the kitchen.'
+    # but going to one takes the nearest, furniture or not
+    assert executor.execute(plan_of(kb, 'Find', 'electronics')).message.startswith(
+        'I found the tv')
