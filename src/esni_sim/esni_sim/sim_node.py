@@ -13,6 +13,7 @@ import sys
 import threading
 from typing import Any, Optional
 
+from esni_core.home_io import load_home_cached
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.msg import Observation as ObservationMsg
 from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
@@ -22,7 +23,7 @@ from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import LATCHED, OBSERVATIONS
 from esni_sim.conversions import (ground_truth_to_response, observation_to_msg,
                                   world_object_to_msg)
-from esni_sim.world import load_home_cached, OBJECT_MODES, World
+from esni_sim.world import OBJECT_MODES, World
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -73,7 +74,7 @@ class SimNode(Node):
         # Latched so that a late subscriber (a viewer, the explorer) knows where the robot is.
         self._pose_pub = self.create_publisher(PoseStamped, 'esni/pose', LATCHED)
         self._observation_pub = self.create_publisher(ObservationMsg, 'esni/observation',
-                                                    OBSERVATIONS)
+                                                      OBSERVATIONS)
         self.create_service(Move, 'esni/sim/move', self._on_move, callback_group=group)
         self.create_service(Pickup, 'esni/sim/pickup', self._on_pickup, callback_group=group)
         self.create_service(Drop, 'esni/sim/drop', self._on_drop, callback_group=group)

@@ -23,11 +23,11 @@ Refusals return ``success=False`` and a message naming the cell or the object.
 """
 
 from dataclasses import dataclass, replace
-import pathlib
 from typing import Optional, Union
 
 from esni_core.grid import Cell, Direction, disc_offsets, in_bounds, line_cells
 from esni_core.home import Home, PlacedObject
+from esni_core.home_io import load_home_cached
 from esni_core.knowledge import KnowledgeBase
 import numpy as np
 
@@ -171,42 +171,6 @@ class _Visibility:
 
 def _fmt(cell: Cell) -> str:
     return f'({int(cell[0])}, {int(cell[1])})'
-
-
-# Loaded homes by (file, modification time, size, knowledge base, objects mode, seed or None):
-# parsing a 40x40 home costs ~0.1 s, and an experiment resets the same home for every trial.
-# Homes are never modified by a World, so one loaded Home can serve many.
-_HOME_CACHE: dict[tuple, Home] = {}
-_HOME_CACHE_SIZE = 32
-
-
-def load_home_cached(source: str, knowledge_base: KnowledgeBase, seed: int,
-                     objects: str) -> Home:
-    """
-    Return ``esni_core.home_io.load_home(source, knowledge_base, seed, objects)``, memoised.
-
-    A file is read again when its modification time or size changes. The seed is part of
-    the key only when the objects are sampled.
-
-    :raises ValueError: as ``load_home`` does.
-    """
-    from esni_core.home_io import load_home
-    from esni_core.homes import BUILTIN_HOMES, builtin_home_path
-    path = builtin_home_path(source) if source in BUILTIN_HOMES else pathlib.Path(source)
-    try:
-        stat = path.stat()
-        file_key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
-    except OSError:
-        return load_home(source, knowledge_base, seed=seed, objects=objects)  # it explains
-    key = (file_key, knowledge_base, objects)
-    home = _HOME_CACHE.get(key + (None,)) or _HOME_CACHE.get(key + (seed,))
-    if home is None:
-        home = load_home(source, knowledge_base, seed=seed, objects=objects)
-        seeded = objects == 'sampled' or home.metadata.get('objects') == 'sampled'
-        while len(_HOME_CACHE) >= _HOME_CACHE_SIZE:
-            _HOME_CACHE.pop(next(iter(_HOME_CACHE)))
-        _HOME_CACHE[key + (seed if seeded else None,)] = home
-    return home
 
 
 class World:
