@@ -36,6 +36,7 @@ import sys
 import time
 from typing import Any, Optional
 
+from esni_core.agent_view import objects_from_home, occupancy_from_home
 from esni_core.grid import Cell
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
 from esni_navigator.errors import ErrorCode, PlanningError
@@ -80,7 +81,7 @@ def known_home(home: Any, knowledge_base: KnowledgeBase, sections: str = 'ground
     """
     from esni_segmentation.evaluation import explored_home
     from esni_segmentation.graph import section_graph
-    from esni_segmentation.segmentation import objects_from_home, occupancy_from_home, segment
+    from esni_segmentation.segmentation import segment
     if sections not in SECTION_SOURCES:
         raise ValueError(f'unknown section source {sections!r}: use one of '
                          f'{", ".join(SECTION_SOURCES)}')
@@ -89,7 +90,7 @@ def known_home(home: Any, knowledge_base: KnowledgeBase, sections: str = 'ground
     else:
         occupancy = occupancy_from_home(home, knowledge_base)
         objects = objects_from_home(home, knowledge_base)
-        # objects_from_home keeps the home's ids (0 until placed): number them like World.
+        # Ids 1..n in the home's order, as World numbers them, whatever ids the home has.
         objects = [type(obj)(obj.name, obj.cell, obj.movable, index, obj.category)
                    for index, obj in enumerate(objects, start=1)]
     walkable = occupancy == 0

@@ -26,9 +26,9 @@ import sys
 import time
 from typing import Any, Optional
 
+from esni_core.agent_view import objects_from_home, occupancy_from_home
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
-from esni_segmentation.segmentation import (kind, METHODS, objects_from_home,
-                                            occupancy_from_home, segment, Segmentation)
+from esni_segmentation.segmentation import kind, METHODS, segment, Segmentation
 import numpy as np
 
 IOU_THRESHOLD = 0.5

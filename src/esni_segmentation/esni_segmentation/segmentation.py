@@ -1,9 +1,9 @@
 """
 The segmentation result and the one entry point that dispatches to the methods.
 
-Inputs are the agent's view of the home: an occupancy array (int8 ``[y, x]``: -1 unknown,
-0 free, 100 occupied) and the remembered objects (anything with ``.name`` and ``.cell``,
-optionally ``.movable``). Conventions shared by every method:
+Inputs are the agent's view of the home (``esni_core.agent_view``): an occupancy array
+(int8 ``[y, x]``: -1 unknown, 0 free, 100 occupied) and the remembered objects (anything with
+``.name`` and ``.cell``, optionally ``.movable``). Conventions shared by every method:
 
 - **Walls** are the occupied cells that do not hold a remembered immovable object. Only
   walls stop a line of sight (the discount, the key-object rule) and separate rooms;
@@ -20,15 +20,16 @@ from dataclasses import dataclass
 import importlib
 import inspect
 import re
-from typing import Any, Iterable, Optional
+from typing import Any, Iterable
 
+from esni_core.agent_view import FREE, OCCUPIED
+# moved to esni_core.agent_view; kept for bench/segmentation_bench.py, which imports it here.
+from esni_core.agent_view import KnownObject  # noqa: F401
 from esni_core.grid import Cell, in_bounds
 from esni_core.knowledge import KnowledgeBase
 import numpy as np
 
 NO_SECTION = -1
-FREE = 0
-OCCUPIED = 100
 METHODS = ('voting', 'rooms')
 
 _SUFFIX = re.compile(r'^(?P<kind>.+)_(?P<n>[0-9]+)$')
@@ -203,41 +204,3 @@ def segment(method: str, occupancy: np.ndarray, objects: Iterable,
 def _keyword_names(function) -> set[str]:
     return {name for name, parameter in inspect.signature(function).parameters.items()
             if parameter.kind == inspect.Parameter.KEYWORD_ONLY}
-
-
-def occupancy_from_home(home: Any, knowledge_base: KnowledgeBase) -> np.ndarray:
-    """
-    Return the occupancy a robot would have after seeing all of ``home`` (int8 -1/0/100).
-
-    Walls and furniture (immovable objects) are 100, every other cell is free.
-    """
-    immovable = {name for name, info in knowledge_base.objects.items() if not info.movable}
-    occupancy = np.zeros(home.shape, dtype=np.int8)
-    occupancy[home.blocked(immovable)] = OCCUPIED
-    return occupancy
-
-
-@dataclass(frozen=True)
-class KnownObject:
-    """An object as the agent remembers it (for callers without an explorer memory)."""
-
-    name: str
-    cell: Cell
-    movable: bool
-    id: int = 0  # noqa: A003 (the field name of esni_interfaces/Object)
-    category: str = ''
-
-
-def objects_from_home(home: Any, knowledge_base: KnowledgeBase) -> list[KnownObject]:
-    """
-    Return every object of ``home`` as remembered objects (movable from the kb).
-
-    Ids are the home's, or 1..n in the home's order where it has none (as ``World`` does).
-    """
-    result = []
-    for index, obj in enumerate(home.objects, start=1):
-        info: Optional[Any] = knowledge_base.objects.get(obj.name)
-        result.append(KnownObject(obj.name, tuple(obj.cell), bool(info.movable) if info else True,
-                                  int(getattr(obj, 'id', 0)) or index,
-                                  info.category if info else ''))
-    return result

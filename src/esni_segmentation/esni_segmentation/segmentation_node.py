@@ -15,6 +15,7 @@ import threading
 import time
 from typing import Any, Optional
 
+from esni_core.agent_view import KnownObject
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.msg import ObjectArray, SectionEdge, SectionGraph, SectionMap
 from esni_ros.conversions import (from_cell_msg, header, labels_to_section_map,
@@ -24,7 +25,7 @@ from esni_ros.parameters import check_choice, Param
 from esni_ros.qos import LATCHED
 from esni_segmentation.graph import section_graph
 from esni_segmentation.rooms import EMPTY_ROOMS
-from esni_segmentation.segmentation import KnownObject, METHODS, segment, Segmentation
+from esni_segmentation.segmentation import METHODS, segment, Segmentation
 from nav_msgs.msg import OccupancyGrid
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup

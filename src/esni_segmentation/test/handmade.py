@@ -3,10 +3,11 @@
 from dataclasses import dataclass
 import math
 
+from esni_core.agent_view import KnownObject
 from esni_core.grid import line_of_sight
 from esni_core.home import Home, NO_SECTION, PlacedObject
 from esni_core.knowledge import load_knowledge_base
-from esni_segmentation.segmentation import KnownObject, wall_mask
+from esni_segmentation.segmentation import wall_mask
 import numpy as np
 
 KB = load_knowledge_base()

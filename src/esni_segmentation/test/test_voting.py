@@ -1,7 +1,8 @@
 """Histogram voting: the vectorised method against a slow reference, and the paper's rules."""
 
+from esni_core.agent_view import KnownObject
 from esni_core.grid import line_cells
-from esni_segmentation.segmentation import KnownObject, segment
+from esni_segmentation.segmentation import segment
 from esni_segmentation.voting import histograms, sight_lines, sight_radius
 from handmade import KB, parse, reference_votes
 import numpy as np
