@@ -18,6 +18,7 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>esni_core</exec_depend>
   <exec_depend>esni_interfaces</exec_depend>
+  <exec_depend>python3-networkx</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>ament_flake8</test_depend>

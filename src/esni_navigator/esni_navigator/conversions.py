@@ -1,18 +1,17 @@
 """
 Messages the navigator reads, as the plain types its pure modules take.
 
-ROS glue (message types, no rclpy node code); ``graph_from_msg`` is the inverse of
-``esni_segmentation.segmentation_node.graph_to_msg`` and could move to esni_ros.
+ROS glue (message types, no rclpy node code). The section graph comes from
+``esni_ros.conversions.graph_from_msg``.
 """
 
 from dataclasses import dataclass
 
 from esni_core.grid import Cell
-from esni_interfaces.msg import ObjectArray, SectionGraph
+from esni_interfaces.msg import ObjectArray
 from esni_ros.conversions import cell_to_pose, from_cell_msg, header
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import MapMetaData, Path
-import networkx as nx
 
 
 @dataclass(frozen=True)
@@ -24,17 +23,6 @@ class MemoryObject:
     cell: Cell
     movable: bool
     category: str = ''
-
-
-def graph_from_msg(msg: SectionGraph) -> nx.Graph:
-    """Return the section graph of an esni_interfaces/SectionGraph, ``boundary`` on edges."""
-    graph = nx.Graph()
-    graph.add_nodes_from(msg.sections)
-    for edge in msg.edges:
-        graph.add_edge(edge.section_a, edge.section_b, boundary={
-            edge.section_a: [from_cell_msg(c) for c in edge.boundary_a],
-            edge.section_b: [from_cell_msg(c) for c in edge.boundary_b]})
-    return graph
 
 
 def objects_from_msg(msg: ObjectArray) -> list[MemoryObject]:

@@ -17,12 +17,10 @@ from esni_interfaces.action import Navigate
 from esni_interfaces.msg import Cell, ObjectArray
 from esni_navigator.evaluation import known_home
 from esni_navigator.search import distances_from
-from esni_ros.conversions import (cell_to_pose, grid_to_occupancy, header,
+from esni_ros.conversions import (cell_to_pose, graph_to_msg, grid_to_occupancy, header,
                                   labels_to_section_map, map_info, pose_to_cell, to_object_msg)
 from esni_ros.qos import LATCHED
 from esni_ros.testing import NodeProcess, wait_for
-from esni_segmentation.segmentation import Segmentation
-from esni_segmentation.segmentation_node import graph_to_msg
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 import pytest
@@ -132,7 +130,7 @@ def system(paper):
             LATCHED)
         sections_pub.publish(labels_to_section_map(known.labels, known.names, info,
                                                    'ground_truth'))
-        graph_msg = graph_to_msg(Segmentation(known.labels, known.names, 'ground_truth'))
+        graph_msg = graph_to_msg(known.graph, known.names)  # section_graph(labels, names)
         graph_pub = client.node.create_publisher(type(graph_msg), 'esni/section_graph',
                                                  LATCHED)
         graph_pub.publish(graph_msg)

@@ -3,17 +3,18 @@ Conversions between ESNI messages and esni_core's numpy arrays and tuples.
 
 Occupancy grids are numpy arrays indexed ``[y, x]`` whose ``ravel()`` is the row-major order
 of ``nav_msgs/OccupancyGrid`` (index ``y * width + x``). Cell centres are at
-``origin + (i + 0.5) * resolution``.
+``origin + (i + 0.5) * resolution``. Section graphs are networkx graphs whose edges carry
+``boundary``: section name -> its boundary cells.
 """
 
 import array
-from typing import Iterable, Optional
+from typing import Any, Iterable, Optional
 
 from builtin_interfaces.msg import Time
 from esni_core.grid import Cell
 from esni_interfaces.msg import Cell as CellMsg
 from esni_interfaces.msg import Object as ObjectMsg
-from esni_interfaces.msg import SectionMap
+from esni_interfaces.msg import SectionEdge, SectionGraph, SectionMap
 from geometry_msgs.msg import Pose, PoseStamped
 from nav_msgs.msg import MapMetaData, OccupancyGrid
 import numpy as np
@@ -115,6 +116,39 @@ def section_map_to_labels(msg: SectionMap) -> np.ndarray:
         raise ValueError(f'SectionMap data has {data.size} values, expected width * height = '
                          f'{width * height}')
     return data.reshape(height, width).copy()
+
+
+def graph_to_msg(graph: Any, sections: list[str], stamp: Optional[Time] = None) -> SectionGraph:
+    """
+    Return the esni_interfaces/SectionGraph of a section graph.
+
+    :param graph: a graph whose edges carry ``boundary`` (section -> its boundary cells), as
+        ``esni_segmentation.graph.section_graph`` builds it.
+    :param sections: every section name in label order; edges are listed in that order,
+        each from its earlier section to its later one.
+    """
+    msg = SectionGraph(header=header(stamp), sections=list(sections))
+    order = {name: i for i, name in enumerate(sections)}
+    for a, b, data in sorted(graph.edges(data=True),
+                             key=lambda e: tuple(sorted((order[e[0]], order[e[1]])))):
+        if order[a] > order[b]:
+            a, b = b, a
+        msg.edges.append(SectionEdge(section_a=a, section_b=b,
+                                     boundary_a=to_cell_msgs(data['boundary'][a]),
+                                     boundary_b=to_cell_msgs(data['boundary'][b])))
+    return msg
+
+
+def graph_from_msg(msg: SectionGraph) -> Any:
+    """Return the section graph (a ``networkx.Graph``, ``boundary`` on edges) of a message."""
+    import networkx as nx  # imported here: only the nodes that read graphs pay its ~0.2 s
+    graph = nx.Graph()
+    graph.add_nodes_from(msg.sections)
+    for edge in msg.edges:
+        graph.add_edge(edge.section_a, edge.section_b, boundary={
+            edge.section_a: [from_cell_msg(c) for c in edge.boundary_a],
+            edge.section_b: [from_cell_msg(c) for c in edge.boundary_b]})
+    return graph
 
 
 def cell_to_pose(cell: Cell, resolution: float, origin: tuple[float, float] = (0.0, 0.0),

@@ -1,11 +1,12 @@
 """Message conversions keep OccupancyGrid's row-major layout and cell-centre convention."""
 
 from esni_interfaces.msg import SectionMap
-from esni_ros.conversions import (cell_to_pose, from_cell_msg, grid_to_occupancy,
-                                  labels_to_section_map, map_info, occupancy_to_grid, pose_to_cell,
-                                  section_map_to_labels, to_cell_msg, to_cell_msgs,
-                                  to_object_msg)
+from esni_ros.conversions import (cell_to_pose, from_cell_msg, graph_from_msg, graph_to_msg,
+                                  grid_to_occupancy, labels_to_section_map, map_info,
+                                  occupancy_to_grid, pose_to_cell, section_map_to_labels,
+                                  to_cell_msg, to_cell_msgs, to_object_msg)
 from nav_msgs.msg import OccupancyGrid
+import networkx as nx
 import numpy as np
 import pytest
 
@@ -52,6 +53,25 @@ def test_cells_and_objects():
     obj = to_object_msg(7, 'banana', (2, 5), True, 'fruit')
     assert (obj.id, obj.name, obj.cell.x, obj.cell.y, obj.movable, obj.category) == \
         (7, 'banana', 2, 5, True, 'fruit')
+
+
+def test_section_graph_round_trip_lists_edges_in_section_order():
+    graph = nx.Graph()
+    graph.add_nodes_from(['kitchen', 'studio', 'bedroom', 'balcony'])
+    graph.add_edge('bedroom', 'kitchen', boundary={'kitchen': [(2, 3)], 'bedroom': [(2, 4)]})
+    graph.add_edge('studio', 'kitchen',
+                   boundary={'kitchen': [(4, 1), (4, 2)], 'studio': [(5, 1), (5, 2)]})
+    sections = ['kitchen', 'studio', 'bedroom', 'balcony']
+    msg = graph_to_msg(graph, sections)
+    assert msg.header.frame_id == 'map' and list(msg.sections) == sections
+    pairs = [(e.section_a, e.section_b) for e in msg.edges]
+    assert pairs == [('kitchen', 'studio'), ('kitchen', 'bedroom')]
+    assert [from_cell_msg(c) for c in msg.edges[0].boundary_b] == [(5, 1), (5, 2)]
+    back = graph_from_msg(msg)
+    assert list(back.nodes) == sections  # the section without a neighbour is kept
+    assert {frozenset(e) for e in back.edges} == {frozenset(e) for e in graph.edges}
+    for a, b, data in graph.edges(data=True):
+        assert back.edges[a, b]['boundary'] == data['boundary']
 
 
 @pytest.mark.parametrize('cell', [(0, 0), (3, 7), (39, 0)])

@@ -17,15 +17,15 @@ from typing import Any, Optional
 
 from esni_core.agent_view import KnownObject
 from esni_core.knowledge import load_knowledge_base
-from esni_interfaces.msg import ObjectArray, SectionEdge, SectionGraph, SectionMap
-from esni_ros.conversions import (from_cell_msg, header, labels_to_section_map,
-                                  occupancy_to_grid, to_cell_msgs)
+from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
+from esni_ros.conversions import (from_cell_msg, graph_to_msg, labels_to_section_map,
+                                  occupancy_to_grid)
 from esni_ros.node_main import run_node
 from esni_ros.parameters import check_choice, Param
 from esni_ros.qos import LATCHED
 from esni_segmentation.graph import section_graph
 from esni_segmentation.rooms import EMPTY_ROOMS
-from esni_segmentation.segmentation import METHODS, segment, Segmentation
+from esni_segmentation.segmentation import METHODS, segment
 from nav_msgs.msg import OccupancyGrid
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
@@ -56,21 +56,6 @@ def object_from_msg(msg) -> KnownObject:
     """Return the remembered object of an esni_interfaces/Object."""
     return KnownObject(msg.name, from_cell_msg(msg.cell), bool(msg.movable), int(msg.id),
                        msg.category)
-
-
-def graph_to_msg(segmentation: Segmentation, stamp=None) -> SectionGraph:
-    """Return the esni_interfaces/SectionGraph of a segmentation."""
-    graph = section_graph(segmentation.labels, segmentation.names)
-    msg = SectionGraph(header=header(stamp), sections=list(segmentation.names))
-    order = {name: i for i, name in enumerate(segmentation.names)}
-    for a, b, data in sorted(graph.edges(data=True),
-                             key=lambda e: tuple(sorted((order[e[0]], order[e[1]])))):
-        if order[a] > order[b]:
-            a, b = b, a
-        msg.edges.append(SectionEdge(section_a=a, section_b=b,
-                                     boundary_a=to_cell_msgs(data['boundary'][a]),
-                                     boundary_b=to_cell_msgs(data['boundary'][b])))
-    return msg
 
 
 class SegmentationNode(Node):
@@ -201,7 +186,8 @@ class SegmentationNode(Node):
         stamp = map_msg.header.stamp
         self._sections_pub.publish(labels_to_section_map(result.labels, result.names,
                                                          map_msg.info, method, stamp))
-        self._graph_pub.publish(graph_to_msg(result, stamp))
+        self._graph_pub.publish(graph_to_msg(section_graph(result.labels, result.names),
+                                             result.names, stamp))
         seconds = time.perf_counter() - start
         self.recomputes += 1
         self.get_logger().info(
