@@ -145,7 +145,9 @@ def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotCli
              'section_names': list(sections.names),
              'boundary_points': robot.boundary_points(),
              'objects': robot.remembered_objects()}
-    render_scene(out / 'map.png', **scene, robot=robot.take_trajectory()[-1:] or None,
+    explored_path = robot.take_trajectory()
+    render_scene(out / 'map.png', **scene, robot=explored_path[-1] if explored_path else None,
+                 trajectory=explored_path,
                  title=f'{home.name}: explored map, {sections.method} sections')
     clock.lap('segmentation')
 

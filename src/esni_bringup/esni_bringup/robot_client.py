@@ -11,11 +11,9 @@ from typing import Callable, Optional
 
 from esni_core.grid import Cell
 from esni_interfaces.action import Explore
-from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
-from esni_ros.conversions import (from_cell_msg, map_origin, occupancy_to_grid, pose_to_cell,
-                                  section_map_to_labels)
-from esni_ros.qos import LATCHED
-from geometry_msgs.msg import PoseStamped
+from esni_interfaces.msg import ObjectArray, Observation, SectionGraph, SectionMap
+from esni_ros.conversions import from_cell_msg, occupancy_to_grid, section_map_to_labels
+from esni_ros.qos import LATCHED, OBSERVATIONS
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
 from rclpy.action import ActionClient
@@ -32,13 +30,15 @@ class RobotClient:
         self.sections: Optional[SectionMap] = None
         self.graph: Optional[SectionGraph] = None
         self.objects: Optional[ObjectArray] = None
-        self._poses: list[PoseStamped] = []  # converted to cells once /map gives the geometry
+        self._trajectory: list[Cell] = []
         self._explore = ActionClient(node, Explore, 'esni/explore')
         node.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED)
         node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
         node.create_subscription(SectionGraph, 'esni/section_graph', self._on_graph, LATCHED)
         node.create_subscription(ObjectArray, 'esni/objects', self._on_objects, LATCHED)
-        node.create_subscription(PoseStamped, 'esni/pose', self._on_pose, LATCHED)
+        # Every step's observation names the robot's cell: the latched pose (depth 1) can skip.
+        node.create_subscription(Observation, 'esni/observation', self._on_observation,
+                                 OBSERVATIONS)
 
     def explore(self, max_steps: int, strategy: str,
                 on_feedback: Callable[[Explore.Feedback], None],
@@ -101,16 +101,8 @@ class RobotClient:
     def take_trajectory(self) -> list[Cell]:
         """Return the cells visited since the last call and start a new trajectory."""
         with self._lock:
-            poses, self._poses = self._poses, self._poses[-1:]
-            if self.map is None:
-                return []
-            resolution, origin = self.map.info.resolution, map_origin(self.map.info)
-        cells: list[Cell] = []
-        for pose in poses:
-            cell = pose_to_cell(pose, resolution, origin)
-            if not cells or cells[-1] != cell:
-                cells.append(cell)
-        return cells
+            cells, self._trajectory = self._trajectory, self._trajectory[-1:]
+            return cells
 
     def _on_map(self, msg: OccupancyGrid) -> None:
         with self._lock:
@@ -128,9 +120,11 @@ class RobotClient:
         with self._lock:
             self.objects = msg
 
-    def _on_pose(self, msg: PoseStamped) -> None:
+    def _on_observation(self, msg: Observation) -> None:
+        cell = from_cell_msg(msg.robot)
         with self._lock:
-            self._poses.append(msg)
+            if not self._trajectory or self._trajectory[-1] != cell:
+                self._trajectory.append(cell)
 
 
 def _wait(future, timeout: float, what: str):
