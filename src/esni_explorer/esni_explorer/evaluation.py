@@ -30,7 +30,7 @@ def mean_steps(runs: list[CoverageRun], measure: str, fraction: float) -> Option
     return None if not steps or None in steps else float(np.mean(steps))
 
 
-def evaluate(world, strategy: str, seeds: int) -> dict:
+def evaluate(world, strategy: str, seeds: int, keep_runs: bool = False) -> dict:
     """Explore ``world`` with ``strategy`` for seeds 0..seeds-1; return the figures."""
     reachable = reachable_cells(world)
     walkable = int(reachable.sum())
@@ -40,7 +40,8 @@ def evaluate(world, strategy: str, seeds: int) -> dict:
     elapsed = time.perf_counter() - started
     total_steps = sum(len(r.visited) - 1 for r in runs)
     to_100 = mean_steps(runs, 'visited', 1.0)
-    return {
+    each_100 = [r.steps_to(r.visited, 1.0) for r in runs]
+    figures = {
         'home': world.source or world.home.name,
         'strategy': strategy,
         'seeds': seeds,
@@ -53,6 +54,7 @@ def evaluate(world, strategy: str, seeds: int) -> dict:
         'steps_to_80_seen': mean_steps(runs, 'seen', 0.8),
         'steps_to_100_seen': mean_steps(runs, 'seen', 1.0),
         'ratio_100_visited_to_n': None if to_100 is None else to_100 / walkable,
+        'worst_ratio_100_visited': None if None in each_100 else max(each_100) / walkable,
         'complete_runs': sum(r.result.complete for r in runs),
         'steps_mean': float(np.mean([len(r.visited) - 1 for r in runs])),
         'objects_found': float(np.mean([r.objects[-1] for r in runs])),
@@ -60,6 +62,9 @@ def evaluate(world, strategy: str, seeds: int) -> dict:
         'seconds': elapsed,
         'steps_per_second': total_steps / elapsed if elapsed > 0 else None,
     }
+    if keep_runs:
+        figures['runs'] = runs
+    return figures
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
