@@ -11,6 +11,7 @@ import array
 from typing import Any, Iterable, Optional
 
 from builtin_interfaces.msg import Time
+from esni_core.agent_view import KnownObject
 from esni_core.grid import Cell
 from esni_interfaces.msg import Cell as CellMsg
 from esni_interfaces.msg import Object as ObjectMsg
@@ -43,6 +44,24 @@ def to_object_msg(object_id: int, name: str, cell: Cell, movable: bool,
     """Return an esni_interfaces/Object."""
     return ObjectMsg(name=name, id=int(object_id), cell=to_cell_msg(cell), movable=bool(movable),
                      category=category)
+
+
+def object_to_msg(obj: Optional[Any]) -> ObjectMsg:
+    """
+    Return the esni_interfaces/Object of an object (an empty message for None).
+
+    :param obj: anything with ``id``, ``name``, ``cell``, ``movable`` and ``category``
+        (``esni_sim.world.WorldObject``, ``esni_core.agent_view.KnownObject``, …).
+    """
+    if obj is None:
+        return ObjectMsg()
+    return to_object_msg(obj.id, obj.name, obj.cell, obj.movable, obj.category)
+
+
+def object_from_msg(msg: ObjectMsg) -> KnownObject:
+    """Return the remembered object (``esni_core.agent_view.KnownObject``) of an Object."""
+    return KnownObject(msg.name, from_cell_msg(msg.cell), bool(msg.movable), int(msg.id),
+                       msg.category)
 
 
 def header(stamp: Optional[Time] = None, frame_id: str = MAP_FRAME) -> Header:

@@ -7,6 +7,7 @@ and keeps discovery on this machine, so packages tested in parallel never see ea
 """
 
 import fcntl
+import multiprocessing
 import os
 import pathlib
 import signal
@@ -42,6 +43,19 @@ def claim_domain_id(first: int = 20, last: int = 100) -> int:
         os.environ['ROS_DOMAIN_ID'] = str(domain_id)
         return domain_id
     raise RuntimeError(f'every ROS domain id from {first} to {last} is held by a test process')
+
+
+def isolate_test_process() -> int:
+    """
+    Make this test process safe to share a machine and to fork; return its ROS domain id.
+
+    Claims a ROS domain (``claim_domain_id``) and makes ``multiprocessing`` start workers
+    from a clean fork server: a child forked from a process that has run DDS threads (the
+    node tests) crashes while collecting rclpy objects, and the ament_flake8 test's worker
+    pool would then restart crashed workers forever.
+    """
+    multiprocessing.set_start_method('forkserver', force=True)
+    return claim_domain_id()
 
 
 def wait_for(predicate: Callable[[], bool], timeout: float, spin: Callable[[], None],

@@ -1,10 +1,12 @@
 """Message conversions keep OccupancyGrid's row-major layout and cell-centre convention."""
 
-from esni_interfaces.msg import SectionMap
+from esni_core.agent_view import KnownObject
+from esni_interfaces.msg import Object, SectionMap
 from esni_ros.conversions import (cell_to_pose, from_cell_msg, graph_from_msg, graph_to_msg,
                                   grid_to_occupancy, labels_to_section_map, map_info,
-                                  occupancy_to_grid, pose_to_cell, section_map_to_labels,
-                                  to_cell_msg, to_cell_msgs, to_object_msg)
+                                  object_from_msg, object_to_msg, occupancy_to_grid, pose_to_cell,
+                                  section_map_to_labels, to_cell_msg, to_cell_msgs,
+                                  to_object_msg)
 from nav_msgs.msg import OccupancyGrid
 import networkx as nx
 import numpy as np
@@ -53,6 +55,16 @@ def test_cells_and_objects():
     obj = to_object_msg(7, 'banana', (2, 5), True, 'fruit')
     assert (obj.id, obj.name, obj.cell.x, obj.cell.y, obj.movable, obj.category) == \
         (7, 'banana', 2, 5, True, 'fruit')
+
+
+def test_object_round_trip_and_none_is_an_empty_message():
+    known = KnownObject('sofa', (4, 1), False, 3, 'furniture')
+    msg = object_to_msg(known)
+    assert (msg.id, msg.name, msg.cell.x, msg.cell.y, msg.movable, msg.category) == \
+        (3, 'sofa', 4, 1, False, 'furniture')
+    back = object_from_msg(msg)
+    assert back == known and isinstance(back.cell, tuple)
+    assert object_to_msg(None) == Object()
 
 
 def test_section_graph_round_trip_lists_edges_in_section_order():

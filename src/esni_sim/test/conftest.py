@@ -1,3 +1,3 @@
-from esni_ros.testing import claim_domain_id
+from esni_ros.testing import isolate_test_process
 
-claim_domain_id()
+isolate_test_process()
