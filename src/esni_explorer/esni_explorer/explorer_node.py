@@ -77,9 +77,16 @@ class ExplorerNode(Node):
     # --- memory ---------------------------------------------------------------------------
 
     def _is_stale(self, observation: PerceivedObservation) -> bool:
-        """Return whether an observation repeats one already merged (late topic delivery)."""
+        """
+        Return whether an observation is older than the memory (late topic delivery).
+
+        Each step is counted once: the memory counts a visit only for a step it has not
+        seen. An observation of the step already merged is merged again (it is the same
+        view, or the view after a pickup or drop, which do not step). A step-0 observation
+        after later ones is a sim reset, never stale: the memory clears itself.
+        """
         last = self._memory.last_step if self._memory is not None else None
-        return last is not None and 0 < observation.step <= last
+        return last is not None and 0 < observation.step < last
 
     def _remember(self, observation: PerceivedObservation) -> None:
         """Merge an observation into the memory (call with the lock held)."""
@@ -169,6 +176,9 @@ class ExplorerNode(Node):
                               on_step=on_step, stop=stop_when_seen(targets))
         except SimUnavailable as error:
             return self._abort(goal_handle, Explore.Result.SIM_UNAVAILABLE, str(error))
+        except Exception as error:  # noqa: B902 - reported in the result, never a crash
+            return self._abort(goal_handle, Explore.Result.MOVE_FAILED,
+                               f'exploration failed: {type(error).__name__}: {error}')
         finally:
             with self._lock:
                 self._exploring = False
@@ -202,9 +212,13 @@ class ExplorerNode(Node):
     def _step_callback(self, goal_handle):
         """Return explore()'s on_step: feedback and publishing at bounded rates, cancel."""
         last_feedback = last_publish = 0.0
+        resets = self._memory.resets if self._memory is not None else 0
 
         def on_step(step: int, memory: AgentMemory, move_result) -> bool:
-            nonlocal last_feedback, last_publish
+            nonlocal last_feedback, last_publish, resets
+            if memory.resets != resets:
+                resets = memory.resets
+                self.get_logger().info('the sim was reset during the goal: memory cleared')
             now = time.monotonic()
             if now - last_feedback >= 1.0 / self._params['feedback_rate']:
                 last_feedback = now

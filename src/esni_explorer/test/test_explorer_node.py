@@ -158,3 +158,21 @@ def test_a_second_goal_while_one_runs_is_rejected(client):
     wait_for(canceled.done, 30, spin, 'cancel response')
     result = first.result().get_result_async()
     wait_for(result.done, 60, spin, 'first result')
+
+
+def test_moves_made_by_others_and_resets_update_the_map(client):
+    from esni_interfaces.srv import Move
+    node, action, spin = client
+    reset(node, spin)
+    maps = []
+    node.create_subscription(OccupancyGrid, 'map', maps.append, LATCHED)
+    wait_for(lambda: maps, 30, spin, 'latched /map')
+    start_known = int((occupancy_to_grid(maps[-1]) != UNKNOWN).sum())
+    for _ in range(6):  # another node (the navigator) walks the robot left along the wall
+        answer = call(node, spin, Move, 'esni/sim/move', Move.Request(direction=Move.Request.LEFT))
+        assert answer.success, answer.message
+    wait_for(lambda: int((occupancy_to_grid(maps[-1]) != UNKNOWN).sum()) > start_known, 30, spin,
+             'a /map that includes what the robot saw on the way')
+    reset(node, spin)
+    wait_for(lambda: int((occupancy_to_grid(maps[-1]) != UNKNOWN).sum()) == start_known, 30,
+             spin, 'the map cleared by the reset back to the first view')
