@@ -32,13 +32,14 @@ from esni_core.grid import Cell, direction_between, in_bounds
 from esni_interfaces.action import Navigate
 from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_interfaces.srv import Move
-from esni_navigator.conversions import objects_from_msg, path_to_msg
+from esni_navigator.conversions import path_to_msg
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.planners import DEFAULT_PLANNER, plan_on, PLANNERS
 from esni_navigator.sections import SectionLayout, sections_along
 from esni_navigator.targets import resolve, SECTION_GOALS
-from esni_ros.conversions import (from_cell_msg, graph_from_msg, map_origin, occupancy_to_grid,
-                                  pose_to_cell, section_map_to_labels, to_cell_msg)
+from esni_ros.conversions import (from_cell_msg, graph_from_msg, map_origin, object_from_msg,
+                                  occupancy_to_grid, pose_to_cell, section_map_to_labels,
+                                  to_cell_msg)
 from esni_ros.node_main import run_node
 from esni_ros.parameters import check_choice, declare_parameters, Param
 from esni_ros.qos import LATCHED
@@ -197,7 +198,7 @@ class NavigatorNode(Node):
             self._version += 1
 
     def _on_objects(self, msg: ObjectArray) -> None:
-        objects = objects_from_msg(msg)
+        objects = [object_from_msg(obj) for obj in msg.objects]
         with self._state_lock:
             self._objects = objects
 

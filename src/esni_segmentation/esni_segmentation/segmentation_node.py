@@ -18,7 +18,7 @@ from typing import Any, Optional
 from esni_core.agent_view import KnownObject
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
-from esni_ros.conversions import (from_cell_msg, graph_to_msg, labels_to_section_map,
+from esni_ros.conversions import (graph_to_msg, labels_to_section_map, object_from_msg,
                                   occupancy_to_grid)
 from esni_ros.node_main import run_node
 from esni_ros.parameters import check_choice, Param
@@ -50,12 +50,6 @@ PARAMETERS = [
 _CHOICES = {param.name: param for param in PARAMETERS if param.choices}
 # Parameters given as int where a double is declared (voting.discount:=5) are accepted.
 _DOUBLES = {param.name for param in PARAMETERS if isinstance(param.default, float)}
-
-
-def object_from_msg(msg) -> KnownObject:
-    """Return the remembered object of an esni_interfaces/Object."""
-    return KnownObject(msg.name, from_cell_msg(msg.cell), bool(msg.movable), int(msg.id),
-                       msg.category)
 
 
 class SegmentationNode(Node):

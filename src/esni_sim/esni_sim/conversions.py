@@ -8,23 +8,15 @@ Generic pieces (cells, objects, occupancy grids, section maps, poses) come from
 from typing import Optional
 
 from builtin_interfaces.msg import Time
-from esni_interfaces.msg import Object as ObjectMsg
 from esni_interfaces.msg import ObjectArray
 from esni_interfaces.msg import Observation as ObservationMsg
 from esni_interfaces.srv import GetGroundTruth
 from esni_ros.conversions import (grid_to_occupancy, header, labels_to_section_map,
-                                  to_cell_msg, to_cell_msgs, to_object_msg)
-from esni_sim.world import GroundTruth, Observation, WorldObject
+                                  object_to_msg, to_cell_msg, to_cell_msgs)
+from esni_sim.world import GroundTruth, Observation
 from nav_msgs.msg import MapMetaData
 
 GROUND_TRUTH_METHOD = 'ground_truth'
-
-
-def world_object_to_msg(obj: Optional[WorldObject]) -> ObjectMsg:
-    """Return the esni_interfaces/Object of a world object (an empty one for None)."""
-    if obj is None:
-        return ObjectMsg()
-    return to_object_msg(obj.id, obj.name, obj.cell, obj.movable, obj.category)
 
 
 def observation_to_msg(observation: Observation, info: MapMetaData, sensor_radius: float,
@@ -40,7 +32,7 @@ def observation_to_msg(observation: Observation, info: MapMetaData, sensor_radiu
         robot=to_cell_msg(observation.robot), sensor_radius=float(sensor_radius),
         free_cells=to_cell_msgs(observation.free_cells),
         occupied_cells=to_cell_msgs(observation.occupied_cells),
-        objects=[world_object_to_msg(obj) for obj in observation.objects])
+        objects=[object_to_msg(obj) for obj in observation.objects])
 
 
 def ground_truth_to_response(truth: GroundTruth, response: GetGroundTruth.Response,
@@ -50,7 +42,7 @@ def ground_truth_to_response(truth: GroundTruth, response: GetGroundTruth.Respon
     response.sections = labels_to_section_map(truth.sections, truth.section_names,
                                               response.map.info, GROUND_TRUTH_METHOD, stamp)
     response.objects = ObjectArray(header=header(stamp),
-                                   objects=[world_object_to_msg(o) for o in truth.objects])
+                                   objects=[object_to_msg(o) for o in truth.objects])
     response.robot = to_cell_msg(truth.robot)
     response.held_id = int(truth.held_id)
     response.step = int(truth.step)

@@ -17,12 +17,12 @@ from esni_core.home_io import load_home_cached
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.msg import Observation as ObservationMsg
 from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
-from esni_ros.conversions import cell_to_pose, grid_to_occupancy, map_info, to_cell_msg
+from esni_ros.conversions import (cell_to_pose, grid_to_occupancy, map_info, object_to_msg,
+                                  to_cell_msg)
 from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import LATCHED, OBSERVATIONS
-from esni_sim.conversions import (ground_truth_to_response, observation_to_msg,
-                                  world_object_to_msg)
+from esni_sim.conversions import ground_truth_to_response, observation_to_msg
 from esni_sim.world import OBJECT_MODES, World
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
@@ -185,7 +185,7 @@ class SimNode(Node):
         """Fill a Pickup/Drop response; publish the changed view (call with the lock held)."""
         response.success = result.success
         response.message = result.message
-        response.object = world_object_to_msg(result.object)
+        response.object = object_to_msg(result.object)
         if result.success:
             self._observation_pub.publish(self._observation_msg(self._world.observe()))
 
