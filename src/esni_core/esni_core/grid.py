@@ -131,23 +131,64 @@ def bfs_distances(walkable: np.ndarray, start: Cell) -> np.ndarray:
     """
     Return 4-connected step distances from ``start`` over ``walkable`` cells.
 
-    :returns: an int32 array shaped like ``walkable``, -1 where unreachable.
+    Computed by ``flat_offset_bfs`` on flat Python lists, several times faster than
+    indexing the numpy array cell by cell.
+
+    :returns: an int32 array shaped like ``walkable``, -1 where unreachable (everywhere if
+        ``start`` is off the map or not walkable).
     """
     height, width = walkable.shape
-    distances = np.full(walkable.shape, -1, dtype=np.int32)
     if not in_bounds(start, walkable.shape) or not walkable[start[1], start[0]]:
-        return distances
-    distances[start[1], start[0]] = 0
-    queue = deque([start])
-    while queue:
-        x, y = queue.popleft()
-        next_distance = distances[y, x] + 1
-        for nx, ny in ((x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
-            if (0 <= nx < width and 0 <= ny < height and walkable[ny, nx]
-                    and distances[ny, nx] < 0):
-                distances[ny, nx] = next_distance
-                queue.append((nx, ny))
-    return distances
+        return np.full(walkable.shape, -1, dtype=np.int32)
+    dist = flat_offset_bfs(np.asarray(walkable).ravel().tolist(), width, height,
+                           [(0, int(start[1]) * width + int(start[0]))])
+    return np.asarray(dist, dtype=np.int32).reshape(height, width)
+
+
+def flat_offset_bfs(allowed: list, width: int, height: int,
+                    sources: list[tuple[int, int]]) -> list[int]:
+    """
+    Return distances from ``(cost, flat index)`` sources over the ``allowed`` flat cells.
+
+    A cell's distance is ``min over sources s of cost(s) + steps(s -> cell)``, 4-connected
+    steps on allowed cells only (a source itself counts as allowed). Flat index is
+    ``y * width + x``. Sources are taken in cost order merged with the BFS queue (Dial's
+    algorithm for unit steps), so each cell is settled once.
+
+    :param allowed: ``width * height`` truth values, row-major.
+    :param sources: ``(cost, flat index)`` pairs, cost >= 0 [steps].
+    :returns: a flat list of distances, -1 where unreached.
+    """
+    size = height * width
+    dist = [-1] * size
+    pending = sorted(sources)
+    queue: deque = deque()
+    next_source = 0
+    while queue or next_source < len(pending):
+        if next_source < len(pending) and (not queue or pending[next_source][0]
+                                           <= dist[queue[0]]):
+            cost, index = pending[next_source]
+            next_source += 1
+            if dist[index] != -1 and dist[index] <= cost:
+                continue
+            dist[index] = cost
+        else:
+            index = queue.popleft()
+        following = dist[index] + 1
+        x = index % width
+        if index + width < size and allowed[index + width] and dist[index + width] == -1:
+            dist[index + width] = following
+            queue.append(index + width)
+        if index >= width and allowed[index - width] and dist[index - width] == -1:
+            dist[index - width] = following
+            queue.append(index - width)
+        if x > 0 and allowed[index - 1] and dist[index - 1] == -1:
+            dist[index - 1] = following
+            queue.append(index - 1)
+        if x < width - 1 and allowed[index + 1] and dist[index + 1] == -1:
+            dist[index + 1] = following
+            queue.append(index + 1)
+    return dist
 
 
 def path_from_distances(distances: np.ndarray, goal: Cell) -> Optional[list[Cell]]:

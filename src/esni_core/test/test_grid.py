@@ -126,6 +126,34 @@ def test_bfs_distances_match_relaxation(case):
     assert (grid.bfs_distances(walkable, a) == brute_distances(walkable, a)).all()
 
 
+def test_bfs_distances_on_a_random_grid_and_from_off_the_map():
+    rng = np.random.default_rng(3)
+    walkable = rng.random((15, 17)) < 0.75
+    start = tuple(int(v) for v in np.argwhere(walkable)[0][::-1])
+    assert (grid.bfs_distances(walkable, start) == brute_distances(walkable, start)).all()
+    assert (grid.bfs_distances(walkable, (-1, 0)) == -1).all()
+
+
+@FAST
+@given(grids(), st.integers(0, 6), st.integers(0, 6))
+def test_flat_offset_bfs_is_min_over_sources_of_cost_plus_distance(case, cost_a, cost_b):
+    blocked, a, b = case
+    walkable = ~blocked
+    height, width = walkable.shape
+    sources = [(cost_a, a[1] * width + a[0]), (cost_b, b[1] * width + b[0])]
+    dist = np.array(grid.flat_offset_bfs(walkable.ravel().tolist(), width, height, sources))
+    expected = np.full(walkable.shape, -1)
+    for cost, cell in ((cost_a, a), (cost_b, b)):
+        source_walkable = walkable.copy()
+        source_walkable[cell[1], cell[0]] = True  # a source itself counts as allowed
+        d = brute_distances(source_walkable, cell)
+        d[~walkable] = -1
+        d[cell[1], cell[0]] = 0
+        better = (d >= 0) & ((expected < 0) | (d + cost < expected))
+        expected[better] = d[better] + cost
+    assert (dist.reshape(walkable.shape) == expected).all()
+
+
 def _valid_path(path, walkable, a, b):
     assert path[0] == a and path[-1] == b
     for cell in path:

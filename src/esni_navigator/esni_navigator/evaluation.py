@@ -37,11 +37,11 @@ import time
 from typing import Any, Optional
 
 from esni_core.agent_view import objects_from_home, occupancy_from_home
-from esni_core.grid import Cell
+from esni_core.grid import bfs_distances, Cell
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.planners import path_problem, plan_on, PLANNERS
-from esni_navigator.search import distances_from, spread_labels
+from esni_navigator.search import spread_labels
 from esni_navigator.sections import SectionLayout
 from esni_navigator.targets import resolve, SECTION_GOALS
 import networkx as nx
@@ -173,7 +173,7 @@ def evaluate_pairs(known: KnownHome, pairs: list, planners: tuple[str, ...],
         if start not in distance_cache:
             if len(distance_cache) > 256:
                 distance_cache.clear()
-            distance_cache[start] = distances_from(known.walkable, start)
+            distance_cache[start] = bfs_distances(known.walkable, start)
         distances = distance_cache[start]
         began = time.perf_counter()
         try:

@@ -1,9 +1,9 @@
 """
 Breadth-first searches on flat cell indices, the inner loops of the planners.
 
-``esni_core.grid`` has the reference BFS and A* on ``[y, x]`` arrays. The searches here add
-what the section planner needs and run on flat Python lists (index ``y * width + x``), which
-is several times faster than indexing numpy arrays cell by cell:
+``esni_core.grid`` has the BFS (``bfs_distances``, and ``flat_offset_bfs`` on flat Python
+lists, index ``y * width + x``) and A*. The searches here add what the section planner
+needs:
 
 - ``offset_bfs``: distances from several sources that start with different costs (Dial's
   algorithm on a unit-weight grid: one pass for a whole layer of candidate boundary points);
@@ -15,7 +15,7 @@ is several times faster than indexing numpy arrays cell by cell:
 from collections import deque
 from typing import Iterable, Optional
 
-from esni_core.grid import Cell
+from esni_core.grid import Cell, flat_offset_bfs
 import numpy as np
 
 
@@ -101,46 +101,6 @@ def region_bfs(region: Region, sources: Iterable[tuple[int, Cell]]) -> list[int]
     return flat_offset_bfs(region.allowed, region.width, region.height, flat)
 
 
-def flat_offset_bfs(allowed: list, width: int, height: int,
-                    sources: list[tuple[int, int]]) -> list[int]:
-    """
-    Return distances from ``(cost, flat index)`` sources over the ``allowed`` flat cells.
-
-    Sources are taken in cost order merged with the BFS queue (Dial's algorithm for unit
-    steps), so each cell is settled once.
-    """
-    size = height * width
-    dist = [-1] * size
-    pending = sorted(sources)
-    queue: deque = deque()
-    next_source = 0
-    while queue or next_source < len(pending):
-        if next_source < len(pending) and (not queue or pending[next_source][0]
-                                           <= dist[queue[0]]):
-            cost, index = pending[next_source]
-            next_source += 1
-            if dist[index] != -1 and dist[index] <= cost:
-                continue
-            dist[index] = cost
-        else:
-            index = queue.popleft()
-        following = dist[index] + 1
-        x = index % width
-        if index + width < size and allowed[index + width] and dist[index + width] == -1:
-            dist[index + width] = following
-            queue.append(index + width)
-        if index >= width and allowed[index - width] and dist[index - width] == -1:
-            dist[index - width] = following
-            queue.append(index - width)
-        if x > 0 and allowed[index - 1] and dist[index - 1] == -1:
-            dist[index - 1] = following
-            queue.append(index - 1)
-        if x < width - 1 and allowed[index + 1] and dist[index + 1] == -1:
-            dist[index + 1] = following
-            queue.append(index + 1)
-    return dist
-
-
 def walk_back(dist: list[int], width: int, source_costs: dict[int, int],
               target: int) -> Optional[list[int]]:
     """
@@ -197,18 +157,3 @@ def spread_labels(labels: np.ndarray, passable: np.ndarray) -> np.ndarray:
                 flat[neighbour] = label
                 queue.append(neighbour)
     return np.asarray(flat, dtype=np.int16).reshape(height, width)
-
-
-def distances_from(walkable: np.ndarray, start: Cell) -> np.ndarray:
-    """
-    Return BFS step distances from ``start`` over ``walkable`` as an int32 ``[y, x]`` array.
-
-    Same result as ``esni_core.grid.bfs_distances`` (-1 where unreachable, and everywhere if
-    ``start`` is off the map or not walkable), computed on flat lists.
-    """
-    height, width = walkable.shape
-    x, y = start
-    if not (0 <= x < width and 0 <= y < height) or not walkable[y, x]:
-        return np.full(walkable.shape, -1, dtype=np.int32)
-    dist = offset_bfs(walkable, [(0, start)])
-    return np.asarray(dist, dtype=np.int32).reshape(height, width)

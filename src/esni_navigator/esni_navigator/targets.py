@@ -41,9 +41,8 @@ from dataclasses import dataclass
 import re
 from typing import Iterable, Optional, Protocol
 
-from esni_core.grid import Cell, in_bounds, neighbours4
+from esni_core.grid import bfs_distances, Cell, in_bounds, neighbours4
 from esni_navigator.errors import ErrorCode, PlanningError
-from esni_navigator.search import distances_from
 from esni_navigator.sections import SectionLayout
 import numpy as np
 from scipy import ndimage
@@ -76,7 +75,7 @@ def robot_distances(walkable: np.ndarray, robot: Optional[Cell]) -> Optional[np.
     """Return BFS step distances from the robot (-1 unreachable), or None without a robot."""
     if robot is None:
         return None
-    return distances_from(walkable, robot)
+    return bfs_distances(walkable, robot)
 
 
 def resolve(kind: str, walkable: np.ndarray, layout: Optional[SectionLayout] = None,

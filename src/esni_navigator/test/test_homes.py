@@ -1,11 +1,11 @@
 """The planners on the built-in homes: valid paths, A* optimal, and the paper's example."""
 
+from esni_core.grid import bfs_distances
 from esni_core.home_io import load_home
 from esni_core.homes import BUILTIN_HOMES
 from esni_core.knowledge import load_knowledge_base
 from esni_navigator.evaluation import evaluate_pairs, EVALUATED, known_home, sample_pairs
 from esni_navigator.planners import path_problem, plan_on
-from esni_navigator.search import distances_from
 from esni_navigator.targets import resolve
 import numpy as np
 import pytest
@@ -28,7 +28,7 @@ def test_astar_is_optimal_and_every_path_valid_on_sampled_pairs(home):
     for _ in range(60):
         (sy, sx), (gy, gx) = free[rng.choice(len(free), size=2)]
         start, goal = (int(sx), int(sy)), (int(gx), int(gy))
-        optimum = int(distances_from(data.walkable, start)[goal[1], goal[0]])
+        optimum = int(bfs_distances(data.walkable, start)[goal[1], goal[0]])
         assert optimum >= 0  # the built-in homes are connected
         for planner, choice in (('astar', 'shortest'), ('esni', 'shortest'),
                                 ('esni', 'first')):
@@ -76,7 +76,7 @@ def test_the_papers_example_bedroom_kitchen_studio_balcony():
         assert abs(p[0] - q[0]) + abs(p[1] - q[1]) == 1
     for result, start, goal in ((first, robot, apple.cell), (second, apple.cell, balcony.cell)):
         assert not path_problem(data.walkable, result.path, start, goal)
-        assert result.length == distances_from(data.walkable, start)[goal[1], goal[0]]
+        assert result.length == bfs_distances(data.walkable, start)[goal[1], goal[0]]
     # With the default (well-inside) balcony goal the two fewest-hops section paths tie
     # (37 moves each): the name order decides, through the bedroom.
     inside = resolve('section', data.walkable, data.layout, data.objects, apple.cell,
@@ -84,5 +84,5 @@ def test_the_papers_example_bedroom_kitchen_studio_balcony():
     tie = plan_on('esni', data.walkable, data.layout, apple.cell, inside.cell)
     assert tie.section_path in (['kitchen', 'bedroom', 'balcony'],
                                 ['kitchen', 'studio', 'balcony'])
-    assert tie.length == distances_from(data.walkable, apple.cell)[inside.cell[1],
-                                                                   inside.cell[0]]
+    assert tie.length == bfs_distances(data.walkable, apple.cell)[inside.cell[1],
+                                                                  inside.cell[0]]

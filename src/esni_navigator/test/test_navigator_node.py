@@ -11,12 +11,12 @@ import sys
 import time
 
 from action_msgs.msg import GoalStatus
+from esni_core.grid import bfs_distances
 from esni_core.home_io import load_home
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.action import Navigate
 from esni_interfaces.msg import Cell, ObjectArray
 from esni_navigator.evaluation import known_home
-from esni_navigator.search import distances_from
 from esni_ros.conversions import (cell_to_pose, graph_to_msg, grid_to_occupancy, header,
                                   labels_to_section_map, map_info, pose_to_cell, to_object_msg)
 from esni_ros.qos import LATCHED
@@ -256,7 +256,7 @@ def test_refused_move_marks_the_cell_blocked_and_replans(system, client):
         status, result, _ = client.navigate(cell_goal(21, 5, planner='astar'))
         assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
         assert (result.final_cell.x, result.final_cell.y) == (21, 5)
-        optimum = int(distances_from(known.walkable, (23, 5))[5, 21])
+        optimum = int(bfs_distances(known.walkable, (23, 5))[5, 21])
         assert result.steps == optimum > 2
         assert result.path_length == result.steps
         new_plans = [p for p in client.plans[plans_before:] if p.poses]

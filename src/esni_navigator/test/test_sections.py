@@ -2,7 +2,7 @@
 
 from esni_core.grid import bfs_distances
 from esni_navigator.errors import ErrorCode, PlanningError
-from esni_navigator.search import distances_from, offset_bfs, spread_labels, walk_back
+from esni_navigator.search import offset_bfs, spread_labels, walk_back
 from esni_navigator.sections import (section_layers, section_of, section_path, SectionLayout,
                                      sections_along)
 from helpers import adjacency_graph, ascii_grid
@@ -186,11 +186,3 @@ def test_offset_bfs_is_min_over_sources_of_cost_plus_distance(seed, count):
         assert costs[path[0]] + len(cells) - 1 == dist[y, x]
         assert all(abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1 for a, b in zip(cells, cells[1:]))
         assert all(mask[c[1], c[0]] for c in cells)
-
-
-def test_distances_from_matches_core_bfs():
-    rng = np.random.default_rng(3)
-    walkable = rng.random((15, 17)) < 0.75
-    start = tuple(int(v) for v in np.argwhere(walkable)[0][::-1])
-    assert (distances_from(walkable, start) == bfs_distances(walkable, start)).all()
-    assert (distances_from(walkable, (-1, 0)) == -1).all()
