@@ -16,7 +16,6 @@ a ground-truth section (unknown and unlabelled cells count as wrong) and section
 """
 
 import argparse
-import csv
 from dataclasses import dataclass
 import pathlib
 import sys
@@ -24,6 +23,8 @@ import time
 from typing import Any, Callable, Optional, Sequence
 
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
+# One MAS syntax and CSV format for both experiments: the exploration experiment's.
+from esni_explorer.experiment import parse_mas, write_csv
 from esni_segmentation.evaluation import (add_method_arguments, IOU_THRESHOLD, method_params,
                                           score)
 from esni_segmentation.segmentation import kind, METHODS, segment
@@ -113,16 +114,6 @@ def summary_rows(rows: list[dict]) -> list[dict]:
     return summary
 
 
-def write_csv(path: pathlib.Path, rows: list[dict]) -> None:
-    """Write dict rows (floats to 4 decimals) as a CSV file with a header."""
-    with open(path, 'w', newline='') as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        for row in rows:
-            writer.writerow({k: (f'{v:.4f}' if isinstance(v, float) else v)
-                             for k, v in row.items()})
-
-
 def plot(path: pathlib.Path, summary: list[dict], home: str, sections: int,
          trials: int) -> None:
     """Draw sections recognised and accuracy vs MAS (mean line, min-max band)."""
@@ -175,28 +166,6 @@ def format_table(summary: list[dict], mas_values: Sequence[int]) -> str:
                  f'({100 * index[(s, m, mas)]["accuracy_mean"]:5.1f})' for s, m in series]
         lines.append(f'{mas:>6}  ' + ''.join(f'{c:>{width}}' for c in cells))
     return '\n'.join(lines)
-
-
-def parse_mas(text: str) -> list[int]:
-    """
-    Parse ``START:STOP:STEP`` (inclusive) or a comma list into MAS values.
-
-    :raises ValueError: naming the text and the accepted forms.
-    """
-    try:
-        if ':' in text:
-            start, stop, step = (int(v) for v in text.split(':'))
-            if step <= 0 or start < 0 or stop < start:
-                raise ValueError
-            values = list(range(start, stop + 1, step))
-        else:
-            values = sorted({int(v) for v in text.split(',') if v.strip()})
-    except ValueError:
-        raise ValueError(f'--mas {text!r}: use START:STOP:STEP (e.g. 50:2000:50) or a comma '
-                         f'list (e.g. 50,750,1600) of steps >= 0') from None
-    if not values or min(values) < 0:
-        raise ValueError(f'--mas {text!r} gives no MAS values >= 0')
-    return values
 
 
 def parse_list(text: str, option: str, known: Optional[Sequence[str]] = None) -> list[str]:
