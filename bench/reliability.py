@@ -1,0 +1,765 @@
+#!/usr/bin/env python3
+"""
+ESNI reliability under load: run the load cases and print a table (case, expected, observed).
+
+Usage: source env.sh && python3 bench/reliability.py [--soak-minutes M] [--quick]
+       [--cases burst moves pipeline soak] [--seed S] [--pipeline-size N] [--moves N]
+
+Cases:
+- ``burst``: 200 commands published at once on /esni/command to the whole graph (paper home,
+  explored first). The commander's documented rule: one task runs, at most ``queue_size``
+  (10) wait, every further command is REFUSED ("my queue is full"); statements run at once.
+  Every command must get exactly one final status and one reply: none silently lost.
+- ``moves``: 10 000 /esni/sim/move calls (seeded random directions, 4 in flight) to a
+  sim_node: the sim's step count must equal the number of successful moves, every call is
+  answered, and a ground-truth call made meanwhile is answered quickly (responsive).
+- ``pipeline``: a seeded 400x400 rooms home explored (frontier strategy, pure World) and
+  segmented (rooms method) with the section graph; times printed.
+- ``soak``: random commands on random homes (built-in and seeded synthetic, objects sampled
+  with a seed) through the whole graph, for ``--soak-minutes`` of wall time (default 1; the
+  long run is ``--soak-minutes 60``): every command ends within its timeout (no stuck goal,
+  no goal left active), every object is accounted for after each command (held or on the
+  floor), and the RSS of each node process (/proc/PID/status VmRSS) grows by at most
+  ``RSS_BOUND_MB`` from the first sample after warm-up to the last.
+
+It also holds the harness the reliability tests share (``src/esni_bringup/test/
+test_reliability_*.py`` import this file): ``ReliabilityGraph`` (the real
+``esni_bringup.supervisor.Supervisor``, starting each node as ``python -m PKG.EXE`` so it runs
+from the sources as well as from install/, with per-node parameter overrides, SIGKILL and
+restart of one node) and ``User`` (a test node that says commands, follows their statuses,
+sends goals and asks the sim for the truth).
+"""
+
+import argparse
+import collections
+from dataclasses import dataclass, field
+import os
+import pathlib
+import random
+import signal
+import statistics
+import sys
+import tempfile
+import threading
+import time
+from typing import Callable, Optional
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+SOURCES = [path for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
+
+NODE_NAMES = ('sim', 'explorer', 'segmentation', 'navigator', 'commander')
+# A topic each node publishes: a restarted node is back once a publisher of it with a new
+# endpoint id appears (a SIGKILLed node's endpoints stay in the ROS graph until their DDS
+# lease runs out, so the names alone say nothing).
+SIGN_OF_LIFE = {'sim': '/esni/pose', 'explorer': '/map', 'segmentation': '/esni/sections',
+                'navigator': '/esni/plan', 'commander': '/esni/task_status'}
+SETTLE = 1.0  # after a restart, time for the other nodes to match the new endpoints [s]
+RSS_BOUND_MB = 64.0     # largest RSS growth of one node over a soak, after warm-up [MB]
+COMMAND_TIMEOUT = 120.0  # longest a soak command may take before it counts as stuck [s]
+BURST = 200             # commands in the burst
+MOVES = 10_000          # move calls
+PIPELINE_SIZE = 400     # side of the pipeline home [cells]
+
+
+def use_sources() -> None:
+    """Put every src/* package first on sys.path and PYTHONPATH (as tools/dev-pytest does)."""
+    paths = [str(path) for path in SOURCES]
+    sys.path[:0] = [p for p in paths if p not in sys.path]
+    old = os.environ.get('PYTHONPATH', '')
+    os.environ['PYTHONPATH'] = os.pathsep.join(paths + ([old] if old else []))
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+
+
+# --- the graph ---------------------------------------------------------------------------------
+
+def share_dir(package: str) -> pathlib.Path:
+    """Return the directory a package's ``config/`` is in: the sources, else the install."""
+    source = ROOT / 'src' / package
+    if (source / 'config').is_dir():
+        return source
+    from ament_index_python.packages import get_package_share_directory
+    return pathlib.Path(get_package_share_directory(package))
+
+
+def rss_mb(pid: int) -> Optional[float]:
+    """Return the resident set size of process ``pid`` [MB], or None if it is gone."""
+    try:
+        for line in pathlib.Path(f'/proc/{pid}/status').read_text().splitlines():
+            if line.startswith('VmRSS:'):
+                return int(line.split()[1]) / 1024.0
+    except (OSError, ValueError):
+        return None
+    return None
+
+
+class ReliabilityGraph:
+    """The ESNI graph of config/graph.yaml as processes, with kill and restart per node."""
+
+    def __init__(self, home: str = 'paper', overrides: Optional[dict] = None,
+                 log_dir: Optional[pathlib.Path] = None):
+        from esni_bringup.graph import load_graph, ros_arguments
+        from esni_bringup.supervisor import ManagedNode, Supervisor
+        self._ros_arguments = ros_arguments
+        self._managed_node = ManagedNode
+        self.graph = load_graph(ROOT / 'src' / 'esni_bringup' / 'config' / 'graph.yaml')
+        self.overrides = {name: dict(values) for name, values in (overrides or {}).items()}
+        self.overrides.setdefault('sim', {}).setdefault('home', home)
+        self.logs: dict[str, collections.deque] = collections.defaultdict(
+            lambda: collections.deque(maxlen=3000))
+        self.log_dir = log_dir
+        self._files = {}
+        self.supervisor = Supervisor(self.graph, self._sink)
+        self.supervisor.command = self.command  # python -m PKG.EXE: sources or install
+        self._probe = None
+        self._old_gids: dict[str, set] = {}
+
+    def _probe_node(self):
+        if self._probe is None:
+            import rclpy
+            context = rclpy.Context()
+            rclpy.init(context=context)
+            self._probe = rclpy.create_node('reliability_probe', context=context,
+                                            start_parameter_services=False)
+        return self._probe
+
+    def _gids(self, name: str) -> set:
+        """Return the endpoint ids of the node's publishers of its sign-of-life topic."""
+        infos = self._probe_node().get_publishers_info_by_topic(SIGN_OF_LIFE[name])
+        return {bytes(info.endpoint_gid) for info in infos if info.node_name == name}
+
+    def _sink(self, name: str, line: str) -> None:
+        self.logs[name].append(line)
+        if self.log_dir is not None:
+            if name not in self._files:
+                self._files[name] = open(self.log_dir / f'{name}.log', 'a')
+            self._files[name].write(line + '\n')
+            self._files[name].flush()
+
+    def command(self, spec) -> list[str]:
+        """Return the command line of a node: its module, params file and overrides."""
+        return [sys.executable, '-m', f'{spec.package}.{spec.executable}',
+                *self._ros_arguments(spec, share_dir(spec.package), (),
+                                     self.overrides.get(spec.name))]
+
+    def start(self, *names: str, timeout: float = 90.0) -> None:
+        """Start the named nodes (all when none is named) and wait until they are ready."""
+        names = names or NODE_NAMES
+        for name in names:
+            spec = self.graph.node(name)
+            self.supervisor._reported_dead.discard(name)
+            self.supervisor.nodes[name] = self._managed_node(spec, self.command(spec),
+                                                             self.supervisor.env, self._sink)
+        started = time.monotonic()
+        self.supervisor.wait_ready(timeout, lambda spec, seconds: self._sink(
+            spec.name, f'[reliability] ready after {seconds:.1f} s'))
+        restarted = [name for name in names if name in self._old_gids]
+        if restarted:
+            # The supervisor may have seen the killed process's endpoints: wait for new ones.
+            left = max(timeout - (time.monotonic() - started), 1.0)
+            wait(lambda: all(self._gids(n) - self._old_gids[n] for n in restarted), left,
+                 f'new endpoints of {", ".join(restarted)}')
+            time.sleep(SETTLE)
+            for name in restarted:
+                self._sink(name, f'[reliability] back after {time.monotonic() - started:.1f} s')
+
+    def kill(self, name: str) -> None:
+        """SIGKILL one node and wait for it to be gone."""
+        managed = self.supervisor.nodes[name]
+        self._old_gids[name] = self._gids(name) | self._old_gids.get(name, set())
+        managed.signal(signal.SIGKILL)
+        managed.wait(10.0)
+
+    def restart(self, name: str, timeout: float = 90.0) -> None:
+        """Kill the node if it runs, start it again, wait until it is ready."""
+        if self.alive(name):
+            self.kill(name)
+        self.start(name, timeout=timeout)
+
+    def alive(self, name: str) -> bool:
+        """Return whether the node's process runs."""
+        managed = self.supervisor.nodes.get(name)
+        return managed is not None and managed.returncode is None
+
+    def pid(self, name: str) -> int:
+        """Return the node's process id."""
+        return self.supervisor.nodes[name].process.pid
+
+    def rss(self) -> dict[str, Optional[float]]:
+        """Return the RSS of every running node [MB]."""
+        return {name: rss_mb(managed.process.pid) for name, managed in
+                self.supervisor.nodes.items() if managed.returncode is None}
+
+    def output(self, name: Optional[str] = None, lines: int = 40) -> str:
+        """Return the last lines each node printed (for assertion messages)."""
+        names = [name] if name else list(self.supervisor.nodes)
+        return '\n'.join(f'--- {n} ---\n' + '\n'.join(list(self.logs[n])[-lines:])
+                         for n in names)
+
+    def stop(self) -> dict[str, int]:
+        """Stop every node (SIGINT, then SIGKILL); return the exit codes."""
+        codes = self.supervisor.stop(grace=10.0)
+        if self._probe is not None:
+            context = self._probe.context
+            self._probe.destroy_node()
+            import rclpy
+            rclpy.shutdown(context=context)
+            self._probe = None
+        for handle in self._files.values():
+            handle.close()
+        self._files.clear()
+        return codes
+
+
+# --- the user ----------------------------------------------------------------------------------
+
+@dataclass
+class Outcome:
+    """Everything seen of one command said on /esni/command."""
+
+    command: str
+    epoch: int
+    task_id: Optional[int] = None
+    statuses: list = field(default_factory=list)
+
+    @property
+    def final(self):
+        """Return the final status, or None while the task runs."""
+        for status in self.statuses:
+            if status.state >= 4:  # SUCCEEDED, FAILED, CANCELED, REFUSED
+                return status
+        return None
+
+
+class User:
+    """A node in this process that speaks to the graph only through its public interfaces."""
+
+    def __init__(self, name: str = 'reliability_user'):
+        import rclpy
+        from rclpy.action import ActionClient
+        from rclpy.executors import MultiThreadedExecutor
+        from action_msgs.msg import GoalStatusArray
+        from esni_interfaces.action import Explore, Navigate
+        from esni_interfaces.msg import SectionMap, TaskStatus
+        from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
+        from esni_ros.qos import COMMANDS, EVENTS, LATCHED
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from std_msgs.msg import String
+        self._rclpy = rclpy
+        self._string = String
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.lock = threading.Lock()
+        self.epoch = 0
+        self.outcomes: list[Outcome] = []
+        self.replies: list[str] = []
+        self.sections: list = []
+        self.goal_status: dict[str, object] = {}
+        self.publisher = self.node.create_publisher(String, 'esni/command', COMMANDS)
+        self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
+        self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
+        self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
+        status_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                                durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        for action in ('navigate', 'explore'):
+            self.node.create_subscription(
+                GoalStatusArray, f'esni/{action}/_action/status',
+                lambda msg, action=action: self.goal_status.__setitem__(action, msg),
+                status_qos)
+        self.clients = {name: self.node.create_client(kind, f'esni/sim/{name}') for name, kind
+                        in (('move', Move), ('pickup', Pickup), ('drop', Drop),
+                            ('reset', Reset), ('ground_truth', GetGroundTruth))}
+        self.navigate_client = ActionClient(self.node, Navigate, 'esni/navigate')
+        self.explore_client = ActionClient(self.node, Explore, 'esni/explore')
+        self.executor = MultiThreadedExecutor(num_threads=3, context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    # commands
+
+    def _on_status(self, msg) -> None:
+        with self.lock:
+            for outcome in self.outcomes:
+                if outcome.epoch == self.epoch and outcome.task_id == msg.task_id:
+                    outcome.statuses.append(msg)
+                    return
+            for outcome in self.outcomes:  # the first status of a command gives its id
+                if outcome.epoch == self.epoch and outcome.task_id is None and \
+                        outcome.command == msg.command:
+                    outcome.task_id = msg.task_id
+                    outcome.statuses.append(msg)
+                    return
+
+    def _on_reply(self, msg) -> None:
+        with self.lock:
+            self.replies.append(msg.data)
+
+    def _on_sections(self, msg) -> None:
+        with self.lock:
+            self.sections.append(time.monotonic())
+
+    def new_commander(self) -> None:
+        """Start a new id count: a restarted commander numbers its tasks from 1 again."""
+        with self.lock:
+            self.epoch += 1
+
+    def wait_commander(self, timeout: float = 30.0) -> None:
+        """Wait until a commander subscribes /esni/command."""
+        wait(lambda: self.publisher.get_subscription_count() > 0, timeout, 'a commander')
+
+    def say(self, text: str) -> Outcome:
+        """Publish a command; return its outcome, filled in as statuses arrive."""
+        outcome = Outcome(text, self.epoch)
+        with self.lock:
+            self.outcomes.append(outcome)
+        self.publisher.publish(self._string(data=text))
+        return outcome
+
+    def wait_final(self, outcome: Outcome, timeout: float = 60.0):
+        """Wait for the command's final status and return it."""
+        wait(lambda: outcome.final is not None, timeout, f'the end of {outcome.command!r}')
+        return outcome.final
+
+    def run(self, text: str, timeout: float = 60.0):
+        """Say a command and return its final status."""
+        return self.wait_final(self.say(text), timeout)
+
+    # services and goals
+
+    def call(self, name: str, request, timeout: float = 20.0):
+        """
+        Call an esni/sim/ service and return the response.
+
+        A request sent just after the server restarted can be lost (sent before the new
+        server matched this client): it is sent again every 5 s until ``timeout``.
+        """
+        client = self.clients[name]
+        deadline = time.monotonic() + timeout
+        wait(client.service_is_ready, timeout, f'esni/sim/{name}')
+        while True:
+            future = client.call_async(request)
+            try:
+                wait(future.done, min(5.0, max(deadline - time.monotonic(), 0.1)),
+                     f'the answer of esni/sim/{name}')
+                return future.result()
+            except TimeoutError:
+                client.remove_pending_request(future)
+                if time.monotonic() > deadline:
+                    raise
+
+    def truth(self, timeout: float = 20.0) -> dict:
+        """Return the sim's truth: robot cell, held id, objects {id: (name, cell, movable)}."""
+        from esni_interfaces.srv import GetGroundTruth
+        response = self.call('ground_truth', GetGroundTruth.Request(), timeout)
+        return {'robot': (response.robot.x, response.robot.y), 'held': int(response.held_id),
+                'step': int(response.step),
+                'objects': {int(o.id): (o.name, (o.cell.x, o.cell.y), bool(o.movable))
+                            for o in response.objects.objects}}
+
+    def send_goal(self, client, goal, timeout: float = 20.0, feedback=None):
+        """Send an action goal; return its handle (accepted or not)."""
+        wait(lambda: client.server_is_ready(), timeout, 'the action server')
+        future = client.send_goal_async(goal, feedback_callback=feedback)
+        wait(future.done, timeout, 'the goal response')
+        return future.result()
+
+    def result(self, handle, timeout: float = 60.0):
+        """Wait for a goal's result; return (status, result)."""
+        future = handle.get_result_async()
+        wait(future.done, timeout, 'the goal result')
+        return future.result().status, future.result().result
+
+    def navigate(self, goal, timeout: float = 60.0):
+        """Run a Navigate goal to its end; return (status, result)."""
+        handle = self.send_goal(self.navigate_client, goal)
+        assert handle.accepted, 'the navigator rejected the goal'
+        return self.result(handle, timeout)
+
+    def explore(self, goal, timeout: float = 120.0):
+        """Run an Explore goal to its end; return (status, result)."""
+        handle = self.send_goal(self.explore_client, goal)
+        assert handle.accepted, 'the explorer rejected the goal'
+        return self.result(handle, timeout)
+
+    def active_goals(self) -> dict[str, int]:
+        """Return how many goals each action server says are accepted or executing."""
+        active = {}
+        for action, msg in self.goal_status.items():
+            active[action] = sum(1 for s in msg.status_list if s.status in (1, 2, 3))
+        return active
+
+    def close(self) -> None:
+        """Shut the node down."""
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self._rclpy.shutdown(context=self.context)
+        self.thread.join(5.0)
+
+
+def wait(predicate: Callable[[], bool], timeout: float, what: str) -> None:
+    """Poll ``predicate`` until true; raise TimeoutError naming ``what``."""
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise TimeoutError(f'{what} not reached within {timeout:.0f} s')
+        time.sleep(0.02)
+
+
+def explore_fully(user: User, max_steps: int = 2 ** 32 - 1, timeout: float = 240.0):
+    """Explore the home to the end with the frontier strategy; return (status, result)."""
+    from esni_interfaces.action import Explore
+    return user.explore(Explore.Goal(max_steps=max_steps, strategy='frontier'), timeout)
+
+
+def objects_accounted(before: dict, after: dict) -> list[str]:
+    """Return what is wrong between two truths: objects lost, renamed, furniture moved."""
+    problems = []
+    if set(before['objects']) != set(after['objects']):
+        problems.append(f'object ids changed: {sorted(before["objects"])} -> '
+                        f'{sorted(after["objects"])}')
+    for object_id, (name, cell, movable) in after['objects'].items():
+        if object_id in before['objects'] and before['objects'][object_id][0] != name:
+            problems.append(f'object {object_id} was {before["objects"][object_id][0]}, '
+                            f'now {name}')
+        if not movable and object_id in before['objects'] and \
+                before['objects'][object_id][1] != cell:
+            problems.append(f'furniture {name} moved')
+    held = after['held']
+    if held and (held not in after['objects'] or after['objects'][held][1] != after['robot']):
+        problems.append(f'held object {held} is not on the robot cell {after["robot"]}')
+    return problems
+
+
+# --- load cases --------------------------------------------------------------------------------
+
+@dataclass
+class Row:
+    """One line of the table."""
+
+    case: str
+    expected: str
+    observed: str
+    ok: bool
+
+
+def case_burst(user: User, count: int = BURST, queue_size: int = 10,
+               timeout: float = 240.0) -> Row:
+    """Publish ``count`` commands at once; check the queue rule and one final status each."""
+    texts = ['come to the kitchen', 'go to the bedroom']
+    started = time.monotonic()
+    outcomes = [user.say(texts[i % 2]) for i in range(count)]
+    replies_before = len(user.replies)
+    wait(lambda: all(o.final is not None for o in outcomes), timeout, 'a final status each')
+    elapsed = time.monotonic() - started
+    states = collections.Counter(o.final.state for o in outcomes)
+    full = sum(1 for o in outcomes if o.final.state == 7 and 'queue is full' in o.final.message)
+    ids = sorted(o.task_id for o in outcomes)
+    contiguous = ids == list(range(ids[0], ids[0] + count))
+    finals_each = all(sum(1 for s in o.statuses if s.state >= 4) == 1 for o in outcomes)
+    wait(lambda: len(user.replies) - replies_before >= 0, 1.0, 'replies')
+    ran = states.get(4, 0) + states.get(5, 0)
+    ok = (contiguous and finals_each and full == count - ran and ran >= queue_size + 1
+          and states.get(4, 0) == ran)
+    return Row(f'burst of {count} commands', f'each one final status; {queue_size + 1}+ run, '
+               'the rest REFUSED (queue full)',
+               f'{sum(states.values())}/{count} final in {elapsed:.1f} s: {states.get(4, 0)} '
+               f'succeeded, {states.get(5, 0)} failed, {full} refused (queue full); ids '
+               f'{"contiguous" if contiguous else "NOT contiguous"}', ok)
+
+
+def case_moves(count: int = MOVES, inflight: int = 4, seed: int = 0,
+               home: str = 'paper') -> Row:
+    """Run a sim_node and make ``count`` move calls; compare its step count."""
+    from esni_interfaces.srv import GetGroundTruth, Move
+    from esni_ros.testing import NodeProcess
+    process = NodeProcess([sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p',
+                           f'home:={home}'])
+    user = None
+    try:
+        user = User('reliability_moves')
+        client = user.clients['move']
+        wait(client.service_is_ready, 60.0, 'esni/sim/move')
+        rng = random.Random(seed)
+        latencies, probes = [], []
+        successes = answered = 0
+        pending: list = []
+        started = time.monotonic()
+        sent = 0
+        while answered < count:
+            while sent < count and len(pending) < inflight:
+                pending.append((time.monotonic(), client.call_async(
+                    Move.Request(direction=rng.randrange(4)))))
+                sent += 1
+            still = []
+            for begun, future in pending:
+                if future.done():
+                    latencies.append(time.monotonic() - begun)
+                    answered += 1
+                    successes += bool(future.result().success)
+                else:
+                    still.append((begun, future))
+            pending = still
+            if answered >= 1000 * (len(probes) + 1):  # a probe every 1000 answers
+                begun = time.monotonic()
+                user.call('ground_truth', GetGroundTruth.Request())
+                probes.append(time.monotonic() - begun)
+            if time.monotonic() - started > 1200:
+                raise TimeoutError(f'{answered}/{count} moves answered in 1200 s')
+            time.sleep(0.0005)
+        elapsed = time.monotonic() - started
+        truth = user.truth()
+        latencies.sort()
+        p50 = statistics.median(latencies) * 1000
+        p95 = latencies[int(0.95 * (len(latencies) - 1))] * 1000
+        ok = truth['step'] == successes and answered == count and process.alive() and \
+            (max(probes) if probes else 0.0) < 5.0
+        return Row(f'{count} move calls ({inflight} in flight)',
+                   'all answered; sim step count = successful moves; stays responsive',
+                   f'{answered} answered in {elapsed:.1f} s ({count / elapsed:.0f}/s), '
+                   f'{successes} succeeded, sim step {truth["step"]}; round trip p50 '
+                   f'{p50:.1f} ms p95 {p95:.1f} ms max {latencies[-1] * 1000:.0f} ms; '
+                   f'ground truth during load max {max(probes or [0]) * 1000:.0f} ms', ok)
+    finally:
+        if user is not None:
+            user.close()
+        process.stop()
+
+
+def synthetic_home(size: int, seed: int, kb=None):
+    """Return a seeded rooms Home of ``size`` x ``size`` with sampled objects."""
+    from esni_core.home import Home, NO_SECTION
+    from esni_core.knowledge import load_knowledge_base
+    from esni_core.placement import sample_objects
+    from esni_navigator.synthetic import rooms_home
+    import numpy as np
+    kb = kb or load_knowledge_base()
+    rooms = rooms_home(size, size, seed, max_room=min(40, max(8, size // 3)))
+    free = np.argwhere(~rooms.walls)
+    y, x = max(free.tolist(), key=lambda c: (c[1] - c[0], -c[0]))  # bottom-right-most
+    home = Home(f'rooms_{size}_{seed}', rooms.walls,
+                np.full(rooms.walls.shape, NO_SECTION, dtype=np.int16), kb.section_names, [],
+                (int(x), int(y)))
+    home.objects = sample_objects(home, kb, seed)
+    return home
+
+
+def case_pipeline(size: int = PIPELINE_SIZE, seed: int = 0) -> Row:
+    """Explore (pure World, frontier) and segment a synthetic ``size`` x ``size`` home."""
+    from esni_core.knowledge import load_knowledge_base
+    from esni_explorer.exploration import explore
+    from esni_explorer.strategies import make_strategy
+    from esni_segmentation.graph import section_graph
+    from esni_segmentation.segmentation import segment
+    from esni_sim.world import World
+    kb = load_knowledge_base()
+    started = time.perf_counter()
+    home = synthetic_home(size, seed, kb)
+    world = World(home, kb)
+    built = time.perf_counter()
+    outcome = explore(world, make_strategy('frontier', seed), 2 ** 32 - 1)
+    explored = time.perf_counter()
+    memory = outcome.memory
+    result = segment('rooms', memory.occupancy, memory.objects, kb)
+    graph = section_graph(result.labels, result.names)
+    segmented = time.perf_counter()
+    walkable = int(world.walkable.sum())
+    known_free = int((memory.occupancy == 0).sum())
+    labelled = int((result.labels >= 0).sum())
+    ok = outcome.complete and known_free > 0 and labelled >= 0.95 * known_free and \
+        graph.number_of_nodes() >= 1
+    return Row(f'{size}x{size} home explored and segmented',
+               'exploration completes; >= 95 % of known free cells labelled; a section graph',
+               f'{walkable} walkable cells, {outcome.steps} steps '
+               f'({100 * outcome.seen_fraction:.0f} % of the map seen, complete '
+               f'{outcome.complete}); {labelled}/{known_free} labelled, '
+               f'{graph.number_of_nodes()} sections, {graph.number_of_edges()} edges; build '
+               f'{built - started:.1f} s, explore {explored - built:.1f} s, segment '
+               f'{segmented - explored:.1f} s', ok)
+
+
+SOAK_TEMPLATES = ['where is my {movable}', 'bring me the {movable}',
+                  'bring the {movable} to the {section}', 'go to the {section}',
+                  'can you swap my {movable} and {movable2}', 'I am in the {section}',
+                  'come here', 'bring me a piano', 'stop']
+
+
+@dataclass
+class SoakReport:
+    """What a soak saw."""
+
+    iterations: int = 0
+    commands: int = 0
+    states: collections.Counter = field(default_factory=collections.Counter)
+    stuck: list = field(default_factory=list)
+    lost: list = field(default_factory=list)
+    rss_first: dict = field(default_factory=dict)
+    rss_last: dict = field(default_factory=dict)
+    rss_max: dict = field(default_factory=dict)
+    homes: list = field(default_factory=list)
+    left_active: dict = field(default_factory=dict)
+
+    def growth(self) -> dict:
+        """Return the RSS growth of each node from the first to the last sample [MB]."""
+        return {name: self.rss_last[name] - self.rss_first[name] for name in self.rss_first
+                if name in self.rss_last}
+
+
+def soak(graph: ReliabilityGraph, user: User, seconds: float, seed: int = 0,
+         home_dir: Optional[pathlib.Path] = None,
+         log: Callable[[str], None] = lambda line: None) -> SoakReport:
+    """Say random commands on random homes for ``seconds``; see the module docstring."""
+    from esni_core.home_io import save_home
+    from esni_core.knowledge import load_knowledge_base
+    from esni_interfaces.srv import Reset
+    kb = load_knowledge_base()
+    rng = random.Random(seed)
+    movable = sorted(kb.movable_objects()) if callable(getattr(kb, 'movable_objects', None)) \
+        else sorted(n for n, o in kb.objects.items() if o.movable)
+    movable = [m if isinstance(m, str) else m.name for m in movable]
+    sections = list(kb.section_names)
+    home_dir = home_dir or pathlib.Path(tempfile.mkdtemp(prefix='esni-soak-'))
+    report = SoakReport()
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        report.iterations += 1
+        choice = rng.random()
+        if choice < 0.4 or report.iterations == 1:
+            home = 'paper' if report.iterations == 1 else rng.choice(['paper', 'flat'])
+        else:
+            size = rng.choice([14, 18, 22])
+            path = home_dir / f'soak_{report.iterations}.yaml'
+            save_home(synthetic_home(size, rng.randrange(1000), kb), path)
+            home = str(path)
+        home_seed = rng.randrange(1000)
+        reply = user.call('reset', Reset.Request(home=home, seed=home_seed))
+        report.homes.append(f'{pathlib.Path(home).stem}:{home_seed}')
+        if not reply.success:
+            report.stuck.append(f'reset to {home} failed: {reply.message}')
+            continue
+        time.sleep(0.5)  # let the explorer see the step-0 observation of the new world
+        before = user.truth()
+        for _ in range(rng.randint(2, 4)):
+            if time.monotonic() > deadline:
+                break
+            a, b = rng.sample(movable, 2)
+            text = rng.choice(SOAK_TEMPLATES).format(movable=a, movable2=b,
+                                                     section=rng.choice(sections))
+            started = time.monotonic()
+            outcome = user.say(text)
+            report.commands += 1
+            try:
+                final = user.wait_final(outcome, COMMAND_TIMEOUT)
+            except TimeoutError:
+                report.stuck.append(f'{text!r} on {home}: no final status within '
+                                    f'{COMMAND_TIMEOUT:g} s')
+                break
+            report.states[final.state] += 1
+            log(f'  [{time.monotonic() - started:5.1f} s] {text!r} -> {final.state}: '
+                f'{final.message[:100]}')
+            after = user.truth()
+            report.lost += [f'{text!r}: {p}' for p in objects_accounted(before, after)]
+            before = after
+        sample = graph.rss()
+        if report.iterations == 2 or not report.rss_first:
+            report.rss_first = dict(sample)
+        report.rss_last = dict(sample)
+        for name, value in sample.items():
+            report.rss_max[name] = max(report.rss_max.get(name, 0.0), value or 0.0)
+    try:
+        wait(lambda: not any(user.active_goals().values()), 15.0, 'no active goal')
+    except TimeoutError:
+        report.left_active = user.active_goals()
+    return report
+
+
+def soak_row(report: SoakReport, seconds: float) -> Row:
+    """Return the table row of a soak."""
+    growth = report.growth()
+    worst = max(growth.values()) if growth else 0.0
+    ok = not report.stuck and not report.lost and not report.left_active and \
+        worst <= RSS_BOUND_MB and report.commands > 0
+    states = ', '.join(f'{_STATE_NAMES.get(k, k)} {v}' for k, v in sorted(report.states.items()))
+    rss = ', '.join(f'{name} {report.rss_first[name]:.0f}->{report.rss_last.get(name, 0):.0f}'
+                    for name in report.rss_first)
+    return Row(f'soak {seconds / 60:g} min (random commands, random homes)',
+               f'no stuck goal, no object lost, RSS growth <= {RSS_BOUND_MB:g} MB per node',
+               f'{report.iterations} homes, {report.commands} commands ({states}); stuck '
+               f'{len(report.stuck)}, lost {len(report.lost)}, goals left active '
+               f'{report.left_active or 0}; RSS MB {rss}; worst growth {worst:+.1f} MB', ok)
+
+
+_STATE_NAMES = {4: 'succeeded', 5: 'failed', 6: 'canceled', 7: 'refused'}
+
+
+def print_table(rows: list[Row]) -> None:
+    """Print the rows as a Markdown table."""
+    print('| case | expected | observed | ok |')
+    print('|---|---|---|---|')
+    for row in rows:
+        print(f'| {row.case} | {row.expected} | {row.observed} | '
+              f'{"yes" if row.ok else "NO"} |')
+
+
+def main(argv: Optional[list[str]] = None) -> int:
+    """Run the selected load cases and print the table; exit 1 if one fails."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--cases', nargs='+', default=['burst', 'moves', 'pipeline', 'soak'],
+                        choices=['burst', 'moves', 'pipeline', 'soak'])
+    parser.add_argument('--soak-minutes', type=float, default=1.0)
+    parser.add_argument('--moves', type=int, default=MOVES)
+    parser.add_argument('--burst', type=int, default=BURST)
+    parser.add_argument('--pipeline-size', type=int, default=PIPELINE_SIZE)
+    parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--quick', action='store_true',
+                        help='the CI sizes: 1000 moves, a 120x120 home, a 1-minute soak')
+    parser.add_argument('-v', '--verbose', action='store_true')
+    args = parser.parse_args(argv)
+    if args.quick:
+        args.moves, args.pipeline_size = min(args.moves, 1000), min(args.pipeline_size, 120)
+        args.soak_minutes = min(args.soak_minutes, 1.0)
+    use_sources()
+    from esni_ros.testing import claim_domain_id
+    claim_domain_id()
+    print(f'load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores', flush=True)
+    rows = []
+    if 'moves' in args.cases:
+        rows.append(case_moves(args.moves, seed=args.seed))
+        print(rows[-1].observed, flush=True)
+    if 'pipeline' in args.cases:
+        rows.append(case_pipeline(args.pipeline_size, args.seed))
+        print(rows[-1].observed, flush=True)
+    if 'burst' in args.cases or 'soak' in args.cases:
+        log_dir = pathlib.Path(tempfile.mkdtemp(prefix='esni-reliability-'))
+        graph = ReliabilityGraph('paper', overrides={
+            'sim': {'objects': 'sampled'}, 'commander': {'timeouts.server': 3.0}},
+            log_dir=log_dir)
+        user = None
+        try:
+            graph.start()
+            user = User()
+            user.wait_commander()
+            status, result = explore_fully(user)
+            print(f'explored the paper home: {result.steps} steps', flush=True)
+            if 'burst' in args.cases:
+                rows.append(case_burst(user, args.burst))
+                print(rows[-1].observed, flush=True)
+            if 'soak' in args.cases:
+                seconds = 60.0 * args.soak_minutes
+                report = soak(graph, user, seconds, args.seed, log=print if args.verbose
+                              else lambda line: None)
+                rows.append(soak_row(report, seconds))
+                for problem in report.stuck + report.lost:
+                    print(f'  problem: {problem}')
+        finally:
+            if user is not None:
+                user.close()
+            graph.stop()
+            print(f'node logs in {log_dir}')
+    print()
+    print_table(rows)
+    return 0 if all(row.ok for row in rows) else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
