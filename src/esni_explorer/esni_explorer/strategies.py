@@ -22,17 +22,18 @@ Strategies:
 - ``nearest_unvisited`` - go to the nearest unvisited cell (BFS over known free cells); ties
   broken so as to strand no cell behind: not a cell whose visit would cut the unvisited
   cells around it in two, then the fewest unvisited neighbours (Warnsdorff's rule: corners,
-  wall cells, dead ends first), then a doorway, then straight on, then at random with the
-  seed. Done like ``walking_value``.
+  wall cells, dead ends first), then a doorway, then farther from the last doorway passed
+  (a room is swept from its far end back to its door), then straight on, then at random
+  with the seed. Done like ``walking_value``.
 - ``frontier`` - Yamauchi (1997): go to the nearest frontier cell (known free with an
   unknown neighbour). Done when no reachable frontier is left: everything reachable has been
   *seen*, not necessarily visited.
 """
 
 import random
-from typing import Optional
+from typing import Any, Callable, Optional
 
-from esni_core.grid import Cell, Direction
+from esni_core.grid import bfs_distances, Cell, Direction
 from esni_explorer.memory import AgentMemory, OCCUPIED, UNKNOWN
 import numpy as np
 from scipy import ndimage
@@ -116,6 +117,20 @@ def _is_passage(occupancy: np.ndarray, cell: Cell) -> bool:
             or (blocked(x, y - 1) and blocked(x, y + 1)))
 
 
+def _is_doorway(memory: AgentMemory, cell: Cell) -> bool:
+    """Return whether ``cell`` lies between two walls (occupied cells with no furniture)."""
+    height, width = memory.shape
+    x, y = cell
+    furniture = memory.cached('furniture', lambda: {
+        o.cell for o in memory.objects.values() if not o.movable})
+
+    def wall(bx: int, by: int) -> bool:
+        return (not (0 <= bx < width and 0 <= by < height)
+                or (memory.occupancy[by, bx] == OCCUPIED and (bx, by) not in furniture))
+
+    return (wall(x - 1, y) and wall(x + 1, y)) or (wall(x, y - 1) and wall(x, y + 1))
+
+
 def _free_or_next_to_free(memory: AgentMemory) -> np.ndarray:
     """Return known free cells and unknown cells with a known free 4-neighbour."""
     free = memory.walkable()
@@ -180,7 +195,13 @@ class WalkingValue(Strategy):
 
 
 class _GoalSeeking(Strategy):
-    """Shared machinery: BFS over known free cells to the nearest target cells."""
+    """
+    Shared machinery: BFS over known free cells to the nearest targets, then tie-breaks.
+
+    Among equally near targets the keys of ``tie_keys`` decide in turn (each evaluated only
+    among the candidates still tied); what ties after the last key is broken at random with
+    the seed.
+    """
 
     def __init__(self, seed: int = 0):
         super().__init__(seed)
@@ -194,24 +215,31 @@ class _GoalSeeking(Strategy):
         """Return the bool mask of cells this strategy wants to reach."""
         raise NotImplementedError
 
+    def open_cells(self, memory: AgentMemory) -> np.ndarray:
+        """Return the cells the tie-breaks count as still to do (the targets by default)."""
+        return self.targets(memory)
+
+    def tie_keys(self, memory: AgentMemory, robot: Cell,
+                 open_cells: np.ndarray) -> list[Callable[[Cell, Optional[Direction]], Any]]:
+        """Return the tie-break keys ``key(cell, direction)``, in order; lower is better."""
+        return [lambda cell, direction: _count_open(open_cells, cell),
+                lambda cell, direction: direction is None or direction != self.last_direction]
+
     def is_complete(self, memory: AgentMemory, robot: Cell) -> bool:
         """Return whether no target is reachable."""
         return self._search(memory, robot)[0] is None
 
-    def score(self, memory: AgentMemory, open_cells: np.ndarray, cell: Cell,
-              direction: Optional[Direction]) -> tuple:
-        """
-        Return the tie-break key among equally near targets (lower is better).
-
-        In order: entering ``cell`` would not split the unvisited cells around it (a local
-        cut would strand some of them); fewer unvisited neighbours (Warnsdorff's rule:
-        corners, wall cells and dead ends first); a doorway or other one-cell passage first
-        (so a room met on the way is covered then, not on a long trip back); straight on.
-        Whatever ties after that is broken at random with the seed.
-        """
-        return (_splits(open_cells, cell), _count_open(open_cells, cell),
-                not _is_passage(memory.occupancy, cell),
-                0 if direction is not None and direction == self.last_direction else 1)
+    def _choose(self, memory: AgentMemory, robot: Cell,
+                candidates: list[tuple[Cell, Optional[Direction]]]
+                ) -> tuple[Cell, Optional[Direction]]:
+        if len(candidates) > 1:
+            for key in self.tie_keys(memory, robot, self.open_cells(memory)):
+                values = [key(cell, direction) for cell, direction in candidates]
+                best = min(values)
+                candidates = [c for c, value in zip(candidates, values) if value == best]
+                if len(candidates) == 1:
+                    break
+        return candidates[0] if len(candidates) == 1 else self.rng.choice(candidates)
 
     def _search(self, memory: AgentMemory, robot: Cell):
         """
@@ -221,19 +249,17 @@ class _GoalSeeking(Strategy):
         reached but not expanded. Returns ``(None, [], parents)`` if no target is reachable.
         """
         height, width = memory.shape
-        free = memory.walkable()
-        targets = self.targets(memory)
-        free_flat = free.ravel().tolist()
-        target_flat = targets.ravel().tolist()
+        free_flat = memory.walkable().ravel().tolist()
+        target_flat = self.targets(memory).ravel().tolist()
         start = robot[1] * width + robot[0]
         parents = {start: -1}
-        frontier_level = [start]
+        level = [start]
         distance = 0
-        while frontier_level:
+        while level:
             distance += 1
             found = []
             next_level = []
-            for index in frontier_level:
+            for index in level:
                 x, y = index % width, index // width
                 for _, (dx, dy) in _STEPS:
                     nx, ny = x + dx, y + dy
@@ -252,22 +278,19 @@ class _GoalSeeking(Strategy):
                         next_level.append(n)
             if found:
                 return distance, found, parents
-            frontier_level = next_level
+            level = next_level
         return None, [], parents
 
     def next_move(self, memory: AgentMemory, robot: Cell) -> Optional[Direction]:
         """Return the first move towards the chosen nearest target, or None when done."""
-        height, width = memory.shape
+        self.observe_robot(memory, robot)
+        width = memory.shape[1]
         targets = self.targets(memory)
-        moves = self.legal_moves(memory, robot)
         # Fast path: an adjacent target (the common case) needs no search.
-        adjacent = [(d, c) for d, c in moves if targets[c[1], c[0]]]
+        adjacent = [(cell, direction) for direction, cell in self.legal_moves(memory, robot)
+                    if targets[cell[1], cell[0]]]
         if adjacent:
-            open_cells = self._open_cells(memory, targets)
-            keys = [self.score(memory, open_cells, c, d) for d, c in adjacent]
-            best = min(keys)
-            tied = [m for m, k in zip(adjacent, keys) if k == best]
-            direction, _ = tied[0] if len(tied) == 1 else self.rng.choice(tied)
+            _, direction = self._choose(memory, robot, adjacent)
             self.goal = None
             self.last_direction = direction
             return direction
@@ -283,11 +306,7 @@ class _GoalSeeking(Strategy):
             self.goal = None
             return None
         if self.goal is None or self.goal not in found:
-            open_cells = self._open_cells(memory, targets)
-            keys = [self.score(memory, open_cells, c, None) for c in found]
-            best = min(keys)
-            tied = [c for c, k in zip(found, keys) if k == best]
-            self.goal = tied[0] if len(tied) == 1 else self.rng.choice(tied)
+            self.goal, _ = self._choose(memory, robot, [(cell, None) for cell in found])
         index = self.goal[1] * width + self.goal[0]
         start = robot[1] * width + robot[0]
         path = []
@@ -300,8 +319,8 @@ class _GoalSeeking(Strategy):
         self.last_direction = direction
         return direction
 
-    def _open_cells(self, memory: AgentMemory, targets: np.ndarray) -> np.ndarray:
-        return targets
+    def observe_robot(self, memory: AgentMemory, robot: Cell) -> None:
+        """Note the robot's cell before a decision (for state kept across steps)."""
 
     @staticmethod
     def _direction(a: Cell, b: Cell) -> Direction:
@@ -312,17 +331,57 @@ class _GoalSeeking(Strategy):
 
 
 class NearestUnvisited(_GoalSeeking):
-    """Go to the nearest unvisited cell, corners and wall cells first."""
+    """Go to the nearest unvisited cell, stranding as few cells behind as possible."""
 
     name = 'nearest_unvisited'
 
+    def __init__(self, seed: int = 0):
+        super().__init__(seed)
+        self.entry: Optional[Cell] = None  # the last doorway the robot stood in
+
     def targets(self, memory: AgentMemory) -> np.ndarray:
         """Return unvisited cells that are known free, or unknown next to known free."""
-        return memory.cached('reachable_or_free', lambda: _free_or_next_to_free(memory)) \
+        return memory.cached('free_or_next_to_free', lambda: _free_or_next_to_free(memory)) \
             & (memory.visits == 0)
 
-    def _open_cells(self, memory: AgentMemory, targets: np.ndarray) -> np.ndarray:
+    def open_cells(self, memory: AgentMemory) -> np.ndarray:
+        """Return the unvisited cells not known to be blocked (unknown ones included)."""
         return (memory.occupancy != OCCUPIED) & (memory.visits == 0)
+
+    def observe_robot(self, memory: AgentMemory, robot: Cell) -> None:
+        """Remember the robot's cell as the entry when it stands in a doorway (or starts)."""
+        if self.entry is None or _is_doorway(memory, robot):
+            self.entry = robot
+
+    def tie_keys(self, memory: AgentMemory, robot: Cell,
+                 open_cells: np.ndarray) -> list[Callable[[Cell, Optional[Direction]], Any]]:
+        """
+        Return the tie-breaks, in order (lower is better).
+
+        1. not a local cut: visiting the cell would not split the unvisited cells around it
+           (the part cut off would be left behind);
+        2. fewer unvisited neighbours (Warnsdorff's rule: corners, wall cells, dead ends);
+        3. a one-cell passage (a doorway met on the way is gone through now, so the room
+           behind is covered now rather than on a long trip back);
+        4. farther from the entry (the last doorway passed, over known free cells): a room
+           is covered from its far end back towards its door, so the robot leaves it where
+           it came in, close to what is still to do;
+        5. straight on.
+        """
+        entry = self.entry
+
+        def entry_distance(cell: Cell, direction: Optional[Direction]) -> int:
+            # Cached per map version: most decisions in a room share one.
+            distances = memory.cached(f'distances_from{entry}',
+                                      lambda: bfs_distances(memory.walkable(), entry))
+            value = int(distances[cell[1], cell[0]])
+            return -value if value >= 0 else 0
+
+        return [lambda cell, direction: _splits(open_cells, cell),
+                lambda cell, direction: _count_open(open_cells, cell),
+                lambda cell, direction: not _is_passage(memory.occupancy, cell),
+                entry_distance,
+                lambda cell, direction: direction is None or direction != self.last_direction]
 
 
 class Frontier(_GoalSeeking):
