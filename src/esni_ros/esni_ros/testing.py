@@ -14,7 +14,7 @@ import signal
 import subprocess
 import tempfile
 import time
-from typing import Callable, Optional
+from typing import Any, Callable, Iterable, Optional
 
 _LOCK_DIR = pathlib.Path(tempfile.gettempdir()) / 'esni-ros-domains'
 _held_lock = None
@@ -70,6 +70,43 @@ def wait_for(predicate: Callable[[], bool], timeout: float, spin: Callable[[], N
         if time.monotonic() > deadline:
             raise TimeoutError(f'{what} not reached within {timeout:.0f} s')
         spin()
+
+
+def call_service(client: Any, request: Any, timeout: float, spin: Callable[[], None]) -> Any:
+    """
+    Call a service through ``client`` and ``spin`` until the reply arrives; return it.
+
+    :raises TimeoutError: naming the service after ``timeout`` seconds.
+    """
+    future = client.call_async(request)
+    wait_for(future.done, timeout, spin, f'a reply from {client.srv_name}')
+    return future.result()
+
+
+def assert_start_refused(command: list[str], words: Iterable[str], timeout: float) -> str:
+    """
+    Run a node ``command`` that must refuse to start, and check how it refuses.
+
+    The process must exit with code 1, print a ``FATAL`` line saying ``cannot start`` that
+    contains every one of ``words``, and print no traceback.
+
+    :returns: the fatal line.
+    :raises AssertionError: showing the process output.
+    """
+    with NodeProcess(command) as process:
+        code = process.process.wait(timeout)
+        output = process.output()
+    if code != 1:
+        raise AssertionError(f'exit code {code}, expected 1:\n{output}')
+    fatal = [line for line in output.splitlines() if 'FATAL' in line]
+    if not fatal or 'cannot start' not in fatal[0]:
+        raise AssertionError(f'no FATAL line saying "cannot start":\n{output}')
+    missing = [word for word in words if word not in fatal[0]]
+    if missing:
+        raise AssertionError(f'the fatal line does not name {missing}:\n{output}')
+    if 'Traceback' in output:
+        raise AssertionError(f'a traceback:\n{output}')
+    return fatal[0]
 
 
 class NodeProcess:

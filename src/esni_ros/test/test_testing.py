@@ -5,7 +5,7 @@ import subprocess
 import sys
 import time
 
-from esni_ros.testing import claim_domain_id, NodeProcess, wait_for
+from esni_ros.testing import assert_start_refused, claim_domain_id, NodeProcess, wait_for
 import pytest
 
 CLAIM = ('from esni_ros.testing import claim_domain_id; import time; '
@@ -51,3 +51,23 @@ def test_node_process_kill_ends_a_process_that_ignores_sigint():
     with NodeProcess([sys.executable, '-c', script]) as process:
         time.sleep(0.3)
         assert process.stop(timeout=0.5) == -9
+
+
+REFUSING = ('import sys; print("[FATAL] [sim]: cannot start: parameter home: no such file '
+            '\'nowhere.yaml\'", file=sys.stderr); sys.exit(CODE)')
+
+
+def test_assert_start_refused_returns_the_fatal_line():
+    line = assert_start_refused([sys.executable, '-c', REFUSING.replace('CODE', '1')],
+                                ['home', 'nowhere.yaml'], 30)
+    assert line.startswith('[FATAL] [sim]: cannot start')
+
+
+@pytest.mark.parametrize('code, words, reason', [
+    ('0', ['home'], 'exit code 0'),
+    ('1', ['spawn'], "does not name ['spawn']"),
+])
+def test_assert_start_refused_fails_with_the_reason_and_the_output(code, words, reason):
+    with pytest.raises(AssertionError, match='nowhere.yaml') as failure:
+        assert_start_refused([sys.executable, '-c', REFUSING.replace('CODE', code)], words, 30)
+    assert reason in str(failure.value)

@@ -8,7 +8,7 @@ from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_ros.conversions import (from_cell_msg, grid_to_occupancy, header,
                                   section_map_to_labels, to_object_msg)
 from esni_ros.qos import LATCHED
-from esni_ros.testing import NodeProcess, wait_for
+from esni_ros.testing import assert_start_refused, NodeProcess, wait_for
 from esni_segmentation.evaluation import known_home
 from esni_segmentation.graph import section_graph
 from esni_segmentation.segmentation import segment
@@ -212,12 +212,4 @@ def test_node_over_dds_from_another_process(paper):
 def test_bad_parameters_stop_the_node_with_a_fatal_line(override, words):
     command = [sys.executable, '-m', 'esni_segmentation.segmentation_node', '--ros-args',
                '-p', override]
-    with NodeProcess(command) as process:
-        code = process.process.wait(TIMEOUT)
-        output = process.output()
-    assert code == 1, output
-    fatal = [line for line in output.splitlines() if 'FATAL' in line]
-    assert fatal and 'cannot start' in fatal[0], output
-    for word in words:
-        assert word in fatal[0], output
-    assert 'Traceback' not in output
+    assert_start_refused(command, words, TIMEOUT)

@@ -9,7 +9,7 @@ from esni_interfaces.msg import Cell, Observation
 from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
 from esni_ros.conversions import occupancy_to_grid, section_map_to_labels
 from esni_ros.qos import EVENTS, LATCHED
-from esni_ros.testing import NodeProcess, wait_for
+from esni_ros.testing import assert_start_refused, call_service, NodeProcess, wait_for
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
@@ -41,9 +41,7 @@ class Client:
         wait_for(predicate, TIMEOUT, self.spin, what)
 
     def call(self, name: str, request):
-        future = self.clients[name].call_async(request)
-        self.wait(future.done, f'a reply from esni/sim/{name}')
-        return future.result()
+        return call_service(self.clients[name], request, TIMEOUT, self.spin)
 
     def subscribe(self, kind, topic: str, qos) -> list:
         received = []
@@ -205,12 +203,4 @@ def test_bad_parameters_stop_the_node_with_a_fatal_line(override, words, tmp_pat
         broken.write_text('name: broken\nlayout: [unclosed\n')
         override = f'home:={broken}'
     command = [sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p', override]
-    with NodeProcess(command) as process:
-        code = process.process.wait(TIMEOUT)
-        output = process.output()
-    assert code == 1, output
-    fatal = [line for line in output.splitlines() if 'FATAL' in line]
-    assert fatal and 'cannot start' in fatal[0], output
-    for word in words:
-        assert word in fatal[0], output
-    assert 'Traceback' not in output
+    assert_start_refused(command, words, TIMEOUT)
