@@ -10,7 +10,6 @@ import pathlib
 import signal
 import subprocess
 import sys
-import time
 
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_ros.testing import wait_for
@@ -100,7 +99,8 @@ def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_pa
         assert last.state == TaskStatus.SUCCEEDED, last.message
         wait_for(lambda: maps and sections, 30, spin, 'the latched map and sections')
         assert maps[-1].info.width == 40 and maps[-1].header.frame_id == 'map'
-        assert 'studio' in sections[-1].names
+        assert sections[-1].names and sections[-1].info.width == 40
+        assert len(sections[-1].data) == 40 * 40
         assert len(node_pids) == len(NODE_EXECUTABLES)
     finally:
         if up.poll() is None:
