@@ -9,7 +9,9 @@ LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 # Commands, statuses, replies and per-step events: none may be dropped, none replayed.
-EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+# Deep, because a burst of 200 commands gives 200+ statuses at once: with depth 10 a
+# subscriber that fell behind lost some of them (bench/reliability.py, burst).
+EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                     reliability=ReliabilityPolicy.RELIABLE,
                     durability=DurabilityPolicy.VOLATILE)
 
