@@ -51,20 +51,31 @@ def declare_parameters(node: Node, table: list[Param]) -> dict[str, Any]:
     values = {}
     for param in table:
         descriptor = param.descriptor()
-        is_float = isinstance(param.default, float)
-        descriptor.dynamic_typing = is_float
+        descriptor.dynamic_typing = isinstance(param.default, float)
         try:
             value = node.declare_parameter(param.name, param.default, descriptor).value
         except ParameterException as error:
             raise ValueError(f'parameter {param.name}: {error}') from None
-        if is_float:
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f'parameter {param.name}: {value!r} is not a number')
-            value = float(value)
-        check_bounds(param, value)
-        check_choice(param, value)
-        values[param.name] = value
+        values[param.name] = checked_value(param, value)
     return values
+
+
+def checked_value(param: Param, value: Any) -> Any:
+    """
+    Return ``value`` as ``param`` takes it: an integer becomes a float for a float parameter.
+
+    For set-parameter callbacks too: rclpy does not check a float range when the new value
+    is an integer (``max_rate:=0``), this does.
+
+    :raises ValueError: naming the parameter, the value and what is accepted.
+    """
+    if isinstance(param.default, float):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(f'parameter {param.name}: {value!r} is not a number')
+        value = float(value)
+    check_bounds(param, value)
+    check_choice(param, value)
+    return value
 
 
 def check_bounds(param: Param, value: Any) -> None:

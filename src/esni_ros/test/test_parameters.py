@@ -1,6 +1,6 @@
 """Parameters declared from a table carry descriptions and ranges that rclpy enforces."""
 
-from esni_ros.parameters import check_choice, declare_parameters, Param
+from esni_ros.parameters import check_choice, checked_value, declare_parameters, Param
 import pytest
 import rclpy
 from rclpy.node import Node
@@ -65,6 +65,22 @@ def test_integer_for_a_float_parameter_is_accepted_as_float(context):
         assert value == 2.0 and isinstance(value, float)
     finally:
         node.destroy_node()
+
+
+@pytest.mark.parametrize('index, value, expected', [
+    (0, 2, 2.0), (0, 0.5, 0.5), (1, 7, 7), (2, 'voting', 'voting'),
+    (0, 0, r'parameter sensor_radius: 0.0 is out of range; accepted: 0.5 to 50.0'),
+    (0, True, r'parameter sensor_radius: True is not a number'),
+    (1, 1001, r'parameter seed: 1001 is out of range'),
+    (2, 'kmeans', r"parameter voting.method: 'kmeans' is not accepted"),
+])
+def test_checked_value_converts_or_names_what_is_wrong(index, value, expected):
+    if isinstance(expected, str) and expected.startswith('parameter'):
+        with pytest.raises(ValueError, match=expected):
+            checked_value(TABLE[index], value)
+    else:
+        checked = checked_value(TABLE[index], value)
+        assert checked == expected and type(checked) is type(expected)
 
 
 def test_unknown_choice_names_the_value_and_the_choices():

@@ -21,7 +21,7 @@ from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_ros.conversions import (graph_to_msg, labels_to_section_map, object_from_msg,
                                   occupancy_to_grid)
 from esni_ros.node_main import run_node
-from esni_ros.parameters import check_choice, Param
+from esni_ros.parameters import checked_value, declare_parameters, Param
 from esni_ros.qos import LATCHED
 from esni_segmentation.graph import section_graph
 from esni_segmentation.rooms import EMPTY_ROOMS
@@ -29,7 +29,6 @@ from esni_segmentation.segmentation import METHODS, segment
 from nav_msgs.msg import OccupancyGrid
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 
 PARAMETERS = [
@@ -47,9 +46,7 @@ PARAMETERS = [
           'inside it) or none (unlabelled)', choices=EMPTY_ROOMS),
     Param('max_rate', 2.0, 'most recomputations per second [Hz]', bounds=(0.01, 100.0)),
 ]
-_CHOICES = {param.name: param for param in PARAMETERS if param.choices}
-# Parameters given as int where a double is declared (voting.discount:=5) are accepted.
-_DOUBLES = {param.name for param in PARAMETERS if isinstance(param.default, float)}
+_TABLE = {param.name: param for param in PARAMETERS}
 
 
 class SegmentationNode(Node):
@@ -57,7 +54,7 @@ class SegmentationNode(Node):
 
     def __init__(self, **kwargs: Any):
         super().__init__('segmentation', **kwargs)
-        self._values = self._declare(PARAMETERS)
+        self._values = declare_parameters(self, PARAMETERS)
         self._knowledge_base = load_knowledge_base()
         # Inputs arrive on the subscription group while the timer group computes: one lock
         # for the inputs and the dirty flag.
@@ -83,35 +80,14 @@ class SegmentationNode(Node):
 
     # --- parameters -----------------------------------------------------------------------
 
-    def _declare(self, table: list[Param]) -> dict[str, Any]:
-        values = {}
-        for param in table:
-            descriptor = param.descriptor()
-            descriptor.dynamic_typing = param.name in _DOUBLES
-            try:
-                value = self.declare_parameter(param.name, param.default, descriptor).value
-            except ParameterException as error:
-                raise ValueError(f'parameter {param.name}: {error}') from None
-            value = self._checked(param.name, value)
-            check_choice(param, value)
-            values[param.name] = value
-        return values
-
-    @staticmethod
-    def _checked(name: str, value: Any) -> Any:
-        if name in _DOUBLES:
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f'parameter {name}: {value!r} is not a number')
-            return float(value)
-        return value
-
     def _on_set_parameters(self, parameters) -> SetParametersResult:
-        """Reject unknown methods and choices with a reason (ranges are rclpy's)."""
+        """Reject unknown choices, non-numbers and out-of-range values with a reason."""
         for parameter in parameters:
+            if parameter.name not in _TABLE:
+                continue
             try:
-                value = self._checked(parameter.name, parameter.value)
-                if parameter.name in _CHOICES:
-                    check_choice(_CHOICES[parameter.name], value)
+                # An int for a float parameter (max_rate:=0) escapes rclpy's range check.
+                checked_value(_TABLE[parameter.name], parameter.value)
             except ValueError as error:
                 return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
@@ -121,7 +97,7 @@ class SegmentationNode(Node):
         with self._lock:
             for parameter in parameters:
                 if parameter.name in self._values:
-                    value = self._checked(parameter.name, parameter.value)
+                    value = checked_value(_TABLE[parameter.name], parameter.value)
                     rate_changed |= parameter.name == 'max_rate' and \
                         value != self._values['max_rate']
                     self._values[parameter.name] = value

@@ -125,6 +125,8 @@ def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, pa
     assert 'voting' in result.reason and node.get_parameter('method').value == 'rooms'
     result = node.set_parameters([Parameter('rooms.empty_rooms', value='maybe')])[0]
     assert not result.successful and 'vote, none' in result.reason
+    result = node.set_parameters([Parameter('max_rate', value=0)])[0]  # an int: not rclpy's
+    assert not result.successful and 'max_rate: 0.0 is out of range' in result.reason
 
     # A live change recomputes with the new method.
     count = len(peer.sections)
@@ -208,6 +210,7 @@ def test_node_over_dds_from_another_process(paper):
 @pytest.mark.parametrize('override,words', [
     ('method:=magic', ["'magic' is not accepted", 'voting, rooms']),
     ('max_rate:=0.0', ['max_rate']),
+    ('max_rate:=0', ['max_rate', 'out of range']),
 ])
 def test_bad_parameters_stop_the_node_with_a_fatal_line(override, words):
     command = [sys.executable, '-m', 'esni_segmentation.segmentation_node', '--ros-args',
