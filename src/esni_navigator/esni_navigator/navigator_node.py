@@ -41,7 +41,7 @@ from esni_ros.conversions import (from_cell_msg, graph_from_msg, map_origin, obj
                                   occupancy_to_grid, pose_to_cell, section_map_to_labels,
                                   to_cell_msg)
 from esni_ros.node_main import run_node
-from esni_ros.parameters import check_choice, declare_parameters, Param
+from esni_ros.parameters import checked_value, declare_parameters, Param
 from esni_ros.qos import LATCHED
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
@@ -158,7 +158,8 @@ class NavigatorNode(Node):
             if param is None:
                 continue
             try:
-                check_choice(param, parameter.value)
+                # Also ranges: an int for a float parameter escapes rclpy's range check.
+                checked_value(param, parameter.value)
             except ValueError as error:
                 return SetParametersResult(successful=False, reason=str(error))
         for parameter in parameters:
