@@ -31,7 +31,6 @@ the first-found boundary points, the naive reading of the paper, for comparison)
 
 import argparse
 from dataclasses import dataclass
-import json
 import sys
 import time
 from typing import Any, Optional
@@ -39,6 +38,7 @@ from typing import Any, Optional
 from esni_core.agent_view import objects_from_home, occupancy_from_home
 from esni_core.grid import bfs_distances, Cell
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
+from esni_core.reports import module_main, run_report
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.planners import path_problem, plan_on, PLANNERS
 from esni_navigator.search import spread_labels
@@ -48,6 +48,7 @@ import networkx as nx
 import numpy as np
 from scipy import ndimage
 
+PROG = 'esni evaluate navigation'
 SECTION_SOURCES = ('ground_truth', 'rooms', 'voting')
 EVALUATED = PLANNERS + ('esni_first',)
 DEFAULT_PAIRS = 500
@@ -321,26 +322,16 @@ def format_report(report: dict[str, Any]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``esni evaluate navigation``; return the exit code (1 if a planner failed)."""
-    try:
-        report = evaluate(args)
-    except (ValueError, KeyError) as error:
-        message = error.args[0] if isinstance(error, KeyError) and error.args else error
-        print(f'esni evaluate navigation: {message}', file=sys.stderr)
+    report = run_report(PROG, evaluate, format_report, args)
+    if report is None:
         return 2
-    if args.json:
-        print(json.dumps(report))
-    else:
-        print(format_report(report))
     return 0 if all(s['success_rate'] == 1.0 or not report['reachable']
                     for s in report['planners'].values()) else 1
 
 
 def main(argv: Optional[list[str]] = None) -> int:
     """Run the evaluation as ``python -m esni_navigator.evaluation``."""
-    parser = argparse.ArgumentParser(prog='esni evaluate navigation',
-                                     description=__doc__.strip().splitlines()[0])
-    add_arguments(parser)
-    return run(parser.parse_args(argv))
+    return module_main(PROG, __doc__, add_arguments, run, argv)
 
 
 if __name__ == '__main__':

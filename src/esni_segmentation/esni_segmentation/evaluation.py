@@ -21,16 +21,17 @@ segments its own map and object memory.
 import argparse
 from dataclasses import asdict, dataclass
 import importlib
-import json
 import sys
 import time
 from typing import Any, Optional
 
 from esni_core.agent_view import objects_from_home, occupancy_from_home
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
+from esni_core.reports import module_main, run_report
 from esni_segmentation.segmentation import kind, METHODS, segment, Segmentation
 import numpy as np
 
+PROG = 'esni evaluate segmentation'
 IOU_THRESHOLD = 0.5
 
 
@@ -220,26 +221,13 @@ def format_report(report: dict[str, Any]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``esni evaluate segmentation``; return the exit code."""
-    try:
-        report = evaluate(args)
-    except (ValueError, KeyError) as error:
-        message = error.args[0] if isinstance(error, KeyError) and error.args else error
-        print(f'esni evaluate segmentation: {message}', file=sys.stderr)
-        return 2
-    if args.json:
-        print(json.dumps(report, sort_keys=False))
-    else:
-        print(format_report(report))
-    return 0
+    """Run ``esni evaluate segmentation``; return the exit code (2 on bad options)."""
+    return 2 if run_report(PROG, evaluate, format_report, args) is None else 0
 
 
 def main(argv: Optional[list[str]] = None) -> int:
     """Run the evaluation as ``python -m esni_segmentation.evaluation``."""
-    parser = argparse.ArgumentParser(prog='esni evaluate segmentation',
-                                     description=__doc__.splitlines()[0])
-    add_arguments(parser)
-    return run(parser.parse_args(argv))
+    return module_main(PROG, __doc__, add_arguments, run, argv)
 
 
 if __name__ == '__main__':

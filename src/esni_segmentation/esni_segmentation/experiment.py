@@ -23,6 +23,7 @@ import time
 from typing import Any, Callable, Optional, Sequence
 
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
+from esni_core.reports import module_main
 # One MAS syntax and CSV format for both experiments: the exploration experiment's.
 from esni_explorer.experiment import parse_mas, write_csv
 from esni_segmentation.evaluation import (add_method_arguments, IOU_THRESHOLD, method_params,
@@ -279,10 +280,7 @@ def run(args: argparse.Namespace) -> int:
 
 def main(argv: Optional[list[str]] = None) -> int:
     """Run the experiment as ``python -m esni_segmentation.experiment``."""
-    parser = argparse.ArgumentParser(prog='esni experiment segmentation',
-                                     description=__doc__.strip().splitlines()[0])
-    add_arguments(parser)
-    return run(parser.parse_args(argv))
+    return module_main('esni experiment segmentation', __doc__, add_arguments, run, argv)
 
 
 if __name__ == '__main__':
