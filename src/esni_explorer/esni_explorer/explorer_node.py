@@ -255,6 +255,8 @@ class ExplorerNode(Node):
         for parameter in parameters:
             if parameter.name in LIVE:
                 self._params[parameter.name] = parameter.value
+                if parameter.name == 'move_timeout':
+                    self._world.timeout = float(parameter.value)
         return SetParametersResult(successful=True)
 
 

@@ -66,7 +66,7 @@ class RosWorld:
     def __init__(self, node: Node, service: str, timeout: float, callback_group=None):
         self._client = node.create_client(Move, service, callback_group=callback_group)
         self._service = service
-        self._timeout = timeout
+        self.timeout = timeout  # [s] per Move call; the node updates it live
         self.last: Optional[PerceivedObservation] = None
 
     def wait_for_sim(self, timeout: float) -> bool:
@@ -92,9 +92,9 @@ class RosWorld:
         future = self._client.call_async(Move.Request(direction=int(direction)))
         done = threading.Event()
         future.add_done_callback(lambda _: done.set())
-        if not done.wait(self._timeout) or future.result() is None:
+        if not done.wait(self.timeout) or future.result() is None:
             future.cancel()
-            raise SimUnavailable(f'{self._service} did not answer within {self._timeout:g} s')
+            raise SimUnavailable(f'{self._service} did not answer within {self.timeout:g} s')
         response = future.result()
         self.last = observation_from_msg(response.observation)
         return MoveOutcome(response.success, response.message, from_cell_msg(response.cell),

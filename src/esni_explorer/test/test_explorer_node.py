@@ -176,3 +176,18 @@ def test_moves_made_by_others_and_resets_update_the_map(client):
     reset(node, spin)
     wait_for(lambda: int((occupancy_to_grid(maps[-1]) != UNKNOWN).sum()) == start_known, 30,
              spin, 'the map cleared by the reset back to the first view')
+
+
+def test_no_sim_aborts_with_sim_unavailable_naming_the_service(client):
+    node, action, spin = client
+    lonely = NodeProcess([sys.executable, '-m', 'esni_explorer.explorer_node', '--ros-args',
+                          '-r', '__ns:=/alone', '-p', 'sim_wait:=0.5'])
+    try:
+        other = ActionClient(node, Explore, '/alone/esni/explore')  # no sim in /alone
+        wait_for(other.server_is_ready, 60, spin, 'the second Explore server')
+        handle, response, feedback = run_goal(other, spin, Explore.Goal(max_steps=10))
+        assert response.status == 6  # ABORTED
+        assert response.result.error_code == Explore.Result.SIM_UNAVAILABLE
+        assert 'esni/sim/move' in response.result.error_msg, response.result.error_msg
+    finally:
+        lonely.stop()
