@@ -157,37 +157,29 @@ class SimNode(Node):
         return response
 
     def _on_pickup(self, request: Pickup.Request, response: Pickup.Response) -> Pickup.Response:
-        try:
-            with self._lock:
-                result = self._world.pickup(int(request.id) if request.id else request.name)
-                self._fill_action(response, result)
-            if not result.success:
-                self._refused('pickup', result.message)
-        except Exception as error:  # noqa: B902
-            response.success = False
-            response.message = self._failed('pickup', error)
-        return response
+        return self._act('pickup', lambda: self._world.pickup(
+            int(request.id) if request.id else request.name), response)
 
     def _on_drop(self, request: Drop.Request, response: Drop.Response) -> Drop.Response:
+        return self._act('drop', lambda: self._world.drop(
+            (request.cell.x, request.cell.y) if request.use_cell else None), response)
+
+    def _act(self, what: str, action, response):
+        """Run a pickup or drop under the lock and fill its response (publishing the view)."""
         try:
             with self._lock:
-                cell = (request.cell.x, request.cell.y) if request.use_cell else None
-                result = self._world.drop(cell)
-                self._fill_action(response, result)
+                result = action()
+                response.success = result.success
+                response.message = result.message
+                response.object = object_to_msg(result.object)
+                if result.success:
+                    self._observation_pub.publish(self._observation_msg(self._world.observe()))
             if not result.success:
-                self._refused('drop', result.message)
-        except Exception as error:  # noqa: B902
+                self._refused(what, result.message)
+        except Exception as error:  # noqa: B902 (the node must survive any request)
             response.success = False
-            response.message = self._failed('drop', error)
+            response.message = self._failed(what, error)
         return response
-
-    def _fill_action(self, response, result) -> None:
-        """Fill a Pickup/Drop response; publish the changed view (call with the lock held)."""
-        response.success = result.success
-        response.message = result.message
-        response.object = object_to_msg(result.object)
-        if result.success:
-            self._observation_pub.publish(self._observation_msg(self._world.observe()))
 
     def _on_reset(self, request: Reset.Request, response: Reset.Response) -> Reset.Response:
         try:
