@@ -447,25 +447,29 @@ def case_burst(user: User, count: int = BURST, queue_size: int = 10,
                timeout: float = 240.0) -> Row:
     """Publish ``count`` commands at once; check the queue rule and one final status each."""
     texts = ['come to the kitchen', 'go to the bedroom']
+    replies_before = len(user.replies)
     started = time.monotonic()
     outcomes = [user.say(texts[i % 2]) for i in range(count)]
-    replies_before = len(user.replies)
     wait(lambda: all(o.final is not None for o in outcomes), timeout, 'a final status each')
     elapsed = time.monotonic() - started
+    try:
+        wait(lambda: len(user.replies) - replies_before >= count, 10.0, 'a reply each')
+    except TimeoutError:
+        pass
+    replies = len(user.replies) - replies_before
     states = collections.Counter(o.final.state for o in outcomes)
     full = sum(1 for o in outcomes if o.final.state == 7 and 'queue is full' in o.final.message)
     ids = sorted(o.task_id for o in outcomes)
     contiguous = ids == list(range(ids[0], ids[0] + count))
     finals_each = all(sum(1 for s in o.statuses if s.state >= 4) == 1 for o in outcomes)
-    wait(lambda: len(user.replies) - replies_before >= 0, 1.0, 'replies')
     ran = states.get(4, 0) + states.get(5, 0)
     ok = (contiguous and finals_each and full == count - ran and ran >= queue_size + 1
-          and states.get(4, 0) == ran)
+          and states.get(4, 0) == ran and replies == count)
     return Row(f'burst of {count} commands', f'each one final status; {queue_size + 1}+ run, '
                'the rest REFUSED (queue full)',
                f'{sum(states.values())}/{count} final in {elapsed:.1f} s: {states.get(4, 0)} '
                f'succeeded, {states.get(5, 0)} failed, {full} refused (queue full); ids '
-               f'{"contiguous" if contiguous else "NOT contiguous"}', ok)
+               f'{"contiguous" if contiguous else "NOT contiguous"}; {replies} replies', ok)
 
 
 def case_moves(count: int = MOVES, inflight: int = 4, seed: int = 0,
@@ -480,6 +484,12 @@ def case_moves(count: int = MOVES, inflight: int = 4, seed: int = 0,
         user = User('reliability_moves')
         client = user.clients['move']
         wait(client.service_is_ready, 60.0, 'esni/sim/move')
+        wait(lambda: user.node.get_publishers_info_by_topic('/esni/pose'), 30.0, 'its pose')
+        time.sleep(1.0)  # discovery: another sim in this ROS domain would answer too
+        sims = len(user.node.get_publishers_info_by_topic('/esni/pose'))
+        if sims != 1:
+            raise RuntimeError(f'{sims} sims publish /esni/pose in this ROS domain: the move '
+                               'case needs its own sim_node')
         rng = random.Random(seed)
         latencies, probes = [], []
         successes = answered = 0
