@@ -50,7 +50,7 @@ from dataclasses import dataclass, field
 from typing import Optional
 
 from esni_core.grid import astar, Cell, in_bounds
-from esni_navigator.errors import ErrorCode, PlanningError
+from esni_navigator.errors import check_free_cell, ErrorCode, PlanningError
 from esni_navigator.search import Region, region_bfs, walk_back
 from esni_navigator.sections import section_layers, section_path, SectionLayout, sections_along
 import networkx as nx
@@ -135,12 +135,7 @@ def check_cells(walkable: np.ndarray, start: Cell, goal: Cell) -> None:
     :raises PlanningError: INVALID_GOAL for the goal, UNREACHABLE for the start.
     """
     height, width = walkable.shape
-    if not in_bounds(goal, walkable.shape):
-        raise PlanningError(ErrorCode.INVALID_GOAL, f'goal cell {tuple(goal)} is outside the '
-                            f'{width}x{height} map')
-    if not walkable[goal[1], goal[0]]:
-        raise PlanningError(ErrorCode.INVALID_GOAL, f'goal cell {tuple(goal)} is not free on '
-                            'the known map (wall, furniture or unknown)')
+    check_free_cell(walkable, goal, 'goal cell')
     if not in_bounds(start, walkable.shape) or not walkable[start[1], start[0]]:
         raise PlanningError(ErrorCode.UNREACHABLE, f'start cell {tuple(start)} is not free on '
                             f'the known {width}x{height} map: no path from it')

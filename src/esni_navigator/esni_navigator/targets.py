@@ -42,7 +42,7 @@ import re
 from typing import Iterable, Optional, Protocol
 
 from esni_core.grid import bfs_distances, Cell, in_bounds, neighbours4
-from esni_navigator.errors import ErrorCode, PlanningError
+from esni_navigator.errors import check_free_cell, ErrorCode, PlanningError
 from esni_navigator.sections import SectionLayout
 import numpy as np
 from scipy import ndimage
@@ -240,13 +240,7 @@ def resolve_cell(walkable: np.ndarray, cell: Cell,
     :raises PlanningError: INVALID_GOAL off the map or not free, UNREACHABLE.
     """
     cell = (int(cell[0]), int(cell[1]))
-    height, width = walkable.shape
-    if not in_bounds(cell, walkable.shape):
-        raise PlanningError(ErrorCode.INVALID_GOAL, f'cell {cell} is outside the '
-                            f'{width}x{height} map')
-    if not walkable[cell[1], cell[0]]:
-        raise PlanningError(ErrorCode.INVALID_GOAL, f'cell {cell} is not free on the known '
-                            'map (wall, furniture or unknown)')
+    check_free_cell(walkable, cell)
     if distances is not None and distances[cell[1], cell[0]] < 0:
         raise PlanningError(ErrorCode.UNREACHABLE, f'cell {cell} cannot be reached from the '
                             "robot's cell on the known map")
