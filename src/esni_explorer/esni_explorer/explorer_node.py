@@ -22,7 +22,7 @@ from esni_interfaces.msg import ObjectArray
 from esni_interfaces.msg import Observation as ObservationMsg
 from esni_ros.conversions import grid_to_occupancy, header, to_object_msg
 from esni_ros.node_main import run_node
-from esni_ros.parameters import check_bounds, check_choice, declare_parameters, Param
+from esni_ros.parameters import checked_value, declare_parameters, Param
 from esni_ros.qos import LATCHED, OBSERVATIONS
 from nav_msgs.msg import OccupancyGrid
 from rcl_interfaces.msg import SetParametersResult
@@ -240,23 +240,17 @@ class ExplorerNode(Node):
     # --- live parameters --------------------------------------------------------------------
 
     def _on_set_parameters(self, parameters) -> SetParametersResult:
+        accepted = {}
         for parameter in parameters:
-            spec = LIVE.get(parameter.name)
-            if spec is None:
+            if parameter.name not in LIVE:
                 continue
-            value = parameter.value
-            if isinstance(spec.default, float) and isinstance(value, int):
-                value = float(value)
             try:
-                check_bounds(spec, value)
-                check_choice(spec, value)
+                accepted[parameter.name] = checked_value(LIVE[parameter.name], parameter.value)
             except (ValueError, TypeError) as error:
                 return SetParametersResult(successful=False, reason=str(error))
-        for parameter in parameters:
-            if parameter.name in LIVE:
-                self._params[parameter.name] = parameter.value
-                if parameter.name == 'move_timeout':
-                    self._world.timeout = float(parameter.value)
+        self._params.update(accepted)
+        if 'move_timeout' in accepted:
+            self._world.timeout = accepted['move_timeout']
         return SetParametersResult(successful=True)
 
 

@@ -23,8 +23,6 @@ import re
 from typing import Any, Iterable
 
 from esni_core.agent_view import FREE, OCCUPIED
-# moved to esni_core.agent_view; kept for bench/segmentation_bench.py, which imports it here.
-from esni_core.agent_view import KnownObject  # noqa: F401
 from esni_core.grid import Cell, in_bounds
 from esni_core.knowledge import KnowledgeBase
 import numpy as np
