@@ -130,8 +130,9 @@ def check_through_ros(home: str, strategies: Sequence[str], trials: int,
         f', {trials} trial(s) x MAS {", ".join(map(str, mas_values))} per strategy')
     sim = NodeProcess([sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p',
                        f'home:={home}', '-p', f'sensor_radius:={float(sensor_radius)}'])
+    # A correctness check, not a timing one: a loaded machine may stall a move for seconds.
     explorer = NodeProcess([sys.executable, '-m', 'esni_explorer.explorer_node', '--ros-args',
-                            '-p', 'feedback_rate:=1.0'])
+                            '-p', 'feedback_rate:=1.0', '-p', 'move_timeout:=60.0'])
     processes = (sim, explorer)
     session = None
     ok = True
