@@ -308,6 +308,41 @@ class User:
         """Wait until a commander subscribes /esni/command."""
         wait(lambda: self.publisher.get_subscription_count() > 0, timeout, 'a commander')
 
+    def ping_commander(self, timeout: float = 60.0) -> None:
+        """
+        Say a statement until the commander answers it: it hears this node now.
+
+        After a commander restart the subscription count alone says nothing: the killed
+        process's subscription stays in the graph until its DDS lease runs out.
+        """
+        deadline = time.monotonic() + timeout
+        self.wait_commander(timeout)
+        while True:
+            outcome = self.say('I am in the living room')
+            try:
+                self.wait_final(outcome, 3.0)
+                return
+            except TimeoutError:
+                if time.monotonic() > deadline:
+                    raise TimeoutError(f'no commander answered within {timeout:g} s') from None
+
+    def empty_hands(self) -> None:
+        """Put down what the robot holds (sim services), on its cell or a free neighbour."""
+        from esni_interfaces.msg import Cell
+        from esni_interfaces.srv import Drop
+        truth = self.truth()
+        if not truth['held']:
+            return
+        x, y = truth['robot']
+        reasons = []
+        for cell in ((x, y), (x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
+            reply = self.call('drop', Drop.Request(use_cell=True, cell=Cell(x=cell[0],
+                                                                          y=cell[1])))
+            if reply.success:
+                return
+            reasons.append(reply.message)
+        raise RuntimeError(f'cannot empty the hands: {reasons}')
+
     def say(self, text: str) -> Outcome:
         """Publish a command; return its outcome, filled in as statuses arrive."""
         outcome = Outcome(text, self.epoch)

@@ -47,6 +47,7 @@ def graph(tmp_path_factory):
                       'timeouts.navigate': 60.0, 'timeouts.explore': 120.0},
         'navigator': {'step_delay': STEP_DELAY}},
         log_dir=tmp_path_factory.mktemp('logs'))
+    print(f'node logs in {graph.log_dir}')
     user = None
     try:
         graph.start('commander')
@@ -62,9 +63,13 @@ def graph(tmp_path_factory):
 
 def running(user, outcome, step: str, timeout: float = COMMAND) -> None:
     """Wait until the task is RUNNING ``step``."""
-    reliability.wait(lambda: any(s.state == TaskStatus.RUNNING and s.current_step == step
-                                 for s in outcome.statuses), timeout,
-                     f'{outcome.command!r} at {step}')
+    try:
+        reliability.wait(lambda: any(s.state == TaskStatus.RUNNING and s.current_step == step
+                                     for s in outcome.statuses), timeout,
+                         f'{outcome.command!r} at {step}')
+    except TimeoutError as error:
+        seen = [(s.state, s.current_step, s.message) for s in outcome.statuses]
+        raise AssertionError(f'{error}; statuses {seen}') from None
 
 
 def accounted(truth: dict, name: str) -> str:
@@ -161,7 +166,7 @@ def test_5_commander_killed_while_holding(graph):
                      'the orphaned navigate goal to end')
     graph.restart('commander')
     user.new_commander()
-    user.wait_commander()
+    user.ping_commander()
     final = user.run('come to the kitchen', COMMAND)
     assert final.state == TaskStatus.SUCCEEDED, final.message
 
@@ -173,19 +178,14 @@ def test_6_after_a_commander_restart_the_held_object_is_put_to_use(graph):
     graph, user = graph
     final = user.run('bring me the book', COMMAND)
     print(f'after the restart: {final.message}')
-    if final.state != TaskStatus.SUCCEEDED:
-        # leave the graph as the next tests expect it: hands empty
-        from esni_interfaces.srv import Drop
-        user.call('drop', Drop.Request())
+    user.empty_hands()  # leave the graph as the next tests expect it
     assert final.state == TaskStatus.SUCCEEDED, final.message
 
 
-def test_7_sim_killed_mid_move(graph):
+def test_7_sim_killed_while_the_robot_carries(graph):
     graph, user = graph
-    from esni_interfaces.srv import Drop
-    if user.truth()['held']:
-        user.call('drop', Drop.Request())
-    outcome = user.say('go to the bedroom')
+    user.empty_hands()
+    outcome = user.say('bring the cup to the bedroom')
     running(user, outcome, 'navigate(bedroom)')
     time.sleep(0.3)
     graph.kill('sim')
@@ -195,14 +195,34 @@ def test_7_sim_killed_mid_move(graph):
     assert 'navigate(bedroom)' in final.message and 'SIM_UNAVAILABLE' in final.message, \
         final.message
     assert 'esni/sim/move' in final.message, final.message
+    assert 'cup' in final.message.split('SIM_UNAVAILABLE')[1], 'says what became of the cup'
     assert any('sim was killed by SIGKILL' in m for m in deaths(graph))
     graph.restart('sim')  # a new world: the robot at the spawn, the objects at home
     truth = user.truth()
     assert truth['held'] == 0 and truth['step'] == 0
+    assert accounted(truth, 'cup') == 'floor'
     # The explorer sees the new world's first observation and starts a new memory; a find
     # explores again.
     final = user.run('where is my computer', COMMAND)
     assert final.state == TaskStatus.SUCCEEDED, final.message
+
+
+@pytest.mark.xfail(reason='after the sim restarted under a carrying task, the commander '
+                   'still believes it holds the cup (the drop failed while the sim was '
+                   "gone), so every pickup fails with 'I am already holding the cup' "
+                   '(reported to the language engineer)', strict=False)
+def test_7b_after_a_sim_restart_the_commander_can_carry_again(graph):
+    graph, user = graph
+    try:
+        final = user.run('bring me the computer', COMMAND)
+        print(f'after the sim restart: {final.message}')
+        assert final.state == TaskStatus.SUCCEEDED, final.message
+    finally:
+        # Until that is fixed, only a new commander forgets the cup it thinks it holds.
+        user.empty_hands()
+        graph.restart('commander')
+        user.new_commander()
+        user.ping_commander()
 
 
 def test_8_explorer_killed_mid_exploration(graph):
