@@ -91,13 +91,15 @@ def run_session(args: argparse.Namespace, home: Home, knowledge_base: KnowledgeB
     node = Node('esni_demo', context=context, start_parameter_services=False)
     executor = MultiThreadedExecutor(num_threads=2, context=context)
     executor.add_node(node)
-    threading.Thread(target=executor.spin, daemon=True).start()
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
     try:
         robot = RobotClient(node)
         tasks = TaskClient(node)
         return _session(args, home, knowledge_base, out, clock, supervisor, robot, tasks)
     finally:
         executor.shutdown()
+        spinner.join(5.0)  # see esni say: no thread may be inside the executor at exit
         node.destroy_node()
         rclpy.try_shutdown(context=context)
 

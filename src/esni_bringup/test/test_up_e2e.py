@@ -102,6 +102,26 @@ def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_pa
         assert sections[-1].names and sections[-1].info.width == 40
         assert len(sections[-1].data) == 40 * 40
         assert len(node_pids) == len(NODE_EXECUTABLES)
+
+        # `esni say` follows a command to its end; its exit code is the outcome.
+        said = subprocess.run([sys.executable, '-m', 'esni_bringup.cli', 'say',
+                               'Hey robot, where is my laptop?'],
+                              capture_output=True, text=True, timeout=300)
+        assert said.returncode == 0, said.stdout + said.stderr
+        assert 'SUCCEEDED' in said.stdout and 'reply: ' in said.stdout
+        refused = subprocess.run([sys.executable, '-m', 'esni_bringup.cli', 'say',
+                                  'tell me a joke'], capture_output=True, text=True,
+                                 timeout=120)
+        assert refused.returncode == 2 and 'REFUSED' in refused.stdout
+
+        # ... and so does a spoken one.
+        from esni_language.speech_synth import synthesise
+        wav = tmp_path / 'command.wav'
+        synthesise('where is my computer', wav)
+        spoken = subprocess.run([sys.executable, '-m', 'esni_bringup.cli', 'say', '--wav',
+                                 str(wav)], capture_output=True, text=True, timeout=300)
+        assert spoken.returncode == 0, spoken.stdout + spoken.stderr
+        assert 'heard: "' in spoken.stdout and 'computer' in spoken.stdout
     finally:
         if up.poll() is None:
             os.killpg(up.pid, signal.SIGINT)

@@ -65,7 +65,10 @@ def run(args: argparse.Namespace) -> int:
             return EXIT_TIMEOUT
         return EXIT_CODES[STATE_NAMES[outcome.final.state]]
     finally:
+        # Join the spin thread before rclpy goes: a thread still inside the executor at
+        # interpreter exit aborts the process ("terminate called without an active exception").
         executor.shutdown()
+        spinner.join(5.0)
         node.destroy_node()
         rclpy.try_shutdown(context=context)
 
