@@ -10,6 +10,9 @@ reply each, ids counting on, then a statement that succeeds), on ``esni/parse_co
 on the ``esni/execute`` action (``NOT_UNDERSTOOD``). The commander runs without its peers:
 refusing needs none.
 
+Hypothesis (derandomized) adds two properties: noise between the words of a good command
+keeps its query; any text gets the same answer twice and a short reason.
+
 Known gaps are marked ``xfail`` with the reason (not fixed here: esni_language belongs to
 the language engineer).
 """
@@ -28,6 +31,7 @@ from esni_language.corpus import load_corpus
 from esni_language.parser import Parser, Refusal
 from esni_ros.qos import COMMANDS, EVENTS
 from esni_ros.testing import NodeProcess, wait_for
+from hypothesis import given, HealthCheck, settings, strategies as st
 import pytest
 import rclpy
 from rclpy.action import ActionClient
@@ -99,8 +103,49 @@ def test_refusals_that_should_name_the_value(parser, text, words):
         assert word in reason, reason
 
 
+@pytest.mark.xfail(reason="a hesitation '...' splits the sentence; 'banana' alone is then "
+                   'read as a Swap with one object (swap_one refusal)')
+def test_a_hesitation_does_not_change_the_command(parser):
+    assert parser.parse('bring me a ... banana').expect == 'Bring[banana, user]'
+
+
 def test_control_characters_inside_a_command_do_not_hide_it(parser):
     assert parser.parse('go\x00 to\x1b[0m the\x7f kitchen\x07').expect == 'Navigate[kitchen]'
+
+
+_NOISE = st.sampled_from([' ', '  ', '\t', '\x00', '\x07', '\x1b[0m', '\u00e9', '\U0001f600',
+                          '\u200b', '\r\n', ','])
+_GOOD = ['bring me a banana', 'go to the kitchen', 'where is my computer',
+         'swap my cloth and toothbrush', 'bring the book to the bedroom']
+PROPERTY = settings(max_examples=150, derandomize=True, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow,
+                                           HealthCheck.function_scoped_fixture])
+
+
+@PROPERTY
+@given(st.sampled_from(_GOOD), st.lists(st.tuples(st.integers(0, 60), _NOISE), max_size=4),
+       st.booleans())
+def test_noise_between_words_keeps_the_query(parser, text, noise, upper):
+    """Separators, control and non-ASCII characters between words change nothing."""
+    expected = parser.parse(text).expect
+    words = text.split(' ')
+    for position, piece in noise:
+        index = position % (len(words) + 1)
+        words.insert(index, piece if piece.strip() else '')
+    noisy = ' '.join(words)
+    noisy = noisy.upper() if upper else noisy
+    assert parser.parse(noisy).expect == expected, repr(noisy)
+
+
+@PROPERTY
+@given(st.text(alphabet=st.characters(codec='utf-8'), max_size=200) |
+       st.text(alphabet='abcdefghijklmnopqrstuvwxyz \x00\x1b.,?!', max_size=3000))
+def test_any_text_gives_the_same_answer_twice_and_a_short_reason(parser, text):
+    first, second = parser.parse(text), parser.parse(text)
+    assert first.expect == second.expect
+    if first.refusal is not None:
+        assert first.refusal.code != language.INTERNAL, first.refusal
+        assert 0 < len(first.refusal.reason) < 400, first.refusal.reason
 
 
 # --- over DDS --------------------------------------------------------------------------------
