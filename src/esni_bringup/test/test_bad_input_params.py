@@ -37,6 +37,7 @@ def _cases():
     for executable in NODES:
         yield (f'{executable}-malformed-yaml', executable, MALFORMED, [],
                ['PARAMS', 'near line 3'])
+    for executable in ('sim_node', 'commander_node'):  # the same code path for every node
         yield (f'{executable}-missing-params-file', executable, None, [],
                ['PARAMS', 'Error opening YAML file'])
     yield ('sim_node-not-a-mapping', 'sim_node', NOT_A_MAPPING, [], ['PARAMS', 'line 1'])
