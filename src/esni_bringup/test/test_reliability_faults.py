@@ -12,7 +12,8 @@ actions and services only. The tests run in file order and each leaves the graph
    status says which part failed (or it still succeeds when the part was not needed), the
    object the robot held is accounted for in the sim's ground truth (held on the robot's
    cell or on the floor, never lost), the supervisor reports the death, and the next command
-   works;
+   works (two known gaps, marked xfail: after a commander or a sim restart under a carrying
+   task, the commander's idea of what the robot holds is wrong and pickups are refused);
 4. a task canceled mid-move, and a Navigate goal racing the commander's (preemption).
 
 Timeouts are short on purpose (``timeouts.server`` 2 s); the navigator waits ``step_delay``
@@ -52,7 +53,7 @@ def graph(tmp_path_factory):
     try:
         graph.start('commander')
         user = reliability.User('fault_user')
-        user.wait_commander()
+        user.ping_commander()
         yield graph, user
     finally:
         if user is not None:

@@ -53,7 +53,7 @@ def graph(tmp_path_factory):
     try:
         graph.start()
         user = reliability.User('load_user')
-        user.wait_commander()
+        user.ping_commander()
         status, result = reliability.explore_fully(user)
         assert result.complete, result
         yield graph, user
