@@ -1,11 +1,12 @@
 """Tests of the pure World: perception, refusals, conservation, reset, ground truth."""
 
-import importlib
 import math
 import random
 
 from esni_core.grid import Direction, line_of_sight
 from esni_core.home import Home, PlacedObject
+from esni_core.home_io import load_home
+from esni_core.homes import BUILTIN_HOMES
 from esni_core.knowledge import load_knowledge_base
 from esni_sim.world import World
 from hypothesis import given, HealthCheck, settings, strategies as st
@@ -17,18 +18,11 @@ KB = load_knowledge_base()
 
 
 def _builtin_homes() -> list[str]:
-    try:
-        return list(importlib.import_module('esni_core.homes').BUILTIN_HOMES)
-    except ImportError:  # esni_core.homes not written yet: the hand-made homes still run
-        return []
+    return list(BUILTIN_HOMES)
 
 
 def _load_builtin(name: str) -> Home:
-    home_io = pytest.importorskip('esni_core.home_io')
-    homes = importlib.import_module('esni_core.homes')
-    if not homes.builtin_home_path(name).exists():  # listed but not written yet
-        pytest.skip(f'built-in home {name} has no file yet')
-    return home_io.load_home(name, KB)
+    return load_home(name, KB)
 
 
 def brute_force_visible(walls: np.ndarray, robot, radius: float) -> set:
