@@ -308,7 +308,7 @@ class User:
         """Wait until a commander subscribes /esni/command."""
         wait(lambda: self.publisher.get_subscription_count() > 0, timeout, 'a commander')
 
-    def ping_commander(self, timeout: float = 60.0) -> None:
+    def ping_commander(self, timeout: float = 120.0) -> None:
         """
         Say a statement until the commander answers it: it hears this node now.
 
