@@ -59,6 +59,12 @@ class ManagedNode:
             self.tail = (self.tail + [line])[-20:]
             sink(self.spec.name, line)
 
+    def last_words(self) -> Optional[str]:
+        """Return the last line the node printed, read to the end once it has exited."""
+        if self.process.poll() is not None:
+            self._reader.join(2.0)  # the pipe closes with the process: the rest is coming
+        return self.tail[-1] if self.tail else None
+
     @property
     def returncode(self) -> Optional[int]:
         """Return the exit code, or None while the process runs."""
@@ -197,5 +203,6 @@ class Supervisor:
         code = managed.returncode
         how = f'was killed by {signal.Signals(-code).name}' if code < 0 else \
             f'exited with code {code}'
-        last = f': {managed.tail[-1]}' if managed.tail else ''
+        words = managed.last_words()
+        last = f': {words}' if words else ''
         return f'node {managed.spec.name} {how}{last}'

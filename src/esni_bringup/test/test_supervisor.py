@@ -113,11 +113,13 @@ def test_restart_brings_a_dead_node_back(fake_prefix):
 
 def test_a_node_dying_before_ready_is_named(fake_prefix):
     broken = fake_prefix / 'lib' / 'fakepkg' / 'broken_node'
-    broken.write_text('#!/bin/sh\necho "cannot start: bad home"\nexit 1\n')
+    broken.write_text('#!/bin/sh\necho "loading"\necho "cannot start: bad home"\nexit 1\n')
     broken.chmod(0o755)
     graph = Graph((NodeSpec(name='sim', package='fakepkg', executable='broken_node',
                             services=('/esni/sim/move',)),), 'test')
-    supervisor = Supervisor(graph, lambda name, line: None)
+    # A slow log sink: the death is seen before the last line has been read, which must
+    # still be the one named.
+    supervisor = Supervisor(graph, lambda name, line: time.sleep(0.4))
     supervisor.start()
     try:
         with pytest.raises(RuntimeError, match='node sim exited with code 1: cannot start'):
