@@ -4,8 +4,9 @@ import re
 import sys
 from typing import Callable, Optional
 
+from esni_ros.executors import SingleQueueExecutor
 import rclpy
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 
@@ -31,7 +32,7 @@ def run_node(make_node: Callable[[], Node], args: Optional[list[str]] = None,
     node = None
     try:
         node = make_node()
-        executor = MultiThreadedExecutor(num_threads=threads)
+        executor = SingleQueueExecutor(num_threads=threads)
         executor.add_node(node)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
