@@ -22,6 +22,7 @@
   <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
+  <test_depend>std_srvs</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
 

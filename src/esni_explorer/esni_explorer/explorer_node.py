@@ -158,10 +158,10 @@ class ExplorerNode(Node):
             return self._abort(goal_handle, Explore.Result.UNKNOWN_STRATEGY, str(error))
         service = self._params['move_service']
         wait = self._params['sim_wait']
-        if not self._world.wait_for_sim(wait) or not self._wait_for_observation(wait):
+        if not self._world.wait_for_sim(wait):
             return self._abort(goal_handle, Explore.Result.SIM_UNAVAILABLE,
-                               f'no {service} service or observation within {wait:g} s: '
-                               f'is sim_node running?')
+                               f'no answer from {service} within {wait:g} s: is sim_node '
+                               'running?')
         targets = [word for word in goal.stop_when_seen if word.strip()]
         self.get_logger().info(f'exploring with {name} for at most {goal.max_steps} steps'
                                + (f' or until a {", ".join(targets)} is seen' if targets else ''))
@@ -200,14 +200,6 @@ class ExplorerNode(Node):
         self.get_logger().info(f'done: {summary}'
                                + (' (complete)' if outcome.complete else ''))
         return result
-
-    def _wait_for_observation(self, timeout: float) -> bool:
-        deadline = time.monotonic() + timeout
-        while self._world.last is None:
-            if time.monotonic() > deadline:
-                return False
-            time.sleep(0.05)
-        return True
 
     def _step_callback(self, goal_handle):
         """Return explore()'s on_step: feedback and publishing at bounded rates, cancel."""

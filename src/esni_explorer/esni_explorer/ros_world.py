@@ -7,7 +7,6 @@ after the move. Observation messages become plain data that ``AgentMemory`` read
 """
 
 from dataclasses import dataclass
-import threading
 from typing import Optional
 
 from esni_core.grid import Cell, Direction
@@ -15,6 +14,7 @@ from esni_explorer.memory import RememberedObject
 from esni_interfaces.msg import Observation as ObservationMsg
 from esni_interfaces.srv import Move
 from esni_ros.conversions import from_cell_msg, map_origin
+from esni_ros.services import call_with_timeout, wait_for_answer
 import numpy as np
 from rclpy.node import Node
 
@@ -70,8 +70,18 @@ class RosWorld:
         self.last: Optional[PerceivedObservation] = None
 
     def wait_for_sim(self, timeout: float) -> bool:
-        """Return whether the Move service appeared within ``timeout`` s."""
-        return self._client.wait_for_service(timeout_sec=timeout)
+        """
+        Return whether the sim answered a STAY (no step) within ``timeout`` s.
+
+        An answered STAY shows that answers reach this client (see ``esni_ros.services``),
+        and it gives the current view.
+        """
+        response = wait_for_answer(self._client, _stay, timeout,
+                                   attempt_timeout=min(self.timeout, 1.0))
+        if response is None:
+            return False
+        self.last = observation_from_msg(response.observation)
+        return True
 
     def observe(self) -> PerceivedObservation:
         """
@@ -89,13 +99,14 @@ class RosWorld:
 
         :raises SimUnavailable: if the service does not answer within the timeout.
         """
-        future = self._client.call_async(Move.Request(direction=int(direction)))
-        done = threading.Event()
-        future.add_done_callback(lambda _: done.set())
-        if not done.wait(self.timeout) or future.result() is None:
-            future.cancel()
+        response = call_with_timeout(self._client, Move.Request(direction=int(direction)),
+                                     self.timeout)
+        if response is None:
             raise SimUnavailable(f'{self._service} did not answer within {self.timeout:g} s')
-        response = future.result()
         self.last = observation_from_msg(response.observation)
         return MoveOutcome(response.success, response.message, from_cell_msg(response.cell),
                            self.last)
+
+
+def _stay() -> Move.Request:
+    return Move.Request(direction=Move.Request.STAY)

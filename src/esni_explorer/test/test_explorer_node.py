@@ -185,7 +185,18 @@ def test_no_sim_aborts_with_sim_unavailable_naming_the_service(client):
     try:
         other = ActionClient(node, Explore, '/alone/esni/explore')  # no sim in /alone
         wait_for(other.server_is_ready, 60, spin, 'the second Explore server')
-        handle, response, feedback = run_goal(other, spin, Explore.Goal(max_steps=10))
+        # A goal response sent before the new server has discovered this client is dropped
+        # (Fast DDS): send this harmless goal again until one is answered.
+        for _ in range(3):
+            sent = other.send_goal_async(Explore.Goal(max_steps=10))
+            try:
+                wait_for(sent.done, 10, spin, 'goal response')
+                break
+            except TimeoutError:
+                continue
+        result = sent.result().get_result_async()
+        wait_for(result.done, 60, spin, 'result')
+        response = result.result()
         assert response.status == 6  # ABORTED
         assert response.result.error_code == Explore.Result.SIM_UNAVAILABLE
         assert 'esni/sim/move' in response.result.error_msg, response.result.error_msg

@@ -43,6 +43,7 @@ from esni_ros.conversions import (from_cell_msg, graph_from_msg, map_origin, obj
 from esni_ros.node_main import run_node
 from esni_ros.parameters import checked_value, declare_parameters, Param
 from esni_ros.qos import LATCHED
+from esni_ros.services import call_with_timeout, wait_for_answer
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
@@ -319,9 +320,12 @@ class NavigatorNode(Node):
                 raise PlanningError(ErrorCode.SIM_UNAVAILABLE, 'no robot pose on /esni/pose '
                                     'yet')
             self._plan(run, planner, kind, goal)
-            if not self._move_client.wait_for_service(timeout_sec=self._values['move_timeout']):
+            # An answered STAY (no step) first: answers to real moves then reach us.
+            timeout = self._values['move_timeout']
+            if wait_for_answer(self._move_client, _stay, timeout,
+                               attempt_timeout=min(timeout, 1.0)) is None:
                 raise PlanningError(ErrorCode.SIM_UNAVAILABLE, 'service /esni/sim/move is not '
-                                    f'available (waited {self._values["move_timeout"]:g} s)')
+                                    f'answering (waited {timeout:g} s)')
             run.visit(self._robot, run.layout)
             self._feedback(run, force=True)
             while run.index < len(run.path) - 1:
@@ -426,15 +430,12 @@ class NavigatorNode(Node):
 
     def _call_move(self, request: Move.Request) -> Move.Response:
         """Call esni/sim/move and wait for the answer on another executor thread."""
-        done = threading.Event()
-        future = self._move_client.call_async(request)
-        future.add_done_callback(lambda _: done.set())
         timeout = self._values['move_timeout']
-        if not done.wait(timeout) or future.result() is None:
-            self._move_client.remove_pending_request(future)
+        response = call_with_timeout(self._move_client, request, timeout)
+        if response is None:
             raise PlanningError(ErrorCode.SIM_UNAVAILABLE, f'esni/sim/move did not answer '
                                 f'within {timeout:g} s')
-        return future.result()
+        return response
 
     def _pause(self, goal_handle: ServerGoalHandle) -> None:
         deadline = time.monotonic() + self._values['step_delay']
@@ -509,6 +510,10 @@ class _Run:
         for name in sections_along([cell], layout):
             if not self.sections or self.sections[-1] != name:
                 self.sections.append(name)
+
+
+def _stay() -> Move.Request:
+    return Move.Request(direction=Move.Request.STAY)
 
 
 def main(args: Optional[list[str]] = None) -> int:

@@ -4,9 +4,11 @@ The simulator node: the true world behind topics and services.
 ``ros2 run esni_sim sim_node --ros-args --params-file config/sim.yaml``
 
 Publishes ``esni/sim/map`` (true occupancy, latched), ``esni/pose`` (robot cell centre,
-latched) and ``esni/observation`` (after every step, pickup and drop, and once after start
-and each reset). Serves ``esni/sim/move``, ``esni/sim/pickup``, ``esni/sim/drop``,
-``esni/sim/reset`` and ``esni/sim/ground_truth`` (viewers and evaluation only).
+latched), ``esni/held`` (what the gripper holds, id 0 for nothing; latched, after start,
+each pickup, drop and reset) and ``esni/observation`` (after every step, pickup and drop,
+and once after start and each reset). Serves ``esni/sim/move``, ``esni/sim/pickup``,
+``esni/sim/drop``, ``esni/sim/reset`` and ``esni/sim/ground_truth`` (viewers and
+evaluation only).
 """
 
 import sys
@@ -15,7 +17,7 @@ from typing import Any, Optional
 
 from esni_core.home_io import load_home_cached
 from esni_core.knowledge import load_knowledge_base
-from esni_interfaces.msg import Observation as ObservationMsg
+from esni_interfaces.msg import Object as ObjectMsg, Observation as ObservationMsg
 from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
 from esni_ros.conversions import (cell_to_pose, grid_to_occupancy, map_info, object_to_msg,
                                   to_cell_msg)
@@ -75,6 +77,9 @@ class SimNode(Node):
         self._pose_pub = self.create_publisher(PoseStamped, 'esni/pose', LATCHED)
         self._observation_pub = self.create_publisher(ObservationMsg, 'esni/observation',
                                                       OBSERVATIONS)
+        # The gripper's report: latched, so that a commander started (or restarted) while
+        # the robot carries something knows it at once.
+        self._held_pub = self.create_publisher(ObjectMsg, 'esni/held', LATCHED)
         self.create_service(Move, 'esni/sim/move', self._on_move, callback_group=group)
         self.create_service(Pickup, 'esni/sim/pickup', self._on_pickup, callback_group=group)
         self.create_service(Drop, 'esni/sim/drop', self._on_drop, callback_group=group)
@@ -84,8 +89,6 @@ class SimNode(Node):
         with self._lock:
             self._publish_world()
         self.get_logger().info(f'started: {self._summary()}')
-
-    # --- parameters -----------------------------------------------------------------------
 
     # --- publishing -----------------------------------------------------------------------
 
@@ -112,7 +115,11 @@ class SimNode(Node):
         self._map_pub.publish(grid_to_occupancy(truth.occupancy, truth.resolution, truth.origin,
                                                 self._stamp()))
         self._publish_pose()
+        self._publish_held()
         self._observation_pub.publish(self._observation_msg(self._world.observe()))
+
+    def _publish_held(self) -> None:
+        self._held_pub.publish(object_to_msg(self._world.held))
 
     def _summary(self) -> str:
         world = self._world
@@ -139,6 +146,16 @@ class SimNode(Node):
     def _on_move(self, request: Move.Request, response: Move.Response) -> Move.Response:
         try:
             with self._lock:
+                if request.direction == Move.Request.STAY:
+                    response.success = True
+                    response.cell = to_cell_msg(self._world.robot)
+                    response.observation = self._observation_msg(self._world.observe())
+                    return response
+                if request.direction > Move.Request.STAY:
+                    response.message = f'unknown direction {request.direction}: use UP=0, ' \
+                        'DOWN=1, LEFT=2, RIGHT=3 or STAY=4'
+                    self._refused('move', response.message)
+                    return response
                 result = self._world.move(int(request.direction))
                 response.success = result.success
                 response.message = result.message
@@ -173,6 +190,7 @@ class SimNode(Node):
                 response.message = result.message
                 response.object = object_to_msg(result.object)
                 if result.success:
+                    self._publish_held()
                     self._observation_pub.publish(self._observation_msg(self._world.observe()))
             if not result.success:
                 self._refused(what, result.message)

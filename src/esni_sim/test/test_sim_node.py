@@ -5,7 +5,7 @@ import sys
 import tempfile
 
 from esni_core.home_io import save_home
-from esni_interfaces.msg import Cell, Observation
+from esni_interfaces.msg import Cell, Object as ObjectMsg, Observation
 from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
 from esni_ros.conversions import occupancy_to_grid, section_map_to_labels
 from esni_ros.qos import EVENTS, LATCHED
@@ -117,10 +117,31 @@ def test_refused_moves(client):
     assert reply.message == 'cannot move RIGHT from (8, 1): (9, 1) is a wall'
     assert (reply.cell.x, reply.cell.y) == (8, 1) and reply.observation.step == 0
     reply = move(client, 7)
-    assert not reply.success and 'unknown direction 7' in reply.message
+    assert not reply.success
+    assert reply.message == 'unknown direction 7: use UP=0, DOWN=1, LEFT=2, RIGHT=3 or STAY=4'
+
+
+def test_stay_answers_with_the_current_view_and_takes_no_step(client):
+    observations = client.subscribe(Observation, 'esni/observation', EVENTS)
+    assert move(client, Move.Request.LEFT).success
+    client.wait(lambda: any(o.step == 1 for o in observations), 'the observation of step 1')
+    reply = move(client, Move.Request.STAY)
+    assert reply.success and reply.message == ''
+    assert (reply.cell.x, reply.cell.y) == (7, 1) and reply.observation.step == 1
+    assert 'banana' in [o.name for o in reply.observation.objects]
+    assert client.call('ground_truth', GetGroundTruth.Request()).step == 1
+    reply = move(client, Move.Request.DOWN)  # (7, 0) is a wall: a refusal, still step 1
+    assert not reply.success and reply.observation.step == 1
+    # A STAY is no step: nothing new is published for it.
+    for _ in range(10):
+        client.spin()
+    assert [o.step for o in observations] == [1]
 
 
 def test_pickup_and_drop(client):
+    held = client.subscribe(ObjectMsg, 'esni/held', LATCHED)
+    client.wait(lambda: held, 'the latched gripper report')
+    assert held[-1].id == 0
     assert client.call('drop', Drop.Request()).message == 'cannot drop: not holding anything'
     assert move(client, Move.Request.LEFT).success  # (7, 1), the banana (id 6) at (7, 2)
     reply = client.call('pickup', Pickup.Request(id=3))
@@ -133,6 +154,8 @@ def test_pickup_and_drop(client):
     assert reply.success, reply.message
     assert reply.object.id == 6 and (reply.object.cell.x, reply.object.cell.y) == (7, 1)
     assert reply.object.movable and reply.object.category == 'fruit'
+    client.wait(lambda: held[-1].id == 6, 'the gripper report of the banana')
+    assert held[-1].name == 'banana'
     reply = client.call('pickup', Pickup.Request(name='cup'))
     assert not reply.success and 'already holding the banana (id 6)' in reply.message
     truth = client.call('ground_truth', GetGroundTruth.Request())
@@ -146,6 +169,17 @@ def test_pickup_and_drop(client):
     assert truth.held_id == 0
     banana = next(o for o in truth.objects.objects if o.id == 6)
     assert (banana.cell.x, banana.cell.y) == (6, 1)
+    client.wait(lambda: held[-1].id == 0, 'the gripper report of empty hands')
+
+
+def test_a_reset_empties_the_hands_and_says_so(client, home_file):
+    held = client.subscribe(ObjectMsg, 'esni/held', LATCHED)
+    assert move(client, Move.Request.LEFT).success
+    assert client.call('pickup', Pickup.Request(name='banana')).success
+    client.wait(lambda: held and held[-1].id == 6, 'the gripper report of the banana')
+    assert client.call('reset', Reset.Request(home=str(home_file), seed=-1)).success
+    client.wait(lambda: held[-1].id == 0, 'the gripper report after the reset')
+    assert client.call('ground_truth', GetGroundTruth.Request()).held_id == 0
 
 
 def test_ground_truth(client):
