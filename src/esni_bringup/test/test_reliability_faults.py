@@ -12,8 +12,9 @@ actions and services only. The tests run in file order and each leaves the graph
    status says which part failed (or it still succeeds when the part was not needed), the
    object the robot held is accounted for in the sim's ground truth (held on the robot's
    cell or on the floor, never lost), the supervisor reports the death, and the next command
-   works (two known gaps, marked xfail: after a commander or a sim restart under a carrying
-   task, the commander's idea of what the robot holds is wrong and pickups are refused);
+   works, also when what the robot holds changed behind the commander's back (a commander
+   restart while carrying: the new one puts the object down before its next pickup; a sim
+   restart: the hands are empty again, and the commander believes the gripper's report);
 4. a task canceled mid-move, and a Navigate goal racing the commander's (preemption).
 
 Timeouts are short on purpose (``timeouts.server`` 2 s); the navigator waits ``step_delay``
@@ -172,15 +173,19 @@ def test_5_commander_killed_while_holding(graph):
     assert final.state == TaskStatus.SUCCEEDED, final.message
 
 
-@pytest.mark.xfail(reason='a restarted commander does not know what the robot holds: a '
-                   "pickup is refused by the sim ('already holding the apple') and nothing "
-                   'ever puts the apple down (reported to the language engineer)', strict=False)
 def test_6_after_a_commander_restart_the_held_object_is_put_to_use(graph):
     graph, user = graph
-    final = user.run('bring me the book', COMMAND)
-    print(f'after the restart: {final.message}')
-    user.empty_hands()  # leave the graph as the next tests expect it
-    assert final.state == TaskStatus.SUCCEEDED, final.message
+    try:
+        final = user.run('bring me the book', COMMAND)
+        print(f'after the restart: {final.message}')
+        assert final.state == TaskStatus.SUCCEEDED, final.message
+        # The new commander learnt from the gripper's report that the robot held the apple.
+        assert final.message.startswith('I put down the apple I was still holding'), \
+            final.message
+        truth = user.truth()
+        assert accounted(truth, 'apple') == 'floor' and truth['held'] == 0
+    finally:
+        user.empty_hands()  # leave the graph as the next tests expect it
 
 
 def test_7_sim_killed_while_the_robot_carries(graph):
@@ -208,22 +213,17 @@ def test_7_sim_killed_while_the_robot_carries(graph):
     assert final.state == TaskStatus.SUCCEEDED, final.message
 
 
-@pytest.mark.xfail(reason='after the sim restarted under a carrying task, the commander '
-                   'still believes it holds the cup (the drop failed while the sim was '
-                   "gone), so every pickup fails with 'I am already holding the cup' "
-                   '(reported to the language engineer)', strict=False)
 def test_7b_after_a_sim_restart_the_commander_can_carry_again(graph):
     graph, user = graph
     try:
+        # The commander still believed it held the cup (the drop failed while the sim was
+        # gone); the new sim's gripper report says the hands are empty, and it is believed.
         final = user.run('bring me the computer', COMMAND)
         print(f'after the sim restart: {final.message}')
         assert final.state == TaskStatus.SUCCEEDED, final.message
+        assert 'cup' not in final.message, final.message
     finally:
-        # Until that is fixed, only a new commander forgets the cup it thinks it holds.
         user.empty_hands()
-        graph.restart('commander')
-        user.new_commander()
-        user.ping_commander()
 
 
 def test_8_explorer_killed_mid_exploration(graph):

@@ -8,6 +8,7 @@ commander:
       max_steps: 2000               # step budget of a find's exploration [steps]
       strategy: frontier            # explore goals' strategy (frontier sees most per step); '': the explorer's default
       memory_wait: 2.0              # wait for memory to catch up (esni/objects, the navigator's) [s]
+    hands_wait: 1.0                 # longest lag of the gripper's report (esni/held); longer disagreement: believed [s]
     timeouts:
       server: 5.0                   # wait for an action server or service to appear [s]
       service: 5.0                  # pickup/drop answer, goal acceptance, cancel [s]

@@ -63,6 +63,9 @@ PARAMETERS = [
           'exploration saw to reach esni/objects, a navigate goal the navigator answers '
           'UNKNOWN_TARGET or NO_MAP (it has not heard yet) to be sent again [s]',
           bounds=(0.0, 60.0)),
+    Param('hands_wait', 1.0, "longest lag of the gripper's report (esni/held) behind a "
+          'pickup or drop; a report that disagrees for longer is believed [s]',
+          bounds=(0.0, 60.0)),
     Param('timeouts.server', 5.0, 'longest wait for an action server or service to be '
           'available [s]', bounds=(0.1, 600.0)),
     Param('timeouts.service', 5.0, 'longest wait for a pickup or drop answer, a goal '
@@ -170,6 +173,7 @@ class CommanderNode(Node):
         config.default_user_place = values.get('default_user_place', config.default_user_place)
         config.explore_max_steps = values.get('explore.max_steps', config.explore_max_steps)
         config.memory_wait = values.get('explore.memory_wait', config.memory_wait)
+        config.hands_wait = values.get('hands_wait', config.hands_wait)
         settings = self.robot.settings
         settings.planner = values.get('planner', settings.planner)
         settings.explore_strategy = values.get('explore.strategy', settings.explore_strategy)

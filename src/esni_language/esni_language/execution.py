@@ -24,11 +24,18 @@ What each basic task does (the paper's four, ``esni_language.plans``):
 A failure ends the task with a sentence naming the step and the reason; a cancel (the
 ``cancel`` event) ends it after the robot's current move. Either way, what the robot
 picked up for the task is put down where it stands, and the sentence says where.
+
+What the robot holds is what its gripper reports (``Robot.hands``) whenever that report
+disagrees with the executor's own pickups and drops for longer than a report can lag: a
+commander that restarted while the robot carried something, a sim that restarted (empty
+hands), an answer lost on the way. A task that picks something up first puts down what
+the robot still holds from before, and says so.
 """
 
 import abc
 from dataclasses import dataclass, field
 import threading
+import time
 from typing import Callable, Optional, Sequence
 
 from esni_core.grid import bfs_distances, Cell, neighbours4
@@ -86,6 +93,14 @@ class Outcome:
     code: str = ''                         # the node's error code name (UNKNOWN_TARGET, ...)
 
 
+@dataclass(frozen=True)
+class Hands:
+    """What the robot's gripper reports holding."""
+
+    known: bool = False                 # False until the first report
+    item: Optional[KnownObject] = None  # None: empty hands
+
+
 class Robot(abc.ABC):
     """What the executor needs of the robot and its memory; every call may block."""
 
@@ -104,6 +119,10 @@ class Robot(abc.ABC):
     @abc.abstractmethod
     def section_at(self, cell: Cell) -> Optional[str]:
         """Return the section the robot believes ``cell`` is in, or None."""
+
+    @abc.abstractmethod
+    def hands(self) -> Hands:
+        """Return what the gripper reports holding now."""
 
     @abc.abstractmethod
     def navigate(self, goal: NavGoal, cancel: threading.Event) -> Outcome:
@@ -130,6 +149,7 @@ class ExecutorConfig:
     default_user_place: str = 'living_room'  # where the user is until they say [section]
     explore_max_steps: int = 2000             # step budget of one find's exploration [steps]
     memory_wait: float = 2.0                  # wait for memory to catch up (see RETRY_CODES) [s]
+    hands_wait: float = 1.0                   # longest lag of the gripper's report [s]
 
 
 @dataclass(frozen=True)
@@ -175,6 +195,7 @@ class _Run:
     origins: dict[str, Cell] = field(default_factory=dict)          # where it was picked up
     picked: set[int] = field(default_factory=set)  # ids picked up for this task, still held
     drop_refused: bool = False  # every cell was refused: do not try again at the end
+    notes: list[str] = field(default_factory=list)  # sentences that begin the reply
     steps: int = 0
     user_section: str = ''
 
@@ -243,6 +264,12 @@ class Executor:
         handlers = {FIND: self._find, NAVIGATE: self._navigate, PICKUP: self._pickup,
                     DROP: self._drop}
         count = len(plan.steps)
+        self._sync_hands()
+        if self.held is not None and any(step.action == PICKUP for step in plan.steps):
+            try:
+                self._put_down_leftover(run)
+            except StepFailed as failure:
+                return self._failed(run, 0, failure)
         for index, step in enumerate(plan.steps):
             if run.cancel.is_set():
                 return self._canceled(run)
@@ -260,7 +287,36 @@ class Executor:
                 if run.cancel.is_set():  # e.g. a goal aborted because it was canceled
                     return self._canceled(run)
                 return self._failed(run, index, failure)
-        return ExecutionResult(SUCCEEDED, self._success_message(run), run.steps)
+        return ExecutionResult(SUCCEEDED, self._said(run, self._success_message(run)),
+                               run.steps)
+
+    # --- what the robot holds -----------------------------------------------------------
+
+    def _sync_hands(self) -> None:
+        """Believe the gripper's report once it has disagreed for ``hands_wait``."""
+        waited = 0.0
+        while True:
+            hands = self.robot.hands()
+            if not hands.known:
+                return  # no report yet: own pickups and drops are all there is
+            believed = self.held.id if self.held is not None else None
+            sensed = hands.item.id if hands.item is not None else None
+            if believed == sensed:
+                return
+            if waited >= self.config.hands_wait:
+                self.held = hands.item
+                return
+            time.sleep(_POLL)
+            waited += _POLL
+
+    def _put_down_leftover(self, run: _Run) -> None:
+        """Put down what the robot holds from before this task (a fault ended that one)."""
+        name = spoken(self.held.name)
+        lies, reason = self._put_down(run)
+        if lies is None:
+            raise StepFailed(f'I am still holding the {name} and could not put it down '
+                             f'({reason}), so I cannot pick anything up.', reason)
+        run.notes.append(f'I put down the {name} I was still holding {self._where(lies.cell)}.')
 
     # --- basic tasks --------------------------------------------------------------------
 
@@ -485,7 +541,8 @@ class Executor:
             message += f' I am still holding the {name}.'
         elif name:
             message += f' I could not put the {name} down ({reason}): I am still holding it.'
-        return ExecutionResult(FAILED, message, run.steps, index, failure.reason)
+        return ExecutionResult(FAILED, self._said(run, message), run.steps, index,
+                               failure.reason)
 
     def _canceled(self, run: _Run) -> ExecutionResult:
         name, lies, reason = self._hands(run)
@@ -496,7 +553,12 @@ class Executor:
                 'still holding it.'
         else:
             message = f'I stopped {self._where(self.robot.cell())}.'
-        return ExecutionResult(CANCELED, message, run.steps, reason='canceled')
+        return ExecutionResult(CANCELED, self._said(run, message), run.steps,
+                               reason='canceled')
+
+    @staticmethod
+    def _said(run: _Run, message: str) -> str:
+        return ' '.join([*run.notes, message])
 
     def _success_message(self, run: _Run) -> str:
         plan = run.plan

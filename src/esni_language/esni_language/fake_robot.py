@@ -15,7 +15,7 @@ import threading
 from typing import Callable, Optional, Sequence
 
 from esni_core.grid import bfs_distances, bfs_path, Cell, neighbours4
-from esni_language.execution import KnownObject, NavGoal, Outcome, Robot
+from esni_language.execution import Hands, KnownObject, NavGoal, Outcome, Robot
 import numpy as np
 
 
@@ -54,6 +54,7 @@ class FakeRobot(Robot):
         self.robot = robot
         self.known = set(self.world) if known is None else set(known)
         self.held: Optional[int] = None
+        self.reports_hands = True            # False: a gripper that never reports
         self.explore_cost = explore_cost
         self.calls: list[tuple] = []         # (kind, argument) of every action call
         self.fail: dict[str, str] = {}       # call kind -> refusal message (one-shot if listed)
@@ -101,6 +102,17 @@ class FakeRobot(Robot):
             return [KnownObject(obj.id, obj.name, self.robot if obj.id == self.held else
                                 obj.cell, obj.movable, obj.category)
                     for obj in self.world.values() if obj.id in self.known]
+
+    def hands(self) -> Hands:
+        """Return what the robot truly holds (unknown when ``reports_hands`` is False)."""
+        with self._lock:
+            if not self.reports_hands:
+                return Hands()
+            if self.held is None:
+                return Hands(known=True)
+            obj = self.world[self.held]
+            return Hands(True, KnownObject(obj.id, obj.name, self.robot, obj.movable,
+                                           obj.category))
 
     def known_map(self) -> Optional[np.ndarray]:
         """Return the true map: 0 free, 100 walls and furniture."""

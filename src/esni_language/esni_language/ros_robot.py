@@ -6,6 +6,7 @@ The executor's :class:`esni_language.execution.Robot` over the ESNI nodes' ROS i
 - what it knows: ``map`` and ``esni/objects`` (latched, from the explorer, which follows
   every observation, also while the navigator drives), ``esni/sections`` (latched, from
   the segmentation node);
+- what it holds: ``esni/held`` (latched, the sim's gripper report);
 - what it does: the ``esni/navigate`` and ``esni/explore`` actions, the ``esni/sim/pickup``
   and ``esni/sim/drop`` services. Never ``esni/sim/ground_truth``: the commander knows only
   what the robot perceived.
@@ -26,9 +27,9 @@ from typing import Any, Optional, Sequence
 from action_msgs.msg import GoalStatus
 from esni_core.grid import Cell
 from esni_interfaces.action import Explore, Navigate
-from esni_interfaces.msg import ObjectArray, SectionMap
+from esni_interfaces.msg import Object as ObjectMsg, ObjectArray, SectionMap
 from esni_interfaces.srv import Drop, Pickup
-from esni_language.execution import KnownObject, NavGoal, Outcome, Robot
+from esni_language.execution import Hands, KnownObject, NavGoal, Outcome, Robot
 from esni_ros.conversions import (from_cell_msg, map_origin, occupancy_to_grid, pose_to_cell,
                                   section_map_to_labels, to_cell_msg)
 from esni_ros.qos import LATCHED
@@ -80,6 +81,7 @@ class RosRobot(Robot):
         self._pose: Optional[PoseStamped] = None
         self._last_cell: Optional[Cell] = None
         self._objects: list[KnownObject] = []
+        self._hands = Hands()
         self.pose_moves = 0  # cells moved, summed over pose changes [steps]
         self.closing = False
         group = callback_group
@@ -90,6 +92,8 @@ class RosRobot(Robot):
         node.create_subscription(ObjectArray, 'esni/objects', self._on_objects, LATCHED,
                                  callback_group=group)
         node.create_subscription(PoseStamped, 'esni/pose', self._on_pose, LATCHED,
+                                 callback_group=group)
+        node.create_subscription(ObjectMsg, 'esni/held', self._on_held, LATCHED,
                                  callback_group=group)
         self._navigate = ActionClient(node, Navigate, 'esni/navigate', callback_group=group)
         self._explore = ActionClient(node, Explore, 'esni/explore', callback_group=group)
@@ -111,6 +115,11 @@ class RosRobot(Robot):
         objects = [object_from_msg(obj) for obj in msg.objects]
         with self._lock:
             self._objects = objects
+
+    def _on_held(self, msg: ObjectMsg) -> None:
+        hands = Hands(True, object_from_msg(msg) if msg.id else None)
+        with self._lock:
+            self._hands = hands
 
     def _on_pose(self, msg: PoseStamped) -> None:
         with self._lock:
@@ -145,6 +154,11 @@ class RosRobot(Robot):
         """Return the remembered objects of the last esni/objects."""
         with self._lock:
             return list(self._objects)
+
+    def hands(self) -> Hands:
+        """Return the last gripper report (unknown before the first)."""
+        with self._lock:
+            return self._hands
 
     def known_map(self) -> Optional[np.ndarray]:
         """Return a copy of the last map as int8 [y, x], or None."""

@@ -296,6 +296,76 @@ def test_cancel_does_not_drop_what_the_task_did_not_pick_up(kb):
     assert robot.held == 1
 
 
+def test_a_new_executor_puts_down_what_the_robot_still_holds_before_a_pickup(kb):
+    # A commander restarted while the robot carried the apple: only the gripper knows.
+    robot, executor = make(kb, hands_wait=0.1)
+    robot.held = 2
+    result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    assert result.success, result.message
+    assert result.message.startswith('I put down the apple I was still holding in the '
+                                     'kitchen. I brought the banana to the bedroom')
+    assert robot.calls[0] == ('drop', None)
+    assert robot.world[2].cell == START and robot.held is None
+    assert section_of(robot, robot.world[1].cell) == 'bedroom'
+
+
+def test_a_new_executor_keeps_holding_when_nothing_is_to_be_picked_up(kb):
+    robot, executor = make(kb, hands_wait=0.1)
+    robot.held = 2
+    result = executor.execute(plan_of(kb, 'Navigate', 'bedroom'))
+    assert result.success, result.message
+    assert robot.held == 2 and executor.held is not None and executor.held.id == 2
+    assert ('drop', None) not in robot.calls
+
+
+def test_hands_a_sim_restart_emptied_are_believed(kb):
+    robot, executor = make(kb, hands_wait=0.1)
+    robot.fail['drop'] = 'the sim is gone'
+    executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    assert executor.held is not None and executor.held.id == 1
+    robot.held = None  # a new world: empty hands, the banana at home again
+    robot.world[1].cell = (1, 5)
+    del robot.fail['drop']
+    result = executor.execute(plan_of(kb, 'Bring', 'apple', 'bedroom'))
+    assert result.success, result.message
+    assert result.message == 'I brought the apple to the bedroom.'
+
+
+def test_a_leftover_that_cannot_be_put_down_fails_before_anything_moves(kb):
+    robot, executor = make(kb, hands_wait=0.1)
+    robot.held = 2
+    robot.fail['drop'] = 'the floor is lava'
+    result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    assert result.state == execution.FAILED and result.failed_step == 0
+    assert result.message.startswith('I am still holding the apple and could not put it down '
+                                     '(the floor is lava), so I cannot pick anything up.')
+    assert robot.steps == 0 and robot.held == 2
+
+
+def test_without_a_gripper_report_own_pickups_are_believed(kb):
+    robot, executor = make(kb, hands_wait=0.1)
+    robot.reports_hands = False
+    robot.fail['drop'] = 'the floor is lava'
+    executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    del robot.fail['drop']
+    robot.held = None  # unseen by the executor: it has no report to go by
+    result = executor.execute(plan_of(kb, 'Bring', 'apple', 'bedroom'))
+    assert result.state == execution.FAILED and result.failed_step == 0
+    assert result.message.startswith('I am still holding the banana and could not put it '
+                                     'down (cannot drop: not holding anything)')
+
+
+def test_a_lagging_report_does_not_undo_a_fresh_drop(kb):
+    robot, executor = make(kb, hands_wait=5.0)
+    lagging = robot.hands
+    reports = iter([execution.Hands(True, execution.KnownObject(1, 'banana', START)),
+                    execution.Hands(True)])
+    robot.hands = lambda: next(reports, None) or lagging()
+    executor.held = None  # the executor has just put the banana down; the report lags
+    result = executor.execute(plan_of(kb, 'Navigate', 'bedroom'))
+    assert result.success and executor.held is None
+
+
 def test_origin_without_a_pickup_fails(kb):
     robot, executor = make(kb)
     plan = TaskPlan('go back', 'Navigate', ('cloth',),
