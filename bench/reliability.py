@@ -254,6 +254,7 @@ class User:
         self.outcomes: list[Outcome] = []
         self.replies: list[str] = []
         self.sections: list = []
+        self.section_names: set = set()  # of the latest section map
         self.goal_status: dict[str, object] = {}
         self.publisher = self.node.create_publisher(String, 'esni/command', COMMANDS)
         self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
@@ -298,6 +299,7 @@ class User:
     def _on_sections(self, msg) -> None:
         with self.lock:
             self.sections.append(time.monotonic())
+            self.section_names = set(msg.names)
 
     def new_commander(self) -> None:
         """Start a new id count: a restarted commander numbers its tasks from 1 again."""
@@ -388,7 +390,7 @@ class User:
         from esni_interfaces.srv import GetGroundTruth
         response = self.call('ground_truth', GetGroundTruth.Request(), timeout)
         return {'robot': (response.robot.x, response.robot.y), 'held': int(response.held_id),
-                'step': int(response.step),
+                'step': int(response.step), 'sections': _present_sections(response.sections),
                 'objects': {int(o.id): (o.name, (o.cell.x, o.cell.y), bool(o.movable))
                             for o in response.objects.objects}}
 
@@ -439,6 +441,21 @@ def wait(predicate: Callable[[], bool], timeout: float, what: str) -> None:
         if time.monotonic() > deadline:
             raise TimeoutError(f'{what} not reached within {timeout:.0f} s')
         time.sleep(0.02)
+
+
+def _present_sections(section_map) -> set:
+    """Return the names of the sections that have cells on a SectionMap."""
+    from esni_ros.conversions import section_map_to_labels
+    import numpy as np
+    labels = section_map_to_labels(section_map)
+    return {section_map.names[label] for label in np.unique(labels) if label >= 0}
+
+
+def wait_for_every_section(user: User, timeout: float = 60.0) -> None:
+    """Wait until the segmentation's latest section map names every true section."""
+    true_names = user.truth()['sections']
+    wait(lambda: user.section_names >= true_names, timeout,
+         f'a section map with {", ".join(sorted(true_names))}')
 
 
 def explore_fully(user: User, max_steps: int = 2 ** 32 - 1, timeout: float = 240.0):

@@ -38,7 +38,7 @@ def graph(tmp_path_factory):
         user = reliability.User('bad_goal_user')
         status, result = reliability.explore_fully(user, max_steps=2 ** 32 - 1)
         assert status == GoalStatus.STATUS_SUCCEEDED and result.complete, result
-        reliability.wait(lambda: user.sections, 30.0, 'a section map')
+        reliability.wait_for_every_section(user)
         yield graph, user
     finally:
         if user is not None:

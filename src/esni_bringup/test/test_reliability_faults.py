@@ -108,7 +108,7 @@ def test_2_peers_started_after_the_commander_then_a_command_works(graph):
     status, result = reliability.explore_fully(user)  # max_steps 2**32-1
     assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
     assert result.complete and 0 < result.steps < 10_000, result
-    reliability.wait(lambda: user.sections, 30.0, 'a section map')
+    reliability.wait_for_every_section(user)
     final = user.run('come to the kitchen', COMMAND)
     assert final.state == TaskStatus.SUCCEEDED, final.message
 

@@ -56,6 +56,7 @@ def graph(tmp_path_factory):
         user.ping_commander()
         status, result = reliability.explore_fully(user)
         assert result.complete, result
+        reliability.wait_for_every_section(user)
         yield graph, user
     finally:
         if user is not None:

@@ -3,8 +3,10 @@
 import argparse
 import sys
 import threading
+import time
 
 from esni_bringup.task_client import STATE_NAMES, TaskClient
+from esni_ros.qos import EVENTS
 from std_msgs.msg import String
 
 HELP = 'publish a command on /esni/command and follow it until the task ends'
@@ -12,6 +14,7 @@ HELP = 'publish a command on /esni/command and follow it until the task ends'
 EXIT_CODES = {'SUCCEEDED': 0, 'FAILED': 1, 'REFUSED': 2, 'CANCELED': 3}
 EXIT_NO_COMMANDER = 4
 EXIT_TIMEOUT = 5
+REPLY_WAIT = 5.0  # longest wait for the reply sentence after the final status [s]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -52,8 +55,13 @@ def run(args: argparse.Namespace) -> int:
     spinner.start()
     try:
         client = TaskClient(node)
-        node.create_subscription(String, 'esni/reply', lambda msg: print(f'reply: {msg.data}'),
-                                 10)
+        replies = []
+
+        def on_reply(msg: String) -> None:
+            print(f'reply: {msg.data}', flush=True)
+            replies.append(msg.data)
+
+        node.create_subscription(String, 'esni/reply', on_reply, EVENTS)
         client.on_status = lambda outcome, status: print(_status_line(status), flush=True)
         if not client.wait_for_commander(10.0):
             print('esni say: nothing subscribes /esni/command: start the robot with ./esni up',
@@ -63,6 +71,10 @@ def run(args: argparse.Namespace) -> int:
         if not client.wait(outcome, args.timeout):
             print(f'esni say: no final status within {args.timeout:.0f} s', file=sys.stderr)
             return EXIT_TIMEOUT
+        # The reply sentence comes on its own topic just after the final status.
+        deadline = time.monotonic() + REPLY_WAIT
+        while not replies and time.monotonic() < deadline:
+            time.sleep(0.02)
         return EXIT_CODES[STATE_NAMES[outcome.final.state]]
     finally:
         # Join the spin thread before rclpy goes: a thread still inside the executor at
