@@ -5,7 +5,9 @@ import threading
 import time
 
 from esni_ros.executors import SingleQueueExecutor
+import pytest
 import rclpy
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.task import Future
 
 TIMEOUT = 20.0
@@ -26,7 +28,6 @@ def submissions_of_a_task_queued_behind_busy_threads(executor_type) -> tuple[int
     executor = executor_type(num_threads=2, context=context)
     node = rclpy.create_node('executor_test', context=context)
     executor.add_node(node)
-    wake = node.create_guard_condition(lambda: None)
     submitted = collections.Counter()
     pool_submit = executor._executor.submit  # counted, then done as usual
 
@@ -49,7 +50,7 @@ def submissions_of_a_task_queued_behind_busy_threads(executor_type) -> tuple[int
 
         queued = executor.create_task(waiter)
         for _ in range(200):
-            wake.trigger()
+            executor.wake()  # as every new entity, task or finished callback does
             time.sleep(0.002)
         gate.set_result('ran')
         release.set()
@@ -67,3 +68,12 @@ def test_a_queued_task_is_submitted_once_and_runs_once():
     count, ran = submissions_of_a_task_queued_behind_busy_threads(SingleQueueExecutor)
     assert ran == ['ran']
     assert count == 1
+
+
+@pytest.mark.filterwarnings('ignore')
+def test_rclpy_multithreaded_executor_queues_it_at_every_wake_up():
+    # Why SingleQueueExecutor exists. Should an rclpy update fix this, this test fails:
+    # then run_node can spin rclpy's executor again and this module can go.
+    count, ran = submissions_of_a_task_queued_behind_busy_threads(MultiThreadedExecutor)
+    assert ran == ['ran']
+    assert count > 50
