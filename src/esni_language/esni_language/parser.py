@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import functools
 import pathlib
 from typing import Optional, Union
+import unicodedata
 
 from esni_core.knowledge import default_knowledge_base_path, KnowledgeBase, load_knowledge_base
 from esni_language import tokens
@@ -175,6 +176,7 @@ class _Sentence:
     label: str = NONE
     probability: float = 0.0
     features: dict = field(default_factory=dict)
+    heard: list[str] = field(default_factory=list)  # the words before typo correction
 
     def in_statement(self, index: int) -> bool:
         return self.statement is not None and self.statement[1] <= index < self.statement[2]
@@ -237,7 +239,7 @@ class Parser:
         for raw in tokens.split_sentences(text):
             words = self.lexicon.split_compounds(tokens.tokenize(raw))
             tagged, mentions = self.lexicon.match(self.tagger.tag(words))
-            sentence = _Sentence(tagged, mentions)
+            sentence = _Sentence(tagged, mentions, heard=words)
             self._find_statement(sentence)
             skip = range(sentence.statement[1], sentence.statement[2]) \
                 if sentence.statement else ()
@@ -298,8 +300,7 @@ class Parser:
                 f'{MAX_CHARACTERS}). Please say it in a sentence or two.', TOO_LONG))
         clean = normalise(text)
         if not any(char.isalnum() for char in clean):
-            return ParseResult(text, Refusal(
-                'I did not hear any words: the command is empty.', EMPTY))
+            return ParseResult(text, Refusal(_no_words(text), EMPTY))
         sentences = self._analyse(clean)
         statements = [s.statement[0] for s in sentences if s.statement]
         location = statements[-1] if statements else None
@@ -380,6 +381,7 @@ class Parser:
         rejected |= corrected([(s.tagged, s.request_mentions()) for s in taking_part])
         mentions = []  # (mention, role) in order
         unknown = []   # (word, after a preposition "to")
+        place_words = []  # words after "to" and a determiner ("to the moon") that name nothing
         user_said = False
         for number, sentence in enumerate(taking_part):
             for mention in sentence.request_mentions():
@@ -392,6 +394,10 @@ class Parser:
                     continue
                 if tag == tokens.UNKNOWN and word.isalpha():
                     unknown.append((word, _after_to(sentence.tagged, index)))
+                if tag == tokens.KNOWN and word.isalpha() and index > 0 and \
+                        sentence.tagged[index - 1][1] == tokens.DET and \
+                        _after_to(sentence.tagged, index):
+                    place_words.append(sentence.heard[index])  # "moon", not "noon"
                 if tag == tokens.USER or (sentence is main and tokens.stem(word) == 'come'):
                     user_said = True
         objects = self.knowledge_base.objects
@@ -447,6 +453,9 @@ class Parser:
                 return ContextualQuery('Navigate', (targets[-1],))
             if user_said or location:
                 return ContextualQuery('Navigate', (location or USER,))
+            # "go to the moon": a word after "to the" names the place, known word or not.
+            if not unknown and place_words:
+                return self._unknown(place_words[0], ('section',))
             return self._missing_or_unknown(
                 unknown, ('section',), 'Where should I go? Name a room or a piece of '
                 'furniture.')
@@ -527,6 +536,21 @@ def _after_to(tagged: list[tuple[str, str]], index: int) -> bool:
     while index >= 0 and tagged[index][1] == tokens.DET:
         index -= 1
     return index >= 0 and tagged[index][0] in _TO_WORDS
+
+
+def _no_words(text: str) -> str:
+    """Return why a text with no English word in it is refused, saying what was heard."""
+    foreign = [char for char in text if char.isprintable() and not char.isascii()
+               and not char.isspace()]
+    if foreign:
+        return (f'I only understand English words, and I heard none in {_quote(text)}. '
+                'Try: "bring me a banana".')
+    controls = sum(1 for char in text if unicodedata.category(char) == 'Cc'
+                   and not char.isspace())
+    if controls:
+        return (f'I heard only control characters ({controls}), no words. Try: "bring me '
+                'a banana".')
+    return 'I did not hear any words: the command is empty.'
 
 
 def _immovable(name: str) -> Refusal:

@@ -53,6 +53,7 @@ CLOSED_CLASSES = [
 ]
 
 _SENTENCES = RegexpTokenizer(r'[^.!?;]+')
+_PAUSE = re.compile(r'\.{2,}')
 _WORDS = TreebankWordTokenizer()
 _STEMMER = PorterStemmer()
 # Contractions typed without the apostrophe ("dont", "im"), so negation still shows.
@@ -62,7 +63,12 @@ _SPECIAL = {'cant': "can't", 'wont': "won't", 'im': "i'm", 'ive': "i've", 'whats
 
 
 def split_sentences(text: str) -> list[str]:
-    """Return the sentences of normalised ``text`` (split at ``.``, ``!``, ``?`` and ``;``)."""
+    """
+    Return the sentences of normalised ``text`` (split at ``.``, ``!``, ``?`` and ``;``).
+
+    A run of dots is a pause, not an end: "bring me a ... banana" is one sentence.
+    """
+    text = _PAUSE.sub(' ', text)
     return [sentence.strip() for sentence in _SENTENCES.tokenize(text) if sentence.strip()]
 
 

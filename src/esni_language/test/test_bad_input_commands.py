@@ -13,8 +13,9 @@ refusing needs none.
 Hypothesis (derandomized) adds two properties: noise between the words of a good command
 keeps its query; any text gets the same answer twice and a short reason.
 
-Known gaps are marked ``xfail`` with the reason (not fixed here: esni_language belongs to
-the language engineer).
+Refusals of text with no English word in it say what was heard (non-English text, control
+characters), an unknown place after "go to the" is named, and a hesitation ("...") does not
+split a command.
 """
 
 import sys
@@ -65,17 +66,10 @@ BAD = [
     ('not-a-task', 'sing me a song', language.OUTSIDE, ["'sing me a song'", 'bring']),
 ]
 
-GAPS = [  # messages that do not name the value yet (reported to the language engineer)
-    pytest.param('\u4f60\u597d \U0001f34c', ['\u4f60\u597d'],
-                 marks=pytest.mark.xfail(reason='non-ASCII-only text is refused as "the '
-                                         'command is empty"; it should say that only '
-                                         'English words are understood and echo the text')),
-    pytest.param('\x00\x01\x07', ['control characters'],
-                 marks=pytest.mark.xfail(reason='control-only text is refused as "the '
-                                         'command is empty" without saying what was heard')),
-    pytest.param('go to the moon', ["'moon'"],
-                 marks=pytest.mark.xfail(reason="an unknown place after 'go to' gives "
-                                         "'Where should I go?' without naming 'moon'")),
+HEARD = [  # refusals say what was heard: not English, control characters, an unknown place
+    ('\u4f60\u597d \U0001f34c', ['English words', '\u4f60\u597d']),
+    ('\x00\x01\x07', ['control characters (3)']),
+    ('go to the moon', ["place called 'moon'", 'closest places I know are']),
 ]
 
 
@@ -96,17 +90,16 @@ def test_the_parser_refuses_naming_the_value_then_parses_a_good_command(
     assert parser.parse('bring me a banana').expect == 'Bring[banana, user]'
 
 
-@pytest.mark.parametrize('text, words', GAPS)
-def test_refusals_that_should_name_the_value(parser, text, words):
+@pytest.mark.parametrize('text, words', HEARD)
+def test_refusals_name_what_was_heard(parser, text, words):
     reason = parser.parse(text).refusal.reason
     for word in words:
         assert word in reason, reason
 
 
-@pytest.mark.xfail(reason="a hesitation '...' splits the sentence; 'banana' alone is then "
-                   'read as a Swap with one object (swap_one refusal)')
 def test_a_hesitation_does_not_change_the_command(parser):
     assert parser.parse('bring me a ... banana').expect == 'Bring[banana, user]'
+    assert parser.parse('go to the\u2026 kitchen').expect == 'Navigate[kitchen]'
 
 
 def test_control_characters_inside_a_command_do_not_hide_it(parser):
