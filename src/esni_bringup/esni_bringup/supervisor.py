@@ -15,6 +15,7 @@ import time
 from typing import Callable, Optional
 
 from esni_bringup.graph import Graph, NodeSpec, ros_arguments
+from esni_ros.node_main import READY_MESSAGE
 
 LogSink = Callable[[str, str], None]  # (node name, line)
 
@@ -45,6 +46,7 @@ class ManagedNode:
         self.command = command
         self.started = time.monotonic()
         self.ready = False
+        self.spinning = threading.Event()  # the process logged READY_MESSAGE
         self.tail: list[str] = []  # the last lines, for error messages
         self.process = subprocess.Popen(command, stdout=subprocess.PIPE,
                                         stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
@@ -57,6 +59,8 @@ class ManagedNode:
         for line in self.process.stdout:
             line = line.rstrip('\n')
             self.tail = (self.tail + [line])[-20:]
+            if READY_MESSAGE in line:
+                self.spinning.set()
             sink(self.spec.name, line)
 
     def last_words(self) -> Optional[str]:
@@ -121,7 +125,9 @@ class Supervisor:
 
     def wait_ready(self, timeout: float, on_ready: Callable[[NodeSpec, float], None]) -> None:
         """
-        Wait until every node offers its ready services, actions and topics.
+        Wait until every node's process logged READY_MESSAGE and its ready names are up.
+
+        The ready names are the services, actions and topics its NodeSpec lists.
 
         :raises RuntimeError: naming a node that died or what is still missing at the timeout.
         """
@@ -144,6 +150,9 @@ class Supervisor:
                     spec = managed.spec
                     if managed.returncode is not None:
                         raise RuntimeError(self._death_message(managed))
+                    if not managed.spinning.is_set():
+                        waiting.append(f'{spec.name} (has not logged "{READY_MESSAGE}")')
+                        continue
                     missing = [n for n in spec.services if n not in services]
                     missing += [n for n in spec.actions if n not in actions]
                     missing += [n for n in spec.topics if n not in topics]

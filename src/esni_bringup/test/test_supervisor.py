@@ -13,7 +13,11 @@ import pytest
 FAKE_NODE = textwrap.dedent('''\
     #!{python}
     """A node offering one service; its name comes from the __node remap."""
+    import os
+    import pathlib
     import sys
+    import time
+    from esni_ros.node_main import READY_MESSAGE
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from std_srvs.srv import Trigger
@@ -23,6 +27,10 @@ FAKE_NODE = textwrap.dedent('''\
     node.create_service(Trigger, 'esni/' + node.get_name() + '/ping',
                         lambda request, response: response)
     node.get_logger().info('fake node up')
+    gate = os.environ.get('FAKE_NODE_GATE')  # say READY only once this file exists
+    while gate and not pathlib.Path(gate).exists():
+        time.sleep(0.05)
+    node.get_logger().info(READY_MESSAGE)
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
@@ -124,6 +132,28 @@ def test_a_node_dying_before_ready_is_named(fake_prefix):
     try:
         with pytest.raises(RuntimeError, match='node sim exited with code 1: cannot start'):
             supervisor.wait_ready(30, lambda spec, seconds: None)
+    finally:
+        supervisor.stop()
+
+
+def test_a_restarted_node_is_ready_only_once_its_new_process_says_so(fake_prefix, tmp_path):
+    gate = tmp_path / 'gate'
+    supervisor = Supervisor(graph_of('delta'), lambda name, line: None, restart=True,
+                            env={'FAKE_NODE_GATE': str(gate)})
+    gate.touch()
+    supervisor.start()
+    try:
+        supervisor.wait_ready(60, lambda spec, seconds: None)
+        gate.unlink()  # the new process offers its service, then waits before READY
+        os.killpg(supervisor.nodes['delta'].process.pid, signal.SIGKILL)
+        supervisor.nodes['delta'].wait(10)
+        assert supervisor.check()[0].endswith('; restarted')
+        with pytest.raises(RuntimeError, match=r'not ready after 3 s: delta \(has not logged'):
+            supervisor.wait_ready(3, lambda spec, seconds: None)
+        gate.touch()
+        ready = []
+        supervisor.wait_ready(60, lambda spec, seconds: ready.append(spec.name))
+        assert ready == ['delta']
     finally:
         supervisor.stop()
 

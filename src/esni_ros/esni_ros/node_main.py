@@ -11,6 +11,12 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 
 
+# Logged once the node is built and about to spin. esni_bringup's supervisor waits for it:
+# a restarted node's names are in the ROS graph at once (the killed process's endpoints
+# stay there until their DDS lease runs out), so only the process itself can say it is up.
+READY_MESSAGE = 'spinning: ready for requests'
+
+
 def run_node(make_node: Callable[[], Node], args: Optional[list[str]] = None,
              threads: int = 4) -> int:
     """
@@ -34,6 +40,7 @@ def run_node(make_node: Callable[[], Node], args: Optional[list[str]] = None,
         node = make_node()
         executor = SingleQueueExecutor(num_threads=threads)
         executor.add_node(node)
+        node.get_logger().info(READY_MESSAGE)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
