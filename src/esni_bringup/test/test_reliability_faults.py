@@ -27,7 +27,7 @@ import time
 
 from action_msgs.msg import GoalStatus
 from esni_interfaces.action import ExecuteTask, Navigate
-from esni_interfaces.msg import Cell, TaskStatus
+from esni_interfaces.msg import TaskStatus
 import pytest
 from rclpy.action import ActionClient
 
@@ -283,8 +283,9 @@ def test_10_a_navigate_goal_racing_the_commanders_preempts_it(graph):
         final.message
     final = user.run('come to the kitchen', COMMAND)
     assert final.state == TaskStatus.SUCCEEDED, final.message
-    cell = Cell(x=37, y=1)  # the spawn: a known free cell
-    status, result = user.navigate(Navigate.Goal(target_type=Navigate.Goal.TARGET_CELL,
-                                                 target_cell=cell), COMMAND)
+    # A plain goal after the race works too. (Not the spawn cell: the explorer restarted in
+    # test 8 rebuilt its map from the sim's last 100 observations, which may not include it.)
+    status, result = user.navigate(Navigate.Goal(target_type=Navigate.Goal.TARGET_SECTION,
+                                                 target_name='balcony'), COMMAND)
     assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
     assert all(graph.alive(name) for name in reliability.NODE_NAMES), graph.output()
