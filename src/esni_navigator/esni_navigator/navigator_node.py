@@ -65,8 +65,9 @@ PARAMETERS = [
     Param('max_replans', 10, 'replans after refused moves before a goal ends BLOCKED',
           bounds=(0, 1000)),
     Param('feedback_rate', 10.0, 'highest rate of action feedback [Hz]', bounds=(0.1, 1000.0)),
-    Param('input_wait', 2.0, 'how long a goal waits for a first map and robot pose before it '
-          'ends NO_MAP or SIM_UNAVAILABLE [s]', bounds=(0.0, 60.0)),
+    Param('input_wait', 2.0, 'how long a goal waits for a map and a robot pose on it (a sim '
+          'reset sends them one after the other) before it ends NO_MAP, SIM_UNAVAILABLE or '
+          'UNREACHABLE [s]', bounds=(0.0, 60.0)),
     Param('step_delay', 0.0, 'pause after each move, to watch the robot [s]; cancel and '
           'preemption still act at once', bounds=(0.0, 10.0)),
 ]
@@ -210,6 +211,13 @@ class NavigatorNode(Node):
 
     # --- state ----------------------------------------------------------------------------
 
+    def _robot_on_map(self) -> bool:
+        """Return whether the start cell is known and on the map (call with the lock held)."""
+        cell = self._start_cell()
+        info = self._info
+        return cell is not None and info is not None and \
+            in_bounds(cell, (int(info.height), int(info.width)))
+
     def _start_cell(self) -> Optional[Cell]:
         """
         Return where the robot is when a goal starts (call with the state lock held).
@@ -343,16 +351,18 @@ class NavigatorNode(Node):
 
     def _wait_for_inputs(self, goal_handle: ServerGoalHandle) -> bool:
         """
-        Wait up to ``input_wait`` for a first map and pose; return whether a map is there.
+        Wait up to ``input_wait`` for a map and a pose on it; return whether a map is there.
 
         A goal sent right after start-up must not fail while the latched inputs are still on
-        their way.
+        their way, nor one sent right after a sim reset to another home while the new pose
+        or map is (the robot cell off the map it has).
         """
         deadline = time.monotonic() + self._values['input_wait']
         while True:
             with self._state_lock:
-                have_map, have_pose = self._map is not None, self._pose is not None
-            if (have_map and have_pose) or time.monotonic() >= deadline:
+                have_map = self._map is not None
+                ready = have_map and self._robot_on_map()
+            if ready or time.monotonic() >= deadline:
                 return have_map
             self._check(goal_handle)
             time.sleep(_SLICE)

@@ -7,6 +7,7 @@ truth, and it is the action client. For the replan case it publishes a map that 
 wall cell is free, so the sim refuses the move and the navigator replans.
 """
 
+import contextlib
 import sys
 import time
 
@@ -284,15 +285,27 @@ def test_moves_that_keep_failing_end_blocked(system, client):
         client.settle(MAP_SETTLE)
 
 
-def test_no_map_no_sections_and_no_sim():
-    # A second navigator in its own namespace: only this test publishes its inputs, and no
-    # sim serves its esni/sim/move.
+@contextlib.contextmanager
+def lonely_navigator(namespace: str, input_wait: float):
+    """
+    Start a second navigator in its own namespace, with this test's client.
+
+    Only the test publishes its inputs there, and no sim serves its esni/sim/move.
+    """
     navigator = NodeProcess([sys.executable, '-m', 'esni_navigator.navigator_node',
-                             '--ros-args', '-r', '__ns:=/lonely', '-p', 'move_timeout:=0.5',
-                             '-p', 'input_wait:=0.5'])
-    client = Client(namespace='/lonely')
+                             '--ros-args', '-r', f'__ns:={namespace}', '-p',
+                             'move_timeout:=0.5', '-p', f'input_wait:={input_wait}'])
+    client = Client(namespace=namespace)
     try:
         assert client.action.wait_for_server(timeout_sec=TIMEOUT), navigator.output()
+        yield client
+    finally:
+        client.close()
+        navigator.stop()
+
+
+def test_no_map_no_sections_and_no_sim():
+    with lonely_navigator('/lonely', input_wait=0.5) as client:
         status, result, _ = client.navigate(section_goal('kitchen'))
         assert status == GoalStatus.STATUS_ABORTED
         assert result.error_code == Navigate.Result.NO_MAP and '/map' in result.error_msg
@@ -313,6 +326,22 @@ def test_no_map_no_sections_and_no_sim():
         assert result.error_code == Navigate.Result.SIM_UNAVAILABLE
         assert 'esni/sim/move' in result.error_msg
         assert client.plans and len(client.plans[0].poses) == 7 + 4 + 1  # (37,1) -> (30,5)
-    finally:
-        client.close()
-        navigator.stop()
+
+
+def test_a_goal_waits_for_the_robot_to_be_on_the_map_after_a_reset():
+    # Right after a sim reset to another home the pose and the map arrive one after the
+    # other: a goal sent meanwhile waits (input_wait) instead of failing on a cell off the map.
+    with lonely_navigator('/reset', input_wait=20.0) as client:
+        home = load_home('paper', KB)
+        client.map_pub.publish(grid_to_occupancy(known_home(home, KB).occupancy, 0.25))
+        pose_pub = client.node.create_publisher(PoseStamped, 'esni/pose', LATCHED)
+        pose_pub.publish(cell_to_pose((60, 70), 0.25))  # off the 40 x 40 map
+        client.settle(MAP_SETTLE)
+        handle = client.send(cell_goal(30, 5, planner='astar'), [])
+        client.settle(1.0)
+        pose_pub.publish(cell_to_pose((37, 1), 0.25))  # the new world's pose arrives
+        status, result = client.result(handle)
+        # It planned from (37, 1); then no sim answered its first move.
+        assert result.error_code == Navigate.Result.SIM_UNAVAILABLE, result.error_msg
+        assert 'esni/sim/move' in result.error_msg
+        assert any(len(plan.poses) == 7 + 4 + 1 for plan in client.plans)  # from (37, 1)
