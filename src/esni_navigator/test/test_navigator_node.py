@@ -117,9 +117,11 @@ def system(paper):
     home, known = paper
     sim = NodeProcess([sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p',
                        'home:=paper'])
+    # input_wait 10 s: on a loaded machine the latched pose can reach the navigator more
+    # than the default 2 s after the first goal (CI saw "no robot pose on /esni/pose yet").
     navigator = NodeProcess([sys.executable, '-m', 'esni_navigator.navigator_node',
                              '--ros-args', '-p', f'step_delay:={STEP_DELAY}', '-p',
-                             'max_replans:=3'])
+                             'max_replans:=3', '-p', 'input_wait:=10.0'])
     client = Client()
     try:
         info = map_info(home.shape, home.resolution, home.origin)
