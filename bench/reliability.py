@@ -236,7 +236,7 @@ class User:
     def __init__(self, name: str = 'reliability_user'):
         import rclpy
         from rclpy.action import ActionClient
-        from rclpy.executors import MultiThreadedExecutor
+        from esni_ros.executors import SingleQueueExecutor
         from action_msgs.msg import GoalStatusArray
         from esni_interfaces.action import Explore, Navigate
         from esni_interfaces.msg import SectionMap, TaskStatus
@@ -272,7 +272,7 @@ class User:
                             ('reset', Reset), ('ground_truth', GetGroundTruth))}
         self.navigate_client = ActionClient(self.node, Navigate, 'esni/navigate')
         self.explore_client = ActionClient(self.node, Explore, 'esni/explore')
-        self.executor = MultiThreadedExecutor(num_threads=3, context=self.context)
+        self.executor = SingleQueueExecutor(num_threads=3, context=self.context)
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)
         self.thread.start()

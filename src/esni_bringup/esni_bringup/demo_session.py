@@ -84,12 +84,12 @@ def run_session(args: argparse.Namespace, home: Home, knowledge_base: KnowledgeB
                 out: pathlib.Path, clock: Stopwatch, supervisor) -> int:
     """Run the demo against the started graph; return the exit code."""
     import rclpy
-    from rclpy.executors import MultiThreadedExecutor
+    from esni_ros.executors import SingleQueueExecutor
     from rclpy.node import Node
     context = rclpy.Context()
     rclpy.init(context=context)
     node = Node('esni_demo', context=context, start_parameter_services=False)
-    executor = MultiThreadedExecutor(num_threads=2, context=context)
+    executor = SingleQueueExecutor(num_threads=2, context=context)
     executor.add_node(node)
     spinner = threading.Thread(target=executor.spin, daemon=True)
     spinner.start()

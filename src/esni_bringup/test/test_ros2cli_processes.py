@@ -16,13 +16,13 @@ import time
 
 from esni_bringup.ros2cli import api, main
 from esni_interfaces.action import Explore
+from esni_ros.executors import SingleQueueExecutor
 from esni_ros.testing import NodeProcess
 import numpy
 import pytest
 import rclpy
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 import yaml
 
@@ -225,7 +225,7 @@ class FakeExplorer:
             self.node, Explore, name, execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=lambda _: CancelResponse.ACCEPT,
             callback_group=ReentrantCallbackGroup())
-        self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
+        self.executor = SingleQueueExecutor(num_threads=2, context=self.context)
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)
         self.thread.start()

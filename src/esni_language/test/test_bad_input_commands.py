@@ -30,13 +30,13 @@ from esni_interfaces.srv import ParseCommand
 from esni_language import parser as language
 from esni_language.corpus import load_corpus
 from esni_language.parser import Parser, Refusal
+from esni_ros.executors import SingleQueueExecutor
 from esni_ros.qos import COMMANDS, EVENTS
 from esni_ros.testing import NodeProcess, wait_for
 from hypothesis import given, HealthCheck, settings, strategies as st
 import pytest
 import rclpy
 from rclpy.action import ActionClient
-from rclpy.executors import MultiThreadedExecutor
 from std_msgs.msg import String
 
 TIMEOUT = 30.0  # [s]
@@ -158,7 +158,7 @@ class User:
         self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
         self.parse = self.node.create_client(ParseCommand, 'esni/parse_command')
         self.execute = ActionClient(self.node, ExecuteTask, 'esni/execute')
-        self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
+        self.executor = SingleQueueExecutor(num_threads=2, context=self.context)
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)
         self.thread.start()

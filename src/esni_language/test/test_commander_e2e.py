@@ -21,12 +21,12 @@ from esni_interfaces.action import Explore
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_interfaces.srv import GetGroundTruth
 from esni_ros.conversions import from_cell_msg, section_map_to_labels
+from esni_ros.executors import SingleQueueExecutor
 from esni_ros.qos import COMMANDS, EVENTS, LATCHED
 from esni_ros.testing import NodeProcess, wait_for
 import pytest
 import rclpy
 from rclpy.action import ActionClient
-from rclpy.executors import MultiThreadedExecutor
 from std_msgs.msg import String
 
 READY = 60.0      # start-up of the five processes on a loaded machine [s]
@@ -79,7 +79,7 @@ class Observer:
         self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
         self.truth_client = self.node.create_client(GetGroundTruth, 'esni/sim/ground_truth')
         self.explore = ActionClient(self.node, Explore, 'esni/explore')
-        self.executor = MultiThreadedExecutor(num_threads=2, context=self.context)
+        self.executor = SingleQueueExecutor(num_threads=2, context=self.context)
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)
         self.thread.start()

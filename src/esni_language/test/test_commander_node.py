@@ -8,12 +8,12 @@ from esni_interfaces.action import ExecuteTask
 from esni_interfaces.msg import TaskPlan, TaskStatus
 from esni_interfaces.srv import ParseCommand
 from esni_language.commander_node import CommanderNode
+from esni_ros.executors import SingleQueueExecutor
 from esni_ros.qos import COMMANDS, EVENTS
 from esni_ros.testing import wait_for
 import pytest
 import rclpy
 from rclpy.action import ActionClient
-from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
 from std_msgs.msg import String
 
@@ -56,7 +56,7 @@ def graph():
                  Parameter('queue_size', value=2)]
     commander = CommanderNode(context=context, parameter_overrides=overrides)
     client_node = rclpy.create_node('commander_test_client', context=context)
-    executor = MultiThreadedExecutor(num_threads=4, context=context)
+    executor = SingleQueueExecutor(num_threads=4, context=context)
     executor.add_node(commander)
     executor.add_node(client_node)
     spinner = threading.Thread(target=executor.spin, daemon=True)

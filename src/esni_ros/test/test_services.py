@@ -3,11 +3,11 @@
 import threading
 import time
 
+from esni_ros.executors import SingleQueueExecutor
 from esni_ros.services import call_with_timeout, wait_for_answer
 import pytest
 import rclpy
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import MultiThreadedExecutor
 from std_srvs.srv import Trigger
 
 TIMEOUT = 20.0
@@ -28,7 +28,7 @@ class Graph:
                                    callback_group=ReentrantCallbackGroup())
         self.client = self.client_node.create_client(Trigger, service,
                                                      callback_group=ReentrantCallbackGroup())
-        self.executor = MultiThreadedExecutor(num_threads=4, context=self.context)
+        self.executor = SingleQueueExecutor(num_threads=4, context=self.context)
         self.executor.add_node(self.server)
         self.executor.add_node(self.client_node)
         self._thread = threading.Thread(target=self.executor.spin, daemon=True)
