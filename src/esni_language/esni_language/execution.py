@@ -54,6 +54,8 @@ FAILED = 5
 CANCELED = 6
 
 FREE = 0  # known-map value of a free cell (OccupancyGrid convention)
+# How esni_sim refuses a drop with empty hands ("cannot drop: not holding anything").
+EMPTY_HANDS = 'not holding anything'
 _POLL = 0.05  # how often the object memory is looked at while waiting for it [s]
 _RETRY = 0.25  # pause before a navigate goal is sent again [s]
 
@@ -313,6 +315,9 @@ class Executor:
         """Put down what the robot holds from before this task (a fault ended that one)."""
         name = spoken(self.held.name)
         lies, reason = self._put_down(run)
+        if lies is None and EMPTY_HANDS in reason:
+            self.held = None  # the robot says its hands are empty: a report was missed
+            return
         if lies is None:
             raise StepFailed(f'I am still holding the {name} and could not put it down '
                              f'({reason}), so I cannot pick anything up.', reason)

@@ -342,17 +342,19 @@ def test_a_leftover_that_cannot_be_put_down_fails_before_anything_moves(kb):
     assert robot.steps == 0 and robot.held == 2
 
 
-def test_without_a_gripper_report_own_pickups_are_believed(kb):
+def test_without_a_gripper_report_a_refused_drop_of_the_leftover_empties_the_belief(kb):
     robot, executor = make(kb, hands_wait=0.1)
     robot.reports_hands = False
     robot.fail['drop'] = 'the floor is lava'
     executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    assert executor.held is not None and executor.held.id == 1
     del robot.fail['drop']
     robot.held = None  # unseen by the executor: it has no report to go by
     result = executor.execute(plan_of(kb, 'Bring', 'apple', 'bedroom'))
-    assert result.state == execution.FAILED and result.failed_step == 0
-    assert result.message.startswith('I am still holding the banana and could not put it '
-                                     'down (cannot drop: not holding anything)')
+    # The robot refuses to put down what it does not hold ("not holding anything"): the
+    # executor takes its word, forgets the banana and carries the apple.
+    assert result.success, result.message
+    assert result.message == 'I brought the apple to the bedroom.'
 
 
 def test_a_lagging_report_does_not_undo_a_fresh_drop(kb):
