@@ -14,7 +14,7 @@ from esni_explorer.memory import RememberedObject
 from esni_interfaces.msg import Observation as ObservationMsg
 from esni_interfaces.srv import Move
 from esni_ros.conversions import from_cell_msg, map_origin
-from esni_ros.services import call_with_timeout, wait_for_answer
+from esni_ros.services import call_with_timeout, wait_for_sim
 import numpy as np
 from rclpy.node import Node
 
@@ -76,8 +76,7 @@ class RosWorld:
         An answered STAY shows that answers reach this client (see ``esni_ros.services``),
         and it gives the current view.
         """
-        response = wait_for_answer(self._client, _stay, timeout,
-                                   attempt_timeout=min(self.timeout, 1.0))
+        response = wait_for_sim(self._client, timeout, attempt_timeout=min(self.timeout, 1.0))
         if response is None:
             return False
         self.last = observation_from_msg(response.observation)
@@ -106,7 +105,3 @@ class RosWorld:
         self.last = observation_from_msg(response.observation)
         return MoveOutcome(response.success, response.message, from_cell_msg(response.cell),
                            self.last)
-
-
-def _stay() -> Move.Request:
-    return Move.Request(direction=Move.Request.STAY)

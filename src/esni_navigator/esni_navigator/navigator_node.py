@@ -43,7 +43,7 @@ from esni_ros.conversions import (from_cell_msg, graph_from_msg, map_origin, obj
 from esni_ros.node_main import run_node
 from esni_ros.parameters import checked_value, declare_parameters, Param
 from esni_ros.qos import LATCHED
-from esni_ros.services import call_with_timeout, wait_for_answer
+from esni_ros.services import call_with_timeout, wait_for_sim
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
@@ -330,8 +330,8 @@ class NavigatorNode(Node):
             self._plan(run, planner, kind, goal)
             # An answered STAY (no step) first: answers to real moves then reach us.
             timeout = self._values['move_timeout']
-            if wait_for_answer(self._move_client, _stay, timeout,
-                               attempt_timeout=min(timeout, 1.0)) is None:
+            if wait_for_sim(self._move_client, timeout,
+                            attempt_timeout=min(timeout, 1.0)) is None:
                 raise PlanningError(ErrorCode.SIM_UNAVAILABLE, 'service /esni/sim/move is not '
                                     f'answering (waited {timeout:g} s)')
             run.visit(self._robot, run.layout)
@@ -520,10 +520,6 @@ class _Run:
         for name in sections_along([cell], layout):
             if not self.sections or self.sections[-1] != name:
                 self.sections.append(name)
-
-
-def _stay() -> Move.Request:
-    return Move.Request(direction=Move.Request.STAY)
 
 
 def main(args: Optional[list[str]] = None) -> int:

@@ -6,12 +6,14 @@ not have matched the client yet: rmw_fastrtps then waits 100 ms and drops the an
 ("client will not receive response"). On a loaded machine discovery takes longer than
 that, and the first call after start-up, or after the server restarted, goes unanswered.
 ``wait_for_answer`` sends a harmless request until one is answered; after that, answers
-reach the client.
+reach the client. ``wait_for_sim`` does so with ``Move.STAY`` for the robot's drivers.
 """
 
 import threading
 import time
 from typing import Any, Callable, Optional
+
+from esni_interfaces.srv import Move
 
 
 def call_with_timeout(client: Any, request: Any, timeout: float) -> Optional[Any]:
@@ -48,3 +50,15 @@ def wait_for_answer(client: Any, make_request: Callable[[], Any], timeout: float
                                    max(min(attempt_timeout, remaining), 0.01))
         if answer is not None:
             return answer
+
+
+def wait_for_sim(move_client: Any, timeout: float,
+                 attempt_timeout: float = 1.0) -> Optional[Move.Response]:
+    """
+    Send ``Move.STAY`` (no step) until the sim answers; return its answer, the current view.
+
+    A driver (explorer, navigator) calls it before its first move, so that the answer to a
+    real move is not lost: a lost one would leave it not knowing whether the robot moved.
+    """
+    return wait_for_answer(move_client, lambda: Move.Request(direction=Move.Request.STAY),
+                           timeout, attempt_timeout)

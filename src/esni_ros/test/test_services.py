@@ -3,8 +3,9 @@
 import threading
 import time
 
+from esni_interfaces.srv import Move
 from esni_ros.executors import SingleQueueExecutor
-from esni_ros.services import call_with_timeout, wait_for_answer
+from esni_ros.services import call_with_timeout, wait_for_answer, wait_for_sim
 import pytest
 import rclpy
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -86,3 +87,20 @@ def test_wait_for_answer_gives_none_without_a_server(graph):
     started = time.monotonic()
     assert wait_for_answer(lonely, Trigger.Request, 0.5, attempt_timeout=0.2) is None
     assert time.monotonic() - started < 10.0
+
+
+def test_wait_for_sim_asks_with_a_stay_and_returns_the_answer(graph):
+    directions = []
+
+    def answer(request, response):
+        directions.append(request.direction)
+        response.success = True
+        return response
+
+    graph.server.create_service(Move, 'services_test/move', answer,
+                                callback_group=ReentrantCallbackGroup())
+    client = graph.client_node.create_client(Move, 'services_test/move',
+                                             callback_group=ReentrantCallbackGroup())
+    response = wait_for_sim(client, TIMEOUT)
+    assert response is not None and response.success
+    assert directions == [Move.Request.STAY]
