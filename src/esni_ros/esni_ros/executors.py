@@ -24,7 +24,7 @@ class SingleQueueExecutor(MultiThreadedExecutor):
 
     def __init__(self, *args: Any, **kwargs: Any):
         super().__init__(*args, **kwargs)
-        self._in_pool: dict[int, tuple[Any, PoolFuture]] = {}  # id -> (handler, its run)
+        self._in_pool: dict[Any, PoolFuture] = {}  # handler (a Task) -> its run in the pool
 
     def _spin_once_impl(self, timeout_sec: Optional[float] = None,
                         wait_condition: Callable[[], bool] = lambda: False) -> None:
@@ -33,12 +33,11 @@ class SingleQueueExecutor(MultiThreadedExecutor):
         except (ExternalShutdownException, ShutdownException, TimeoutException,
                 ConditionReachedException):
             return
-        self._in_pool = {key: entry for key, entry in self._in_pool.items()
-                         if not entry[1].done()}
-        if id(handler) in self._in_pool:
+        self._in_pool = {task: run for task, run in self._in_pool.items() if not run.done()}
+        if handler in self._in_pool:
             time.sleep(_REQUEUE_PAUSE)  # queued or running: a pool thread has it
             return
-        self._in_pool[id(handler)] = (handler, self._executor.submit(handler))
+        self._in_pool[handler] = self._executor.submit(handler)
         self._futures.append(handler)
         for future in self._futures[:]:
             if future.done():
