@@ -154,7 +154,8 @@ class ReliabilityGraph:
             spec.name, f'[reliability] ready after {seconds:.1f} s'))
         restarted = [name for name in names if name in self._old_gids]
         if restarted:
-            # The supervisor may have seen the killed process's endpoints: wait for new ones.
+            # The supervisor knows the new process is spinning; wait until this process's
+            # graph also shows its endpoints (the killed one's linger until their lease ends).
             left = max(timeout - (time.monotonic() - started), 1.0)
             wait(lambda: all(self._gids(n) - self._old_gids[n] for n in restarted), left,
                  f'new endpoints of {", ".join(restarted)}')

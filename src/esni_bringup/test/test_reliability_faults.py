@@ -217,7 +217,9 @@ def test_7b_after_a_sim_restart_the_commander_can_carry_again(graph):
     graph, user = graph
     try:
         # The commander still believed it held the cup (the drop failed while the sim was
-        # gone); the new sim's gripper report says the hands are empty, and it is believed.
+        # gone). The new sim's gripper report says the hands are empty; if that report is
+        # still on its way, the sim refuses to drop the cup ("not holding anything"). Either
+        # way the commander believes the robot.
         final = user.run('bring me the computer', COMMAND)
         print(f'after the sim restart: {final.message}')
         assert final.state == TaskStatus.SUCCEEDED, final.message
