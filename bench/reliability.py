@@ -55,6 +55,7 @@ SIGN_OF_LIFE = {'sim': '/esni/pose', 'explorer': '/map', 'segmentation': '/esni/
                 'navigator': '/esni/plan', 'commander': '/esni/task_status'}
 SETTLE = 1.0  # after a restart, time for the other nodes to match the new endpoints [s]
 RSS_BOUND_MB = 64.0     # largest RSS growth of one node over a soak, after warm-up [MB]
+PING = 'I am in the living room'  # a statement: answered at once, no robot action
 COMMAND_TIMEOUT = 120.0  # longest a soak command may take before it counts as stuck [s]
 BURST = 200             # commands in the burst
 MOVES = 10_000          # move calls
@@ -313,21 +314,37 @@ class User:
 
     def ping_commander(self, timeout: float = 120.0) -> None:
         """
-        Say a statement until the commander answers it: it hears this node now.
+        Say a statement until the commander answers one of them: it hears this node now.
 
         After a commander restart the subscription count alone says nothing: the killed
-        process's subscription stays in the graph until its DDS lease runs out.
+        process's subscription stays in the graph until its DDS lease runs out, and a ping
+        published before the new subscription matched is lost. Statuses carry the command
+        text, not which publication they answer, so the answer to the second ping goes to
+        the first; any answered ping counts, and then all the pings are forgotten so that
+        none takes a later status.
         """
         deadline = time.monotonic() + timeout
         self.wait_commander(timeout)
-        while True:
-            outcome = self.say('I am in the living room')
-            try:
-                self.wait_final(outcome, 3.0)
-                return
-            except TimeoutError:
-                if time.monotonic() > deadline:
-                    raise TimeoutError(f'no commander answered within {timeout:g} s') from None
+        pings: list[Outcome] = []
+        try:
+            while True:
+                pings.append(self.say(PING))
+                try:
+                    wait(lambda: any(ping.final is not None for ping in pings), 3.0,
+                         'an answer to a ping')
+                    return
+                except TimeoutError:
+                    if time.monotonic() > deadline:
+                        raise TimeoutError(
+                            f'no commander answered any of {len(pings)} pings '
+                            f'({PING!r}) within {timeout:g} s; esni/command has '
+                            f'{self.publisher.get_subscription_count()} subscription(s)'
+                        ) from None
+        finally:
+            said = {id(ping) for ping in pings}
+            with self.lock:
+                self.outcomes = [outcome for outcome in self.outcomes
+                                 if id(outcome) not in said]
 
     def empty_hands(self) -> None:
         """Put down what the robot holds (sim services), on its cell or a free neighbour."""
@@ -339,8 +356,8 @@ class User:
         x, y = truth['robot']
         reasons = []
         for cell in ((x, y), (x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
-            reply = self.call('drop', Drop.Request(use_cell=True, cell=Cell(x=cell[0],
-                                                                          y=cell[1])))
+            request = Drop.Request(use_cell=True, cell=Cell(x=cell[0], y=cell[1]))
+            reply = self.call('drop', request)
             if reply.success:
                 return
             reasons.append(reply.message)

@@ -11,18 +11,12 @@ second goal while one runs (``esni_explorer/test/test_explorer_node.py``); ``max
 message checked for the value and what is accepted.
 """
 
-import importlib.util
-import pathlib
-
 from action_msgs.msg import GoalStatus
 from esni_interfaces.action import Explore, Navigate
 from esni_interfaces.msg import Cell
 import pytest
+from reliability_bench import reliability
 
-_BENCH = pathlib.Path(__file__).resolve().parents[3] / 'bench' / 'reliability.py'
-_spec = importlib.util.spec_from_file_location('esni_reliability', _BENCH)
-reliability = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(reliability)
 
 GOAL = 60.0  # longest wait for one goal [s]
 SECTION, OBJECT, CELL = (Navigate.Goal.TARGET_SECTION, Navigate.Goal.TARGET_OBJECT,

@@ -21,8 +21,6 @@ Timeouts are short on purpose (``timeouts.server`` 2 s); the navigator waits ``s
 after each move so that tasks last long enough to be hit mid-move.
 """
 
-import importlib.util
-import pathlib
 import time
 
 from action_msgs.msg import GoalStatus
@@ -30,11 +28,8 @@ from esni_interfaces.action import ExecuteTask, Navigate
 from esni_interfaces.msg import TaskStatus
 import pytest
 from rclpy.action import ActionClient
+from reliability_bench import reliability
 
-_BENCH = pathlib.Path(__file__).resolve().parents[3] / 'bench' / 'reliability.py'
-_spec = importlib.util.spec_from_file_location('esni_reliability', _BENCH)
-reliability = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(reliability)
 
 SERVER_TIMEOUT = 2.0   # the commander's timeouts.server [s]
 STEP_DELAY = 0.08      # the navigator's pause after each move [s]

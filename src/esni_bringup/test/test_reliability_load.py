@@ -12,15 +12,9 @@ The load cases of ``bench/reliability.py`` in their CI sizes; the bench runs the
 Each prints its row of the table.
 """
 
-import importlib.util
-import pathlib
-
 import pytest
+from reliability_bench import reliability
 
-_BENCH = pathlib.Path(__file__).resolve().parents[3] / 'bench' / 'reliability.py'
-_spec = importlib.util.spec_from_file_location('esni_reliability', _BENCH)
-reliability = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(reliability)
 
 SOAK_SECONDS = 45.0
 

@@ -1,0 +1,102 @@
+"""
+The reliability harness's ``User.ping_commander``, over real DDS, against a stand-in commander.
+
+After a commander restart, a ping published before the new commander's subscription matched
+is lost. Statuses name the command's text, not the publication they answer, so the answer
+to the second ping went to the first one, every later answer to the ping before it, and
+no ping was ever answered (CI: test_5 "no commander answered within 120 s" while the
+commander's log showed it answering every ping). The stand-in loses the first pings on
+purpose.
+"""
+
+import threading
+
+from esni_interfaces.msg import TaskStatus
+from esni_ros.qos import COMMANDS, EVENTS
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from reliability_bench import reliability
+from std_msgs.msg import String
+
+
+class StandInCommander:
+    """Answers every command with one SUCCEEDED status, except the first ``lose`` it hears."""
+
+    def __init__(self, lose: int):
+        self.lose = lose
+        self.heard: list[str] = []
+        self.next_id = 1
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('stand_in_commander', context=self.context)
+        self.publisher = self.node.create_publisher(TaskStatus, 'esni/task_status', EVENTS)
+        self.node.create_subscription(String, 'esni/command', self._on_command, COMMANDS)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def _on_command(self, msg: String) -> None:
+        self.heard.append(msg.data)
+        if len(self.heard) <= self.lose:
+            return
+        self.publisher.publish(TaskStatus(task_id=self.next_id, command=msg.data,
+                                          state=TaskStatus.SUCCEEDED,
+                                          message=f'done: {msg.data}'))
+        self.next_id += 1
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+        self.thread.join(5.0)
+
+
+@pytest.fixture
+def user():
+    user = reliability.User('ping_user')
+    yield user
+    user.close()
+
+
+def unanswered_pings(user) -> list:
+    return [outcome for outcome in user.outcomes if outcome.command == reliability.PING]
+
+
+def test_a_lost_first_ping_does_not_hide_the_answers_to_the_next(user):
+    commander = StandInCommander(lose=1)
+    try:
+        user.ping_commander(timeout=30.0)
+        assert commander.heard[:2] == [reliability.PING] * 2
+        # The pings are forgotten: the next command's status is its own, not a ping's.
+        assert unanswered_pings(user) == []
+        final = user.run('come to the kitchen', 10.0)
+        assert final.message == 'done: come to the kitchen'
+        assert final.task_id == commander.next_id - 1
+    finally:
+        commander.close()
+
+
+def test_a_second_ping_is_answered_by_its_own_status(user):
+    commander = StandInCommander(lose=2)
+    try:
+        user.ping_commander(timeout=30.0)
+        user.ping_commander(timeout=30.0)
+        assert unanswered_pings(user) == []
+        assert user.run('go to the balcony', 10.0).message == 'done: go to the balcony'
+    finally:
+        commander.close()
+
+
+def test_a_commander_that_never_answers_is_reported_with_the_pings_sent(user):
+    commander = StandInCommander(lose=1_000)
+    try:
+        expected = (r'no commander answered any of \d+ pings \(.I am in the living room.\) '
+                    r'within 4 s; esni/command has 1 subscription')
+        with pytest.raises(TimeoutError, match=expected):
+            user.ping_commander(timeout=4.0)
+        assert len(commander.heard) >= 2
+        assert unanswered_pings(user) == []
+    finally:
+        commander.close()
