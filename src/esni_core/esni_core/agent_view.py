@@ -23,7 +23,7 @@ OCCUPIED = 100
 
 @dataclass(frozen=True)
 class KnownObject:
-    """An object as the agent remembers it (for callers without an explorer memory)."""
+    """An object as the agent remembers it: the fields of ``esni_interfaces/Object``."""
 
     name: str
     cell: Cell

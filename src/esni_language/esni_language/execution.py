@@ -33,11 +33,12 @@ the robot still holds from before, and says so.
 """
 
 import abc
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import threading
 import time
 from typing import Callable, Optional, Sequence
 
+from esni_core.agent_view import KnownObject
 from esni_core.grid import bfs_distances, Cell, neighbours4
 from esni_core.knowledge import KnowledgeBase
 from esni_language.plans import (BasicTask, DROP, FIND, NAVIGATE, PICKUP, TARGET_OBJECT,
@@ -58,17 +59,6 @@ FREE = 0  # known-map value of a free cell (OccupancyGrid convention)
 EMPTY_HANDS = 'not holding anything'
 _POLL = 0.05  # how often the object memory is looked at while waiting for it [s]
 _RETRY = 0.25  # pause before a navigate goal is sent again [s]
-
-
-@dataclass(frozen=True)
-class KnownObject:
-    """A remembered object: as ``esni_interfaces/Object``."""
-
-    id: int  # noqa: A003 (the field name of esni_interfaces/Object)
-    name: str
-    cell: Cell
-    movable: bool = True
-    category: str = ''
 
 
 @dataclass(frozen=True)
@@ -488,9 +478,7 @@ class Executor:
             outcome = self.robot.drop(cell)
             if outcome.success:
                 robot = self.robot.cell()
-                lies = outcome.item or KnownObject(held.id, held.name,
-                                                   cell or robot or held.cell, held.movable,
-                                                   held.category)
+                lies = outcome.item or replace(held, cell=cell or robot or held.cell)
                 self.held = None
                 run.picked.discard(held.id)
                 return lies, ''

@@ -14,8 +14,9 @@ from dataclasses import dataclass, replace
 import threading
 from typing import Callable, Optional, Sequence
 
+from esni_core.agent_view import KnownObject
 from esni_core.grid import bfs_distances, bfs_path, Cell, neighbours4
-from esni_language.execution import Hands, KnownObject, NavGoal, Outcome, Robot
+from esni_language.execution import Hands, NavGoal, Outcome, Robot
 import numpy as np
 
 
@@ -28,6 +29,10 @@ class FakeObject:
     cell: Cell
     movable: bool = True
     category: str = ''
+
+    def known(self, cell: Cell) -> KnownObject:
+        """Return the object as the robot would remember it, lying at ``cell``."""
+        return KnownObject(self.name, cell, self.movable, self.id, self.category)
 
 
 class FakeRobot(Robot):
@@ -99,8 +104,7 @@ class FakeRobot(Robot):
     def objects(self) -> list[KnownObject]:
         """Return the remembered objects where they are now."""
         with self._lock:
-            return [KnownObject(obj.id, obj.name, self.robot if obj.id == self.held else
-                                obj.cell, obj.movable, obj.category)
+            return [obj.known(self.robot if obj.id == self.held else obj.cell)
                     for obj in self.world.values() if obj.id in self.known]
 
     def hands(self) -> Hands:
@@ -111,8 +115,7 @@ class FakeRobot(Robot):
             if self.held is None:
                 return Hands(known=True)
             obj = self.world[self.held]
-            return Hands(True, KnownObject(obj.id, obj.name, self.robot, obj.movable,
-                                           obj.category))
+            return Hands(True, obj.known(self.robot))
 
     def known_map(self) -> Optional[np.ndarray]:
         """Return the true map: 0 free, 100 walls and furniture."""
@@ -208,8 +211,7 @@ class FakeRobot(Robot):
         with self._lock:
             self.held = obj.id
             obj.cell = self.robot
-        return Outcome(True, item=KnownObject(obj.id, obj.name, self.robot, obj.movable,
-                                              obj.category))
+        return Outcome(True, item=obj.known(self.robot))
 
     def drop(self, cell: Optional[Cell]) -> Outcome:
         """Put the held object on the robot's cell or a free 4-neighbour."""
@@ -232,5 +234,4 @@ class FakeRobot(Robot):
         with self._lock:
             obj.cell = target
             self.held = None
-        return Outcome(True, item=KnownObject(obj.id, obj.name, target, obj.movable,
-                                              obj.category))
+        return Outcome(True, item=obj.known(target))

@@ -25,12 +25,13 @@ import time
 from typing import Any, Optional, Sequence
 
 from action_msgs.msg import GoalStatus
+from esni_core.agent_view import KnownObject
 from esni_core.grid import Cell
 from esni_interfaces.action import Explore, Navigate
 from esni_interfaces.msg import Object as ObjectMsg, ObjectArray, SectionMap
 from esni_interfaces.srv import Drop, Pickup
-from esni_language.execution import Hands, KnownObject, NavGoal, Outcome, Robot
-from esni_ros.conversions import (from_cell_msg, map_origin, occupancy_to_grid, pose_to_cell,
+from esni_language.execution import Hands, NavGoal, Outcome, Robot
+from esni_ros.conversions import (map_origin, object_from_msg, occupancy_to_grid, pose_to_cell,
                                   section_map_to_labels, to_cell_msg)
 from esni_ros.qos import LATCHED
 from geometry_msgs.msg import PoseStamped
@@ -59,12 +60,6 @@ class RobotSettings:
     explore_timeout: float = 600.0  # longest explore goal [s]
     planner: str = ''               # navigate goals' planner; empty: the navigator's default
     explore_strategy: str = ''      # explore goals' strategy; empty: the explorer's default
-
-
-def object_from_msg(msg) -> KnownObject:
-    """Return the KnownObject of an esni_interfaces/Object."""
-    return KnownObject(int(msg.id), msg.name, from_cell_msg(msg.cell), bool(msg.movable),
-                       msg.category)
 
 
 class RosRobot(Robot):

@@ -2,6 +2,7 @@
 
 import threading
 
+from esni_core.agent_view import KnownObject
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.action import ExecuteTask
 from esni_interfaces.msg import TaskStatus
@@ -360,7 +361,7 @@ def test_without_a_gripper_report_a_refused_drop_of_the_leftover_empties_the_bel
 def test_a_lagging_report_does_not_undo_a_fresh_drop(kb):
     robot, executor = make(kb, hands_wait=5.0)
     lagging = robot.hands
-    reports = iter([execution.Hands(True, execution.KnownObject(1, 'banana', START)),
+    reports = iter([execution.Hands(True, KnownObject('banana', START, movable=True, id=1)),
                     execution.Hands(True)])
     robot.hands = lambda: next(reports, None) or lagging()
     executor.held = None  # the executor has just put the banana down; the report lags
