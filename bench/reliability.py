@@ -214,52 +214,35 @@ class ReliabilityGraph:
 
 # --- the user ----------------------------------------------------------------------------------
 
-@dataclass
-class Outcome:
-    """Everything seen of one command said on /esni/command."""
-
-    command: str
-    epoch: int
-    task_id: Optional[int] = None
-    statuses: list = field(default_factory=list)
-
-    @property
-    def final(self):
-        """Return the final status, or None while the task runs."""
-        for status in self.statuses:
-            if status.state >= 4:  # SUCCEEDED, FAILED, CANCELED, REFUSED
-                return status
-        return None
-
-
 class User:
-    """A node in this process that speaks to the graph only through its public interfaces."""
+    """
+    A node in this process that speaks to the graph only through its public interfaces.
+
+    Commands go through ``esni_bringup.task_client.TaskClient``, as ``esni say`` sends them.
+    """
 
     def __init__(self, name: str = 'reliability_user'):
         import rclpy
         from rclpy.action import ActionClient
+        from esni_bringup.task_client import TaskClient
         from esni_ros.executors import SingleQueueExecutor
         from action_msgs.msg import GoalStatusArray
         from esni_interfaces.action import Explore, Navigate
-        from esni_interfaces.msg import SectionMap, TaskStatus
+        from esni_interfaces.msg import SectionMap
         from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
-        from esni_ros.qos import COMMANDS, EVENTS, LATCHED
+        from esni_ros.qos import EVENTS, LATCHED
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
         from std_msgs.msg import String
         self._rclpy = rclpy
-        self._string = String
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
         self.node = rclpy.create_node(name, context=self.context)
         self.lock = threading.Lock()
-        self.epoch = 0
-        self.outcomes: list[Outcome] = []
+        self.tasks = TaskClient(self.node)
         self.replies: list[str] = []
         self.sections: list = []
         self.section_names: set = set()  # of the latest section map
         self.goal_status: dict[str, object] = {}
-        self.publisher = self.node.create_publisher(String, 'esni/command', COMMANDS)
-        self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
         self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
         self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
         status_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -281,19 +264,6 @@ class User:
 
     # commands
 
-    def _on_status(self, msg) -> None:
-        with self.lock:
-            for outcome in self.outcomes:
-                if outcome.epoch == self.epoch and outcome.task_id == msg.task_id:
-                    outcome.statuses.append(msg)
-                    return
-            for outcome in self.outcomes:  # the first status of a command gives its id
-                if outcome.epoch == self.epoch and outcome.task_id is None and \
-                        outcome.command == msg.command:
-                    outcome.task_id = msg.task_id
-                    outcome.statuses.append(msg)
-                    return
-
     def _on_reply(self, msg) -> None:
         with self.lock:
             self.replies.append(msg.data)
@@ -304,13 +274,13 @@ class User:
             self.section_names = set(msg.names)
 
     def new_commander(self) -> None:
-        """Start a new id count: a restarted commander numbers its tasks from 1 again."""
-        with self.lock:
-            self.epoch += 1
+        """Forget the tasks a killed commander ran: the restarted one never ends them."""
+        self.tasks.forget([outcome for outcome in self.tasks.outcomes if outcome.final is None])
 
     def wait_commander(self, timeout: float = 30.0) -> None:
         """Wait until a commander subscribes /esni/command."""
-        wait(lambda: self.publisher.get_subscription_count() > 0, timeout, 'a commander')
+        if not self.tasks.wait_for_commander(timeout):
+            raise TimeoutError(f'a commander not reached within {timeout:.0f} s')
 
     def ping_commander(self, timeout: float = 120.0) -> None:
         """
@@ -325,7 +295,7 @@ class User:
         """
         deadline = time.monotonic() + timeout
         self.wait_commander(timeout)
-        pings: list[Outcome] = []
+        pings = []
         try:
             while True:
                 pings.append(self.say(PING))
@@ -338,13 +308,10 @@ class User:
                         raise TimeoutError(
                             f'no commander answered any of {len(pings)} pings '
                             f'({PING!r}) within {timeout:g} s; esni/command has '
-                            f'{self.publisher.get_subscription_count()} subscription(s)'
+                            f'{self.tasks.commander_count()} subscription(s)'
                         ) from None
         finally:
-            said = {id(ping) for ping in pings}
-            with self.lock:
-                self.outcomes = [outcome for outcome in self.outcomes
-                                 if id(outcome) not in said]
+            self.tasks.forget(pings)
 
     def empty_hands(self) -> None:
         """Put down what the robot holds (sim services), on its cell or a free neighbour."""
@@ -363,15 +330,11 @@ class User:
             reasons.append(reply.message)
         raise RuntimeError(f'cannot empty the hands: {reasons}')
 
-    def say(self, text: str) -> Outcome:
-        """Publish a command; return its outcome, filled in as statuses arrive."""
-        outcome = Outcome(text, self.epoch)
-        with self.lock:
-            self.outcomes.append(outcome)
-        self.publisher.publish(self._string(data=text))
-        return outcome
+    def say(self, text: str):
+        """Publish a command; return its ``TaskOutcome``, filled in as statuses arrive."""
+        return self.tasks.send(text)
 
-    def wait_final(self, outcome: Outcome, timeout: float = 60.0):
+    def wait_final(self, outcome, timeout: float = 60.0):
         """Wait for the command's final status and return it."""
         wait(lambda: outcome.final is not None, timeout, f'the end of {outcome.command!r}')
         return outcome.final
@@ -533,13 +496,15 @@ def case_burst(user: User, count: int = BURST, queue_size: int = 10,
     contiguous = ids == list(range(ids[0], ids[0] + count))
     finals_each = all(sum(1 for s in o.statuses if s.state >= 4) == 1 for o in outcomes)
     ran = states.get(4, 0) + states.get(5, 0)
+    failures = sorted({o.final.message for o in outcomes if o.final.state == 5})
     ok = (contiguous and finals_each and full == count - ran and ran >= queue_size + 1
           and states.get(4, 0) == ran and replies == count)
     return Row(f'burst of {count} commands', f'each one final status; {queue_size + 1}+ run, '
                'the rest REFUSED (queue full)',
                f'{sum(states.values())}/{count} final in {elapsed:.1f} s: {states.get(4, 0)} '
                f'succeeded, {states.get(5, 0)} failed, {full} refused (queue full); ids '
-               f'{"contiguous" if contiguous else "NOT contiguous"}; {replies} replies', ok)
+               f'{"contiguous" if contiguous else "NOT contiguous"}; {replies} replies'
+               + ''.join(f'; failed: {message}' for message in failures), ok)
 
 
 def case_moves(count: int = MOVES, inflight: int = 4, seed: int = 0,

@@ -4,6 +4,11 @@ Send a command on /esni/command and follow it through /esni/task_status to its e
 Used by ``esni say`` and ``esni demo``; it speaks only the public topics, as any ROS user
 could. A command's statuses carry its text and task id; the final status's message is the
 sentence the commander also publishes on /esni/reply.
+
+The first status of a text goes to the oldest outcome of that text still waiting for one
+(commands are taken in arrival order). A command published just after a commander started
+can be lost, before its subscription matched: whoever resends must ``forget`` the lost
+outcome, or it takes the statuses of the resent one.
 """
 
 import threading
@@ -63,14 +68,35 @@ class TaskClient:
         node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
         node.create_subscription(TaskPlan, 'esni/task_plan', self._on_plan, EVENTS)
 
+    def commander_count(self) -> int:
+        """Return how many subscriptions of /esni/command are matched (a killed one's too)."""
+        return self._publisher.get_subscription_count()
+
     def wait_for_commander(self, timeout: float) -> bool:
         """Wait until something subscribes /esni/command; return whether it did."""
         deadline = time.monotonic() + timeout
-        while self._publisher.get_subscription_count() == 0:
+        while self.commander_count() == 0:
             if time.monotonic() > deadline:
                 return False
             time.sleep(0.05)
         return True
+
+    @property
+    def outcomes(self) -> list[TaskOutcome]:
+        """Return every outcome sent and not forgotten, oldest first."""
+        with self._lock:
+            return list(self._outcomes)
+
+    def forget(self, outcomes: list[TaskOutcome]) -> None:
+        """
+        Stop following ``outcomes``: later statuses never go to them.
+
+        For commands that were lost, and for those a killed commander was running (a
+        restarted one numbers its tasks from 1 again and will never end them).
+        """
+        forgotten = {id(outcome) for outcome in outcomes}
+        with self._lock:
+            self._outcomes = [o for o in self._outcomes if id(o) not in forgotten]
 
     def send(self, text: str) -> TaskOutcome:
         """Publish ``text`` on /esni/command and return the outcome that will fill in."""
@@ -97,7 +123,8 @@ class TaskClient:
 
     def _outcome_for(self, task_id: int, command: str) -> Optional[TaskOutcome]:
         for outcome in self._outcomes:
-            if outcome.task_id == task_id:
+            if outcome.task_id == task_id and outcome.command == command and \
+                    outcome.final is None:
                 return outcome
         for outcome in self._outcomes:  # the first status of a command gives its id
             if outcome.task_id is None and outcome.command == command:

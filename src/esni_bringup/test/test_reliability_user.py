@@ -1,12 +1,14 @@
 """
-The reliability harness's ``User.ping_commander``, over real DDS, against a stand-in commander.
+The reliability harness's ``User`` and its ``esni_bringup.task_client.TaskClient``, over real
+DDS, against a stand-in commander.
 
 After a commander restart, a ping published before the new commander's subscription matched
 is lost. Statuses name the command's text, not the publication they answer, so the answer
 to the second ping went to the first one, every later answer to the ping before it, and
 no ping was ever answered (CI: test_5 "no commander answered within 120 s" while the
 commander's log showed it answering every ping). The stand-in loses the first pings on
-purpose.
+purpose. And a restarted commander numbers its tasks from 1 again: its statuses must not go
+to the old commander's tasks of the same id.
 """
 
 import threading
@@ -61,7 +63,7 @@ def user():
 
 
 def unanswered_pings(user) -> list:
-    return [outcome for outcome in user.outcomes if outcome.command == reliability.PING]
+    return [outcome for outcome in user.tasks.outcomes if outcome.command == reliability.PING]
 
 
 def test_a_lost_first_ping_does_not_hide_the_answers_to_the_next(user):
@@ -100,3 +102,22 @@ def test_a_commander_that_never_answers_is_reported_with_the_pings_sent(user):
         assert unanswered_pings(user) == []
     finally:
         commander.close()
+
+
+def test_a_restarted_commanders_ids_go_to_new_commands_not_to_old_ones(user):
+    first = StandInCommander(lose=0)
+    try:
+        user.ping_commander(timeout=30.0)
+        old = user.say('come to the kitchen')
+        user.wait_final(old, 10.0)
+    finally:
+        first.close()
+    second = StandInCommander(lose=0)  # numbers its tasks from 1 again
+    try:
+        user.new_commander()
+        user.ping_commander(timeout=30.0)
+        new = user.say('come to the kitchen')
+        assert user.wait_final(new, 10.0).task_id == second.next_id - 1
+        assert len(old.statuses) == 1, 'a status of the new commander went to the old task'
+    finally:
+        second.close()
