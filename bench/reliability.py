@@ -109,7 +109,7 @@ class ReliabilityGraph:
             lambda: collections.deque(maxlen=3000))
         self.log_dir = log_dir
         self._files = {}
-        self.supervisor = Supervisor(self.graph, self._sink)
+        self.supervisor = Supervisor(self.graph, self._sink, state_dir=log_dir)
         self.supervisor.command = self.command  # python -m PKG.EXE: sources or install
         self._probe = None
         self._old_gids: dict[str, set] = {}
@@ -138,9 +138,9 @@ class ReliabilityGraph:
 
     def command(self, spec) -> list[str]:
         """Return the command line of a node: its module, params file and overrides."""
+        overrides = {**self.supervisor.overrides(spec), **self.overrides.get(spec.name, {})}
         return [sys.executable, '-m', f'{spec.package}.{spec.executable}',
-                *self._ros_arguments(spec, share_dir(spec.package), (),
-                                     self.overrides.get(spec.name))]
+                *self._ros_arguments(spec, share_dir(spec.package), (), overrides)]
 
     def start(self, *names: str, timeout: float = 90.0) -> None:
         """Start the named nodes (all when none is named) and wait until they are ready."""

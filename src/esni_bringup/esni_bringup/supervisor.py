@@ -19,6 +19,10 @@ from esni_ros.node_main import READY_MESSAGE
 
 LogSink = Callable[[str, str], None]  # (node name, line)
 
+# Nodes that keep what they learnt across a restart in a file: the parameter naming it and
+# the file's name in the supervisor's state directory.
+STATE_FILES = {'explorer': ('memory_file', 'explorer_memory.npz')}
+
 
 def find_executable(package: str, executable: str) -> tuple[pathlib.Path, pathlib.Path]:
     """
@@ -97,12 +101,13 @@ class Supervisor:
 
     def __init__(self, graph: Graph, sink: LogSink, *, home: Optional[str] = None,
                  params_files: tuple[str, ...] = (), restart: bool = False,
-                 env: Optional[dict] = None):
+                 env: Optional[dict] = None, state_dir: Optional[pathlib.Path] = None):
         self.graph = graph
         self.sink = sink
         self.home = home
         self.params_files = tuple(str(pathlib.Path(p).resolve()) for p in params_files)
         self.restart = restart
+        self.state_dir = pathlib.Path(state_dir).resolve() if state_dir else None
         self.env = {**os.environ, 'PYTHONUNBUFFERED': '1', **(env or {})}
         self.nodes: dict[str, ManagedNode] = {}
         self._reported_dead: set[str] = set()
@@ -110,8 +115,18 @@ class Supervisor:
     def command(self, spec: NodeSpec) -> list[str]:
         """Return the command line that starts ``spec``."""
         executable, share = find_executable(spec.package, spec.executable)
-        overrides = {'home': self.home} if self.home and spec.name == 'sim' else None
-        return [str(executable), *ros_arguments(spec, share, self.params_files, overrides)]
+        return [str(executable),
+                *ros_arguments(spec, share, self.params_files, self.overrides(spec))]
+
+    def overrides(self, spec: NodeSpec) -> dict:
+        """Return the parameters set on the node's command line: the home, the state file."""
+        overrides = {}
+        if self.home and spec.name == 'sim':
+            overrides['home'] = self.home
+        if self.state_dir is not None and spec.name in STATE_FILES:
+            parameter, file_name = STATE_FILES[spec.name]
+            overrides[parameter] = str(self.state_dir / file_name)
+        return overrides
 
     def start(self) -> None:
         """

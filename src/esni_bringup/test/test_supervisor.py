@@ -169,3 +169,18 @@ def test_not_ready_in_time_names_what_is_missing(fake_prefix):
     finally:
         supervisor.stop()
     assert not alive(supervisor.nodes['delta'].process.pid)
+
+
+def test_the_state_dir_gives_the_explorer_its_memory_file_and_the_sim_its_home(
+        fake_prefix, tmp_path):
+    graph = graph_of('sim', 'explorer', 'commander')
+    supervisor = Supervisor(graph, lambda name, line: None, home='flat',
+                            state_dir=tmp_path / 'state')
+    commands = {spec.name: supervisor.command(spec) for spec in graph.nodes}
+    assert f'memory_file:={tmp_path / "state" / "explorer_memory.npz"}' in \
+        commands['explorer']
+    assert 'home:=flat' in commands['sim']
+    assert not any('memory_file' in arg for arg in commands['sim'] + commands['commander'])
+    stateless = Supervisor(graph, lambda name, line: None)
+    assert not any('memory_file' in arg for spec in graph.nodes
+                   for arg in stateless.command(spec))

@@ -8,3 +8,5 @@ explorer:
     move_timeout: 5.0                     # [s] per /esni/sim/move call
     sim_wait: 10.0                        # [s] a goal waits this long for the sim
     move_service: esni/sim/move
+    memory_file: ''                       # .npz kept across restarts ('' = not kept)
+    memory_save_period: 1.0               # [s] shortest time between two saves

@@ -5,7 +5,10 @@ It drives the robot through `/esni/sim/move` with a strategy of ``esni_explorer.
 and publishes what the robot has seen on `/map` and `/esni/objects` (latched). It also
 follows every observation the sim publishes, so moves made by others (the navigator) keep
 the map and the object memory current. The memory persists across goals; a sim reset
-(an observation of step 0 after later ones) clears it.
+(an observation of a new world, or of step 0 after later ones) clears it. With
+``memory_file`` set, the memory is also kept on disk (at most every ``memory_save_period``,
+after each goal and at shutdown), and a restarted explorer takes it back if it is of the
+world the sim still runs (``esni_explorer.memory_file``).
 """
 
 import threading
@@ -14,6 +17,7 @@ from typing import Any, Optional
 
 from esni_explorer.exploration import explore, stop_when_seen
 from esni_explorer.memory import AgentMemory
+from esni_explorer.memory_file import load_memory, MemoryFileError, save_memory, world_identity
 from esni_explorer.ros_world import observation_from_msg, PerceivedObservation, RosWorld, \
     SimUnavailable
 from esni_explorer.strategies import DEFAULT_STRATEGY, make_strategy, STRATEGIES
@@ -43,6 +47,10 @@ PARAMETERS = [
     Param('sim_wait', 10.0, 'time a goal waits for the sim to appear [s]', bounds=(0.0, 600.0)),
     Param('move_service', 'esni/sim/move', 'the Move service that drives the robot',
           read_only=True),
+    Param('memory_file', '', 'where the memory is kept across restarts (.npz, taken back '
+          'only for the same sim world); empty: not kept', read_only=True),
+    Param('memory_save_period', 1.0, 'shortest time between two saves of memory_file [s]',
+          bounds=(0.0, 3600.0)),
 ]
 LIVE = {param.name: param for param in PARAMETERS if not param.read_only}
 
@@ -59,6 +67,8 @@ class ExplorerNode(Node):
         self._busy = False        # a goal is accepted or running: one at a time
         self._exploring = False   # the goal's loop owns the memory
         self._published = (None, None)  # (map_version, objects) last published
+        self._memory_world: Optional[str] = None  # the world the memory is of, if the sim says
+        self._saved = (None, 0.0)  # (map_version and objects, monotonic time) last saved
         group = ReentrantCallbackGroup()
         self._world = RosWorld(self, self._params['move_service'], self._params['move_timeout'],
                                group)
@@ -82,21 +92,82 @@ class ExplorerNode(Node):
 
         Each step is counted once: the memory counts a visit only for a step it has not
         seen. An observation of the step already merged is merged again (it is the same
-        view, or the view after a pickup or drop, which do not step). A step-0 observation
-        after later ones is a sim reset, never stale: the memory clears itself.
+        view, or the view after a pickup or drop, which do not step). An earlier step of the
+        memory's own world is stale; of another world it is a sim reset. A sim that does not
+        say which world: a step-0 observation after later ones is a reset.
         """
         last = self._memory.last_step if self._memory is not None else None
-        return last is not None and 0 < observation.step < last
+        if last is None or observation.step >= last:
+            return False
+        world = _world_of(observation)
+        if world is not None and self._memory_world is not None:
+            return world == self._memory_world
+        return observation.step > 0
 
     def _remember(self, observation: PerceivedObservation) -> None:
         """Merge an observation into the memory (call with the lock held)."""
+        world = _world_of(observation)
         if self._memory is None or self._memory.shape != observation.shape:
-            self._memory = AgentMemory(observation.shape)
+            self._memory = self._restored(observation, world) or AgentMemory(observation.shape)
+            self._memory_world = world
+            if self._is_stale(observation):
+                return  # the sim's latched history, older than the restored memory
         resets = self._memory.resets
+        if world is not None and self._memory_world not in (None, world):
+            self._memory.clear()  # a new world, even one whose steps did not go back
+            self._memory.resets += 1
+        self._memory_world = world
         self._memory.update(observation)
         self._geometry = (observation.resolution, observation.origin)
         if self._memory.resets != resets:
             self.get_logger().info('the sim was reset: memory cleared')
+
+    # --- the memory on disk -----------------------------------------------------------------
+
+    def _restored(self, observation: PerceivedObservation,
+                  world: Optional[str]) -> Optional[AgentMemory]:
+        """Return the memory saved in ``memory_file`` for this world, or None."""
+        path = self._params['memory_file']
+        if not path:
+            return None
+        if world is None:
+            self.get_logger().warning(f'the sim does not say when its world began: {path} is '
+                                      'not used')
+            return None
+        try:
+            memory = load_memory(path, world)
+        except FileNotFoundError:
+            self.get_logger().info(f'no memory in {path} yet: starting from nothing')
+            return None
+        except MemoryFileError as error:
+            self.get_logger().warning(f'{error}: starting from nothing')
+            return None
+        self.get_logger().info(
+            f'restored the memory of this world from {path}: {int(memory.known().sum())} '
+            f'cells known, {int(memory.visited().sum())} visited, {len(memory.objects)} '
+            f'objects, up to step {memory.last_step}')
+        return memory
+
+    def _save(self, force: bool = False) -> None:
+        """Write the memory to ``memory_file`` if it changed (call with the lock held)."""
+        path = self._params['memory_file']
+        memory = self._memory
+        world = _world_of(self._world.last) if self._world.last is not None else None
+        if not path or memory is None or world is None:
+            return
+        state = (memory.map_version, dict(memory.objects), memory.last_step)
+        now = time.monotonic()
+        last_state, last_time = self._saved
+        if state == last_state or \
+                (not force and now - last_time < self._params['memory_save_period']):
+            return
+        try:
+            save_memory(memory, path, world)
+        except OSError as error:
+            self.get_logger().error(f'cannot write the memory to {path}: {error}',
+                                    throttle_duration_sec=10.0)
+            return
+        self._saved = (state, now)
 
     def _on_observation(self, msg: ObservationMsg) -> None:
         observation = observation_from_msg(msg)
@@ -111,6 +182,7 @@ class ExplorerNode(Node):
 
     def _publish(self, force: bool = False) -> None:
         """Publish /map and /esni/objects if they changed (call with the lock held)."""
+        self._save(force)
         memory = self._memory
         if memory is None:
             return
@@ -244,6 +316,22 @@ class ExplorerNode(Node):
         if 'move_timeout' in accepted:
             self._world.timeout = accepted['move_timeout']
         return SetParametersResult(successful=True)
+
+    # --- shutdown -------------------------------------------------------------------------
+
+    def destroy_node(self) -> None:
+        """Save the memory a last time, then destroy the node."""
+        with self._lock:
+            self._save(force=True)
+        super().destroy_node()
+
+
+def _world_of(observation: PerceivedObservation) -> Optional[str]:
+    """Return the identity of the observation's world, or None if the sim does not say."""
+    if not observation.world_began:
+        return None
+    return world_identity(observation.shape, observation.resolution, observation.origin,
+                          observation.world_began)
 
 
 def main(args: Optional[list[str]] = None) -> int:

@@ -35,6 +35,7 @@ class PerceivedObservation:
     free_cells: np.ndarray       # (N, 2) of x, y
     occupied_cells: np.ndarray   # (M, 2) of x, y
     objects: list[RememberedObject]
+    world_began: int = 0         # when the sim's world began [ns]; 0: the sim does not say
 
 
 @dataclass
@@ -57,7 +58,8 @@ def observation_from_msg(msg: ObservationMsg) -> PerceivedObservation:
         origin=map_origin(msg.info), free_cells=cells(msg.free_cells),
         occupied_cells=cells(msg.occupied_cells),
         objects=[RememberedObject(int(o.id), o.name, from_cell_msg(o.cell), bool(o.movable),
-                                  o.category) for o in msg.objects])
+                                  o.category) for o in msg.objects],
+        world_began=msg.info.map_load_time.sec * 10**9 + msg.info.map_load_time.nanosec)
 
 
 class RosWorld:

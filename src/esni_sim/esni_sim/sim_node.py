@@ -111,6 +111,8 @@ class SimNode(Node):
         """Publish map, pose and observation of a new world (call with the lock held)."""
         home = self._world.home
         self._map_info = map_info(home.shape, home.resolution, home.origin)
+        # When this world began: a restarted node tells its saved memory's world from a new one.
+        self._map_info.map_load_time = self._stamp()
         truth = self._world.ground_truth()
         self._map_pub.publish(grid_to_occupancy(truth.occupancy, truth.resolution, truth.origin,
                                                 self._stamp()))

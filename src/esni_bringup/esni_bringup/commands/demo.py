@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     clock = Stopwatch()
     print(f'ESNI demo on home {home.name!r} ({home.width} x {home.height} cells); '
           f'node logs in {out / "logs"}')
-    supervisor = Supervisor(graph, sink, home=args.home)
+    supervisor = Supervisor(graph, sink, home=args.home, state_dir=out)
     try:
         supervisor.start()
         supervisor.wait_ready(120, lambda spec, s: print(f'  ready: {spec.name} ({s:.1f} s)'))

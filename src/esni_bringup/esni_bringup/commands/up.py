@@ -21,6 +21,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--graph', help='graph description (default: config/graph.yaml)')
     parser.add_argument('--restart', action='store_true',
                         help='restart a node that dies (default: report it and keep going)')
+    parser.add_argument('--state-dir', default='out/up', metavar='DIR',
+                        help="where nodes keep what they learnt across a restart (the "
+                        "explorer's memory; default: out/up)")
     parser.add_argument('--ready-timeout', type=float, default=60.0, metavar='S',
                         help='seconds to wait for every node to be ready (default: 60)')
 
@@ -42,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         graph = load_graph(args.graph)
         supervisor = Supervisor(graph, sink, home=args.home, params_files=tuple(args.params),
-                                restart=args.restart)
+                                restart=args.restart, state_dir=args.state_dir)
         supervisor.start()
     except (ValueError, LookupError) as error:
         print(f'esni up: {error}', file=sys.stderr)

@@ -1,0 +1,107 @@
+"""
+The agent's memory on disk, so that a restarted explorer keeps what the robot has seen.
+
+Pure Python (numpy), no rclpy. One ``.npz`` file holds the occupancy, the walking values,
+the remembered objects and the last step, with the identity of the world they belong to
+(``world``: the sim's map geometry and the time that world began). A file of another world
+is never loaded: after a sim reset or restart the robot starts from nothing, as it must.
+Files are written to a temporary name and renamed, so a crash mid-write leaves the last
+complete file.
+"""
+
+import os
+import pathlib
+from typing import Union
+import zipfile
+
+from esni_explorer.memory import AgentMemory, RememberedObject
+import numpy as np
+
+FORMAT = 1  # bumped when the fields change; an older file is refused, not misread
+PathLike = Union[str, os.PathLike]
+
+
+class MemoryFileError(ValueError):
+    """A memory file that cannot be used: unreadable, malformed or of another world."""
+
+
+def world_identity(shape: tuple[int, int], resolution: float, origin: tuple[float, float],
+                   began_ns: int) -> str:
+    """
+    Return the name of one world: its grid geometry and when it began [ns since the epoch].
+
+    The sim stamps ``began_ns`` on every observation (``info.map_load_time``) at its start
+    and at each reset, so two runs of the same home are two worlds.
+    """
+    return (f'{shape[1]}x{shape[0]} cells of {resolution:g} m at ({origin[0]:g}, '
+            f'{origin[1]:g}), begun {began_ns} ns')
+
+
+def save_memory(memory: AgentMemory, path: PathLike, world: str) -> None:
+    """Write ``memory`` of ``world`` to ``path`` (atomically; parent directories made)."""
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    objects = sorted(memory.objects.values(), key=lambda obj: obj.id)
+    robot = memory.robot if memory.robot is not None else (-1, -1)
+    temporary = path.with_name(f'.{path.name}.{os.getpid()}.tmp')
+    with open(temporary, 'wb') as handle:
+        np.savez(handle, format=FORMAT, world=world, occupancy=memory.occupancy,
+                 visits=memory.visits, robot=np.array(robot, dtype=np.int64),
+                 last_step=-1 if memory.last_step is None else memory.last_step,
+                 observations=memory.observations,
+                 object_ids=np.array([obj.id for obj in objects], dtype=np.int64),
+                 object_names=np.array([obj.name for obj in objects], dtype=str),
+                 object_cells=np.array([obj.cell for obj in objects],
+                                       dtype=np.int64).reshape(-1, 2),
+                 object_movable=np.array([obj.movable for obj in objects], dtype=bool),
+                 object_categories=np.array([obj.category for obj in objects], dtype=str))
+    os.replace(temporary, path)
+
+
+def load_memory(path: PathLike, world: str) -> AgentMemory:
+    """
+    Return the memory saved in ``path`` for ``world``.
+
+    :raises FileNotFoundError: if there is no file.
+    :raises MemoryFileError: naming the file and why it cannot be used.
+    """
+    path = pathlib.Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            fields = {name: data[name] for name in data.files}
+    except FileNotFoundError:
+        raise
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+        raise MemoryFileError(f'{path} is not a memory file ({error})') from None
+    try:
+        if int(fields['format']) != FORMAT:
+            raise MemoryFileError(f'{path} has format {int(fields["format"])}; this explorer '
+                                  f'reads format {FORMAT}')
+        if str(fields['world']) != world:
+            raise MemoryFileError(f'{path} is of another world ({fields["world"]}), not this '
+                                  f'one ({world})')
+        occupancy = fields['occupancy'].astype(np.int8)
+        if occupancy.ndim != 2 or 0 in occupancy.shape:
+            raise MemoryFileError(f'{path}: occupancy of shape {occupancy.shape} is not a grid')
+        memory = AgentMemory(occupancy.shape)
+        visits = fields['visits'].astype(np.int32)
+        if visits.shape != occupancy.shape:
+            raise MemoryFileError(f'{path}: visits {visits.shape} and occupancy '
+                                  f'{occupancy.shape} differ in shape')
+        memory.occupancy = occupancy
+        memory.visits = visits
+        robot = tuple(int(v) for v in fields['robot'])
+        memory.robot = robot if robot != (-1, -1) else None
+        last_step = int(fields['last_step'])
+        memory.last_step = last_step if last_step >= 0 else None
+        memory.observations = int(fields['observations'])
+        for object_id, name, cell, movable, category in zip(
+                fields['object_ids'], fields['object_names'], fields['object_cells'],
+                fields['object_movable'], fields['object_categories']):
+            memory.objects[int(object_id)] = RememberedObject(
+                int(object_id), str(name), (int(cell[0]), int(cell[1])), bool(movable),
+                str(category))
+    except KeyError as error:
+        raise MemoryFileError(f'{path} lacks the field {error}') from None
+    memory.map_version += 1
+    return memory

@@ -1,0 +1,161 @@
+"""
+explorer_node's ``memory_file`` over real DDS: a killed explorer comes back with its map.
+
+Without the file a restarted explorer knows only what the sim's latched history still holds
+(its last 100 observations). Here the robot paces between two cells for longer than that
+before the kill, so only the file can give the whole map back, and a sim reset in between
+(a new world) must not.
+"""
+
+import sys
+
+from esni_interfaces.action import Explore
+from esni_interfaces.msg import ObjectArray
+from esni_interfaces.srv import Move, Reset
+from esni_ros.conversions import occupancy_to_grid
+from esni_ros.qos import LATCHED
+from esni_ros.testing import NodeProcess, wait_for
+from nav_msgs.msg import OccupancyGrid
+import pytest
+import rclpy
+from rclpy.action import ActionClient
+from rclpy.executors import SingleThreadedExecutor
+
+HISTORY = 100  # the sim's latched observations (esni_ros.qos.OBSERVATIONS depth)
+VIEW = 7 * 7  # most cells one view can show: within the sim's sensing radius of 3 cells
+
+
+class Client:
+    """This test's node: Explore goals, Move and Reset calls, the latest /map and objects."""
+
+    def __init__(self):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('memory_file_client', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.explore = ActionClient(self.node, Explore, 'esni/explore')
+        self.move = self.node.create_client(Move, 'esni/sim/move')
+        self.reset = self.node.create_client(Reset, 'esni/sim/reset')
+        self.maps: list[OccupancyGrid] = []
+        self.objects: list[ObjectArray] = []
+        self._subscriptions = []
+
+    def spin(self) -> None:
+        self.executor.spin_once(timeout_sec=0.05)
+
+    def call(self, client, request, timeout: float = 30.0):
+        wait_for(client.service_is_ready, timeout, self.spin, client.srv_name)
+        future = client.call_async(request)
+        wait_for(future.done, timeout, self.spin, f'the answer of {client.srv_name}')
+        return future.result()
+
+    def run_goal(self, goal: Explore.Goal, timeout: float = 120.0):
+        wait_for(self.explore.server_is_ready, 60.0, self.spin, 'the Explore server')
+        sent = self.explore.send_goal_async(goal)
+        wait_for(sent.done, 30.0, self.spin, 'the goal response')
+        result = sent.result().get_result_async()
+        wait_for(result.done, timeout, self.spin, 'the goal result')
+        return result.result()
+
+    def follow_map(self) -> None:
+        """Subscribe /map and /esni/objects afresh: a new explorer's latched ones arrive."""
+        for subscription in self._subscriptions:
+            self.node.destroy_subscription(subscription)
+        self.maps, self.objects = [], []
+        self._subscriptions = [
+            self.node.create_subscription(OccupancyGrid, 'map', self.maps.append, LATCHED),
+            self.node.create_subscription(ObjectArray, 'esni/objects', self.objects.append,
+                                          LATCHED)]
+
+    def known_cells(self) -> int:
+        wait_for(lambda: self.maps and self.objects, 60.0, self.spin, 'a latched /map')
+        return int((occupancy_to_grid(self.maps[-1]) != -1).sum())
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def start_explorer(memory_file) -> NodeProcess:
+    return NodeProcess([sys.executable, '-m', 'esni_explorer.explorer_node', '--ros-args',
+                        '-p', f'memory_file:={memory_file}', '-p', 'memory_save_period:=0.2'])
+
+
+@pytest.fixture(scope='module')
+def graph(tmp_path_factory):
+    memory_file = tmp_path_factory.mktemp('explorer') / 'memory.npz'
+    sim = NodeProcess([sys.executable, '-m', 'esni_sim.sim_node', '--ros-args',
+                       '-r', '__node:=sim', '-p', 'home:=flat'])
+    explorers = [start_explorer(memory_file)]
+    client = Client()
+    try:
+        yield client, sim, explorers, memory_file
+    finally:
+        client.close()
+        for process in explorers + [sim]:
+            process.stop()
+
+
+def pace(client: Client, moves: int) -> None:
+    """Step back and forth between two cells: the latched history then holds only their views."""
+    request = Move.Request
+    for there, back in ((request.LEFT, request.RIGHT), (request.RIGHT, request.LEFT),
+                        (request.UP, request.DOWN), (request.DOWN, request.UP)):
+        if client.call(client.move, request(direction=there)).success:
+            break
+    for index in range(moves):
+        answer = client.call(client.move, request(direction=(back, there)[index % 2]))
+        assert answer.success, answer.message
+
+
+def restart_explorer(client: Client, explorers: list, memory_file) -> NodeProcess:
+    explorers[-1].kill()
+    explorers.append(start_explorer(memory_file))
+    client.follow_map()
+    return explorers[-1]
+
+
+def test_a_killed_explorer_comes_back_with_the_whole_map(graph):
+    client, sim, explorers, memory_file = graph
+    response = client.run_goal(Explore.Goal(max_steps=5000))
+    assert response.result.complete, response.result
+    client.follow_map()
+    explored = client.known_cells()
+    found = len(client.objects[-1].objects)
+    pace(client, HISTORY + 20)
+    wait_for(lambda: memory_file.exists(), 10.0, client.spin, 'the memory file')
+
+    explorer = restart_explorer(client, explorers, memory_file)
+    wait_for(lambda: 'restored the memory of this world' in explorer.output(), 60.0,
+             client.spin, 'the restored memory')
+    # The restored memory is not undone by the sim's latched history, which is older.
+    wait_for(lambda: client.known_cells() == explored, 30.0, client.spin,
+             f'a map of {explored} known cells')
+    assert len(client.objects[-1].objects) == found
+    assert 'memory cleared' not in explorer.output(), explorer.output()
+
+    # And it explores on from there: the home is already complete.
+    response = client.run_goal(Explore.Goal(max_steps=5000))
+    assert response.result.complete and response.result.steps == 0, response.result
+
+
+def test_the_memory_of_another_world_is_not_taken_back(graph):
+    client, sim, explorers, memory_file = graph
+    assert memory_file.exists()
+    explorers[-1].kill()
+    answer = client.call(client.reset, Reset.Request(home='', seed=-1))
+    assert answer.success, answer.message
+    explorers.append(start_explorer(memory_file))
+    client.follow_map()
+    explorer = explorers[-1]
+    # The sim's latched history may still start in the old world: then the old memory comes
+    # back first and the new world's first observation clears it.
+    wait_for(lambda: 'is of another world' in explorer.output() or
+             'the sim was reset: memory cleared' in explorer.output(), 60.0, client.spin,
+             'the old memory refused or cleared')
+    wait_for(lambda: client.known_cells() <= VIEW, 30.0, client.spin,
+             f'a map of at most the {VIEW} cells around the spawn cell')
+    response = client.run_goal(Explore.Goal(max_steps=5000))
+    assert response.result.complete and response.result.steps > 0, response.result
