@@ -228,7 +228,7 @@ class User:
         from esni_ros.executors import SingleQueueExecutor
         from action_msgs.msg import GoalStatusArray
         from esni_interfaces.action import Explore, Navigate
-        from esni_interfaces.msg import SectionMap
+        from esni_interfaces.msg import SectionMap, TaskStatus
         from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
         from esni_ros.qos import EVENTS, LATCHED
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -240,10 +240,12 @@ class User:
         self.lock = threading.Lock()
         self.tasks = TaskClient(self.node)
         self.replies: list[str] = []
+        self.statuses: list = []  # every TaskStatus heard, matched or not (duplicates show)
         self.sections: list = []
         self.section_names: set = set()  # of the latest section map
         self.goal_status: dict[str, object] = {}
         self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
+        self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
         self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
         status_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -267,6 +269,10 @@ class User:
     def _on_reply(self, msg) -> None:
         with self.lock:
             self.replies.append(msg.data)
+
+    def _on_status(self, msg) -> None:
+        with self.lock:
+            self.statuses.append(msg)
 
     def _on_sections(self, msg) -> None:
         with self.lock:
@@ -480,7 +486,7 @@ def case_burst(user: User, count: int = BURST, queue_size: int = 10,
                timeout: float = 240.0) -> Row:
     """Publish ``count`` commands at once; check the queue rule and one final status each."""
     texts = ['come to the kitchen', 'go to the bedroom']
-    replies_before = len(user.replies)
+    replies_before, statuses_before = len(user.replies), len(user.statuses)
     started = time.monotonic()
     outcomes = [user.say(texts[i % 2]) for i in range(count)]
     wait(lambda: all(o.final is not None for o in outcomes), timeout, 'a final status each')
@@ -494,7 +500,11 @@ def case_burst(user: User, count: int = BURST, queue_size: int = 10,
     full = sum(1 for o in outcomes if o.final.state == 7 and 'queue is full' in o.final.message)
     ids = sorted(o.task_id for o in outcomes)
     contiguous = ids == list(range(ids[0], ids[0] + count))
-    finals_each = all(sum(1 for s in o.statuses if s.state >= 4) == 1 for o in outcomes)
+    # Counted on every status heard: an outcome never takes a second final, so a duplicate
+    # final would not show in the outcomes.
+    finals = collections.Counter(s.task_id for s in user.statuses[statuses_before:]
+                                 if s.state >= 4)
+    finals_each = all(finals[o.task_id] == 1 for o in outcomes)
     ran = states.get(4, 0) + states.get(5, 0)
     failures = sorted({o.final.message for o in outcomes if o.final.state == 5})
     ok = (contiguous and finals_each and full == count - ran and ran >= queue_size + 1

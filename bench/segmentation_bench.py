@@ -23,11 +23,11 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
 sys.path[:0] = SOURCES
 
+from esni_core.agent_view import KnownObject  # noqa: E402
 from esni_core.home_io import load_home  # noqa: E402
 from esni_core.knowledge import load_knowledge_base  # noqa: E402
 from esni_segmentation.evaluation import known_home  # noqa: E402
 from esni_segmentation.graph import section_graph  # noqa: E402
-from esni_core.agent_view import KnownObject  # noqa: E402
 from esni_segmentation.segmentation import segment  # noqa: E402
 import numpy as np  # noqa: E402
 

@@ -237,6 +237,9 @@ def test_8_explorer_killed_mid_exploration(graph):
         final.message, final.message
     assert any('explorer was killed by SIGKILL' in m for m in deaths(graph))
     graph.restart('explorer')
+    # Its memory_file (in the graph's state directory) gives it back what it had explored.
+    reliability.wait(lambda: 'restored the memory of this world' in
+                     graph.output('explorer', lines=3000), 30.0, 'the restored memory')
     final = user.run('where is my toothbrush', COMMAND)
     assert final.state == TaskStatus.SUCCEEDED, final.message
 
@@ -280,8 +283,7 @@ def test_10_a_navigate_goal_racing_the_commanders_preempts_it(graph):
         final.message
     final = user.run('come to the kitchen', COMMAND)
     assert final.state == TaskStatus.SUCCEEDED, final.message
-    # A plain goal after the race works too. (Not the spawn cell: the explorer restarted in
-    # test 8 rebuilt its map from the sim's last 100 observations, which may not include it.)
+    # A plain goal after the race works too.
     status, result = user.navigate(Navigate.Goal(target_type=Navigate.Goal.TARGET_SECTION,
                                                  target_name='balcony'), COMMAND)
     assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg

@@ -1,6 +1,7 @@
 """
-The reliability harness's ``User`` and its ``esni_bringup.task_client.TaskClient``, over real
-DDS, against a stand-in commander.
+The reliability harness's ``User`` and its ``TaskClient``, against a stand-in commander.
+
+Over real DDS; ``User`` sends commands through ``esni_bringup.task_client.TaskClient``.
 
 After a commander restart, a ping published before the new commander's subscription matched
 is lost. Statuses name the command's text, not the publication they answer, so the answer

@@ -62,7 +62,8 @@ def ros():
 def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_path):
     node, executor = ros
     log = open(tmp_path / 'up.log', 'w+')
-    up = subprocess.Popen([sys.executable, '-m', 'esni_bringup.cli', 'up', '--home', 'paper'],
+    up = subprocess.Popen([sys.executable, '-m', 'esni_bringup.cli', 'up', '--home', 'paper',
+                           '--state-dir', str(tmp_path / 'state')],
                           stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     node_pids: set[int] = set()
 

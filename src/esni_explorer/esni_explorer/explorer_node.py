@@ -17,7 +17,8 @@ from typing import Any, Optional
 
 from esni_explorer.exploration import explore, stop_when_seen
 from esni_explorer.memory import AgentMemory
-from esni_explorer.memory_file import load_memory, MemoryFileError, save_memory, world_identity
+from esni_explorer.memory_file import (load_memory, MemoryFileError, save_memory,
+                                       saved_world_began, world_identity)
 from esni_explorer.ros_world import observation_from_msg, PerceivedObservation, RosWorld, \
     SimUnavailable
 from esni_explorer.strategies import DEFAULT_STRATEGY, make_strategy, STRATEGIES
@@ -49,8 +50,8 @@ PARAMETERS = [
           read_only=True),
     Param('memory_file', '', 'where the memory is kept across restarts (.npz, taken back '
           'only for the same sim world); empty: not kept', read_only=True),
-    Param('memory_save_period', 1.0, 'shortest time between two saves of memory_file [s]',
-          bounds=(0.0, 3600.0)),
+    Param('memory_save_period', 1.0, 'time between two saves of memory_file [s]',
+          bounds=(0.01, 3600.0), read_only=True),
 ]
 LIVE = {param.name: param for param in PARAMETERS if not param.read_only}
 
@@ -67,13 +68,19 @@ class ExplorerNode(Node):
         self._busy = False        # a goal is accepted or running: one at a time
         self._exploring = False   # the goal's loop owns the memory
         self._published = (None, None)  # (map_version, objects) last published
-        self._memory_world: Optional[str] = None  # the world the memory is of, if the sim says
-        self._saved = (None, 0.0)  # (map_version and objects, monotonic time) last saved
+        self._saved = (None, 0.0)  # ((map_version, objects, last step), monotonic s) saved
+        # The newest world known, of the file or of an observation: a memory of an older one
+        # (the sim's latched history replayed at start) never replaces it in the file.
+        self._newest_world = saved_world_began(self._params['memory_file']) \
+            if self._params['memory_file'] else 0
         group = ReentrantCallbackGroup()
         self._world = RosWorld(self, self._params['move_service'], self._params['move_timeout'],
                                group)
         self._map_pub = self.create_publisher(OccupancyGrid, 'map', LATCHED)
         self._objects_pub = self.create_publisher(ObjectArray, 'esni/objects', LATCHED)
+        if self._params['memory_file']:
+            self.create_timer(self._params['memory_save_period'], self._on_save_timer,
+                              callback_group=group)
         self.create_subscription(ObservationMsg, 'esni/observation', self._on_observation,
                                  OBSERVATIONS, callback_group=group)
         self._server = ActionServer(self, Explore, 'esni/explore',
@@ -96,51 +103,54 @@ class ExplorerNode(Node):
         memory's own world is stale; of another world it is a sim reset. A sim that does not
         say which world: a step-0 observation after later ones is a reset.
         """
-        last = self._memory.last_step if self._memory is not None else None
-        if last is None or observation.step >= last:
+        memory = self._memory
+        if memory is None or memory.last_step is None or observation.step >= memory.last_step:
             return False
-        world = _world_of(observation)
-        if world is not None and self._memory_world is not None:
-            return world == self._memory_world
+        if observation.world_began and memory.world_began:
+            return observation.world_began == memory.world_began
         return observation.step > 0
 
     def _remember(self, observation: PerceivedObservation) -> None:
         """Merge an observation into the memory (call with the lock held)."""
-        world = _world_of(observation)
-        if self._memory is None or self._memory.shape != observation.shape:
-            self._memory = self._restored(observation, world) or AgentMemory(observation.shape)
-            self._memory_world = world
-            if self._is_stale(observation):
-                return  # the sim's latched history, older than the restored memory
-        resets = self._memory.resets
-        if world is not None and self._memory_world not in (None, world):
-            self._memory.clear()  # a new world, even one whose steps did not go back
-            self._memory.resets += 1
-        self._memory_world = world
-        self._memory.update(observation)
+        memory = self._memory
+        new_shape = memory is None or memory.shape != observation.shape
+        if new_shape or observation.world_began not in (0, memory.world_began):
+            # A start, or a world the memory is not of: what was saved for it, if anything.
+            restored = self._restored(observation)
+            if restored is not None:
+                self._memory = restored
+            elif new_shape:
+                self._memory = AgentMemory(observation.shape)
         self._geometry = (observation.resolution, observation.origin)
+        if self._is_stale(observation):
+            return  # e.g. the sim's latched history, older than a restored memory
+        resets = self._memory.resets
+        self._memory.update(observation)  # clears itself for another world
         if self._memory.resets != resets:
             self.get_logger().info('the sim was reset: memory cleared')
 
     # --- the memory on disk -----------------------------------------------------------------
 
-    def _restored(self, observation: PerceivedObservation,
-                  world: Optional[str]) -> Optional[AgentMemory]:
-        """Return the memory saved in ``memory_file`` for this world, or None."""
+    def _restored(self, observation: PerceivedObservation) -> Optional[AgentMemory]:
+        """Return the memory saved in ``memory_file`` for the observation's world, or None."""
         path = self._params['memory_file']
         if not path:
             return None
-        if world is None:
+        if not observation.world_began:
             self.get_logger().warning(f'the sim does not say when its world began: {path} is '
-                                      'not used')
+                                      'not used', once=True)
             return None
         try:
-            memory = load_memory(path, world)
+            memory = load_memory(path, world_identity(observation.shape,
+                                                      observation.world_began))
         except FileNotFoundError:
             self.get_logger().info(f'no memory in {path} yet: starting from nothing')
             return None
         except MemoryFileError as error:
-            self.get_logger().warning(f'{error}: starting from nothing')
+            # Another world is the normal case at every new start of the sim: info, no alarm.
+            log = self.get_logger().info if 'another world' in str(error) else \
+                self.get_logger().warning
+            log(f'{error}: starting from nothing')
             return None
         self.get_logger().info(
             f'restored the memory of this world from {path}: {int(memory.known().sum())} '
@@ -149,11 +159,16 @@ class ExplorerNode(Node):
         return memory
 
     def _save(self, force: bool = False) -> None:
-        """Write the memory to ``memory_file`` if it changed (call with the lock held)."""
+        """
+        Write the memory to ``memory_file`` if it changed (call with the lock held).
+
+        Unless ``force``, at most once per ``memory_save_period``; the timer saves what the
+        last observations changed.
+        """
         path = self._params['memory_file']
         memory = self._memory
-        world = _world_of(self._world.last) if self._world.last is not None else None
-        if not path or memory is None or world is None:
+        if not path or memory is None or not memory.world_began or \
+                memory.world_began < self._newest_world:
             return
         state = (memory.map_version, dict(memory.objects), memory.last_step)
         now = time.monotonic()
@@ -162,16 +177,22 @@ class ExplorerNode(Node):
                 (not force and now - last_time < self._params['memory_save_period']):
             return
         try:
-            save_memory(memory, path, world)
-        except OSError as error:
+            save_memory(memory, path, world_identity(memory.shape, memory.world_began))
+        except Exception as error:  # noqa: B902 - a failed save must not stop the explorer
             self.get_logger().error(f'cannot write the memory to {path}: {error}',
                                     throttle_duration_sec=10.0)
             return
         self._saved = (state, now)
 
+    def _on_save_timer(self) -> None:
+        with self._lock:
+            if not self._exploring:  # the goal's loop saves (on_step) while it owns the memory
+                self._save()
+
     def _on_observation(self, msg: ObservationMsg) -> None:
         observation = observation_from_msg(msg)
         with self._lock:
+            self._newest_world = max(self._newest_world, observation.world_began)
             if self._is_stale(observation):
                 return
             self._world.last = observation
@@ -320,18 +341,11 @@ class ExplorerNode(Node):
     # --- shutdown -------------------------------------------------------------------------
 
     def destroy_node(self) -> None:
-        """Save the memory a last time, then destroy the node."""
+        """Save the memory a last time (unless a goal's loop still owns it), then destroy."""
         with self._lock:
-            self._save(force=True)
+            if not self._exploring:
+                self._save(force=True)
         super().destroy_node()
-
-
-def _world_of(observation: PerceivedObservation) -> Optional[str]:
-    """Return the identity of the observation's world, or None if the sim does not say."""
-    if not observation.world_began:
-        return None
-    return world_identity(observation.shape, observation.resolution, observation.origin,
-                          observation.world_began)
 
 
 def main(args: Optional[list[str]] = None) -> int:

@@ -4,7 +4,8 @@ The agent's memory: occupancy from observations only, walking values, objects se
 Pure Python (numpy), no rclpy. An observation is anything with the attributes of
 ``esni_sim.world.Observation``: ``step``, ``robot``, ``shape``, ``free_cells`` and
 ``occupied_cells`` ((N, 2) arrays of x, y) and ``objects`` (with ``id``, ``name``, ``cell``,
-``movable``, ``category``).
+``movable``, ``category``), and optionally ``world_began`` (when the sim's world began [ns];
+0 or absent when the sim does not say).
 """
 
 from dataclasses import dataclass
@@ -36,8 +37,10 @@ class AgentMemory:
     ``visits`` holds the paper's walking values: how often the robot stood on each cell. The
     cell of the first observation counts as visited once; after that a cell is counted each
     time an observation of a new ``step`` shows the robot on a cell other than the previous
-    one (a refused move is no step). An observation whose ``step`` is lower than the last one
-    means the world was reset: the memory is cleared first (``resets`` counts these).
+    one (a refused move is no step). An observation of another world (its ``world_began``
+    differs from the memory's) means the world was reset, and so does one whose ``step`` is
+    lower than the last one from a sim that does not say: the memory is cleared first
+    (``resets`` counts these). An older step of the memory's own world is ignored.
 
     :param shape: ``(height, width)`` of the grid [cells], known to the agent from the
         observation's map metadata (never from the true map).
@@ -58,6 +61,7 @@ class AgentMemory:
         self.objects: dict[int, RememberedObject] = {}
         self.robot: Optional[Cell] = None
         self.last_step: Optional[int] = None
+        self.world_began = 0  # when the world of this memory began [ns]; 0: unknown
         self.observations = 0
         self.map_version = getattr(self, 'map_version', 0) + 1  # bumped on every map change
         self._cache: dict[str, tuple[int, Any]] = {}
@@ -76,11 +80,19 @@ class AgentMemory:
                              f'of {self.shape[1]}x{self.shape[0]}')
         step = int(observation.step)
         robot = (int(observation.robot[0]), int(observation.robot[1]))
+        began = int(getattr(observation, 'world_began', 0) or 0)
+        same_world = bool(began) and began == self.world_began
+        if same_world and self.last_step is not None and step < self.last_step:
+            return False  # an older view of this world (a late delivery): nothing new
         changed = False
-        if self.last_step is not None and step < self.last_step:
+        if self.last_step is not None and (
+                (began and self.world_began and not same_world) or
+                (step < self.last_step and not same_world)):
             self.clear()
             self.resets += 1
             changed = True
+        if began:
+            self.world_began = began
         if self.last_step is None or (step != self.last_step and robot != self.robot):
             self.visits[robot[1], robot[0]] += 1
         self.last_step = step

@@ -3,8 +3,9 @@ The agent's memory on disk, so that a restarted explorer keeps what the robot ha
 
 Pure Python (numpy), no rclpy. One ``.npz`` file holds the occupancy, the walking values,
 the remembered objects and the last step, with the identity of the world they belong to
-(``world``: the sim's map geometry and the time that world began). A file of another world
-is never loaded: after a sim reset or restart the robot starts from nothing, as it must.
+(``world``: the grid's size and the time that world began, ``AgentMemory.world_began``). A
+file of another world is never loaded: after a sim reset or restart the robot starts from
+nothing, as it must.
 Files are written to a temporary name and renamed, so a crash mid-write leaves the last
 complete file.
 """
@@ -25,16 +26,14 @@ class MemoryFileError(ValueError):
     """A memory file that cannot be used: unreadable, malformed or of another world."""
 
 
-def world_identity(shape: tuple[int, int], resolution: float, origin: tuple[float, float],
-                   began_ns: int) -> str:
+def world_identity(shape: tuple[int, int], began_ns: int) -> str:
     """
-    Return the name of one world: its grid geometry and when it began [ns since the epoch].
+    Return the name of one world: its grid size and when it began [ns since the epoch].
 
     The sim stamps ``began_ns`` on every observation (``info.map_load_time``) at its start
     and at each reset, so two runs of the same home are two worlds.
     """
-    return (f'{shape[1]}x{shape[0]} cells of {resolution:g} m at ({origin[0]:g}, '
-            f'{origin[1]:g}), begun {began_ns} ns')
+    return f'{shape[1]}x{shape[0]} cells, begun at {began_ns} ns'
 
 
 def save_memory(memory: AgentMemory, path: PathLike, world: str) -> None:
@@ -45,7 +44,8 @@ def save_memory(memory: AgentMemory, path: PathLike, world: str) -> None:
     robot = memory.robot if memory.robot is not None else (-1, -1)
     temporary = path.with_name(f'.{path.name}.{os.getpid()}.tmp')
     with open(temporary, 'wb') as handle:
-        np.savez(handle, format=FORMAT, world=world, occupancy=memory.occupancy,
+        np.savez(handle, format=FORMAT, world=world, world_began=memory.world_began,
+                 occupancy=memory.occupancy,
                  visits=memory.visits, robot=np.array(robot, dtype=np.int64),
                  last_step=-1 if memory.last_step is None else memory.last_step,
                  observations=memory.observations,
@@ -58,12 +58,21 @@ def save_memory(memory: AgentMemory, path: PathLike, world: str) -> None:
     os.replace(temporary, path)
 
 
+def saved_world_began(path: PathLike) -> int:
+    """Return when the world of the memory in ``path`` began [ns]; 0 if none can be read."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return int(data['world_began'])
+    except Exception:  # noqa: B902 - any unreadable file: load_memory says why
+        return 0
+
+
 def load_memory(path: PathLike, world: str) -> AgentMemory:
     """
     Return the memory saved in ``path`` for ``world``.
 
     :raises FileNotFoundError: if there is no file.
-    :raises MemoryFileError: naming the file and why it cannot be used.
+    :raises MemoryFileError: naming the file and why it cannot be used (never another error).
     """
     path = pathlib.Path(path)
     try:
@@ -95,13 +104,21 @@ def load_memory(path: PathLike, world: str) -> AgentMemory:
         last_step = int(fields['last_step'])
         memory.last_step = last_step if last_step >= 0 else None
         memory.observations = int(fields['observations'])
-        for object_id, name, cell, movable, category in zip(
-                fields['object_ids'], fields['object_names'], fields['object_cells'],
-                fields['object_movable'], fields['object_categories']):
+        memory.world_began = int(fields['world_began'])
+        columns = [fields[name] for name in ('object_ids', 'object_names', 'object_cells',
+                                             'object_movable', 'object_categories')]
+        if len({len(column) for column in columns}) != 1:
+            raise MemoryFileError(f'{path}: the object fields differ in length '
+                                  f'({", ".join(str(len(column)) for column in columns)})')
+        for object_id, name, cell, movable, category in zip(*columns):
             memory.objects[int(object_id)] = RememberedObject(
                 int(object_id), str(name), (int(cell[0]), int(cell[1])), bool(movable),
                 str(category))
+    except MemoryFileError:
+        raise
     except KeyError as error:
         raise MemoryFileError(f'{path} lacks the field {error}') from None
+    except (ValueError, TypeError, IndexError) as error:
+        raise MemoryFileError(f'{path} holds a malformed field ({error})') from None
     memory.map_version += 1
     return memory

@@ -124,6 +124,7 @@ def test_a_killed_explorer_comes_back_with_the_whole_map(graph):
     client.follow_map()
     explored = client.known_cells()
     found = len(client.objects[-1].objects)
+    geometry = client.maps[-1].info
     pace(client, HISTORY + 20)
     wait_for(lambda: memory_file.exists(), 10.0, client.spin, 'the memory file')
 
@@ -134,6 +135,9 @@ def test_a_killed_explorer_comes_back_with_the_whole_map(graph):
     wait_for(lambda: client.known_cells() == explored, 30.0, client.spin,
              f'a map of {explored} known cells')
     assert len(client.objects[-1].objects) == found
+    info = client.maps[-1].info
+    assert (info.resolution, info.origin.position.x, info.origin.position.y) == \
+        (geometry.resolution, geometry.origin.position.x, geometry.origin.position.y)
     assert 'memory cleared' not in explorer.output(), explorer.output()
 
     # And it explores on from there: the home is already complete.
@@ -159,3 +163,20 @@ def test_the_memory_of_another_world_is_not_taken_back(graph):
              f'a map of at most the {VIEW} cells around the spawn cell')
     response = client.run_goal(Explore.Goal(max_steps=5000))
     assert response.result.complete and response.result.steps > 0, response.result
+
+
+def test_a_history_that_begins_in_an_older_world_still_gives_this_worlds_memory_back(graph):
+    client, sim, explorers, memory_file = graph
+    answer = client.call(client.reset, Reset.Request(home='', seed=-1))
+    assert answer.success, answer.message
+    saved = memory_file.stat().st_mtime_ns
+    pace(client, 6)  # a few steps in the new world: the latched history is mostly the old one
+    wait_for(lambda: memory_file.stat().st_mtime_ns > saved, 10.0, client.spin,
+             "the new world's memory saved")
+    client.follow_map()
+    known = client.known_cells()
+    explorer = restart_explorer(client, explorers, memory_file)
+    wait_for(lambda: 'restored the memory of this world' in explorer.output(), 60.0,
+             client.spin, 'the memory of the new world')
+    wait_for(lambda: client.known_cells() == known, 30.0, client.spin,
+             f'a map of {known} known cells')

@@ -73,6 +73,43 @@ def test_a_lower_step_means_a_reset_and_clears_the_memory():
     assert memory.visits.sum() == 1 and memory.known().sum() < before
 
 
+class Stamped:
+    """An observation of the pure World with the sim node's ``world_began`` stamp [ns]."""
+
+    def __init__(self, observation, world_began: int):
+        self._observation = observation
+        self.world_began = world_began
+
+    def __getattr__(self, name):
+        return getattr(self._observation, name)
+
+
+def test_an_observation_of_another_world_clears_the_memory_even_at_a_later_step():
+    world = rooms_world()
+    memory = AgentMemory(world.shape)
+    memory.update(Stamped(world.observe(), 1))
+    memory.update(Stamped(world.move(Direction.LEFT).observation, 1))
+    world.reset()
+    for direction in (Direction.LEFT, Direction.LEFT):
+        world.move(direction)
+    assert world.step_count >= memory.last_step  # the steps alone would not show a reset
+    assert memory.update(Stamped(world.observe(), 2))
+    assert memory.resets == 1 and memory.world_began == 2
+    assert memory.visits.sum() == 1
+
+
+def test_an_older_step_of_the_same_world_is_ignored_not_a_reset():
+    world = rooms_world()
+    memory = AgentMemory(world.shape)
+    first = Stamped(world.observe(), 1)
+    memory.update(first)
+    memory.update(Stamped(world.move(Direction.LEFT).observation, 1))
+    known, visits = memory.known().sum(), memory.visits.sum()
+    assert not memory.update(first)
+    assert memory.resets == 0 and memory.last_step == 1
+    assert (memory.known().sum(), memory.visits.sum()) == (known, visits)
+
+
 def test_fractions_and_frontier():
     memory = AgentMemory((3, 4))
 

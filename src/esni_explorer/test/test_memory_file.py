@@ -9,7 +9,7 @@ from grids import rooms_world
 import numpy as np
 import pytest
 
-WORLD = world_identity((12, 20), 0.05, (0.0, 0.0), 1_797_000_000_000_000_000)
+WORLD = world_identity((12, 20), 1_797_000_000_000_000_000)
 
 
 def explored(steps: int = 40) -> AgentMemory:
@@ -53,7 +53,7 @@ def test_an_empty_memory_round_trips(tmp_path):
 
 def test_a_file_of_another_world_is_refused_naming_both(tmp_path):
     save_memory(explored(), tmp_path / 'memory.npz', WORLD)
-    other = world_identity((12, 20), 0.05, (0.0, 0.0), 1_797_000_000_000_000_001)
+    other = world_identity((12, 20), 1_797_000_000_000_000_001)
     with pytest.raises(MemoryFileError) as raised:
         load_memory(tmp_path / 'memory.npz', other)
     message = str(raised.value)
@@ -92,3 +92,27 @@ def test_saving_leaves_no_temporary_file_and_replaces_the_old_one(tmp_path):
     save_memory(explored(), tmp_path / 'memory.npz', WORLD)
     assert [p.name for p in tmp_path.iterdir()] == ['memory.npz']
     assert load_memory(tmp_path / 'memory.npz', WORLD).shape == rooms_world().shape
+
+
+@pytest.mark.parametrize('field, value, words', [
+    ('format', np.array('one'), 'malformed field'),
+    ('object_names', np.array(['apple', 'pear', 'plum']), 'object fields differ in length'),
+    ('visits', np.zeros((2, 2), dtype=np.int32), 'differ in shape'),
+    ('occupancy', np.zeros(5, dtype=np.int8), 'is not a grid'),
+])
+def test_a_malformed_field_is_a_memory_file_error_naming_it(tmp_path, field, value, words):
+    path = tmp_path / 'memory.npz'
+    save_memory(explored(), path, WORLD)
+    with np.load(path) as data:
+        fields = {name: data[name] for name in data.files}
+    fields[field] = value
+    np.savez(path, **fields)
+    with pytest.raises(MemoryFileError, match=words):
+        load_memory(path, WORLD)
+
+
+def test_the_world_start_comes_back_with_the_memory(tmp_path):
+    memory = explored()
+    memory.world_began = 1_797_000_000_000_000_000
+    save_memory(memory, tmp_path / 'memory.npz', WORLD)
+    assert load_memory(tmp_path / 'memory.npz', WORLD).world_began == memory.world_began

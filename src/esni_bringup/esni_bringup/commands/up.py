@@ -22,7 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--restart', action='store_true',
                         help='restart a node that dies (default: report it and keep going)')
     parser.add_argument('--state-dir', default='out/up', metavar='DIR',
-                        help="where nodes keep what they learnt across a restart (the "
+                        help='where nodes keep what they learnt across a restart (the '
                         "explorer's memory; default: out/up)")
     parser.add_argument('--ready-timeout', type=float, default=60.0, metavar='S',
                         help='seconds to wait for every node to be ready (default: 60)')
