@@ -9,6 +9,7 @@ Pure Python (numpy), no rclpy. An observation is anything with the attributes of
 """
 
 from dataclasses import dataclass
+import itertools
 from typing import Any, Callable, Optional
 
 from esni_core.grid import Cell, in_bounds
@@ -17,6 +18,11 @@ import numpy as np
 UNKNOWN = -1
 FREE = 0
 OCCUPIED = 100
+
+# Map versions are unique across every memory of the process, so that a new memory (another
+# world) never repeats the version of the one it replaces: whoever compares versions to skip
+# work (publishing, saving, a strategy's plan) sees the change.
+_map_versions = itertools.count(1)
 
 
 @dataclass(frozen=True)
@@ -63,7 +69,7 @@ class AgentMemory:
         self.last_step: Optional[int] = None
         self.world_began = 0  # when the world of this memory began [ns]; 0: unknown
         self.observations = 0
-        self.map_version = getattr(self, 'map_version', 0) + 1  # bumped on every map change
+        self.map_version = next(_map_versions)  # a new value on every map change
         self._cache: dict[str, tuple[int, Any]] = {}
 
     # --- updates --------------------------------------------------------------------------
@@ -118,7 +124,7 @@ class AgentMemory:
         if (self.occupancy[ys, xs] == value).all():
             return False
         self.occupancy[ys, xs] = value
-        self.map_version += 1
+        self.map_version = next(_map_versions)
         return True
 
     def mark_blocked(self, cell: Cell) -> bool:
@@ -130,7 +136,7 @@ class AgentMemory:
         if not in_bounds(cell, self.shape) or self.occupancy[cell[1], cell[0]] == OCCUPIED:
             return False
         self.occupancy[cell[1], cell[0]] = OCCUPIED
-        self.map_version += 1
+        self.map_version = next(_map_versions)
         return True
 
     # --- queries --------------------------------------------------------------------------

@@ -120,5 +120,4 @@ def load_memory(path: PathLike, world: str) -> AgentMemory:
         raise MemoryFileError(f'{path} lacks the field {error}') from None
     except (ValueError, TypeError, IndexError) as error:
         raise MemoryFileError(f'{path} holds a malformed field ({error})') from None
-    memory.map_version += 1
-    return memory
+    return memory  # its map_version is new (AgentMemory's are unique): nothing cached is reused

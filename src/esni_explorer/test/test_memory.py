@@ -110,6 +110,19 @@ def test_an_older_step_of_the_same_world_is_ignored_not_a_reset():
     assert (memory.known().sum(), memory.visits.sum()) == (known, visits)
 
 
+def test_two_memories_that_saw_the_same_never_share_a_map_version():
+    # The explorer skips publishing and saving when the version has not changed: a new
+    # memory (another world) whose first view matched the old one's would never be published
+    # (a soak saw the navigator keep the previous home's map for seconds).
+    versions = []
+    for _ in range(3):
+        world = rooms_world()
+        memory = AgentMemory(world.shape)
+        memory.update(world.observe())
+        versions.append(memory.map_version)
+    assert len(set(versions)) == 3
+
+
 def test_fractions_and_frontier():
     memory = AgentMemory((3, 4))
 
