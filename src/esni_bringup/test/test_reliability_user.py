@@ -55,6 +55,12 @@ class StandInCommander:
         rclpy.shutdown(context=self.context)
         self.thread.join(5.0)
 
+    def __enter__(self) -> 'StandInCommander':
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
 
 @pytest.fixture
 def user():
@@ -68,8 +74,7 @@ def unanswered_pings(user) -> list:
 
 
 def test_a_lost_first_ping_does_not_hide_the_answers_to_the_next(user):
-    commander = StandInCommander(lose=1)
-    try:
+    with StandInCommander(lose=1) as commander:
         user.ping_commander(timeout=30.0)
         assert commander.heard[:2] == [reliability.PING] * 2
         # The pings are forgotten: the next command's status is its own, not a ping's.
@@ -77,48 +82,34 @@ def test_a_lost_first_ping_does_not_hide_the_answers_to_the_next(user):
         final = user.run('come to the kitchen', 10.0)
         assert final.message == 'done: come to the kitchen'
         assert final.task_id == commander.next_id - 1
-    finally:
-        commander.close()
 
 
 def test_a_second_ping_is_answered_by_its_own_status(user):
-    commander = StandInCommander(lose=2)
-    try:
+    with StandInCommander(lose=2):
         user.ping_commander(timeout=30.0)
         user.ping_commander(timeout=30.0)
         assert unanswered_pings(user) == []
         assert user.run('go to the balcony', 10.0).message == 'done: go to the balcony'
-    finally:
-        commander.close()
 
 
 def test_a_commander_that_never_answers_is_reported_with_the_pings_sent(user):
-    commander = StandInCommander(lose=1_000)
-    try:
+    with StandInCommander(lose=1_000) as commander:
         expected = (r'no commander answered any of \d+ pings \(.I am in the living room.\) '
                     r'within 4 s; esni/command has 1 subscription')
         with pytest.raises(TimeoutError, match=expected):
             user.ping_commander(timeout=4.0)
         assert len(commander.heard) >= 2
         assert unanswered_pings(user) == []
-    finally:
-        commander.close()
 
 
 def test_a_restarted_commanders_ids_go_to_new_commands_not_to_old_ones(user):
-    first = StandInCommander(lose=0)
-    try:
+    with StandInCommander(lose=0):
         user.ping_commander(timeout=30.0)
         old = user.say('come to the kitchen')
         user.wait_final(old, 10.0)
-    finally:
-        first.close()
-    second = StandInCommander(lose=0)  # numbers its tasks from 1 again
-    try:
+    with StandInCommander(lose=0) as second:  # numbers its tasks from 1 again
         user.new_commander()
         user.ping_commander(timeout=30.0)
         new = user.say('come to the kitchen')
         assert user.wait_final(new, 10.0).task_id == second.next_id - 1
         assert len(old.statuses) == 1, 'a status of the new commander went to the old task'
-    finally:
-        second.close()

@@ -14,7 +14,7 @@ from esni_interfaces.msg import ObjectArray
 from esni_interfaces.srv import Move, Reset
 from esni_ros.conversions import occupancy_to_grid
 from esni_ros.qos import LATCHED
-from esni_ros.testing import NodeProcess, wait_for
+from esni_ros.testing import call_service, NodeProcess, wait_for
 from nav_msgs.msg import OccupancyGrid
 import pytest
 import rclpy
@@ -46,9 +46,7 @@ class Client:
 
     def call(self, client, request, timeout: float = 30.0):
         wait_for(client.service_is_ready, timeout, self.spin, client.srv_name)
-        future = client.call_async(request)
-        wait_for(future.done, timeout, self.spin, f'the answer of {client.srv_name}')
-        return future.result()
+        return call_service(client, request, timeout, self.spin)
 
     def run_goal(self, goal: Explore.Goal, timeout: float = 120.0):
         wait_for(self.explore.server_is_ready, 60.0, self.spin, 'the Explore server')
