@@ -342,7 +342,9 @@ class User:
 
     def wait_final(self, outcome, timeout: float = 60.0):
         """Wait for the command's final status and return it."""
-        wait(lambda: outcome.final is not None, timeout, f'the end of {outcome.command!r}')
+        if not self.tasks.wait(outcome, timeout):
+            raise TimeoutError(f'the end of {outcome.command!r} not reached within '
+                               f'{timeout:.0f} s')
         return outcome.final
 
     def run(self, text: str, timeout: float = 60.0):
