@@ -9,4 +9,4 @@ explorer:
     sim_wait: 10.0                        # [s] a goal waits this long for the sim
     move_service: esni/sim/move
     memory_file: ''                       # .npz kept across restarts ('' = not kept)
-    memory_save_period: 1.0               # [s] shortest time between two saves
+    memory_save_period: 1.0               # [s] between timed saves; 50 observations also save

@@ -6,11 +6,13 @@ and publishes what the robot has seen on `/map` and `/esni/objects` (latched). I
 follows every observation the sim publishes, so moves made by others (the navigator) keep
 the map and the object memory current. The memory persists across goals; a sim reset
 (an observation of a new world, or of step 0 after later ones) clears it. With
-``memory_file`` set, the memory is also kept on disk (at most every ``memory_save_period``,
-after each goal and at shutdown), and a restarted explorer takes it back if it is of the
-world the sim still runs (``esni_explorer.memory_file``).
+``memory_file`` set, the memory is also kept on disk (when it changed: every
+``memory_save_period`` and after ``SAVE_EVERY`` observations, after each goal and at
+shutdown), and a restarted explorer takes it back if it is of the world the sim still runs
+(``esni_explorer.memory_file``); the sim's latched history gives it the views since.
 """
 
+import math
 import threading
 import time
 from typing import Any, Optional
@@ -35,6 +37,12 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
 
+SAVE_EVERY = OBSERVATIONS.depth // 2
+"""Observations merged between two saves of ``memory_file`` at most: fewer than the sim's
+latched history holds, so a restarted explorer finds every view the file lacks there (with
+room for the views it had not yet merged when it died). The time alone is no bound: a fast
+exploration makes more than a hundred moves in one ``memory_save_period``."""
+
 PARAMETERS = [
     Param('default_strategy', DEFAULT_STRATEGY, 'strategy for goals that name none',
           choices=STRATEGIES),
@@ -50,7 +58,8 @@ PARAMETERS = [
           read_only=True),
     Param('memory_file', '', 'where the memory is kept across restarts (.npz, taken back '
           'only for the same sim world); empty: not kept', read_only=True),
-    Param('memory_save_period', 1.0, 'time between two saves of memory_file [s]',
+    Param('memory_save_period', 1.0, 'time between two timed saves of memory_file [s] '
+          f'(also saved after {SAVE_EVERY} observations)',
           bounds=(0.01, 3600.0), read_only=True),
 ]
 LIVE = {param.name: param for param in PARAMETERS if not param.read_only}
@@ -68,7 +77,8 @@ class ExplorerNode(Node):
         self._busy = False        # a goal is accepted or running: one at a time
         self._exploring = False   # the goal's loop owns the memory
         self._published = (None, None)  # (map_version, objects) last published
-        self._saved = (None, 0.0)  # ((map_version, objects, last step), monotonic s) saved
+        # ((map_version, objects, last step), monotonic s, memory.observations) at the last save
+        self._saved = (None, -math.inf, 0)
         # The newest world known, of the file or of an observation: a memory of an older one
         # (the sim's latched history replayed at start) never replaces it in the file.
         self._newest_world = saved_world_began(self._params['memory_file']) \
@@ -162,8 +172,9 @@ class ExplorerNode(Node):
         """
         Write the memory to ``memory_file`` if it changed (call with the lock held).
 
-        Unless ``force``, at most once per ``memory_save_period``; the timer saves what the
-        last observations changed.
+        Unless ``force``, only once ``memory_save_period`` has passed or ``SAVE_EVERY``
+        observations were merged since the last save; the timer saves what the last
+        observations changed.
         """
         path = self._params['memory_file']
         memory = self._memory
@@ -172,9 +183,13 @@ class ExplorerNode(Node):
             return
         state = (memory.map_version, dict(memory.objects), memory.last_step)
         now = time.monotonic()
-        last_state, last_time = self._saved
-        if state == last_state or \
-                (not force and now - last_time < self._params['memory_save_period']):
+        last_state, last_time, last_count = self._saved
+        # A memory cleared or replaced since counts its observations from 0 again.
+        merged = memory.observations - last_count if memory.observations >= last_count \
+            else memory.observations
+        due = force or merged >= SAVE_EVERY or \
+            now - last_time >= self._params['memory_save_period']
+        if state == last_state or not due:
             return
         try:
             save_memory(memory, path, world_identity(memory.shape, memory.world_began))
@@ -182,7 +197,7 @@ class ExplorerNode(Node):
             self.get_logger().error(f'cannot write the memory to {path}: {error}',
                                     throttle_duration_sec=10.0)
             return
-        self._saved = (state, now)
+        self._saved = (state, now, memory.observations)
 
     def _on_save_timer(self) -> None:
         with self._lock:
@@ -310,10 +325,12 @@ class ExplorerNode(Node):
                 goal_handle.publish_feedback(Explore.Feedback(
                     step=step, visited_fraction=memory.visited_fraction(),
                     seen_fraction=memory.seen_fraction(), objects_found=len(memory.objects)))
-            if now - last_publish >= 1.0 / self._params['publish_rate']:
-                last_publish = now
-                with self._lock:
-                    self._publish()
+            with self._lock:
+                if now - last_publish >= 1.0 / self._params['publish_rate']:
+                    last_publish = now
+                    self._publish()  # and saves, when due
+                else:
+                    self._save()  # due after SAVE_EVERY moves, whatever the publish rate
             return goal_handle.is_cancel_requested
         return on_step
 

@@ -4,18 +4,24 @@ explorer_node's ``memory_file`` over real DDS: a killed explorer comes back with
 Without the file a restarted explorer knows only what the sim's latched history still holds
 (its last 100 observations). Here the robot paces between two cells for longer than that
 before the kill, so only the file can give the whole map back, and a sim reset in between
-(a new world) must not.
+(a new world) must not. And the file and that history together miss nothing: more than 100
+moves between two timed saves (a fast exploration) leave no hole in the map.
 """
 
 import sys
 
+from esni_core.grid import direction_between
+from esni_explorer.exploration import explore
+from esni_explorer.strategies import make_strategy
 from esni_interfaces.action import Explore
 from esni_interfaces.msg import ObjectArray
 from esni_interfaces.srv import Move, Reset
-from esni_ros.conversions import occupancy_to_grid
+from esni_ros.conversions import from_cell_msg, occupancy_to_grid
 from esni_ros.qos import LATCHED
 from esni_ros.testing import call_service, NodeProcess, wait_for
+from esni_sim.world import World
 from nav_msgs.msg import OccupancyGrid
+import numpy as np
 import pytest
 import rclpy
 from rclpy.action import ActionClient
@@ -67,8 +73,12 @@ class Client:
                                           LATCHED)]
 
     def known_cells(self) -> int:
+        return int((self.grid() != -1).sum())
+
+    def grid(self) -> np.ndarray:
+        """Return the occupancy ``[y, x]`` of the latest /map (waiting for one)."""
         wait_for(lambda: self.maps and self.objects, 60.0, self.spin, 'a latched /map')
-        return int((occupancy_to_grid(self.maps[-1]) != -1).sum())
+        return occupancy_to_grid(self.maps[-1])
 
     def close(self) -> None:
         self.executor.shutdown()
@@ -76,9 +86,10 @@ class Client:
         rclpy.shutdown(context=self.context)
 
 
-def start_explorer(memory_file) -> NodeProcess:
+def start_explorer(memory_file, save_period: float = 0.2) -> NodeProcess:
     return NodeProcess([sys.executable, '-m', 'esni_explorer.explorer_node', '--ros-args',
-                        '-p', f'memory_file:={memory_file}', '-p', 'memory_save_period:=0.2'])
+                        '-p', f'memory_file:={memory_file}',
+                        '-p', f'memory_save_period:={save_period}'])
 
 
 @pytest.fixture(scope='module')
@@ -108,9 +119,10 @@ def pace(client: Client, moves: int) -> None:
         assert answer.success, answer.message
 
 
-def restart_explorer(client: Client, explorers: list, memory_file) -> NodeProcess:
+def restart_explorer(client: Client, explorers: list, memory_file,
+                     save_period: float = 0.2) -> NodeProcess:
     explorers[-1].kill()
-    explorers.append(start_explorer(memory_file))
+    explorers.append(start_explorer(memory_file, save_period))
     client.follow_map()
     return explorers[-1]
 
@@ -178,3 +190,36 @@ def test_a_history_that_begins_in_an_older_world_still_gives_this_worlds_memory_
              client.spin, 'the memory of the new world')
     wait_for(lambda: client.known_cells() == known, 30.0, client.spin,
              f'a map of {known} known cells')
+
+
+def test_the_latched_history_holds_every_view_the_file_has_not(graph):
+    client, sim, explorers, memory_file = graph
+    hour = 3600.0  # no timed save within this test: only the count of observations saves
+    explorers[-1].kill()
+    answer = client.call(client.reset, Reset.Request(home='', seed=-1))
+    assert answer.success, answer.message
+    explorers.append(start_explorer(memory_file, hour))
+    client.follow_map()
+    wait_for(lambda: client.known_cells() <= VIEW, 60.0, client.spin,
+             "the new world's first view on /map")
+    # The same world without ROS gives the moves of an exploration and the map they make.
+    offline = explore(World.load('flat'), make_strategy('nearest_unvisited', 0), 2 * HISTORY)
+    path = offline.trajectory
+    assert len(path) - 1 == 2 * HISTORY, 'the moves outnumber what the latched history holds'
+    for here, there in zip(path, path[1:]):
+        request = Move.Request(direction=int(direction_between(here, there)))
+        answer = client.call(client.move, request)
+        assert answer.success and from_cell_msg(answer.cell) == there, answer.message
+    expected = offline.memory.occupancy
+    wait_for(lambda: np.array_equal(client.grid(), expected), 30.0, client.spin,
+             'the map of the whole path')
+
+    explorer = restart_explorer(client, explorers, memory_file, hour)
+    try:
+        wait_for(lambda: np.array_equal(client.grid(), expected), 60.0, client.spin,
+                 'the map of the whole path')
+    except TimeoutError:
+        missing = int(((expected != -1) & (client.grid() == -1)).sum())
+        raise AssertionError(f'{missing} cells seen on the path are unknown after the '
+                             f'restart; the explorer said:\n{explorer.output()}') from None
+    assert 'restored the memory of this world' in explorer.output(), explorer.output()
