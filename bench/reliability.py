@@ -231,6 +231,7 @@ class User:
         from esni_interfaces.msg import SectionMap, TaskStatus
         from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
         from esni_ros.qos import EVENTS, LATCHED
+        from nav_msgs.msg import OccupancyGrid
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
         from std_msgs.msg import String
         self._rclpy = rclpy
@@ -243,10 +244,13 @@ class User:
         self.statuses: list = []  # every TaskStatus heard, matched or not (duplicates show)
         self.sections: list = []
         self.section_names: set = set()  # of the latest section map
+        self.map = None  # the latest /map (nav_msgs/OccupancyGrid)
+        self.maps = 0    # how many /map messages arrived
         self.goal_status: dict[str, object] = {}
         self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
         self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
         self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
+        self.node.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED)
         status_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
         for action in ('navigate', 'explore'):
@@ -278,6 +282,18 @@ class User:
         with self.lock:
             self.sections.append(time.monotonic())
             self.section_names = set(msg.names)
+
+    def _on_map(self, msg) -> None:
+        with self.lock:
+            self.map = msg
+            self.maps += 1
+
+    def known_cells(self):
+        """Return the bool ``[y, x]`` mask of the cells the latest /map knows (None: no map)."""
+        from esni_ros.conversions import occupancy_to_grid
+        with self.lock:
+            msg = self.map
+        return None if msg is None else occupancy_to_grid(msg) != -1
 
     def new_commander(self) -> None:
         """Forget the tasks a killed commander ran: the restarted one never ends them."""

@@ -229,6 +229,7 @@ def test_8_explorer_killed_mid_exploration(graph):
     reliability.wait(lambda: user.active_goals().get('explore'), COMMAND,
                      'the find to explore')
     time.sleep(0.5)
+    known = user.known_cells()  # the killed explorer's last /map: from 0.2 s before at most
     graph.kill('explorer')
     final = user.wait_final(outcome, COMMAND)
     print(f'{outcome.command!r}: {final.message}')
@@ -236,10 +237,19 @@ def test_8_explorer_killed_mid_exploration(graph):
     assert f'the explorer stopped answering (gone for {SERVER_TIMEOUT:g} s)' in \
         final.message, final.message
     assert any('explorer was killed by SIGKILL' in m for m in deaths(graph))
+    maps = user.maps
     graph.restart('explorer')
     # Its memory_file (in the graph's state directory) gives it back what it had explored.
     reliability.wait(lambda: 'restored the memory of this world' in
                      graph.output('explorer', lines=3000), 30.0, 'the restored memory')
+    # With the views since the last save from the sim's latched history, nothing is lost: a
+    # hole there can cut a section off on the known map (test 10 failed on one in CI).
+    try:
+        reliability.wait(lambda: user.maps > maps and (known <= user.known_cells()).all(),
+                         30.0, "a new explorer's map knowing every cell the killed one knew")
+    except TimeoutError as error:
+        lost = int((known & ~user.known_cells()).sum())
+        raise AssertionError(f'{error}: {lost} cells lost') from None
     final = user.run('where is my toothbrush', COMMAND)
     assert final.state == TaskStatus.SUCCEEDED, final.message
 
