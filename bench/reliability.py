@@ -245,7 +245,7 @@ class User:
         self.sections: list = []
         self.section_names: set = set()  # of the latest section map
         self.map = None  # the latest /map (nav_msgs/OccupancyGrid)
-        self.maps = 0    # how many /map messages arrived
+        self.map_count = 0  # how many /map messages arrived
         self.goal_status: dict[str, object] = {}
         self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
         self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
@@ -286,9 +286,9 @@ class User:
     def _on_map(self, msg) -> None:
         with self.lock:
             self.map = msg
-            self.maps += 1
+            self.map_count += 1
 
-    def known_cells(self):
+    def known_mask(self):
         """Return the bool ``[y, x]`` mask of the cells the latest /map knows (None: no map)."""
         from esni_ros.conversions import occupancy_to_grid
         with self.lock:

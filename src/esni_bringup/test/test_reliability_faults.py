@@ -229,7 +229,8 @@ def test_8_explorer_killed_mid_exploration(graph):
     reliability.wait(lambda: user.active_goals().get('explore'), COMMAND,
                      'the find to explore')
     time.sleep(0.5)
-    known = user.known_cells()  # the killed explorer's last /map: from 0.2 s before at most
+    known = user.known_mask()  # the killed explorer's last /map, published every 0.2 s
+    assert known is not None, 'no /map heard'
     graph.kill('explorer')
     final = user.wait_final(outcome, COMMAND)
     print(f'{outcome.command!r}: {final.message}')
@@ -237,7 +238,7 @@ def test_8_explorer_killed_mid_exploration(graph):
     assert f'the explorer stopped answering (gone for {SERVER_TIMEOUT:g} s)' in \
         final.message, final.message
     assert any('explorer was killed by SIGKILL' in m for m in deaths(graph))
-    maps = user.maps
+    maps = user.map_count
     graph.restart('explorer')
     # Its memory_file (in the graph's state directory) gives it back what it had explored.
     reliability.wait(lambda: 'restored the memory of this world' in
@@ -245,10 +246,10 @@ def test_8_explorer_killed_mid_exploration(graph):
     # With the views since the last save from the sim's latched history, nothing is lost: a
     # hole there can cut a section off on the known map (test 10 failed on one in CI).
     try:
-        reliability.wait(lambda: user.maps > maps and (known <= user.known_cells()).all(),
+        reliability.wait(lambda: user.map_count > maps and (known <= user.known_mask()).all(),
                          30.0, "a new explorer's map knowing every cell the killed one knew")
     except TimeoutError as error:
-        lost = int((known & ~user.known_cells()).sum())
+        lost = int((known & ~user.known_mask()).sum())
         raise AssertionError(f'{error}: {lost} cells lost') from None
     final = user.run('where is my toothbrush', COMMAND)
     assert final.state == TaskStatus.SUCCEEDED, final.message

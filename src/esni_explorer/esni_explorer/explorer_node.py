@@ -77,8 +77,9 @@ class ExplorerNode(Node):
         self._busy = False        # a goal is accepted or running: one at a time
         self._exploring = False   # the goal's loop owns the memory
         self._published = (None, None)  # (map_version, objects) last published
-        # ((map_version, objects, last step), monotonic s, memory.observations) at the last save
-        self._saved = (None, -math.inf, 0)
+        self._saved_state = None       # (map_version, objects, last step) last saved
+        self._saved_at = -math.inf     # when [monotonic s]
+        self._unsaved = 0              # observations merged since
         # The newest world known, of the file or of an observation: a memory of an older one
         # (the sim's latched history replayed at start) never replaces it in the file.
         self._newest_world = saved_world_began(self._params['memory_file']) \
@@ -136,6 +137,7 @@ class ExplorerNode(Node):
             return  # e.g. the sim's latched history, older than a restored memory
         resets = self._memory.resets
         self._memory.update(observation)  # clears itself for another world
+        self._unsaved += 1
         if self._memory.resets != resets:
             self.get_logger().info('the sim was reset: memory cleared')
 
@@ -181,15 +183,13 @@ class ExplorerNode(Node):
         if not path or memory is None or not memory.world_began or \
                 memory.world_began < self._newest_world:
             return
-        state = (memory.map_version, dict(memory.objects), memory.last_step)
         now = time.monotonic()
-        last_state, last_time, last_count = self._saved
-        # A memory cleared or replaced since counts its observations from 0 again.
-        merged = memory.observations - last_count if memory.observations >= last_count \
-            else memory.observations
-        due = force or merged >= SAVE_EVERY or \
-            now - last_time >= self._params['memory_save_period']
-        if state == last_state or not due:
+        if not (force or self._unsaved >= SAVE_EVERY or
+                now - self._saved_at >= self._params['memory_save_period']):
+            return
+        state = (memory.map_version, dict(memory.objects), memory.last_step)
+        if state == self._saved_state:
+            self._unsaved = 0  # the file is as new as the memory
             return
         try:
             save_memory(memory, path, world_identity(memory.shape, memory.world_began))
@@ -197,7 +197,7 @@ class ExplorerNode(Node):
             self.get_logger().error(f'cannot write the memory to {path}: {error}',
                                     throttle_duration_sec=10.0)
             return
-        self._saved = (state, now, memory.observations)
+        self._saved_state, self._saved_at, self._unsaved = state, now, 0
 
     def _on_save_timer(self) -> None:
         with self._lock:
@@ -326,6 +326,7 @@ class ExplorerNode(Node):
                     step=step, visited_fraction=memory.visited_fraction(),
                     seen_fraction=memory.seen_fraction(), objects_found=len(memory.objects)))
             with self._lock:
+                self._unsaved += 1
                 if now - last_publish >= 1.0 / self._params['publish_rate']:
                     last_publish = now
                     self._publish()  # and saves, when due

@@ -200,9 +200,10 @@ def test_the_latched_history_holds_every_view_the_file_has_not(graph):
     assert answer.success, answer.message
     explorers.append(start_explorer(memory_file, hour))
     client.follow_map()
-    wait_for(lambda: client.known_cells() <= VIEW, 60.0, client.spin,
-             "the new world's first view on /map")
     # The same world without ROS gives the moves of an exploration and the map they make.
+    start = explore(World.load('flat'), make_strategy('nearest_unvisited', 0), 0)
+    wait_for(lambda: np.array_equal(client.grid(), start.memory.occupancy), 60.0, client.spin,
+             "the new world's first view on /map (the history replayed)")
     offline = explore(World.load('flat'), make_strategy('nearest_unvisited', 0), 2 * HISTORY)
     path = offline.trajectory
     assert len(path) - 1 == 2 * HISTORY, 'the moves outnumber what the latched history holds'
