@@ -12,33 +12,25 @@ purpose. And a restarted commander numbers its tasks from 1 again: its statuses 
 to the old commander's tasks of the same id.
 """
 
-import threading
-
 from esni_interfaces.msg import TaskStatus
 from esni_ros.qos import COMMANDS, EVENTS
+from esni_ros.testing import ClientNode
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from reliability_bench import reliability
 from std_msgs.msg import String
 
 
-class StandInCommander:
+class StandInCommander(ClientNode):
     """Answers every command with one SUCCEEDED status, except the first ``lose`` it hears."""
 
     def __init__(self, lose: int):
+        super().__init__('stand_in_commander')
         self.lose = lose
         self.heard: list[str] = []
         self.next_id = 1
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('stand_in_commander', context=self.context)
         self.publisher = self.node.create_publisher(TaskStatus, 'esni/task_status', EVENTS)
         self.node.create_subscription(String, 'esni/command', self._on_command, COMMANDS)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
+        self.spin_in_background()
 
     def _on_command(self, msg: String) -> None:
         self.heard.append(msg.data)
@@ -48,18 +40,6 @@ class StandInCommander:
                                           state=TaskStatus.SUCCEEDED,
                                           message=f'done: {msg.data}'))
         self.next_id += 1
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
-        self.thread.join(5.0)
-
-    def __enter__(self) -> 'StandInCommander':
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
 
 @pytest.fixture

@@ -14,6 +14,7 @@ import time
 from typing import Callable, Sequence
 
 from esni_core.grid import Cell
+from esni_ros.testing import claim_domain_id, ClientNode, NodeProcess
 
 
 def _known_cells(msg) -> int:
@@ -21,24 +22,18 @@ def _known_cells(msg) -> int:
     return len(cells | {(msg.robot.x, msg.robot.y)})
 
 
-class _Session:
+class _Session(ClientNode):
     """A client node in its own context: action, reset, parameters, observations, /map."""
 
     def __init__(self):
-        import rclpy
         from rclpy.action import ActionClient
-        from rclpy.executors import SingleThreadedExecutor
         from esni_interfaces.action import Explore
         from esni_interfaces.msg import Observation
         from esni_interfaces.srv import Reset
         from esni_ros.qos import LATCHED, OBSERVATIONS
         from nav_msgs.msg import OccupancyGrid
         from rcl_interfaces.srv import SetParameters
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('exploration_ros_check', context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
+        super().__init__('exploration_ros_check')
         self.action = ActionClient(self.node, Explore, 'esni/explore')
         self.reset_client = self.node.create_client(Reset, 'esni/sim/reset')
         self.param_client = self.node.create_client(SetParameters, 'explorer/set_parameters')
@@ -57,19 +52,13 @@ class _Session:
                     raise RuntimeError(f'{process.command[2]} exited:\n{process.output()}')
             if time.monotonic() > deadline:
                 raise TimeoutError(f'{what} not reached within {timeout:.0f} s')
-            self.executor.spin_once(timeout_sec=0.05)
+            self.spin()
 
     def call(self, client, request, what: str, processes=()):
         self.spin_until(client.service_is_ready, 60, what, processes)
         future = client.call_async(request)
         self.spin_until(future.done, 30, f'{what} answer', processes)
         return future.result()
-
-    def close(self) -> None:
-        import rclpy
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
 
 
 def ros_trajectory(session: _Session, processes, strategy: str, seed: int,
@@ -124,7 +113,6 @@ def check_through_ros(home: str, strategies: Sequence[str], trials: int,
                       mas_values: Sequence[int], sensor_radius: float, runs: dict,
                       log: Callable[[str], None] = print) -> bool:
     """Return whether every ROS run matched its direct run (printing one line per run)."""
-    from esni_ros.testing import claim_domain_id, NodeProcess
     claim_domain_id()
     log(f'through ROS: sim_node + explorer_node on ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}'
         f', {trials} trial(s) x MAS {", ".join(map(str, mas_values))} per strategy')

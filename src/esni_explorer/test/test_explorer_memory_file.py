@@ -18,37 +18,28 @@ from esni_interfaces.msg import ObjectArray
 from esni_interfaces.srv import Move, Reset
 from esni_ros.conversions import from_cell_msg, occupancy_to_grid
 from esni_ros.qos import LATCHED
-from esni_ros.testing import call_service, NodeProcess, wait_for
+from esni_ros.testing import call_service, ClientNode, NodeProcess, wait_for
 from esni_sim.world import World
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
 import pytest
-import rclpy
 from rclpy.action import ActionClient
-from rclpy.executors import SingleThreadedExecutor
 
 HISTORY = 100  # the sim's latched observations (esni_ros.qos.OBSERVATIONS depth)
 VIEW = 7 * 7  # most cells one view can show: within the sim's sensing radius of 3 cells
 
 
-class Client:
+class Client(ClientNode):
     """This test's node: Explore goals, Move and Reset calls, the latest /map and objects."""
 
     def __init__(self):
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('memory_file_client', context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
+        super().__init__('memory_file_client')
         self.explore = ActionClient(self.node, Explore, 'esni/explore')
         self.move = self.node.create_client(Move, 'esni/sim/move')
         self.reset = self.node.create_client(Reset, 'esni/sim/reset')
         self.maps: list[OccupancyGrid] = []
         self.objects: list[ObjectArray] = []
         self._subscriptions = []
-
-    def spin(self) -> None:
-        self.executor.spin_once(timeout_sec=0.05)
 
     def call(self, client, request, timeout: float = 30.0):
         wait_for(client.service_is_ready, timeout, self.spin, client.srv_name)
@@ -79,11 +70,6 @@ class Client:
         """Return the occupancy ``[y, x]`` of the latest /map (waiting for one)."""
         wait_for(lambda: self.maps and self.objects, 60.0, self.spin, 'a latched /map')
         return occupancy_to_grid(self.maps[-1])
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
 
 
 def start_explorer(memory_file, save_period: float = 0.2) -> NodeProcess:

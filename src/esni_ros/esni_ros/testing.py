@@ -1,5 +1,5 @@
 """
-Helpers for tests over real DDS: an own ROS domain, deadlines, node processes.
+Helpers for tests over real DDS: an own ROS domain, deadlines, client nodes, node processes.
 
 Call ``claim_domain_id()`` before ``rclpy.init`` (each package's ``test/conftest.py`` does it
 at import): it gives the test process a ROS_DOMAIN_ID no other running test process holds,
@@ -13,8 +13,12 @@ import pathlib
 import signal
 import subprocess
 import tempfile
+import threading
 import time
 from typing import Any, Callable, Iterable, Optional
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
 
 _LOCK_DIR = pathlib.Path(tempfile.gettempdir()) / 'esni-ros-domains'
 _held_lock = None
@@ -81,6 +85,47 @@ def call_service(client: Any, request: Any, timeout: float, spin: Callable[[], N
     future = client.call_async(request)
     wait_for(future.done, timeout, spin, f'a reply from {client.srv_name}')
     return future.result()
+
+
+class ClientNode:
+    """
+    A node of the test process in its own rclpy context, to talk to the nodes under test.
+
+    Its own context keeps it apart from any other node of the process, and ``close`` (or the
+    end of a ``with``) shuts all of it down. Spin it with ``spin`` (once, for ``wait_for``
+    and ``call_service``) or ``spin_in_background``.
+    """
+
+    def __init__(self, name: str):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._thread: Optional[threading.Thread] = None
+
+    def spin(self) -> None:
+        """Handle what is ready, waiting 50 ms at most."""
+        self.executor.spin_once(timeout_sec=0.05)
+
+    def spin_in_background(self) -> None:
+        """Spin on a daemon thread until ``close``: callbacks then run by themselves."""
+        self._thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self._thread.start()
+
+    def close(self) -> None:
+        """Shut the executor, the node and the context down."""
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+        if self._thread is not None:
+            self._thread.join(5.0)
+
+    def __enter__(self) -> 'ClientNode':
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
 
 def assert_start_refused(command: list[str], words: Iterable[str], timeout: float) -> str:

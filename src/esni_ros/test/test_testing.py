@@ -5,8 +5,11 @@ import subprocess
 import sys
 import time
 
-from esni_ros.testing import assert_start_refused, claim_domain_id, NodeProcess, wait_for
+from esni_ros.qos import EVENTS
+from esni_ros.testing import (assert_start_refused, claim_domain_id, ClientNode, NodeProcess,
+                              wait_for)
 import pytest
+from std_msgs.msg import String
 
 CLAIM = ('from esni_ros.testing import claim_domain_id; import time; '
          'print(claim_domain_id(), flush=True); time.sleep(3)')
@@ -71,3 +74,18 @@ def test_assert_start_refused_fails_with_the_reason_and_the_output(code, words, 
     with pytest.raises(AssertionError, match='nowhere.yaml') as failure:
         assert_start_refused([sys.executable, '-c', REFUSING.replace('CODE', code)], words, 30)
     assert reason in str(failure.value)
+
+
+def test_two_client_nodes_talk_over_dds_and_close_their_contexts():
+    heard = []
+    with ClientNode('testing_listener') as listener, ClientNode('testing_talker') as talker:
+        assert listener.context is not talker.context
+        listener.node.create_subscription(String, 'testing_chatter', heard.append, EVENTS)
+        listener.spin_in_background()
+        publisher = talker.node.create_publisher(String, 'testing_chatter', EVENTS)
+        wait_for(lambda: publisher.get_subscription_count() > 0, 30.0, talker.spin,
+                 'the listener')
+        publisher.publish(String(data='hello'))
+        wait_for(lambda: heard, 30.0, talker.spin, 'the message')
+    assert [msg.data for msg in heard] == ['hello']
+    assert not listener.context.ok() and not talker.context.ok()

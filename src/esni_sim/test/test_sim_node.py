@@ -9,33 +9,25 @@ from esni_interfaces.msg import Cell, Object as ObjectMsg, Observation
 from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
 from esni_ros.conversions import occupancy_to_grid, section_map_to_labels
 from esni_ros.qos import EVENTS, LATCHED
-from esni_ros.testing import assert_start_refused, call_service, NodeProcess, wait_for
+from esni_ros.testing import (assert_start_refused, call_service, ClientNode, NodeProcess,
+                              wait_for)
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from sim_test_homes import rooms_home
 
 TIMEOUT = 20.0
 
 
-class Client:
+class Client(ClientNode):
     """A client node in the test process, with helpers to call and to wait."""
 
     def __init__(self):
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('sim_test_client', context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
+        super().__init__('sim_test_client')
         self.clients = {name: self.node.create_client(kind, f'esni/sim/{name}')
                         for name, kind in (('move', Move), ('pickup', Pickup), ('drop', Drop),
                                            ('reset', Reset), ('ground_truth', GetGroundTruth))}
-
-    def spin(self) -> None:
-        self.executor.spin_once(timeout_sec=0.05)
 
     def wait(self, predicate, what: str) -> None:
         wait_for(predicate, TIMEOUT, self.spin, what)
@@ -47,11 +39,6 @@ class Client:
         received = []
         self.node.create_subscription(kind, topic, received.append, qos)
         return received
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
 
 
 @pytest.fixture(scope='module')
