@@ -24,7 +24,7 @@ def main() -> int:
     """Print the table; return 0."""
     from esni_core.homes import BUILTIN_HOMES
     from esni_core.knowledge import load_knowledge_base
-    from esni_explorer.evaluation import evaluate
+    from esni_eval.exploration_evaluation import evaluate
     from esni_explorer.strategies import STRATEGIES
     from esni_sim.world import World
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])

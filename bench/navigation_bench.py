@@ -8,9 +8,9 @@ Two maps, each fully known, planned with esni (the paper's section planner, boun
 chosen for the shortest whole route), esni_first (first-found boundary points) and astar:
 
 - the ``paper`` home with its ground-truth sections, targets every section and every
-  object (``esni_navigator.evaluation``, as ``./esni evaluate navigation`` does);
+  object (``esni_eval.navigation_evaluation``, as ``./esni evaluate navigation`` does);
 - a SIZE x SIZE grid (default 400) generated with the seed: rooms with doors
-  (``esni_navigator.synthetic.rooms_home``: rooms of at most 40 cells a side, 1-2 doors per
+  (``esni_core.synthetic.rooms_home``: rooms of at most 40 cells a side, 1-2 doors per
   wall, 2 % furniture), each room a section; targets every section (its well-inside cell)
   and random free cells.
 
@@ -32,9 +32,9 @@ sys.path[:0] = SOURCES
 def grid_home(size: int, seed: int):
     """Return the KnownHome of a generated rooms grid, and its build time [s]."""
     import numpy as np
-    from esni_navigator.evaluation import KnownHome
+    from esni_eval.navigation_evaluation import KnownHome
     from esni_navigator.sections import SectionLayout
-    from esni_navigator.synthetic import rooms_home
+    from esni_core.synthetic import rooms_home
     from esni_segmentation.graph import section_graph
     start = time.perf_counter()
     home = rooms_home(size, size, seed, max_room=40, furniture=0.02)
@@ -90,7 +90,7 @@ def main() -> int:
     args = parser.parse_args()
     from esni_core.home_io import load_home
     from esni_core.knowledge import load_knowledge_base
-    from esni_navigator.evaluation import EVALUATED, evaluate_pairs, known_home, sample_pairs
+    from esni_eval.navigation_evaluation import EVALUATED, evaluate_pairs, known_home, sample_pairs
     kb = load_knowledge_base()
     known = known_home(load_home('paper', kb), kb)
     report = evaluate_pairs(known, sample_pairs(known, args.pairs, args.seed), EVALUATED)

@@ -26,7 +26,7 @@ sys.path[:0] = SOURCES
 from esni_core.agent_view import KnownObject  # noqa: E402
 from esni_core.home_io import load_home  # noqa: E402
 from esni_core.knowledge import load_knowledge_base  # noqa: E402
-from esni_segmentation.evaluation import known_home  # noqa: E402
+from esni_core.agent_view import full_view  # noqa: E402
 from esni_segmentation.graph import section_graph  # noqa: E402
 from esni_segmentation.segmentation import segment  # noqa: E402
 import numpy as np  # noqa: E402
@@ -103,7 +103,7 @@ def main() -> int:
     args = parser.parse_args()
     knowledge_base = load_knowledge_base()
     home = load_home('paper', knowledge_base)
-    cases = [(f'paper 40x40, {len(home.objects)} objects', *known_home(home, knowledge_base))]
+    cases = [(f'paper 40x40, {len(home.objects)} objects', *full_view(home, knowledge_base))]
     occupancy, objects = generated_home(args.size, args.objects, args.seed, knowledge_base)
     cases.append((f'generated {args.size}x{args.size}, {len(objects)} objects (seed '
                   f'{args.seed})', occupancy, objects))

@@ -18,10 +18,8 @@
   <exec_depend>esni_core</exec_depend>
   <exec_depend>esni_interfaces</exec_depend>
   <exec_depend>esni_ros</exec_depend>
-  <exec_depend>esni_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -13,6 +13,7 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>esni_core</exec_depend>
   <exec_depend>esni_interfaces</exec_depend>
@@ -20,11 +21,6 @@
   <exec_depend>python3-nltk</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- commander_node -->
-  <exec_depend>action_msgs</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
-  <exec_depend>nav_msgs</exec_depend>
-  <exec_depend>rcl_interfaces</exec_depend>
   <!-- speech_node also needs pocketsphinx 5 (PyPI, ships the en-US model; pinned in the
        workspace requirements.txt); sounddevice for a live microphone is optional. -->
 
@@ -32,11 +28,6 @@
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
-  <!-- the commander's end-to-end tests start these nodes -->
-  <test_depend>esni_sim</test_depend>
-  <test_depend>esni_explorer</test_depend>
-  <test_depend>esni_segmentation</test_depend>
-  <test_depend>esni_navigator</test_depend>
   <!-- speech tests synthesise commands with espeak-ng (apt) -->
   <test_depend>espeak-ng</test_depend>
 

@@ -24,7 +24,6 @@ setup(
     entry_points={
         'console_scripts': [
             'parser_node = esni_language.parser_node:main',
-            'commander_node = esni_language.commander_node:main',
             'speech_node = esni_language.speech_node:main',
         ],
     },

@@ -17,14 +17,12 @@
   <exec_depend>esni_core</exec_depend>
   <exec_depend>esni_interfaces</exec_depend>
   <exec_depend>esni_ros</exec_depend>
-  <exec_depend>esni_segmentation</exec_depend>
   <exec_depend>python3-networkx</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
-  <test_depend>esni_sim</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-pytest</test_depend>
 

@@ -17,9 +17,6 @@
   <exec_depend>esni_core</exec_depend>
   <exec_depend>esni_interfaces</exec_depend>
   <exec_depend>esni_ros</exec_depend>
-  <exec_depend>esni_explorer</exec_depend>
-  <exec_depend>esni_sim</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-networkx</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

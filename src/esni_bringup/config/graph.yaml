@@ -35,7 +35,7 @@ nodes:
     ready:
       actions: [/esni/navigate]
   - name: commander
-    package: esni_language
+    package: esni_commander
     executable: commander_node
     params: config/commander.yaml
     namespace: ''

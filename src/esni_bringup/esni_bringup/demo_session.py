@@ -13,9 +13,9 @@ import threading
 import time
 
 from esni_bringup.robot_client import RobotClient
-from esni_bringup.task_client import STATE_NAMES, TaskClient, TaskOutcome
 from esni_core.home import Home
 from esni_core.knowledge import KnowledgeBase
+from esni_ros.task_client import STATE_NAMES, TaskClient, TaskOutcome
 import numpy as np
 
 PAPER_COMMANDS = [
@@ -108,7 +108,7 @@ def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotCli
              tasks: TaskClient) -> int:
     # Imported here: matplotlib and scipy are slow to import for every other esni command.
     from esni_bringup.render import render_scene
-    from esni_segmentation.evaluation import score
+    from esni_segmentation.scoring import score
     from esni_segmentation.segmentation import Segmentation
 
     immovable = {name for name, info in knowledge_base.objects.items() if not info.movable}

@@ -12,10 +12,10 @@ message checked for the value and what is accepted.
 """
 
 from action_msgs.msg import GoalStatus
+from esni_bringup import reliability
 from esni_interfaces.action import Explore, Navigate
 from esni_interfaces.msg import Cell
 import pytest
-from reliability_bench import reliability
 
 
 GOAL = 60.0  # longest wait for one goal [s]

@@ -22,7 +22,7 @@ NODES = {  # executable -> (module, node name)
     'explorer_node': ('esni_explorer.explorer_node', 'explorer'),
     'segmentation_node': ('esni_segmentation.segmentation_node', 'segmentation'),
     'navigator_node': ('esni_navigator.navigator_node', 'navigator'),
-    'commander_node': ('esni_language.commander_node', 'commander'),
+    'commander_node': ('esni_commander.commander_node', 'commander'),
     'parser_node': ('esni_language.parser_node', 'parser'),
     'speech_node': ('esni_language.speech_node', 'speech'),
 }

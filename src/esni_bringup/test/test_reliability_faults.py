@@ -24,11 +24,11 @@ after each move so that tasks last long enough to be hit mid-move.
 import time
 
 from action_msgs.msg import GoalStatus
+from esni_bringup import reliability
 from esni_interfaces.action import ExecuteTask, Navigate
 from esni_interfaces.msg import TaskStatus
 import pytest
 from rclpy.action import ActionClient
-from reliability_bench import reliability
 
 
 SERVER_TIMEOUT = 2.0   # the commander's timeouts.server [s]

@@ -12,8 +12,8 @@ The load cases of ``bench/reliability.py`` in their CI sizes; the bench runs the
 Each prints its row of the table.
 """
 
+from esni_bringup import reliability
 import pytest
-from reliability_bench import reliability
 
 
 SOAK_SECONDS = 45.0

@@ -1,7 +1,7 @@
 """
 The reliability harness's ``User`` and its ``TaskClient``, against a stand-in commander.
 
-Over real DDS; ``User`` sends commands through ``esni_bringup.task_client.TaskClient``.
+Over real DDS; ``User`` sends commands through ``esni_ros.task_client.TaskClient``.
 
 After a commander restart, a ping published before the new commander's subscription matched
 is lost. Statuses name the command's text, not the publication they answer, so the answer
@@ -12,11 +12,11 @@ purpose. And a restarted commander numbers its tasks from 1 again: its statuses 
 to the old commander's tasks of the same id.
 """
 
+from esni_bringup import reliability
 from esni_interfaces.msg import TaskStatus
 from esni_ros.qos import COMMANDS, EVENTS
 from esni_ros.testing import ClientNode
 import pytest
-from reliability_bench import reliability
 from std_msgs.msg import String
 
 

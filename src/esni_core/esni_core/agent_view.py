@@ -57,3 +57,8 @@ def objects_from_home(home: Home, knowledge_base: KnowledgeBase) -> list[KnownOb
                                   int(getattr(obj, 'id', 0)) or index,
                                   info.category if info else ''))
     return result
+
+
+def full_view(home: Home, knowledge_base: KnowledgeBase) -> tuple[np.ndarray, list[KnownObject]]:
+    """Return (occupancy, objects) of an agent that has seen all of ``home``."""
+    return occupancy_from_home(home, knowledge_base), objects_from_home(home, knowledge_base)

@@ -244,7 +244,7 @@ def test_area_sampling_majority_and_threshold(tmp_path):
     # more than half)
     image = np.array([[255, 255, 255, 0], [255, 0, 255, 0]], dtype=np.uint8)
     Image.fromarray(image).save(tmp_path / 'p.png')
-    from esni_core.home_io import _area_sample
+    from esni_core.home_io.image_format import _area_sample
     white = image_io.white_mask(image_io.read_image(tmp_path / 'p.png', rgba=True)[0], 200)
     assert _area_sample(white, 2, 1).tolist() == [[True, False]]
     # light grey counts as white only under a low threshold

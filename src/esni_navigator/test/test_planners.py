@@ -1,12 +1,12 @@
 """The esni and astar planners: valid paths, optimality, waypoint choice, errors."""
 
 from esni_core.grid import bfs_distances
+from esni_core.synthetic import rooms_home
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.planners import (_cut_loops, manhattan_leg, path_problem, plan, plan_on,
                                      PLANNERS)
 from esni_navigator.search import spread_labels
 from esni_navigator.sections import SectionLayout
-from esni_navigator.synthetic import rooms_home
 from helpers import adjacency_graph, ascii_grid, random_labelled_grid
 from hypothesis import given, settings, strategies as st
 import networkx as nx

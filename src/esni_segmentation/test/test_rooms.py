@@ -2,10 +2,11 @@
 
 import functools
 
+from esni_core.agent_view import full_view
 from esni_core.home_io import load_home
 from esni_core.homes import BUILTIN_HOMES
-from esni_segmentation.evaluation import evaluated_mask, known_home, score
 from esni_segmentation.rooms import flood, merge_small, room_regions, space_mask
+from esni_segmentation.scoring import evaluated_mask, score
 from esni_segmentation.segmentation import kind, segment
 from handmade import KB, parse
 import numpy as np
@@ -18,7 +19,7 @@ FOUR = ndimage.generate_binary_structure(2, 1)
 @functools.lru_cache(maxsize=None)
 def builtin(name):
     home = load_home(name, KB)
-    occupancy, objects = known_home(home, KB)
+    occupancy, objects = full_view(home, KB)
     return home, occupancy, objects, segment('rooms', occupancy, objects, KB)
 
 

@@ -3,13 +3,13 @@
 import sys
 import time
 
+from esni_core.agent_view import full_view
 from esni_core.home_io import load_home
 from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_ros.conversions import (from_cell_msg, grid_to_occupancy, header,
                                   section_map_to_labels, to_object_msg)
 from esni_ros.qos import LATCHED
 from esni_ros.testing import assert_start_refused, NodeProcess, wait_for
-from esni_segmentation.evaluation import known_home
 from esni_segmentation.graph import section_graph
 from esni_segmentation.segmentation import segment
 from esni_segmentation.segmentation_node import SegmentationNode
@@ -27,7 +27,7 @@ TIMEOUT = 20.0
 @pytest.fixture(scope='module')
 def paper():
     home = load_home('paper', KB)
-    occupancy, objects = known_home(home, KB)
+    occupancy, objects = full_view(home, KB)
     return home, occupancy, objects
 
 

@@ -7,11 +7,11 @@ from esni_bringup.commands.dispatch import add_targets
 HELP = 'measure exploration, segmentation or navigation on any home file'
 
 TARGETS = {
-    'exploration': ('esni_explorer.evaluation',
+    'exploration': ('esni_eval.exploration_evaluation',
                     'steps to 80%% / 100%% of cells visited and seen, objects found'),
-    'segmentation': ('esni_segmentation.evaluation',
+    'segmentation': ('esni_eval.segmentation_evaluation',
                      'cell accuracy, per-section IoU and sections recognised'),
-    'navigation': ('esni_navigator.evaluation',
+    'navigation': ('esni_eval.navigation_evaluation',
                    'success rate, path length ratio to optimal, planning time'),
 }
 

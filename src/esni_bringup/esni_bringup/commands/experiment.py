@@ -7,9 +7,9 @@ from esni_bringup.commands.dispatch import add_targets
 HELP = "reproduce the paper's experiments (coverage and sections recognised vs MAS)"
 
 TARGETS = {
-    'exploration': ('esni_explorer.experiment',
+    'exploration': ('esni_eval.exploration_experiment',
                     'cells visited / seen vs maximum allowed steps, every strategy'),
-    'segmentation': ('esni_segmentation.experiment',
+    'segmentation': ('esni_eval.segmentation_experiment',
                      'sections recognised and accuracy vs maximum allowed steps'),
 }
 

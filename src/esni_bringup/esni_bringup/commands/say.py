@@ -5,8 +5,8 @@ import sys
 import threading
 import time
 
-from esni_bringup.task_client import STATE_NAMES, TaskClient
 from esni_ros.qos import EVENTS
+from esni_ros.task_client import STATE_NAMES, TaskClient
 from std_msgs.msg import String
 
 HELP = 'publish a command on /esni/command and follow it until the task ends'

@@ -1,0 +1,602 @@
+"""
+Carry out a task plan, basic task by basic task, on a robot behind a small interface.
+
+Pure Python (numpy), no rclpy. :class:`Robot` is everything the executor needs of the
+world: where the robot is, what it remembers (objects, the known map, sections), and five
+blocking actions (navigate, explore, pickup, drop). The commander node implements it with
+ROS actions and services (:mod:`esni_commander.ros_robot`); tests implement it with a
+grid-world fake.
+
+What each basic task does (the paper's four, ``esni_language.plans``):
+
+- ``find(o)``: the remembered object named ``o`` (or of category ``o``: ``fruit`` is any
+  apple, banana or orange) nearest to the robot by path distance on the known map; objects
+  this commander already delivered somewhere come last for a category. None known: explore
+  with ``stop_when_seen=[o]`` for at most ``explore_max_steps``, then look again; still
+  none: the task fails with "I could not find a computer: I have not seen one."
+- ``navigate(target)``: an object (the one ``find`` chose, else found now), a section,
+  the user (the section the user last said they were in, else ``default_user_place``) or
+  ``o origin`` (the cell ``o`` was picked up from).
+- ``pickup(o)``: the object ``find`` chose, by id; where it lay becomes ``o``'s origin.
+- ``drop(o)``: on the robot's cell, or when that holds another object, on a free
+  4-neighbour (same section first).
+
+A failure ends the task with a sentence naming the step and the reason; a cancel (the
+``cancel`` event) ends it after the robot's current move. Either way, what the robot
+picked up for the task is put down where it stands, and the sentence says where.
+
+What the robot holds is what its gripper reports (``Robot.hands``) whenever that report
+disagrees with the executor's own pickups and drops for longer than a report can lag: a
+commander that restarted while the robot carried something, a sim that restarted (empty
+hands), an answer lost on the way. A task that picks something up first puts down what
+the robot still holds from before, and says so.
+"""
+
+import abc
+from dataclasses import dataclass, field, replace
+import threading
+import time
+from typing import Callable, Optional, Sequence
+
+from esni_core.agent_view import KnownObject
+from esni_core.grid import bfs_distances, Cell, neighbours4
+from esni_core.knowledge import KnowledgeBase
+from esni_language.plans import (BasicTask, DROP, FIND, NAVIGATE, PICKUP, TARGET_OBJECT,
+                                 TARGET_ORIGIN, TARGET_SECTION, TARGET_USER, TaskPlan)
+import numpy as np
+
+# Navigation errors that mean "the navigator has not heard yet" (of a just-seen object or
+# section): retried until ExecutorConfig.memory_wait has passed.
+RETRY_CODES = frozenset(('UNKNOWN_TARGET', 'NO_MAP'))
+
+# Final states of a task, mirroring esni_interfaces/msg/TaskStatus (checked by a test).
+SUCCEEDED = 4
+FAILED = 5
+CANCELED = 6
+
+FREE = 0  # known-map value of a free cell (OccupancyGrid convention)
+# How esni_sim refuses a drop with empty hands ("cannot drop: not holding anything").
+EMPTY_HANDS = 'not holding anything'
+_POLL = 0.05  # how often the object memory is looked at while waiting for it [s]
+_RETRY = 0.25  # pause before a navigate goal is sent again [s]
+
+
+@dataclass(frozen=True)
+class NavGoal:
+    """Where to drive: a section (``name``), an object (``object_id``) or a ``cell``."""
+
+    kind: str  # section, object or cell
+    name: str = ''
+    object_id: int = 0
+    cell: Optional[Cell] = None
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What one robot action did."""
+
+    success: bool
+    message: str = ''                      # why not (from the node), empty on success
+    steps: int = 0                         # moves made [steps]
+    canceled: bool = False                 # ended by the cancel event
+    item: Optional[KnownObject] = None     # pickup / drop: the object as it now lies
+    seen: bool = False                     # explore: a wanted object is remembered
+    complete: bool = False                 # explore: nothing is left to explore
+    code: str = ''                         # the node's error code name (UNKNOWN_TARGET, ...)
+
+
+@dataclass(frozen=True)
+class Hands:
+    """What the robot's gripper reports holding."""
+
+    known: bool = False                 # False until the first report
+    item: Optional[KnownObject] = None  # None: empty hands
+
+
+class Robot(abc.ABC):
+    """What the executor needs of the robot and its memory; every call may block."""
+
+    @abc.abstractmethod
+    def cell(self) -> Optional[Cell]:
+        """Return the robot's cell, or None while unknown."""
+
+    @abc.abstractmethod
+    def objects(self) -> list[KnownObject]:
+        """Return what the robot remembers: its object memory."""
+
+    @abc.abstractmethod
+    def known_map(self) -> Optional[np.ndarray]:
+        """Return the known occupancy, int8 ``[y, x]`` -1 unknown / 0 free / 100, or None."""
+
+    @abc.abstractmethod
+    def section_at(self, cell: Cell) -> Optional[str]:
+        """Return the section the robot believes ``cell`` is in, or None."""
+
+    @abc.abstractmethod
+    def hands(self) -> Hands:
+        """Return what the gripper reports holding now."""
+
+    @abc.abstractmethod
+    def navigate(self, goal: NavGoal, cancel: threading.Event) -> Outcome:
+        """Drive to ``goal``; stop after the current move once ``cancel`` is set."""
+
+    @abc.abstractmethod
+    def explore(self, names: Sequence[str], max_steps: int,
+                cancel: threading.Event) -> Outcome:
+        """Explore until an object of ``names`` is remembered or ``max_steps`` moves."""
+
+    @abc.abstractmethod
+    def pickup(self, object_id: int) -> Outcome:
+        """Pick up the object ``object_id`` (on or next to the robot)."""
+
+    @abc.abstractmethod
+    def drop(self, cell: Optional[Cell]) -> Outcome:
+        """Put the held object down on the robot's cell (None) or on a 4-neighbour."""
+
+
+@dataclass
+class ExecutorConfig:
+    """Settings of the executor (the commander node's parameters)."""
+
+    default_user_place: str = 'living_room'  # where the user is until they say [section]
+    explore_max_steps: int = 2000             # step budget of one find's exploration [steps]
+    memory_wait: float = 2.0                  # wait for memory to catch up (see RETRY_CODES) [s]
+    hands_wait: float = 1.0                   # longest lag of the gripper's report [s]
+
+
+@dataclass(frozen=True)
+class ExecutionResult:
+    """How a plan ended: SUCCEEDED, FAILED or CANCELED, with the sentence for the user."""
+
+    state: int
+    message: str
+    robot_steps: int
+    failed_step: Optional[int] = None  # index of the basic task that failed
+    reason: str = ''                   # the failure's cause, without the sentence around it
+
+    @property
+    def success(self) -> bool:
+        """Return whether every basic task was done."""
+        return self.state == SUCCEEDED
+
+
+# on_step(index, count, basic task, robot steps so far): a basic task begins.
+StepListener = Callable[[int, int, BasicTask, int], None]
+
+
+class StepFailed(Exception):
+    """A basic task could not be done: ``sentence`` for the user, ``reason`` for programs."""
+
+    def __init__(self, sentence: str, reason: str):
+        super().__init__(sentence)
+        self.sentence = sentence
+        self.reason = reason
+
+
+class _Canceled(Exception):
+    """The cancel event was set."""
+
+
+@dataclass
+class _Run:
+    """The state of one plan's execution."""
+
+    plan: TaskPlan
+    cancel: threading.Event
+    bindings: dict[str, KnownObject] = field(default_factory=dict)  # plan target -> object
+    origins: dict[str, Cell] = field(default_factory=dict)          # where it was picked up
+    picked: set[int] = field(default_factory=set)  # ids picked up for this task, still held
+    drop_refused: bool = False  # every cell was refused: do not try again at the end
+    notes: list[str] = field(default_factory=list)  # sentences that begin the reply
+    steps: int = 0
+    user_section: str = ''
+
+
+def spoken(name: str) -> str:
+    """Return a name as said (``living_room`` -> ``living room``)."""
+    return name.replace('_', ' ')
+
+
+def _a(name: str, knowledge_base: KnowledgeBase) -> str:
+    said = spoken(name)
+    if name in knowledge_base.categories:
+        return f'any {said}'
+    return f'an {said}' if said[:1] in 'aeiou' else f'a {said}'
+
+
+def _clause(message: str) -> str:
+    """Return a node's message fit to end a sentence (no trailing period)."""
+    message = message.strip().rstrip('.')
+    return message or 'no reason given'
+
+
+class Executor:
+    """
+    Execute task plans one at a time on ``robot``; remembers the user's place.
+
+    ``execute`` runs on one worker thread; ``set_user_place`` and the cancel event may be
+    used from any thread.
+    """
+
+    def __init__(self, robot: Robot, knowledge_base: KnowledgeBase,
+                 config: Optional[ExecutorConfig] = None):
+        self.robot = robot
+        self.knowledge_base = knowledge_base
+        self.config = config or ExecutorConfig()
+        self._lock = threading.Lock()
+        self._user_place: Optional[str] = None
+        self.held: Optional[KnownObject] = None  # what the robot holds (its own pickups)
+        self.delivered: set[int] = set()          # ids this executor put down on purpose
+
+    # --- the user's place ---------------------------------------------------------------
+
+    @property
+    def user_place(self) -> str:
+        """Return the section the user is in: the last one they said, else the default."""
+        with self._lock:
+            return self._user_place or self.config.default_user_place
+
+    def set_user_place(self, section: str) -> None:
+        """Remember that the user is in ``section``."""
+        with self._lock:
+            self._user_place = section
+
+    # --- execution ----------------------------------------------------------------------
+
+    def execute(self, plan: TaskPlan, cancel: Optional[threading.Event] = None,
+                on_step: Optional[StepListener] = None) -> ExecutionResult:
+        """
+        Run every basic task of ``plan`` in order; never raises for robot failures.
+
+        :param cancel: set from another thread to stop the plan after the current move.
+        :param on_step: called as each basic task begins.
+        :returns: SUCCEEDED, FAILED (naming the step and why) or CANCELED, with the reply.
+        """
+        run = _Run(plan, cancel or threading.Event())
+        handlers = {FIND: self._find, NAVIGATE: self._navigate, PICKUP: self._pickup,
+                    DROP: self._drop}
+        count = len(plan.steps)
+        self._sync_hands()
+        if self.held is not None and any(step.action == PICKUP for step in plan.steps):
+            try:
+                self._put_down_leftover(run)
+            except StepFailed as failure:
+                return self._failed(run, 0, failure)
+        for index, step in enumerate(plan.steps):
+            if run.cancel.is_set():
+                return self._canceled(run)
+            if on_step is not None:
+                on_step(index, count, step, run.steps)
+            handler = handlers.get(step.action)
+            try:
+                if handler is None:
+                    raise StepFailed(f'I cannot do {step.text}: unknown basic task '
+                                     f'{step.action}.', f'unknown action {step.action}')
+                handler(run, step)
+            except _Canceled:
+                return self._canceled(run)
+            except StepFailed as failure:
+                if run.cancel.is_set():  # e.g. a goal aborted because it was canceled
+                    return self._canceled(run)
+                return self._failed(run, index, failure)
+        return ExecutionResult(SUCCEEDED, self._said(run, self._success_message(run)),
+                               run.steps)
+
+    # --- what the robot holds -----------------------------------------------------------
+
+    def _sync_hands(self) -> None:
+        """Believe the gripper's report once it has disagreed for ``hands_wait``."""
+        waited = 0.0
+        while True:
+            hands = self.robot.hands()
+            if not hands.known:
+                return  # no report yet: own pickups and drops are all there is
+            believed = self.held.id if self.held is not None else None
+            sensed = hands.item.id if hands.item is not None else None
+            if believed == sensed:
+                return
+            if waited >= self.config.hands_wait:
+                self.held = hands.item
+                return
+            time.sleep(_POLL)
+            waited += _POLL
+
+    def _put_down_leftover(self, run: _Run) -> None:
+        """Put down what the robot holds from before this task (a fault ended that one)."""
+        name = spoken(self.held.name)
+        lies, reason = self._put_down(run)
+        if lies is None and EMPTY_HANDS in reason:
+            self.held = None  # the robot says its hands are empty: a report was missed
+            return
+        if lies is None:
+            raise StepFailed(f'I am still holding the {name} and could not put it down '
+                             f'({reason}), so I cannot pick anything up.', reason)
+        run.notes.append(f'I put down the {name} I was still holding {self._where(lies.cell)}.')
+
+    # --- basic tasks --------------------------------------------------------------------
+
+    def _find(self, run: _Run, step: BasicTask) -> None:
+        run.bindings[step.target] = self._locate(run, step.target)
+
+    def _locate(self, run: _Run, target: str) -> KnownObject:
+        """Return the nearest remembered match of ``target``, exploring if none is known."""
+        # An object the plan picks up must be movable ("electronics": not the tv).
+        movable = any(step.action == PICKUP and step.target == target
+                      for step in run.plan.steps)
+        found = self._nearest(target, movable)
+        if found is not None:
+            return found
+        outcome = self.robot.explore([target], int(self.config.explore_max_steps), run.cancel)
+        run.steps += outcome.steps
+        if outcome.canceled or run.cancel.is_set():
+            raise _Canceled()
+        found = self._wait_for(target, movable, run.cancel,
+                               self.config.memory_wait if outcome.seen else 0.0)
+        if found is not None:
+            return found
+        not_seen = f'I could not find {_a(target, self.knowledge_base)}: I have not seen one'
+        if not outcome.success:
+            raise StepFailed(f'{not_seen}, and I could not explore: {_clause(outcome.message)}.',
+                             _clause(outcome.message))
+        if not outcome.complete and outcome.steps >= self.config.explore_max_steps:
+            raise StepFailed(f'{not_seen}, and I stopped exploring after {outcome.steps} '
+                             'steps.', 'not seen within the exploration budget')
+        raise StepFailed(f'{not_seen}.', 'not seen')
+
+    def _wait_for(self, target: str, movable: bool, cancel: threading.Event,
+                  timeout: float) -> Optional[KnownObject]:
+        """Look for ``target`` in memory until found or ``timeout`` [s] (memory may lag)."""
+        waited = 0.0
+        while True:
+            found = self._nearest(target, movable)
+            if found is not None or waited >= timeout:
+                return found
+            if cancel.wait(_POLL):
+                raise _Canceled()
+            waited += _POLL
+
+    def _matches(self, obj: KnownObject, target: str) -> bool:
+        if obj.name == target or (obj.category and obj.category == target):
+            return True
+        return target in self.knowledge_base.categories and \
+            obj.name in self.knowledge_base.objects_in_category(target)
+
+    def _nearest(self, target: str, movable: bool = False) -> Optional[KnownObject]:
+        """Return the remembered match of ``target`` nearest by path, or None."""
+        held = self.held.id if self.held is not None else None
+        candidates = [obj for obj in self.robot.objects()
+                      if obj.id != held and self._matches(obj, target)
+                      and (obj.movable or not movable)]
+        if not candidates:
+            return None
+        robot = self.robot.cell()
+        distances = self._distances(robot)
+        category = target in self.knowledge_base.categories
+
+        def rank(obj: KnownObject) -> tuple:
+            path = _object_distance(distances, obj.cell)
+            straight = 0.0 if robot is None else float(np.hypot(obj.cell[0] - robot[0],
+                                                                obj.cell[1] - robot[1]))
+            return (category and obj.id in self.delivered, path is None,
+                    path if path is not None else straight, straight, obj.id)
+
+        return min(candidates, key=rank)
+
+    def _distances(self, robot: Optional[Cell]) -> Optional[np.ndarray]:
+        known = self.robot.known_map()
+        if robot is None or known is None:
+            return None
+        walkable = known == FREE
+        if not (0 <= robot[0] < walkable.shape[1] and 0 <= robot[1] < walkable.shape[0]):
+            return None
+        walkable[robot[1], robot[0]] = True
+        return bfs_distances(walkable, robot)
+
+    def _navigate(self, run: _Run, step: BasicTask) -> None:
+        if step.target_type == TARGET_OBJECT:
+            obj = run.bindings.get(step.target) or self._locate(run, step.target)
+            run.bindings[step.target] = obj
+            goal, where = NavGoal('object', obj.name, obj.id), f'the {spoken(obj.name)}'
+        elif step.target_type == TARGET_SECTION:
+            goal, where = NavGoal('section', step.target), f'the {spoken(step.target)}'
+        elif step.target_type == TARGET_USER:
+            run.user_section = self.user_place
+            goal = NavGoal('section', run.user_section)
+            where = f'you in the {spoken(run.user_section)}'
+        elif step.target_type == TARGET_ORIGIN:
+            origin = run.origins.get(step.target)
+            where = f'where the {spoken(step.target)} was'
+            if origin is None:
+                raise StepFailed(f'I could not go back to {where} ({step.text}): I did not '
+                                 'pick it up.', 'no origin')
+            goal = NavGoal('cell', cell=origin)
+        else:
+            raise StepFailed(f'I cannot do {step.text}: unknown target type '
+                             f'{step.target_type}.', f'unknown target type {step.target_type}')
+        waited = 0.0
+        while True:
+            outcome = self.robot.navigate(goal, run.cancel)
+            run.steps += outcome.steps
+            if outcome.canceled or run.cancel.is_set():
+                raise _Canceled()
+            if outcome.success or outcome.code not in RETRY_CODES or \
+                    waited >= self.config.memory_wait:
+                break
+            # Memory reaches each node on its own: the navigator may not have the object
+            # (or section) this executor has just seen.
+            if run.cancel.wait(_RETRY):
+                raise _Canceled()
+            waited += _RETRY
+        if not outcome.success:
+            raise StepFailed(f'I could not go to {where} ({step.text}): '
+                             f'{_clause(outcome.message)}.', _clause(outcome.message))
+
+    def _pickup(self, run: _Run, step: BasicTask) -> None:
+        said = spoken(step.target)
+        obj = run.bindings.get(step.target) or self._nearest(step.target, movable=True)
+        if obj is None:
+            raise StepFailed(f'I could not pick up the {said} ({step.text}): I do not know '
+                             'where one is.', 'unknown object')
+        said = spoken(obj.name)
+        if self.held is not None:
+            raise StepFailed(f'I could not pick up the {said} ({step.text}): I am already '
+                             f'holding the {spoken(self.held.name)}.', 'hands full')
+        # Where it lies now (memory follows every observation) is where it came from.
+        now = next((known for known in self.robot.objects() if known.id == obj.id), obj)
+        outcome = self.robot.pickup(obj.id)
+        if not outcome.success:
+            raise StepFailed(f'I could not pick up the {said} ({step.text}): '
+                             f'{_clause(outcome.message)}.', _clause(outcome.message))
+        self.held = outcome.item or now
+        run.picked.add(self.held.id)
+        run.origins[step.target] = now.cell
+        run.origins.setdefault(obj.name, now.cell)
+        run.bindings[step.target] = now
+
+    def _drop(self, run: _Run, step: BasicTask) -> None:
+        if self.held is None:
+            raise StepFailed(f'I could not put the {spoken(step.target)} down ({step.text}): '
+                             'I am not holding anything.', 'empty hands')
+        held = self.held
+        dropped, reason = self._put_down(run)
+        if dropped is None:
+            run.drop_refused = True
+            raise StepFailed(f'I could not put the {spoken(held.name)} down ({step.text}): '
+                             f'{reason}.', reason)
+        self.delivered.add(held.id)
+
+    def _put_down(self, run: _Run) -> tuple[Optional[KnownObject], str]:
+        """
+        Drop the held object on the robot's cell or a free neighbour.
+
+        :returns: the object as it now lies (None if every cell was refused) and the last
+            refusal.
+        """
+        held = self.held
+        reason = 'no free cell next to me'
+        for cell in self._drop_cells(held):
+            outcome = self.robot.drop(cell)
+            if outcome.success:
+                robot = self.robot.cell()
+                lies = outcome.item or replace(held, cell=cell or robot or held.cell)
+                self.held = None
+                run.picked.discard(held.id)
+                return lies, ''
+            reason = _clause(outcome.message)
+        return None, reason
+
+    def _drop_cells(self, held: KnownObject) -> list[Optional[Cell]]:
+        """Return where to try to drop: None (the robot's cell), then free neighbours."""
+        robot = self.robot.cell()
+        if robot is None:
+            return [None]
+        taken = {obj.cell for obj in self.robot.objects() if obj.id != held.id}
+        known = self.robot.known_map()
+        cells: list[Optional[Cell]] = [] if robot in taken else [None]
+        if known is not None:
+            here = self.robot.section_at(robot)
+            free = [cell for cell in neighbours4(robot, known.shape)
+                    if known[cell[1], cell[0]] == FREE and cell not in taken]
+            cells += sorted(free, key=lambda cell: self.robot.section_at(cell) != here)
+        if robot in taken:
+            cells.append(None)  # memory may be out of date: let the robot try
+        return cells
+
+    # --- endings ------------------------------------------------------------------------
+
+    def _where(self, cell: Optional[Cell]) -> str:
+        if cell is None:
+            return 'where I am'
+        # A cell seen a moment ago may not be segmented yet: its neighbours may be.
+        x, y = cell
+        for near in ((x, y), (x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
+            section = self.robot.section_at(near)
+            if section:
+                return f'in the {spoken(section)}'
+        return f'at ({x}, {y})'
+
+    def _hands(self, run: _Run) -> tuple[str, Optional[KnownObject], str]:
+        """Put down what was picked up for this task: (its name, how it lies, why not)."""
+        if self.held is None or self.held.id not in run.picked:
+            return '', None, ''
+        name = spoken(self.held.name)
+        if run.drop_refused:
+            return name, None, 'every cell was refused'
+        lies, reason = self._put_down(run)
+        return name, lies, reason
+
+    def _failed(self, run: _Run, index: int, failure: StepFailed) -> ExecutionResult:
+        name, lies, reason = self._hands(run)
+        message = failure.sentence
+        if lies is not None:
+            message += f' I put the {name} down {self._where(lies.cell)}.'
+        elif name and run.drop_refused:
+            message += f' I am still holding the {name}.'
+        elif name:
+            message += f' I could not put the {name} down ({reason}): I am still holding it.'
+        return ExecutionResult(FAILED, self._said(run, message), run.steps, index,
+                               failure.reason)
+
+    def _canceled(self, run: _Run) -> ExecutionResult:
+        name, lies, reason = self._hands(run)
+        if lies is not None:
+            message = f'I stopped and put the {name} down {self._where(lies.cell)}.'
+        elif name:
+            message = f'I stopped, but I could not put the {name} down ({reason}): I am ' \
+                'still holding it.'
+        else:
+            message = f'I stopped {self._where(self.robot.cell())}.'
+        return ExecutionResult(CANCELED, self._said(run, message), run.steps,
+                               reason='canceled')
+
+    @staticmethod
+    def _said(run: _Run, message: str) -> str:
+        return ' '.join([*run.notes, message])
+
+    def _success_message(self, run: _Run) -> str:
+        plan = run.plan
+        if not plan.steps:
+            return 'There was nothing to do.'
+
+        def thing(name: str) -> str:
+            obj = run.bindings.get(name)
+            return spoken(obj.name if obj is not None else name)
+
+        places = [step for step in plan.steps if step.action == NAVIGATE]
+        last = places[-1] if places else None
+        if plan.query == 'Bring' and plan.args and last is not None:
+            return f'I brought the {thing(plan.args[0])} to {self._destination(run, last)}.'
+        if plan.query == 'Navigate' and last is not None:
+            if last.target_type == TARGET_USER:
+                return f'I came to you in the {spoken(run.user_section)}.'
+            if last.target_type == TARGET_SECTION:
+                return f'I am in the {spoken(last.target)}.'
+            return f'I am at the {thing(last.target)}.'
+        if plan.query == 'Find' and plan.args:
+            obj = run.bindings.get(plan.args[0])
+            if obj is not None:
+                return f'I found the {spoken(obj.name)} {self._where(obj.cell)}: I am next ' \
+                    'to it.'
+        if plan.query == 'Swap' and len(plan.args) == 2:
+            return f'I swapped the {thing(plan.args[0])} and the {thing(plan.args[1])}.'
+        return f'I did {", ".join(step.text for step in plan.steps)}.'
+
+    @staticmethod
+    def _destination(run: _Run, step: BasicTask) -> str:
+        if step.target_type == TARGET_USER:
+            return f'you in the {spoken(run.user_section)}'
+        obj = run.bindings.get(step.target)
+        return f'the {spoken(obj.name if obj is not None else step.target)}'
+
+
+def _object_distance(distances: Optional[np.ndarray], cell: Cell) -> Optional[int]:
+    """Return the path steps to stand on or next to ``cell``, or None if unreachable."""
+    if distances is None:
+        return None
+    height, width = distances.shape
+    x, y = cell
+    if 0 <= x < width and 0 <= y < height and distances[y, x] >= 0:
+        return int(distances[y, x])
+    near = [int(distances[ny, nx]) for nx, ny in neighbours4(cell, distances.shape)
+            if distances[ny, nx] >= 0]
+    return min(near) + 1 if near else None

@@ -1,0 +1,370 @@
+"""
+The commander's task queue: commands in, one task at a time, a status at every change.
+
+Pure Python, no rclpy. :class:`Commander` gives every received command a task id (from
+1, in arrival order, also to refusals) and handles it:
+
+- a **query** (``Bring``, ``Navigate``, ``Find``, ``Swap``) is ACCEPTED and queued; the
+  worker thread takes tasks in order: STARTED (the plan is published just before), RUNNING
+  at each basic task, then SUCCEEDED, FAILED or CANCELED;
+- a command arriving while ``queue_size`` tasks already wait is REFUSED (queue full);
+- a **refusal** of the parser is REFUSED with its reason;
+- a **statement** ("I am in the bedroom") updates the user's place at once: SUCCEEDED;
+- a **cancel** ("stop") is handled at once, not queued: the running task is canceled (it
+  ends CANCELED once the robot stopped and put down what it carried) and the cancel
+  command itself ends SUCCEEDED saying what is stopped, or that nothing runs.
+
+Statuses go to ``publish_status`` (the node publishes them on ``esni/task_status``, and
+the final ones' messages on ``esni/reply``) and to the task's own listener (the node's
+``esni/execute`` goals).
+"""
+
+from collections import deque
+from dataclasses import dataclass
+import threading
+from typing import Callable, Optional
+
+from esni_commander.execution import CANCELED, ExecutionResult, Executor, FAILED, SUCCEEDED
+from esni_core.knowledge import KnowledgeBase
+from esni_language.parser import IMMOVABLE, ParseResult
+from esni_language.plans import BasicTask, make_plan, TaskPlan
+
+# TaskStatus.state, mirroring esni_interfaces/msg/TaskStatus (checked by a test).
+ACCEPTED = 1
+STARTED = 2
+RUNNING = 3
+REFUSED = 7
+FINAL_STATES = frozenset((SUCCEEDED, FAILED, CANCELED, REFUSED))
+STATE_NAMES = {ACCEPTED: 'ACCEPTED', STARTED: 'STARTED', RUNNING: 'RUNNING',
+               SUCCEEDED: 'SUCCEEDED', FAILED: 'FAILED', CANCELED: 'CANCELED',
+               REFUSED: 'REFUSED'}
+
+# ExecuteTask.Result.error_code, mirroring esni_interfaces/action/ExecuteTask.
+NONE = 0
+NOT_UNDERSTOOD = 1
+STEP_FAILED = 2
+CANCELED_CODE = 3
+QUEUE_FULL = 4
+
+KIND_QUERY = 'query'
+KIND_STATEMENT = 'statement'
+KIND_CANCEL = 'cancel'
+KIND_REFUSAL = 'refusal'
+
+
+@dataclass(frozen=True)
+class Status:
+    """One status of a task, as ``esni_interfaces/TaskStatus``."""
+
+    task_id: int
+    command: str
+    state: int
+    step_index: int = 0
+    step_count: int = 0
+    current_step: str = ''
+    message: str = ''
+    robot_steps: int = 0
+
+    @property
+    def final(self) -> bool:
+        """Return whether this status ends its task."""
+        return self.state in FINAL_STATES
+
+    def __str__(self) -> str:
+        step = f' {self.current_step}' if self.current_step else ''
+        return f'#{self.task_id} {STATE_NAMES.get(self.state, self.state)}{step}: {self.message}'
+
+
+StatusListener = Callable[[Status], None]
+
+
+class Task:
+    """One received command and what became of it."""
+
+    def __init__(self, task_id: int, command: str, kind: str, plan: Optional[TaskPlan] = None,
+                 listener: Optional[StatusListener] = None):
+        self.id = task_id
+        self.command = command
+        self.kind = kind
+        self.plan = plan
+        self.listener = listener
+        self.cancel = threading.Event()  # set to stop the running plan
+        self.done = threading.Event()    # set once the final status is out
+        self.statuses: list[Status] = []
+        self.error_code = NONE
+        self.result: Optional[ExecutionResult] = None
+
+    @property
+    def final(self) -> Optional[Status]:
+        """Return the final status, or None while the task is not over."""
+        return self.statuses[-1] if self.statuses and self.statuses[-1].final else None
+
+    @property
+    def success(self) -> bool:
+        """Return whether the task ended SUCCEEDED."""
+        return self.final is not None and self.final.state == SUCCEEDED
+
+    def wait(self, timeout: Optional[float] = None) -> bool:
+        """Wait for the final status; return whether it came within ``timeout`` [s]."""
+        return self.done.wait(timeout)
+
+
+class TaskQueue:
+    """A bounded FIFO of tasks waiting for the worker (guarded by the Commander's lock)."""
+
+    def __init__(self, size: int):
+        if size < 1:
+            raise ValueError(f'queue size {size} must be at least 1')
+        self.size = size
+        self._tasks: deque[Task] = deque()
+
+    def __len__(self) -> int:
+        return len(self._tasks)
+
+    @property
+    def full(self) -> bool:
+        """Return whether no task can be added."""
+        return len(self._tasks) >= self.size
+
+    def put(self, task: Task) -> bool:
+        """Append ``task``; return False (and keep nothing) if the queue is full."""
+        if self.full:
+            return False
+        self._tasks.append(task)
+        return True
+
+    def pop(self) -> Optional[Task]:
+        """Return and remove the oldest task, or None if empty."""
+        return self._tasks.popleft() if self._tasks else None
+
+    def remove(self, task: Task) -> bool:
+        """Remove ``task``; return whether it was waiting."""
+        try:
+            self._tasks.remove(task)
+        except ValueError:
+            return False
+        return True
+
+    def drain(self) -> list[Task]:
+        """Remove and return every waiting task."""
+        tasks = list(self._tasks)
+        self._tasks.clear()
+        return tasks
+
+
+def refusal_message(result: ParseResult) -> str:
+    """Return the reply for a parser refusal ("Sorry, I can't do that: the bed ...")."""
+    refusal = result.refusal
+    reason = refusal.reason if refusal is not None else 'I did not understand that.'
+    if refusal is not None and refusal.code == IMMOVABLE:
+        reason = reason[:1].lower() + reason[1:]
+        return "Sorry, I can't do that: " + reason.replace(': ', '; ', 1)
+    return reason
+
+
+class Commander:
+    """
+    Queue commands and run their plans one at a time on an executor's worker thread.
+
+    :param executor: runs plans (:class:`esni_commander.execution.Executor`).
+    :param parse: text -> :class:`esni_language.parser.ParseResult` (``Parser.parse``).
+    :param publish_status: called with every status, in order, from the calling thread.
+    :param publish_plan: called with a task's plan just before its STARTED status.
+    :param queue_size: most tasks waiting behind the running one.
+    """
+
+    def __init__(self, executor: Executor, parse: Callable[[str], ParseResult],
+                 knowledge_base: KnowledgeBase, publish_status: StatusListener,
+                 publish_plan: Optional[Callable[[Task], None]] = None, queue_size: int = 10):
+        self.executor = executor
+        self.knowledge_base = knowledge_base
+        self._parse = parse
+        self._publish_status = publish_status
+        self._publish_plan = publish_plan
+        # One lock for ids, the queue and the running task, so that statuses keep the
+        # order in which commands arrived.
+        self._lock = threading.RLock()
+        self._wake = threading.Condition(self._lock)
+        self._queue = TaskQueue(queue_size)
+        self._next_id = 1
+        self._running: Optional[Task] = None
+        self._closing = False
+        self._worker: Optional[threading.Thread] = None
+
+    # --- life cycle ---------------------------------------------------------------------
+
+    def start(self) -> None:
+        """Start the worker thread."""
+        if self._worker is None:
+            self._worker = threading.Thread(target=self._work, name='commander-worker',
+                                            daemon=True)
+            self._worker.start()
+
+    def stop(self, timeout: float = 10.0) -> None:
+        """Cancel the running task, end the waiting ones CANCELED and join the worker."""
+        with self._lock:
+            self._closing = True
+            waiting = self._queue.drain()
+            if self._running is not None:
+                self._running.cancel.set()
+            self._wake.notify_all()
+        for task in waiting:
+            self._finish(task, CANCELED, 'I am shutting down: I did not start this task.',
+                         CANCELED_CODE)
+        if self._worker is not None:
+            self._worker.join(timeout)
+
+    @property
+    def running(self) -> Optional[Task]:
+        """Return the task being executed, or None."""
+        with self._lock:
+            return self._running
+
+    @property
+    def waiting(self) -> int:
+        """Return how many tasks wait in the queue."""
+        with self._lock:
+            return len(self._queue)
+
+    @property
+    def queue_size(self) -> int:
+        """Return the most tasks that may wait."""
+        return self._queue.size
+
+    # --- commands -----------------------------------------------------------------------
+
+    def submit(self, text: str, listener: Optional[StatusListener] = None) -> Task:
+        """
+        Take one command: parse it, then queue, refuse or handle it at once.
+
+        :param listener: called with every status of this task (after publish_status).
+        :returns: the task; ``task.done`` is already set unless it was queued.
+        """
+        text = '' if text is None else str(text)
+        with self._lock:
+            task_id = self._next_id
+            self._next_id += 1
+            result = self._parse(text)
+            if result.user_location:
+                self.executor.set_user_place(result.user_location)
+            if result.query is not None:
+                return self._queue_query(task_id, text, result, listener)
+            if result.is_statement:
+                task = Task(task_id, text, KIND_STATEMENT, listener=listener)
+                self._finish(task, SUCCEEDED, result.message())
+                return task
+            if result.is_cancel:
+                task = Task(task_id, text, KIND_CANCEL, listener=listener)
+                self._finish(task, SUCCEEDED, self._cancel_running())
+                return task
+            task = Task(task_id, text, KIND_REFUSAL, listener=listener)
+            self._finish(task, REFUSED, refusal_message(result), NOT_UNDERSTOOD)
+            return task
+
+    def _queue_query(self, task_id: int, text: str, result: ParseResult,
+                     listener: Optional[StatusListener]) -> Task:
+        try:
+            plan = make_plan(text, result.query, self.knowledge_base)
+        except ValueError as error:
+            task = Task(task_id, text, KIND_REFUSAL, listener=listener)
+            self._finish(task, REFUSED, f'Sorry, I cannot plan that: {error}.', NOT_UNDERSTOOD)
+            return task
+        task = Task(task_id, text, KIND_QUERY, plan, listener)
+        if self._closing:
+            self._finish(task, REFUSED, 'Sorry, I am shutting down.', QUEUE_FULL)
+            return task
+        if self._queue.full:
+            self._finish(task, REFUSED, f'Sorry, my queue is full ({self._queue.size} commands '
+                         f'are waiting, the most it holds), so I cannot take {text!r} now. '
+                         'Please ask again when I have finished one.', QUEUE_FULL)
+            return task
+        ahead = len(self._queue) + (self._running is not None)
+        later = f' I will do it after {ahead} other task{"s" if ahead > 1 else ""}.' \
+            if ahead else ''
+        self._emit(task, Status(task.id, text, ACCEPTED, step_count=len(plan.steps),
+                                message=f'{result.message()}{later}'))
+        self._queue.put(task)
+        self._wake.notify_all()
+        return task
+
+    def _cancel_running(self) -> str:
+        running = self._running
+        if running is None:
+            return 'There is nothing to stop: I am not doing anything.'
+        running.cancel.set()
+        return f'OK, I am stopping {running.command!r}.'
+
+    def cancel(self, task: Task) -> bool:
+        """
+        Cancel ``task``: stop it if it runs, take it out of the queue if it waits.
+
+        :returns: whether the task was running or waiting.
+        """
+        with self._lock:
+            if self._running is task:
+                task.cancel.set()
+                return True
+            removed = self._queue.remove(task)
+        if removed:
+            self._finish(task, CANCELED, 'Canceled before it started.', CANCELED_CODE)
+        return removed
+
+    # --- the worker ---------------------------------------------------------------------
+
+    def _work(self) -> None:
+        while True:
+            with self._lock:
+                while not self._closing and not len(self._queue):
+                    self._wake.wait()
+                if self._closing:
+                    return
+                task = self._queue.pop()
+                self._running = task
+            try:
+                self._run(task)
+            finally:
+                with self._lock:
+                    self._running = None
+
+    def _run(self, task: Task) -> None:
+        plan = task.plan
+        count = len(plan.steps)
+        if self._publish_plan is not None:
+            self._publish_plan(task)
+        self._emit(task, Status(task.id, task.command, STARTED, step_count=count,
+                                message=f'Starting {plan.query}[{", ".join(plan.args)}]: '
+                                f'{count} basic task{"s" if count != 1 else ""}.'))
+
+        def on_step(index: int, total: int, step: BasicTask, steps: int) -> None:
+            self._emit(task, Status(task.id, task.command, RUNNING, index, total, step.text,
+                                    f'{step.text} ({index + 1} of {total})', steps))
+
+        try:
+            result = self.executor.execute(plan, task.cancel, on_step)
+        except Exception as error:  # noqa: B902 - a bug must still end the task
+            result = ExecutionResult(FAILED, f'Sorry, something went wrong: '
+                                     f'{type(error).__name__}: {error}.', 0,
+                                     reason='internal error')
+        task.result = result
+        code = {SUCCEEDED: NONE, CANCELED: CANCELED_CODE}.get(result.state, STEP_FAILED)
+        index = result.failed_step if result.failed_step is not None else 0
+        self._finish(task, result.state, result.message, code, result.robot_steps, index,
+                     count)
+
+    # --- statuses -----------------------------------------------------------------------
+
+    def _emit(self, task: Task, status: Status) -> None:
+        task.statuses.append(status)
+        self._publish_status(status)
+        if task.listener is not None:
+            task.listener(status)
+
+    def _finish(self, task: Task, state: int, message: str, code: int = NONE,
+                robot_steps: int = 0, step_index: int = 0,
+                step_count: Optional[int] = None) -> None:
+        count = step_count if step_count is not None else \
+            (len(task.plan.steps) if task.plan is not None else 0)
+        task.error_code = code
+        self._emit(task, Status(task.id, task.command, state, step_index, count, '', message,
+                                robot_steps))
+        task.done.set()

@@ -1,0 +1,243 @@
+"""The commander node in-process, without the other nodes: topics, action and services."""
+
+import threading
+import time
+
+from action_msgs.msg import GoalStatus
+from esni_commander.commander_node import CommanderNode
+from esni_interfaces.action import ExecuteTask
+from esni_interfaces.msg import TaskPlan, TaskStatus
+from esni_interfaces.srv import ParseCommand
+from esni_ros.executors import SingleQueueExecutor
+from esni_ros.qos import COMMANDS, EVENTS
+from esni_ros.testing import wait_for
+import pytest
+import rclpy
+from rclpy.action import ActionClient
+from rclpy.parameter import Parameter
+from std_msgs.msg import String
+
+TIMEOUT = 20.0  # [s]
+
+
+class Client:
+    """A test node that sends commands and records statuses, plans and replies."""
+
+    def __init__(self, node):
+        self.node = node
+        self.statuses, self.plans, self.replies = [], [], []
+        self.publisher = node.create_publisher(String, 'esni/command', COMMANDS)
+        node.create_subscription(TaskStatus, 'esni/task_status', self.statuses.append, EVENTS)
+        node.create_subscription(TaskPlan, 'esni/task_plan', self.plans.append, EVENTS)
+        node.create_subscription(String, 'esni/reply', lambda m: self.replies.append(m.data),
+                                 EVENTS)
+        self.execute = ActionClient(node, ExecuteTask, 'esni/execute')
+        self.parse = node.create_client(ParseCommand, 'esni/parse_command')
+
+    def say(self, text):
+        self.publisher.publish(String(data=text))
+
+    def final(self, task_id):
+        finals = [s for s in self.statuses if s.task_id == task_id and s.state >= 4]
+        return finals[0] if finals else None
+
+    def wait_final(self, task_id, timeout=TIMEOUT):
+        wait_for(lambda: self.final(task_id) is not None, timeout, lambda: time.sleep(0.05),
+                 f'a final status of task {task_id}')
+        return self.final(task_id)
+
+
+@pytest.fixture(scope='module')
+def graph():
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    overrides = [Parameter('timeouts.server', value=0.5),
+                 Parameter('default_user_place', value='bedroom'),
+                 Parameter('queue_size', value=2)]
+    commander = CommanderNode(context=context, parameter_overrides=overrides)
+    client_node = rclpy.create_node('commander_test_client', context=context)
+    executor = SingleQueueExecutor(num_threads=4, context=context)
+    executor.add_node(commander)
+    executor.add_node(client_node)
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
+    client = Client(client_node)
+    try:
+        wait_for(lambda: client.publisher.get_subscription_count() > 0, TIMEOUT,
+                 lambda: time.sleep(0.05), 'the commander subscribing esni/command')
+        yield commander, client
+    finally:
+        executor.shutdown()
+        commander.destroy_node()
+        client_node.destroy_node()
+        rclpy.shutdown(context=context)
+        spinner.join(5.0)
+
+
+def test_a_refusal_and_a_statement_over_topics(graph):
+    commander, client = graph
+    client.say('bring me the bed')
+    client.say('I am in the studio')
+    refused, statement = client.wait_final(1), client.wait_final(2)
+    assert refused.state == TaskStatus.REFUSED and refused.command == 'bring me the bed'
+    assert refused.message.startswith("Sorry, I can't do that: the bed can't be moved")
+    assert statement.state == TaskStatus.SUCCEEDED
+    assert statement.message == 'OK, you are in the studio.'
+    wait_for(lambda: len(client.replies) >= 2, TIMEOUT, lambda: time.sleep(0.05), 'replies')
+    assert client.replies[:2] == [refused.message, statement.message]
+    assert commander.task_executor.user_place == 'studio'
+
+
+def test_without_a_navigator_the_step_fails_naming_it(graph):
+    commander, client = graph
+    client.say('come to the bedroom')
+    final = client.wait_final(3)
+    assert final.state == TaskStatus.FAILED
+    assert final.message == ('I could not go to the bedroom (navigate(bedroom)): the '
+                             'navigator is not available (waited 0.5 s).')
+    states = [s.state for s in client.statuses if s.task_id == 3]
+    assert states == [TaskStatus.ACCEPTED, TaskStatus.STARTED, TaskStatus.RUNNING,
+                      TaskStatus.FAILED]
+    running = [s for s in client.statuses if s.task_id == 3 and s.state == TaskStatus.RUNNING]
+    assert running[0].current_step == 'navigate(bedroom)' and running[0].step_count == 1
+    wait_for(lambda: client.plans, TIMEOUT, lambda: time.sleep(0.05), 'a plan')
+    assert client.plans[-1].query == 'Navigate' and list(client.plans[-1].args) == ['bedroom']
+
+
+def test_the_execute_action(graph):
+    commander, client = graph
+    assert client.execute.wait_for_server(timeout_sec=TIMEOUT)
+    feedback = []
+    sent = client.execute.send_goal_async(ExecuteTask.Goal(command='go to the kitchen'),
+                                          feedback_callback=lambda m: feedback.append(m))
+    wait_for(sent.done, TIMEOUT, lambda: time.sleep(0.05), 'goal acceptance')
+    handle = sent.result()
+    assert handle.accepted
+    result_future = handle.get_result_async()
+    wait_for(result_future.done, TIMEOUT, lambda: time.sleep(0.05), 'the result')
+    response = result_future.result()
+    assert response.status == GoalStatus.STATUS_ABORTED
+    result = response.result
+    assert not result.success and result.error_code == ExecuteTask.Result.STEP_FAILED
+    assert 'navigate(kitchen)' in result.message and result.error_msg == result.message
+    assert result.plan.query == 'Navigate'
+    assert [f.feedback.current_step for f in feedback] == ['navigate(kitchen)']
+    # the same command also shows on the status topic, with its own task id
+    assert any(s.command == 'go to the kitchen' and s.state == TaskStatus.FAILED
+               for s in client.statuses)
+
+
+def test_the_execute_action_refuses_with_a_code(graph):
+    commander, client = graph
+    sent = client.execute.send_goal_async(ExecuteTask.Goal(command='bring me the bed'))
+    wait_for(sent.done, TIMEOUT, lambda: time.sleep(0.05), 'goal acceptance')
+    result_future = sent.result().get_result_async()
+    wait_for(result_future.done, TIMEOUT, lambda: time.sleep(0.05), 'the result')
+    result = result_future.result().result
+    assert not result.success and result.error_code == ExecuteTask.Result.NOT_UNDERSTOOD
+    assert "can't be moved" in result.message
+
+
+def test_parse_command_is_served(graph):
+    commander, client = graph
+    assert client.parse.wait_for_service(timeout_sec=TIMEOUT)
+    future = client.parse.call_async(ParseCommand.Request(text='I want a banana. I am at '
+                                                          'bedroom'))
+    wait_for(future.done, TIMEOUT, lambda: time.sleep(0.05), 'the parse answer')
+    response = future.result()
+    assert response.success
+    texts = [step.text for step in response.plan.steps]
+    assert texts[:3] == ['find(banana)', 'navigate(banana)', 'pickup(banana)']
+    # parsing alone executes nothing and remembers nothing
+    assert commander.task_executor.user_place == 'studio'
+
+
+def test_ids_increase_across_topic_and_action(graph):
+    commander, client = graph
+    client.say('cancel')
+    wait_for(lambda: any(s.command == 'cancel' for s in client.statuses), TIMEOUT,
+             lambda: time.sleep(0.05), 'the cancel status')
+    ids = [s.task_id for s in client.statuses if s.state >= 4]
+    assert ids == sorted(ids) and len(set(ids)) == len(ids)
+    cancel = [s for s in client.statuses if s.command == 'cancel'][0]
+    assert cancel.state == TaskStatus.SUCCEEDED
+    assert cancel.message == 'There is nothing to stop: I am not doing anything.'
+
+
+def test_a_bad_default_user_place_stops_the_node():
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        with pytest.raises(ValueError, match='default_user_place'):
+            CommanderNode(context=context,
+                          parameter_overrides=[Parameter('default_user_place', value='attic')])
+    finally:
+        rclpy.shutdown(context=context)
+
+
+def send_goal(client, command):
+    sent = client.execute.send_goal_async(ExecuteTask.Goal(command=command))
+    wait_for(sent.done, TIMEOUT, lambda: time.sleep(0.02), 'goal acceptance')
+    return sent.result()
+
+
+def result_of(handle):
+    future = handle.get_result_async()
+    wait_for(future.done, TIMEOUT, lambda: time.sleep(0.02), 'the result')
+    return future.result()
+
+
+def test_canceling_goals_running_and_waiting(graph):
+    commander, client = graph
+    # no navigator: the running goal waits timeouts.server for it, long enough to cancel
+    commander.set_parameters([Parameter('timeouts.server', value=3.0)])
+    try:
+        running = send_goal(client, 'go to the kitchen')
+        waiting = send_goal(client, 'go to the bathroom')
+        wait_for(lambda: commander.commander.waiting == 1, TIMEOUT, lambda: time.sleep(0.02),
+                 'the second goal waiting')
+        cancel = waiting.cancel_goal_async()
+        wait_for(cancel.done, TIMEOUT, lambda: time.sleep(0.02), 'the cancel answer')
+        assert len(cancel.result().goals_canceling) == 1
+        response = result_of(waiting)
+        assert response.status == GoalStatus.STATUS_CANCELED
+        assert response.result.error_code == ExecuteTask.Result.CANCELED
+        assert response.result.message == 'Canceled before it started.'
+        start = time.monotonic()
+        running.cancel_goal_async()
+        response = result_of(running)
+        assert time.monotonic() - start < 2.0  # not the 3 s server wait
+        assert response.status == GoalStatus.STATUS_CANCELED
+        assert response.result.error_code == ExecuteTask.Result.CANCELED
+        assert response.result.message == 'I stopped where I am.'
+    finally:
+        commander.set_parameters([Parameter('timeouts.server', value=0.5)])
+
+
+def test_a_full_queue_refuses_over_the_action(graph):
+    commander, client = graph
+    commander.set_parameters([Parameter('timeouts.server', value=2.0)])
+    try:
+        handles = [send_goal(client, text) for text in
+                   ('go to the kitchen', 'go to the bathroom', 'go to the studio',
+                    'go to the balcony')]
+        refused = result_of(handles[3])
+        assert refused.status == GoalStatus.STATUS_ABORTED
+        assert refused.result.error_code == ExecuteTask.Result.QUEUE_FULL
+        assert 'queue is full (2 commands' in refused.result.message
+        for handle in handles[:3]:
+            handle.cancel_goal_async()
+        for handle in handles[:3]:
+            assert result_of(handle).status == GoalStatus.STATUS_CANCELED
+    finally:
+        commander.set_parameters([Parameter('timeouts.server', value=0.5)])
+
+
+def test_live_parameters_are_checked(graph):
+    commander, client = graph
+    results = commander.set_parameters([Parameter('default_user_place', value='garage')])
+    assert not results[0].successful and 'garage' in results[0].reason
+    results = commander.set_parameters([Parameter('planner', value='dijkstra')])
+    assert not results[0].successful
+    assert commander.set_parameters([Parameter('planner', value='astar')])[0].successful
+    assert commander.robot.settings.planner == 'astar'

@@ -1,0 +1,160 @@
+"""
+``esni evaluate segmentation``: score a segmentation against a home's ground truth.
+
+The measures are those of ``esni_segmentation.scoring``.
+
+Without ``--explore`` the agent knows the whole home (true occupancy, every object); with
+it, the agent first explores with the simulated World and that strategy for K steps and
+segments its own map and object memory.
+"""
+
+import argparse
+from dataclasses import asdict
+import importlib
+import sys
+import time
+from typing import Any, Optional
+
+from esni_core.agent_view import full_view
+from esni_core.knowledge import KnowledgeBase, load_knowledge_base
+from esni_core.reports import module_main, run_report
+from esni_explorer.exploration import explore
+from esni_explorer.strategies import make_strategy
+from esni_segmentation.scoring import IOU_THRESHOLD, score
+from esni_segmentation.segmentation import METHODS, segment
+from esni_sim.world import World
+import numpy as np
+
+PROG = 'esni evaluate segmentation'
+
+
+def explored_home(home: Any, knowledge_base: KnowledgeBase, strategy: str, max_steps: int,
+                  seed: int = 0, sensor_radius: float = 3.0) -> tuple[np.ndarray, list, Any]:
+    """
+    Explore ``home`` with the sim World and return (occupancy, objects, result).
+
+    :raises ValueError: for an unknown strategy or a bad parameter.
+    """
+    world = World(home, knowledge_base, sensor_radius=sensor_radius, seed=seed)
+    result = explore(world, make_strategy(strategy, seed), max_steps)
+    memory = result.memory
+    return np.array(memory.occupancy, copy=True), list(memory.objects.values()), result
+
+
+def method_params(args: argparse.Namespace, method: str) -> dict[str, Any]:
+    """Return the keyword parameters of ``method`` given on the command line."""
+    params: dict[str, Any] = {'discount': args.discount, 'sight_range': args.sight_range}
+    if method == 'rooms':
+        params['min_room_size'] = args.min_room_size
+    return params
+
+
+def add_method_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the segmentation parameters shared by evaluate and experiment."""
+    parser.add_argument('--discount', type=float, default=10.0,
+                        help='voting discount N for objects behind a wall (default 10)')
+    parser.add_argument('--sight-range', type=float, default=64.0,
+                        help='longest line of sight of the voting [cells]; 0 = unlimited '
+                             '(default 64)')
+    parser.add_argument('--min-room-size', type=int, default=16,
+                        help='rooms method: smaller rooms merge into a neighbour [cells] '
+                             '(default 16)')
+    parser.add_argument('--iou-threshold', type=float, default=IOU_THRESHOLD,
+                        help='a section is recognised when its IoU reaches this (default 0.5)')
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the arguments of ``esni evaluate segmentation``."""
+    parser.add_argument('--home', default='paper',
+                        help='built-in home (paper, flat, house) or a home file with '
+                             'ground-truth section letters (default paper)')
+    parser.add_argument('--method', choices=METHODS, default='rooms',
+                        help="segmentation method (default rooms; voting is the paper's)")
+    parser.add_argument('--explore', metavar='STRATEGY', default=None,
+                        help='explore first with this strategy (e.g. walking_value); '
+                             'default: the agent knows the whole home')
+    parser.add_argument('--max-steps', type=int, default=2000,
+                        help='steps of exploration with --explore (MAS, default 2000)')
+    parser.add_argument('--seed', type=int, default=0,
+                        help='seed of the exploration strategy and sampled objects')
+    parser.add_argument('--objects', choices=('home', 'sampled'), default='home',
+                        help='objects of the home file, or sampled from the knowledge base '
+                             'with --seed')
+    parser.add_argument('--sensor-radius', type=float, default=3.0,
+                        help='robot sensing radius with --explore [cells] (default 3)')
+    add_method_arguments(parser)
+    parser.add_argument('--json', action='store_true',
+                        help='print one JSON object (keys accuracy, iou, sections_recognised)')
+
+
+def evaluate(args: argparse.Namespace) -> dict[str, Any]:
+    """
+    Run the evaluation described by ``args`` and return the report as a dict.
+
+    :raises ValueError: for a bad home, strategy or parameter.
+    """
+    from esni_core.home_io import load_home
+    knowledge_base = load_knowledge_base()
+    home = load_home(args.home, knowledge_base, seed=args.seed, objects=args.objects)
+    if not (home.sections >= 0).any():
+        raise ValueError(f'home {args.home} has no ground-truth sections to evaluate against')
+    explored: Optional[dict[str, Any]] = None
+    if args.explore:
+        if args.max_steps < 0:
+            raise ValueError(f'--max-steps must be >= 0, got {args.max_steps}')
+        occupancy, objects, result = explored_home(home, knowledge_base, args.explore,
+                                                   args.max_steps, args.seed,
+                                                   args.sensor_radius)
+        explored = {'strategy': args.explore, 'max_steps': args.max_steps,
+                    'steps': int(getattr(result, 'steps', args.max_steps)),
+                    'known_cells': int(np.sum(occupancy >= 0)),
+                    'objects_known': len(objects)}
+    else:
+        occupancy, objects = full_view(home, knowledge_base)
+    importlib.import_module(f'esni_segmentation.{args.method}')   # imports are not timed
+    start = time.perf_counter()
+    segmentation = segment(args.method, occupancy, objects, knowledge_base,
+                           **method_params(args, args.method))
+    seconds = time.perf_counter() - start
+    result_score = score(segmentation, home, knowledge_base, args.iou_threshold)
+    report = asdict(result_score)
+    report.update({'home': home.name, 'method': args.method, 'seed': args.seed,
+                   'explored': explored, 'seconds': round(seconds, 4),
+                   'iou_threshold': args.iou_threshold})
+    return report
+
+
+def format_report(report: dict[str, Any]) -> str:
+    """Return the human-readable text of an evaluation report."""
+    explored = report['explored']
+    how = 'fully known home' if explored is None else \
+        (f'after exploring with {explored["strategy"]} for {explored["max_steps"]} steps '
+         f'({explored["known_cells"]} cells known, {explored["objects_known"]} objects)')
+    lines = [f'home {report["home"]}, method {report["method"]}, {how}',
+             f'evaluated cells {report["evaluated_cells"]} (free, with a ground-truth section)',
+             f'accuracy        {100 * report["accuracy"]:.2f} %  '
+             f'({report["unlabelled_cells"]} unlabelled cells count as wrong)',
+             'section       IoU']
+    for section, value in report['iou'].items():
+        mark = '' if section in report['recognised'] else \
+            '   (not recognised)' if section in report['truth'] else '   (not in the home)'
+        lines.append(f'  {section:<12}{value:.3f}{mark}')
+    lines.append(f'sections recognised {report["sections_recognised"]} of '
+                 f'{report["sections_truth"]} (IoU >= {report["iou_threshold"]:g})')
+    lines.append(f'predicted sections: {", ".join(report["predicted"]) or "none"}')
+    lines.append(f'segmentation time {1000 * report["seconds"]:.1f} ms')
+    return '\n'.join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``esni evaluate segmentation``; return the exit code (2 on bad options)."""
+    return 2 if run_report(PROG, evaluate, format_report, args) is None else 0
+
+
+def main(argv: Optional[list[str]] = None) -> int:
+    """Run the evaluation as ``python -m esni_eval.segmentation_evaluation``."""
+    return module_main(PROG, __doc__, add_arguments, run, argv)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,45 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>esni_eval</name>
+  <version>0.1.0</version>
+  <description>
+    Evaluation of ESNI and the paper's experiments (exploration coverage and sections
+    recognised against MAS, segmentation accuracy, navigation path quality), and the
+    integration tests that run the simulator with the explorer, segmentation, navigator and
+    commander. The only package that combines the simulator with the node packages, so
+    that each node package stays free of the simulator.
+  </description>
+  <maintainer email="maintainers@esni-robotics.org">ESNI maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>action_msgs</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>esni_core</exec_depend>
+  <exec_depend>esni_interfaces</exec_depend>
+  <exec_depend>esni_ros</exec_depend>
+  <exec_depend>esni_sim</exec_depend>
+  <exec_depend>esni_explorer</exec_depend>
+  <exec_depend>esni_segmentation</exec_depend>
+  <exec_depend>esni_navigator</exec_depend>
+  <exec_depend>esni_language</exec_depend>
+  <exec_depend>esni_commander</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-networkx</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+
+  <test_depend>ament_flake8</test_depend>
+  <test_depend>ament_pep257</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,388 @@
+"""
+The commander end to end over real DDS, on the paper home.
+
+sim, explorer, segmentation, navigator and commander run as separate processes (one graph
+for the whole module, in this order of tests): a find in the unseen home explores until
+it sees the computer; the home is explored fully; then the paper's five commands are said
+on ``esni/command`` and each must end SUCCEEDED with the world right, checked against
+``esni/sim/ground_truth`` (which only this test calls); then the user-location memory, a
+burst of queued commands, a cancel mid-task and, last, a navigator that goes away
+mid-task. Wall time and robot steps of each command are printed.
+"""
+
+import importlib.resources
+import pathlib
+import sys
+import threading
+import time
+
+from esni_core.knowledge import load_knowledge_base
+from esni_interfaces.action import Explore
+from esni_interfaces.msg import SectionMap, TaskStatus
+from esni_interfaces.srv import GetGroundTruth
+from esni_ros.conversions import from_cell_msg, section_map_to_labels
+from esni_ros.executors import SingleQueueExecutor
+from esni_ros.qos import COMMANDS, EVENTS, LATCHED
+from esni_ros.testing import NodeProcess, wait_for
+import pytest
+import rclpy
+from rclpy.action import ActionClient
+from std_msgs.msg import String
+
+READY = 60.0      # start-up of the five processes on a loaded machine [s]
+EXPLORE = 90.0    # the full exploration [s]
+COMMAND = 60.0    # one command [s]
+FINAL = (TaskStatus.SUCCEEDED, TaskStatus.FAILED, TaskStatus.CANCELED, TaskStatus.REFUSED)
+KB = load_knowledge_base()
+SERVER_TIMEOUT = 2.0  # the commander's timeouts.server [s]
+
+PAPER_COMMANDS = [
+    'I want a banana. I am at bedroom',
+    'Can you come to my bedroom to serve me?',
+    "Hey, where is my computer? I can't find it.",
+    'Hey, I want to take a shower. Can you swap my cloth and toothbrush?',
+    'There are guests in the balcony, can you carry some fruits to serve our guests?',
+]
+
+
+def params_file(package: str, name: str) -> str:
+    """Return a package's config/<name>: from the source tree, else the install space."""
+    source = pathlib.Path(str(importlib.resources.files(package))).parent / 'config' / name
+    if source.exists():
+        return str(source)
+    from ament_index_python.packages import get_package_share_directory
+    return str(pathlib.Path(get_package_share_directory(package)) / 'config' / name)
+
+
+def node_command(module: str, name: str, package: str, params: str, *overrides: str):
+    command = [sys.executable, '-m', module, '--ros-args', '-r', f'__node:={name}',
+               '--params-file', params_file(package, params)]
+    for override in overrides:
+        command += ['-p', override]
+    return command
+
+
+class Observer:
+    """The test's node: says commands, records statuses, asks the sim for the truth."""
+
+    def __init__(self):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('commander_e2e', context=self.context)
+        self.lock = threading.Lock()
+        self.statuses: list[TaskStatus] = []
+        self.replies: list[str] = []
+        self.sections = None
+        self.publisher = self.node.create_publisher(String, 'esni/command', COMMANDS)
+        self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
+        self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
+        self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
+        self.truth_client = self.node.create_client(GetGroundTruth, 'esni/sim/ground_truth')
+        self.explore = ActionClient(self.node, Explore, 'esni/explore')
+        self.executor = SingleQueueExecutor(num_threads=2, context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+        self.sent = 0
+
+    def _on_status(self, msg):
+        with self.lock:
+            self.statuses.append(msg)
+
+    def _on_reply(self, msg):
+        with self.lock:
+            self.replies.append(msg.data)
+
+    def _on_sections(self, msg):
+        self.sections = msg
+
+    def close(self):
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+        self.thread.join(5.0)
+
+    # --- commands -------------------------------------------------------------------------
+
+    def say(self, text: str) -> int:
+        """Publish a command; return its task id (ids count every command from 1)."""
+        self.sent += 1
+        self.publisher.publish(String(data=text))
+        return self.sent
+
+    def of(self, task_id: int) -> list[TaskStatus]:
+        with self.lock:
+            return [s for s in self.statuses if s.task_id == task_id]
+
+    def final(self, task_id: int):
+        finals = [s for s in self.of(task_id) if s.state in FINAL]
+        return finals[0] if finals else None
+
+    def wait_final(self, task_id: int, timeout: float = COMMAND) -> TaskStatus:
+        wait_for(lambda: self.final(task_id) is not None, timeout, lambda: time.sleep(0.05),
+                 f'the end of task {task_id}')
+        return self.final(task_id)
+
+    def wait_step(self, task_id: int, text: str, timeout: float = COMMAND) -> None:
+        wait_for(lambda: any(s.state == TaskStatus.RUNNING and s.current_step == text
+                             for s in self.of(task_id)), timeout, lambda: time.sleep(0.02),
+                 f'task {task_id} at {text}')
+
+    # --- the truth --------------------------------------------------------------------------
+
+    def truth(self):
+        future = self.truth_client.call_async(GetGroundTruth.Request())
+        wait_for(future.done, 10.0, lambda: time.sleep(0.02), 'the ground truth')
+        response = future.result()
+        labels = section_map_to_labels(response.sections)
+        names = list(response.sections.names)
+        objects = {obj.name: from_cell_msg(obj.cell) for obj in response.objects.objects}
+        categories = {obj.name: obj.category for obj in response.objects.objects}
+
+        def section(cell):
+            label = int(labels[cell[1], cell[0]])
+            return names[label] if label >= 0 else None
+
+        return _Truth(from_cell_msg(response.robot), int(response.held_id), objects,
+                      categories, section)
+
+
+class _Truth:
+    def __init__(self, robot, held, objects, categories, section):
+        self.robot, self.held, self.objects = robot, held, objects
+        self.categories, self.section = categories, section
+
+
+def adjacent(a, b) -> bool:
+    return abs(a[0] - b[0]) + abs(a[1] - b[1]) <= 1
+
+
+def process_output(processes) -> str:
+    return '\n'.join(f'--- {name} ---\n{p.output()[-3000:]}' for name, p in processes.items())
+
+
+@pytest.fixture(scope='module')
+def graph():
+    processes = {}
+    observer = None
+    try:
+        processes['sim'] = NodeProcess(node_command('esni_sim.sim_node', 'sim', 'esni_sim',
+                                                    'sim.yaml', 'home:=paper'))
+        processes['explorer'] = NodeProcess(node_command(
+            'esni_explorer.explorer_node', 'explorer', 'esni_explorer', 'explorer.yaml'))
+        processes['segmentation'] = NodeProcess(node_command(
+            'esni_segmentation.segmentation_node', 'segmentation', 'esni_segmentation',
+            'segmentation.yaml'))
+        processes['navigator'] = NodeProcess(node_command(
+            'esni_navigator.navigator_node', 'navigator', 'esni_navigator', 'navigator.yaml'))
+        processes['commander'] = NodeProcess(node_command(
+            'esni_commander.commander_node', 'commander', 'esni_commander', 'commander.yaml',
+            f'timeouts.server:={SERVER_TIMEOUT}', 'timeouts.navigate:=60.0'))
+        observer = Observer()
+        node = observer.node
+        names = ['/esni/sim/ground_truth', '/esni/sim/move', '/esni/parse_command']
+        actions = ['/esni/explore', '/esni/navigate', '/esni/execute']
+
+        def ready():
+            services = {name for name, _ in node.get_service_names_and_types()}
+            graph_names = services | {name for name, _ in
+                                      node.get_topic_names_and_types()}
+            return all(name in services for name in names) and all(
+                f'{action}/_action/send_goal' in graph_names for action in actions) and \
+                observer.publisher.get_subscription_count() > 0
+        try:
+            wait_for(ready, READY, lambda: time.sleep(0.1), 'the five nodes')
+        except TimeoutError:
+            raise AssertionError(process_output(processes)) from None
+        yield observer, processes
+    finally:
+        if observer is not None:
+            observer.close()
+        for process in reversed(list(processes.values())):
+            process.stop()
+
+
+def test_find_explores_an_unseen_home(graph, capsys):
+    observer, _ = graph
+    final = run_command(observer, 'where is the computer?', capsys)
+    assert final.state == TaskStatus.SUCCEEDED, final.message
+    assert final.message.startswith('I found the computer')
+    running = [s.current_step for s in observer.of(final.task_id)
+               if s.state == TaskStatus.RUNNING]
+    assert running == ['navigate(computer)']
+    truth = observer.truth()
+    assert adjacent(truth.robot, truth.objects['computer'])
+    assert final.robot_steps > 0 and truth.held == 0
+
+
+def test_explore_the_home_first(graph):
+    observer, processes = graph
+    assert observer.explore.wait_for_server(timeout_sec=READY)
+    start = time.monotonic()
+    sent = observer.explore.send_goal_async(Explore.Goal(max_steps=3000, strategy='frontier'))
+    wait_for(sent.done, 10.0, lambda: time.sleep(0.05), 'explore goal acceptance')
+    result_future = sent.result().get_result_async()
+    wait_for(result_future.done, EXPLORE, lambda: time.sleep(0.1), 'the exploration')
+    result = result_future.result().result
+    assert result.error_code == Explore.Result.NONE, result.error_msg
+    print(f'exploration: {result.steps} steps, {time.monotonic() - start:.1f} s, '
+          f'{result.objects_found} objects, seen {result.seen_fraction:.2f}')
+
+    def all_sections():
+        msg = observer.sections
+        kinds = {name.rsplit('_', 1)[0] if name.rsplit('_', 1)[-1].isdigit() else name
+                 for name in (msg.names if msg is not None else [])}
+        return set(KB.sections) <= kinds
+    wait_for(all_sections, 30.0, lambda: time.sleep(0.1), 'six sections')
+
+
+def run_command(observer, text, capsys):
+    task_id = observer.say(text)
+    start = time.monotonic()
+    final = observer.wait_final(task_id)
+    wall = time.monotonic() - start
+    with capsys.disabled():
+        print(f'\n[e2e] {text!r}: {TaskStatus_name(final.state)} in {wall:.1f} s, '
+              f'{final.robot_steps} steps: {final.message}')
+    states = [s.state for s in observer.of(task_id)]
+    assert states[:2] == [TaskStatus.ACCEPTED, TaskStatus.STARTED], states
+    return final
+
+
+def TaskStatus_name(state):  # noqa: N802 (reads like the message constant)
+    return {v: k for k, v in vars(TaskStatus).items() if k.isupper() and isinstance(v, int)
+            }.get(state, str(state))
+
+
+def test_paper_1_bring_a_banana_to_the_bedroom(graph, capsys):
+    observer, _ = graph
+    final = run_command(observer, PAPER_COMMANDS[0], capsys)
+    assert final.state == TaskStatus.SUCCEEDED, final.message
+    assert final.message == 'I brought the banana to the bedroom.'
+    truth = observer.truth()
+    assert truth.section(truth.objects['banana']) == 'bedroom' and truth.held == 0
+    running = [s.current_step for s in observer.of(final.task_id)
+               if s.state == TaskStatus.RUNNING]
+    assert running == ['find(banana)', 'navigate(banana)', 'pickup(banana)',
+                       'navigate(bedroom)', 'drop(banana)']
+    assert final.robot_steps > 0
+
+
+def test_paper_2_come_to_the_bedroom(graph, capsys):
+    observer, _ = graph
+    final = run_command(observer, PAPER_COMMANDS[1], capsys)
+    assert final.state == TaskStatus.SUCCEEDED, final.message
+    truth = observer.truth()
+    assert truth.section(truth.robot) == 'bedroom'
+
+
+def test_paper_3_where_is_my_computer(graph, capsys):
+    observer, _ = graph
+    final = run_command(observer, PAPER_COMMANDS[2], capsys)
+    assert final.state == TaskStatus.SUCCEEDED, final.message
+    assert final.message.startswith('I found the computer')
+    truth = observer.truth()
+    assert adjacent(truth.robot, truth.objects['computer'])
+
+
+def test_paper_4_swap_cloth_and_toothbrush(graph, capsys):
+    observer, _ = graph
+    before = observer.truth()
+    final = run_command(observer, PAPER_COMMANDS[3], capsys)
+    assert final.state == TaskStatus.SUCCEEDED, final.message
+    assert final.message == 'I swapped the cloth and the toothbrush.'
+    truth = observer.truth()
+    assert truth.objects['toothbrush'] == before.objects['cloth']
+    assert adjacent(truth.objects['cloth'], before.objects['toothbrush'])
+    assert truth.section(truth.objects['cloth']) == before.section(before.objects['toothbrush'])
+    assert truth.held == 0
+
+
+def test_paper_5_fruit_for_the_guests_on_the_balcony(graph, capsys):
+    observer, _ = graph
+    final = run_command(observer, PAPER_COMMANDS[4], capsys)
+    assert final.state == TaskStatus.SUCCEEDED, final.message
+    truth = observer.truth()
+    fruit = [name for name, category in truth.categories.items() if category == 'fruit']
+    assert any(truth.section(truth.objects[name]) == 'balcony' for name in fruit)
+    assert truth.held == 0
+    # the banana brought to the bedroom stays there: another fruit was taken
+    assert truth.section(truth.objects['banana']) == 'bedroom'
+
+
+def test_the_user_location_is_remembered(graph, capsys):
+    observer, _ = graph
+    statement = run_command_final(observer, 'I am in the kitchen')
+    assert statement.state == TaskStatus.SUCCEEDED
+    assert statement.message == 'OK, you are in the kitchen.'
+    final = run_command(observer, 'bring me the glasses', capsys)
+    assert final.state == TaskStatus.SUCCEEDED, final.message
+    assert final.message == 'I brought the glasses to you in the kitchen.'
+    truth = observer.truth()
+    assert truth.section(truth.objects['glasses']) == 'kitchen'
+
+
+def run_command_final(observer, text):
+    return observer.wait_final(observer.say(text))
+
+
+def test_commands_said_at_once_are_queued_in_order(graph):
+    observer, _ = graph
+    texts = ['go to the living room', 'bring me the bed', 'go to the studio',
+             'come to my bedroom']
+    ids = [observer.say(text) for text in texts]
+    finals = [observer.wait_final(task_id, 2 * COMMAND) for task_id in ids]
+    assert [f.state for f in finals] == [TaskStatus.SUCCEEDED, TaskStatus.REFUSED,
+                                         TaskStatus.SUCCEEDED, TaskStatus.SUCCEEDED]
+    assert [f.command for f in finals] == texts
+    with observer.lock:
+        order = [(s.task_id, s.state) for s in observer.statuses if s.task_id in ids]
+    accepted = [task for task, state in order if state == TaskStatus.ACCEPTED]
+    started = [task for task, state in order if state == TaskStatus.STARTED]
+    ended = [task for task, state in order if state in FINAL and task != ids[1]]
+    assert accepted == started == ended == [ids[0], ids[2], ids[3]]
+    # every queued command was accepted before the first one ended
+    first_end = order.index((ids[0], TaskStatus.SUCCEEDED))
+    assert order.index((ids[3], TaskStatus.ACCEPTED)) < first_end
+    # one task at a time: each starts after the previous one ended
+    assert order.index((ids[2], TaskStatus.STARTED)) > first_end
+    truth = observer.truth()
+    assert truth.section(truth.robot) == 'bedroom'
+
+
+def test_stop_mid_task_puts_the_object_down(graph):
+    observer, _ = graph
+    task_id = observer.say('bring the book to the bathroom')
+    observer.wait_step(task_id, 'navigate(bathroom)')
+    time.sleep(0.1)  # a few moves with the book
+    stop_id = observer.say('stop')
+    stop = observer.wait_final(stop_id)
+    assert stop.state == TaskStatus.SUCCEEDED
+    assert stop.message == "OK, I am stopping 'bring the book to the bathroom'."
+    final = observer.wait_final(task_id)
+    assert final.state == TaskStatus.CANCELED, final.message
+    assert final.message.startswith('I stopped and put the book down ')
+    truth = observer.truth()
+    assert truth.held == 0
+    assert adjacent(truth.objects['book'], truth.robot)
+    with observer.lock:
+        assert final.message in observer.replies
+
+
+def test_a_navigator_that_goes_away_fails_the_step(graph):
+    observer, processes = graph
+    task_id = observer.say('bring the cup to the bathroom')
+    observer.wait_step(task_id, 'navigate(bathroom)')
+    processes['navigator'].stop()
+    final = observer.wait_final(task_id, timeout=30.0)
+    assert final.state == TaskStatus.FAILED, final.message
+    assert final.message.startswith('I could not go to the bathroom (navigate(bathroom)): '
+                                    'the navigator stopped answering')
+    assert 'I put the cup down' in final.message
+    truth = observer.truth()
+    assert truth.held == 0 and adjacent(truth.objects['cup'], truth.robot)
+    # and without a navigator, the next command fails at once, naming it
+    final = run_command_final(observer, 'come to my bedroom')
+    assert final.state == TaskStatus.FAILED
+    assert final.message == ('I could not go to the bedroom (navigate(bedroom)): the '
+                             f'navigator is not available (waited {SERVER_TIMEOUT:g} s).')

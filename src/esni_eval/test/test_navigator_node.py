@@ -1,0 +1,349 @@
+"""
+The Navigate action over real DDS: sim_node and navigator_node run as their own processes.
+
+This test process plays the explorer and the segmentation: it publishes a latched /map,
+/esni/sections, /esni/section_graph and /esni/objects built from the paper home's ground
+truth, and it is the action client. For the replan case it publishes a map that claims a
+wall cell is free, so the sim refuses the move and the navigator replans.
+"""
+
+import contextlib
+import sys
+import time
+
+from action_msgs.msg import GoalStatus
+from esni_core.grid import bfs_distances
+from esni_core.home_io import load_home
+from esni_core.knowledge import load_knowledge_base
+from esni_eval.navigation_evaluation import known_home
+from esni_interfaces.action import Navigate
+from esni_interfaces.msg import Cell, ObjectArray
+from esni_ros.conversions import (cell_to_pose, graph_to_msg, grid_to_occupancy, header,
+                                  labels_to_section_map, map_info, pose_to_cell, to_object_msg)
+from esni_ros.qos import LATCHED
+from esni_ros.testing import NodeProcess, wait_for
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import OccupancyGrid, Path
+import pytest
+import rclpy
+from rclpy.action import ActionClient
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+TIMEOUT = 20.0
+STEP_DELAY = 0.03  # [s] per move: long goals last about a second, so cancel can catch them
+KB = load_knowledge_base()
+MAP_SETTLE = 1.0  # [s] for the navigator to take in a new map (loaded 2-core machines)
+
+
+class Client:
+    """The test's node: map publishers, the action client, the robot's pose and the plans."""
+
+    def __init__(self, namespace: str = ''):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('navigator_test', namespace=namespace,
+                                      context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.action = ActionClient(self.node, Navigate, 'esni/navigate')
+        self.map_pub = self.node.create_publisher(OccupancyGrid, 'map', LATCHED)
+        self.poses: list = []
+        self.plans: list = []
+        self.node.create_subscription(PoseStamped, 'esni/pose', self.poses.append, LATCHED)
+        # Deeper than LATCHED's one message: a replan follows its plan within milliseconds.
+        history = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.node.create_subscription(Path, 'esni/plan', self.plans.append, history)
+
+    def spin(self) -> None:
+        self.executor.spin_once(timeout_sec=0.02)
+
+    def wait(self, predicate, what: str, timeout: float = TIMEOUT) -> None:
+        wait_for(predicate, timeout, self.spin, what)
+
+    def settle(self, seconds: float) -> None:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.spin()
+
+    def robot(self):
+        self.wait(lambda: self.poses, 'a pose on esni/pose')
+        return pose_to_cell(self.poses[-1], 0.25)
+
+    def send(self, goal: Navigate.Goal, feedback: list):
+        future = self.action.send_goal_async(goal, feedback_callback=lambda m: feedback.append(
+            m.feedback))
+        self.wait(future.done, 'the goal to be accepted')
+        handle = future.result()
+        assert handle.accepted
+        return handle
+
+    def result(self, handle):
+        future = handle.get_result_async()
+        self.wait(future.done, 'the result of the goal')
+        return future.result().status, future.result().result
+
+    def navigate(self, goal: Navigate.Goal):
+        feedback: list = []
+        status, result = self.result(self.send(goal, feedback))
+        return status, result, feedback
+
+    def close(self) -> None:
+        self.action.destroy()
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def section_goal(name: str, planner: str = '') -> Navigate.Goal:
+    return Navigate.Goal(target_type=Navigate.Goal.TARGET_SECTION, target_name=name,
+                         planner=planner)
+
+
+def cell_goal(x: int, y: int, planner: str = '') -> Navigate.Goal:
+    return Navigate.Goal(target_type=Navigate.Goal.TARGET_CELL, target_cell=Cell(x=x, y=y),
+                         planner=planner)
+
+
+@pytest.fixture(scope='module')
+def paper():
+    home = load_home('paper', KB)
+    return home, known_home(home, KB)
+
+
+@pytest.fixture(scope='module')
+def system(paper):
+    home, known = paper
+    sim = NodeProcess([sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p',
+                       'home:=paper'])
+    # input_wait 10 s: on a loaded machine the latched pose can reach the navigator more
+    # than the default 2 s after the first goal (CI saw "no robot pose on /esni/pose yet").
+    navigator = NodeProcess([sys.executable, '-m', 'esni_navigator.navigator_node',
+                             '--ros-args', '-p', f'step_delay:={STEP_DELAY}', '-p',
+                             'max_replans:=3', '-p', 'input_wait:=10.0'])
+    client = Client()
+    try:
+        info = map_info(home.shape, home.resolution, home.origin)
+        client.publish_map = lambda grid: client.map_pub.publish(
+            grid_to_occupancy(grid, home.resolution, home.origin))
+        client.publish_map(known.occupancy)
+        sections_pub = client.node.create_publisher(
+            type(labels_to_section_map(known.labels, known.names, info, 'x')), 'esni/sections',
+            LATCHED)
+        sections_pub.publish(labels_to_section_map(known.labels, known.names, info,
+                                                   'ground_truth'))
+        graph_msg = graph_to_msg(known.graph, known.names)  # section_graph(labels, names)
+        graph_pub = client.node.create_publisher(type(graph_msg), 'esni/section_graph',
+                                                 LATCHED)
+        graph_pub.publish(graph_msg)
+        objects_pub = client.node.create_publisher(ObjectArray, 'esni/objects', LATCHED)
+        objects_pub.publish(ObjectArray(header=header(), objects=[
+            to_object_msg(obj.id, obj.name, obj.cell, obj.movable, obj.category)
+            for obj in known.objects]))
+        if not client.action.wait_for_server(timeout_sec=TIMEOUT):
+            raise AssertionError(f'esni/navigate never appeared:\n{navigator.output()}')
+        client.wait(lambda: client.poses, 'the latched pose of the sim')
+        # The navigator gets the latched inputs once it has matched each publisher.
+        publishers = (client.map_pub, sections_pub, graph_pub, objects_pub)
+        client.wait(lambda: all(p.get_subscription_count() for p in publishers)
+                    and client.node.count_subscribers('esni/pose') >= 2,
+                    'the navigator to subscribe to every input')
+        client.settle(0.5)
+        yield client, known, (sim, navigator)
+    finally:
+        client.close()
+        navigator.stop()
+        sim.stop()
+
+
+@pytest.fixture
+def client(system):
+    client, _, processes = system
+    yield client
+    for process in processes:
+        assert process.alive(), process.output()
+
+
+def test_section_goal_succeeds_with_feedback_plan_and_pose_in_sync(system, client):
+    _, known, _ = system
+    status, result, feedback = client.navigate(section_goal('kitchen'))
+    assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+    assert result.success and result.error_code == Navigate.Result.NONE
+    assert result.section_path[-1] == 'kitchen'
+    assert result.steps == int(result.path_length) > 0
+    final = (result.final_cell.x, result.final_cell.y)
+    assert known.layout.section_of(final) == 'kitchen'
+    client.wait(lambda: client.robot() == final, 'the sim pose at the final cell')
+    assert feedback and feedback[-1].section_path[-1] == 'kitchen'
+    assert any(len(path.poses) == result.steps + 1 for path in client.plans)
+    assert client.plans[0].header.frame_id == 'map'
+
+
+def test_unknown_and_unreachable_targets_abort_naming_them(system, client):
+    _, known, _ = system
+    status, result, _ = client.navigate(section_goal('attic'))
+    assert status == GoalStatus.STATUS_ABORTED
+    assert result.error_code == Navigate.Result.UNKNOWN_TARGET
+    assert "'attic'" in result.error_msg and 'kitchen' in result.error_msg
+    status, result, _ = client.navigate(Navigate.Goal(
+        target_type=Navigate.Goal.TARGET_OBJECT, target_name='unicorn'))
+    assert result.error_code == Navigate.Result.UNKNOWN_TARGET and 'unicorn' in result.error_msg
+    status, result, _ = client.navigate(cell_goal(0, 0))
+    assert result.error_code == Navigate.Result.INVALID_GOAL and '(0, 0)' in result.error_msg
+    status, result, _ = client.navigate(section_goal('kitchen', planner='dijkstra'))
+    assert result.error_code == Navigate.Result.UNKNOWN_PLANNER
+    # A map that walls in the free cell (30, 5): known, free, but no path to it.
+    grid = known.occupancy.copy()
+    for x, y in ((30, 6), (30, 4), (29, 5), (31, 5)):
+        grid[y, x] = 100
+    client.publish_map(grid)
+    client.settle(MAP_SETTLE)
+    try:
+        status, result, _ = client.navigate(cell_goal(30, 5))
+        assert status == GoalStatus.STATUS_ABORTED
+        assert result.error_code == Navigate.Result.UNREACHABLE
+        assert '(30, 5)' in result.error_msg
+        assert result.steps == 0
+    finally:
+        client.publish_map(known.occupancy)
+        client.settle(MAP_SETTLE)
+
+
+def test_cancel_stops_between_moves(client):
+    start = client.robot()
+    feedback: list = []
+    handle = client.send(section_goal('balcony'), feedback)
+    client.wait(lambda: len(feedback) >= 3, 'three feedback messages')
+    cancel = handle.cancel_goal_async()
+    client.wait(cancel.done, 'the cancel response')
+    status, result = client.result(handle)
+    assert status == GoalStatus.STATUS_CANCELED
+    assert not result.success and result.error_code == Navigate.Result.CANCELED
+    assert 0 < result.steps < result.path_length
+    final = (result.final_cell.x, result.final_cell.y)
+    assert final != start
+    client.settle(0.3)  # no move after the cancel
+    assert client.robot() == final
+
+
+def test_new_goal_preempts_the_running_one(system, client):
+    _, known, _ = system
+    first_feedback: list = []
+    first = client.send(section_goal('bathroom'), first_feedback)
+    client.wait(lambda: len(first_feedback) >= 2, 'feedback of the first goal')
+    second_feedback: list = []
+    second = client.send(cell_goal(25, 30), second_feedback)
+    status, result = client.result(first)
+    assert status == GoalStatus.STATUS_ABORTED
+    assert result.error_code == Navigate.Result.PREEMPTED and not result.success
+    status, result = client.result(second)
+    assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+    assert (result.final_cell.x, result.final_cell.y) == (25, 30)
+    client.wait(lambda: client.robot() == (25, 30), 'the pose at (25, 30)')
+
+
+def test_refused_move_marks_the_cell_blocked_and_replans(system, client):
+    _, known, _ = system
+    status, result, _ = client.navigate(cell_goal(23, 5, planner='astar'))
+    assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+    # The map now claims the wall cell (22, 5) between living room and kitchen is free: the
+    # plan goes straight through it, the sim refuses, the navigator replans via a door.
+    grid = known.occupancy.copy()
+    assert grid[5, 22] == 100
+    grid[5, 22] = 0
+    client.publish_map(grid)
+    client.settle(MAP_SETTLE)
+    plans_before = len(client.plans)
+    try:
+        status, result, _ = client.navigate(cell_goal(21, 5, planner='astar'))
+        assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+        assert (result.final_cell.x, result.final_cell.y) == (21, 5)
+        optimum = int(bfs_distances(known.walkable, (23, 5))[5, 21])
+        assert result.steps == optimum > 2
+        assert result.path_length == result.steps
+        new_plans = [p for p in client.plans[plans_before:] if p.poses]
+        assert len(new_plans) >= 2 and len(new_plans[0].poses) == 3  # (23,5) (22,5) (21,5)
+    finally:
+        client.publish_map(known.occupancy)
+        client.settle(MAP_SETTLE)
+
+
+def test_moves_that_keep_failing_end_blocked(system, client):
+    _, known, _ = system
+    status, result, _ = client.navigate(cell_goal(23, 8, planner='astar'))
+    assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+    grid = known.occupancy.copy()
+    grid[1:13, 22] = 0  # a whole stretch of wall claimed free: every shortcut is refused
+    client.publish_map(grid)
+    client.settle(MAP_SETTLE)
+    try:
+        status, result, _ = client.navigate(cell_goal(21, 8, planner='astar'))
+        assert status == GoalStatus.STATUS_ABORTED
+        assert result.error_code == Navigate.Result.BLOCKED
+        assert 'gave up after 3 replans' in result.error_msg and '(21, 8)' in result.error_msg
+    finally:
+        client.publish_map(known.occupancy)
+        client.settle(MAP_SETTLE)
+
+
+@contextlib.contextmanager
+def lonely_navigator(namespace: str, input_wait: float):
+    """
+    Start a second navigator in its own namespace, with this test's client.
+
+    Only the test publishes its inputs there, and no sim serves its esni/sim/move.
+    """
+    navigator = NodeProcess([sys.executable, '-m', 'esni_navigator.navigator_node',
+                             '--ros-args', '-r', f'__ns:={namespace}', '-p',
+                             'move_timeout:=0.5', '-p', f'input_wait:={input_wait}'])
+    client = Client(namespace=namespace)
+    try:
+        assert client.action.wait_for_server(timeout_sec=TIMEOUT), navigator.output()
+        yield client
+    finally:
+        client.close()
+        navigator.stop()
+
+
+def test_no_map_no_sections_and_no_sim():
+    with lonely_navigator('/lonely', input_wait=0.5) as client:
+        status, result, _ = client.navigate(section_goal('kitchen'))
+        assert status == GoalStatus.STATUS_ABORTED
+        assert result.error_code == Navigate.Result.NO_MAP and '/map' in result.error_msg
+        home = load_home('paper', KB)
+        client.map_pub.publish(grid_to_occupancy(known_home(home, KB).occupancy, 0.25))
+        client.settle(MAP_SETTLE)
+        status, result, _ = client.navigate(section_goal('kitchen'))
+        assert result.error_code == Navigate.Result.SIM_UNAVAILABLE  # no pose: no sim
+        assert 'pose' in result.error_msg
+        pose_pub = client.node.create_publisher(PoseStamped, 'esni/pose', LATCHED)
+        pose_pub.publish(cell_to_pose((37, 1), 0.25))
+        client.settle(MAP_SETTLE)
+        # The esni planner needs a section map; astar plans on /map alone (then finds no sim).
+        status, result, _ = client.navigate(cell_goal(30, 5))
+        assert result.error_code == Navigate.Result.NO_MAP
+        assert 'section map' in result.error_msg and 'astar' in result.error_msg
+        status, result, _ = client.navigate(cell_goal(30, 5, planner='astar'))
+        assert result.error_code == Navigate.Result.SIM_UNAVAILABLE
+        assert 'esni/sim/move' in result.error_msg
+        assert client.plans and len(client.plans[0].poses) == 7 + 4 + 1  # (37,1) -> (30,5)
+
+
+def test_a_goal_waits_for_the_robot_to_be_on_the_map_after_a_reset():
+    # Right after a sim reset to another home the pose and the map arrive one after the
+    # other: a goal sent meanwhile waits (input_wait) instead of failing on a cell off the map.
+    with lonely_navigator('/reset', input_wait=20.0) as client:
+        home = load_home('paper', KB)
+        client.map_pub.publish(grid_to_occupancy(known_home(home, KB).occupancy, 0.25))
+        pose_pub = client.node.create_publisher(PoseStamped, 'esni/pose', LATCHED)
+        pose_pub.publish(cell_to_pose((60, 70), 0.25))  # off the 40 x 40 map
+        client.settle(MAP_SETTLE)
+        handle = client.send(cell_goal(30, 5, planner='astar'), [])
+        client.settle(1.0)
+        pose_pub.publish(cell_to_pose((37, 1), 0.25))  # the new world's pose arrives
+        status, result = client.result(handle)
+        # It planned from (37, 1); then no sim answered its first move.
+        assert result.error_code == Navigate.Result.SIM_UNAVAILABLE, result.error_msg
+        assert 'esni/sim/move' in result.error_msg
+        assert any(len(plan.poses) == 7 + 4 + 1 for plan in client.plans)  # from (37, 1)
