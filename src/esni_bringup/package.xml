@@ -26,6 +26,8 @@
   <exec_depend>esni_segmentation</exec_depend>
   <exec_depend>esni_navigator</exec_depend>
   <exec_depend>esni_language</exec_depend>
+  <exec_depend>esni_commander</exec_depend>
+  <exec_depend>esni_eval</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
