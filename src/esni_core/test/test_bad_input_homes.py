@@ -5,13 +5,16 @@ The precise messages of each known mistake (ragged rows, unknown letters, no spa
 a wall or on furniture, unknown objects, bad YAML) are tested in ``test_home_ascii.py``;
 this file adds what it lacks: random ASCII text anywhere in the file (layout rows with any
 printable or control character, whole files, object lists), undecodable bytes, homes with
-regions the robot cannot reach (accepted, and said so) and huge maps (accepted, linear
-time). Hypothesis runs derandomized.
+regions the robot cannot reach (accepted, and said so) and huge maps (accepted; the parser's
+work, counted in executed lines rather than timed, grows linearly with the cells).
+Hypothesis runs derandomized.
 """
 
+import pathlib
 import string
-import time
+import sys
 
+import esni_core.home_io
 from esni_core.home_io import describe_home, HomeFormatError, load_home, parse_ascii_home
 from esni_core.knowledge import load_knowledge_base
 from hypothesis import given, HealthCheck, settings, strategies as st
@@ -114,15 +117,49 @@ def test_unreachable_regions_are_accepted_and_reported(tmp_path):
     assert 'free cells: 15 (14 walkable, 5 reachable from spawn)' in text, text
 
 
+def _open_layout(width: int, height: int) -> str:
+    """Return an ASCII home of ``width`` x ``height`` cells: one room inside a wall."""
+    rows = ['#' * width] + ['#' + '.' * (width - 2) + '#'] * (height - 2) + ['#' * width]
+    return 'layout: |\n' + ''.join(f'  {row}\n' for row in rows) + 'spawn: [1, 1]\n'
+
+
+def _home_io_lines(text: str) -> int:
+    """Return how many lines of ``esni_core.home_io`` code parsing ``text`` executes."""
+    package = str(pathlib.Path(esni_core.home_io.__file__).parent)
+    count = 0
+
+    def count_lines(frame, event, arg):
+        nonlocal count
+        count += event == 'line'
+        return count_lines
+
+    def in_home_io(frame, event, arg):
+        return count_lines if frame.f_code.co_filename.startswith(package) else None
+
+    previous = sys.gettrace()  # a coverage tracer, if any, comes back afterwards
+    sys.settrace(in_home_io)
+    try:
+        parse_ascii_home(text, KB, source='counted.yaml')
+    finally:
+        sys.settrace(previous)
+    return count
+
+
 @pytest.mark.parametrize('size', [400, 1000])
-def test_huge_maps_load_in_linear_time(size):
-    rows = ['#' * size] + ['#' + '.' * (size - 2) + '#'] * (size - 2) + ['#' * size]
-    text = 'layout: |\n' + ''.join(f'  {row}\n' for row in rows) + 'spawn: [1, 1]\n'
-    started = time.perf_counter()
-    home = parse_ascii_home(text, KB, source='huge.yaml')
-    elapsed = time.perf_counter() - started
+def test_huge_maps_are_accepted(size):
+    home = parse_ascii_home(_open_layout(size, size), KB, source='huge.yaml')
     assert home.shape == (size, size) and int((~home.walls).sum()) == (size - 2) ** 2
-    print(f'{size}x{size} home parsed in {elapsed:.2f} s')
+
+
+@pytest.mark.parametrize('wider, taller', [(8, 1), (1, 8)])
+def test_parsing_work_grows_linearly_with_the_cells(wider, taller):
+    # Counted, not timed: the Python lines home_io executes (libyaml and numpy run in C and
+    # are not counted). 8 times the cells, in width or in height, must cost at most about 8
+    # times the lines: n log n would be 10 times, quadratic 64.
+    small = _home_io_lines(_open_layout(40, 40))
+    big = _home_io_lines(_open_layout(40 * wider, 40 * taller))
+    assert small > 40 * 40, 'the per-cell loop of the layout must be counted'
+    assert big <= 8.5 * small, f'8 times the cells cost {big / small:.2f} times the lines'
 
 
 def test_a_huge_ragged_map_names_the_row():

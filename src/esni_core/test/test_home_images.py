@@ -79,8 +79,10 @@ def test_rgb_png_is_averaged_and_mode_raw(tmp_path):
 
 def test_defaults_without_esni_extras(tmp_path):
     home = load_home(write_pair(tmp_path), KB, seed=4)
-    # spawn: the free cell nearest the bottom-right corner; objects sampled
-    assert home.spawn == (3, 2) or not home.walls[home.spawn[1], home.spawn[0]]
+    # spawn: the floor-plan rule (image_format.floor_plan_spawn), the cell nearest the
+    # bottom-right corner (4, 0) of the largest free region {(1, 1), (1, 2), (2, 2)}; the lone
+    # free cell (3, 1) is nearer the corner but its region is smaller. Objects sampled.
+    assert home.spawn == (2, 2)
     assert home.metadata['objects'] == 'sampled'
     assert home.objects == load_home(write_pair(tmp_path), KB, seed=4).objects
 

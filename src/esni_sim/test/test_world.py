@@ -8,6 +8,7 @@ from esni_core.home import Home, PlacedObject
 from esni_core.home_io import load_home
 from esni_core.homes import BUILTIN_HOMES
 from esni_core.knowledge import load_knowledge_base
+from esni_core.placement import sample_objects
 from esni_sim.world import World
 from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
@@ -395,7 +396,6 @@ def test_ground_truth():
 
 
 def test_world_load_builtin():
-    pytest.importorskip('esni_core.home_io')
     world = World.load('paper', KB, seed=0)
     assert world.home.shape == (40, 40)
     assert sorted(world.objects) == list(range(1, len(world.home.objects) + 1))
@@ -404,7 +404,6 @@ def test_world_load_builtin():
 
 
 def test_reset_sampled_uses_the_seed():
-    pytest.importorskip('esni_core.placement')
     world = World(rooms_home(), KB, objects='sampled', seed=1)
     world.reset(seed=1)
     first = world.objects
@@ -412,3 +411,5 @@ def test_reset_sampled_uses_the_seed():
     assert world.objects == first
     world.reset(seed=2)
     assert world.seed == 2
+    placed = [(o.name, o.cell) for o in sample_objects(rooms_home(), KB, 2)]
+    assert [(o.name, o.cell) for _, o in sorted(world.objects.items())] == placed
