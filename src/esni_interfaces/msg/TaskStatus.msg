@@ -11,7 +11,7 @@ uint8 REFUSED=7     # not understood, or the queue was full (message says why)
 std_msgs/Header header
 uint32 task_id       # increasing id of the command, starting at 1
 string command       # the command text
-uint8 state
+uint8 state          # one of the constants above (esni_core.codes.TaskState)
 uint32 step_index    # index of the current basic task, from 0
 uint32 step_count    # number of basic tasks in the plan
 string current_step  # e.g. "pickup(banana)"; empty outside RUNNING

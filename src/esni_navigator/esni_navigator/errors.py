@@ -1,24 +1,13 @@
-"""Planning errors, with codes that mirror esni_interfaces/action/Navigate's error codes."""
+"""Planning errors, with the error codes of esni_interfaces/action/Navigate."""
 
-import enum
 from typing import Any
 
+from esni_core.codes import NavigateError
 from esni_core.grid import Cell, in_bounds
 
-
-class ErrorCode(enum.IntEnum):
-    """The error codes of a Navigate result (same names and values as the action)."""
-
-    NONE = 0
-    UNKNOWN_TARGET = 1   # no such section, object or cell
-    UNREACHABLE = 2      # known but no path on the known map
-    NO_MAP = 3           # no map or section map yet
-    UNKNOWN_PLANNER = 4
-    BLOCKED = 5          # moves kept failing after replanning
-    SIM_UNAVAILABLE = 6
-    CANCELED = 7
-    PREEMPTED = 8
-    INVALID_GOAL = 9
+# The error codes of a Navigate result: esni_core.codes.NavigateError, under the name the
+# navigator's modules use.
+ErrorCode = NavigateError
 
 
 class PlanningError(ValueError):

@@ -346,7 +346,7 @@ class NavigatorNode(Node):
             return self._finish(run, error.code, error.message)
         except Exception as error:  # noqa: B902 (a goal must end with a result, whatever)
             self.get_logger().error(f'navigation failed: {type(error).__name__}: {error}')
-            return self._finish(run, ErrorCode.SIM_UNAVAILABLE,
+            return self._finish(run, ErrorCode.INTERNAL,
                                 f'internal error: {type(error).__name__}: {error}')
 
     def _wait_for_inputs(self, goal_handle: ServerGoalHandle) -> bool:

@@ -37,7 +37,9 @@ def observation_to_msg(observation: Observation, info: MapMetaData, sensor_radiu
 
 def ground_truth_to_response(truth: GroundTruth, response: GetGroundTruth.Response,
                              stamp: Optional[Time] = None) -> GetGroundTruth.Response:
-    """Fill a GetGroundTruth response: true map, section map, objects, robot, held, step."""
+    """Fill a successful GetGroundTruth response: map, sections, objects, robot, held, step."""
+    response.success = True
+    response.message = ''
     response.map = grid_to_occupancy(truth.occupancy, truth.resolution, truth.origin, stamp)
     response.sections = labels_to_section_map(truth.sections, truth.section_names,
                                               response.map.info, GROUND_TRUTH_METHOD, stamp)

@@ -8,13 +8,16 @@ latched), ``esni/held`` (what the gripper holds, id 0 for nothing; latched, afte
 each pickup, drop and reset) and ``esni/observation`` (after every step, pickup and drop,
 and once after start and each reset). Serves ``esni/sim/move``, ``esni/sim/pickup``,
 ``esni/sim/drop``, ``esni/sim/reset`` and ``esni/sim/ground_truth`` (viewers and
-evaluation only).
+evaluation only). A refused move, pickup or drop answers ``success = false`` with the
+world's error code (``esni_core.codes``) and message; an unexpected exception in a service
+answers ``INTERNAL`` (ground truth: ``success = false``), never an empty response.
 """
 
 import sys
 import threading
-from typing import Any, Optional
+from typing import Any, Optional, Union
 
+from esni_core.codes import DropError, MoveError, PickupError
 from esni_core.home_io import load_home_cached
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.msg import Object as ObjectMsg, Observation as ObservationMsg
@@ -154,12 +157,14 @@ class SimNode(Node):
                     response.observation = self._observation_msg(self._world.observe())
                     return response
                 if request.direction > Move.Request.STAY:
+                    response.error_code = MoveError.INVALID_DIRECTION
                     response.message = f'unknown direction {request.direction}: use UP=0, ' \
                         'DOWN=1, LEFT=2, RIGHT=3 or STAY=4'
                     self._refused('move', response.message)
                     return response
                 result = self._world.move(int(request.direction))
                 response.success = result.success
+                response.error_code = result.code
                 response.message = result.message
                 response.cell = to_cell_msg(result.cell)
                 response.observation = self._observation_msg(result.observation)
@@ -172,23 +177,26 @@ class SimNode(Node):
                 self._refused('move', result.message)
         except Exception as error:  # noqa: B902 (the node must survive any request)
             response.success = False
+            response.error_code = MoveError.INTERNAL
             response.message = self._failed('move', error)
         return response
 
     def _on_pickup(self, request: Pickup.Request, response: Pickup.Response) -> Pickup.Response:
         return self._act('pickup', lambda: self._world.pickup(
-            int(request.id) if request.id else request.name), response)
+            int(request.id) if request.id else request.name), response, PickupError.INTERNAL)
 
     def _on_drop(self, request: Drop.Request, response: Drop.Response) -> Drop.Response:
         return self._act('drop', lambda: self._world.drop(
-            (request.cell.x, request.cell.y) if request.use_cell else None), response)
+            (request.cell.x, request.cell.y) if request.use_cell else None), response,
+            DropError.INTERNAL)
 
-    def _act(self, what: str, action, response):
+    def _act(self, what: str, action, response, internal: Union[PickupError, DropError]):
         """Run a pickup or drop under the lock and fill its response (publishing the view)."""
         try:
             with self._lock:
                 result = action()
                 response.success = result.success
+                response.error_code = result.code
                 response.message = result.message
                 response.object = object_to_msg(result.object)
                 if result.success:
@@ -198,6 +206,7 @@ class SimNode(Node):
                 self._refused(what, result.message)
         except Exception as error:  # noqa: B902 (the node must survive any request)
             response.success = False
+            response.error_code = internal
             response.message = self._failed(what, error)
         return response
 
@@ -234,9 +243,9 @@ class SimNode(Node):
             with self._lock:
                 truth = self._world.ground_truth()
             return ground_truth_to_response(truth, response, self._stamp())
-        except Exception as error:  # noqa: B902 (an empty response rather than a crash)
-            self._failed('ground_truth', error)
-            return GetGroundTruth.Response()
+        except Exception as error:  # noqa: B902 (a refusal that says why, not a crash)
+            return GetGroundTruth.Response(success=False,
+                                           message=self._failed('ground_truth', error))
 
 
 def main(args: Optional[list[str]] = None) -> int:

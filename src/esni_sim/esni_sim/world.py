@@ -19,12 +19,15 @@ Rules:
 - It drops the held object on its own cell or a 4-neighbour that is in the map, not a wall,
   not furniture and holds no other object (one movable object per cell at drop time).
 
-Refusals return ``success=False`` and a message naming the cell or the object.
+Refusals return ``success=False``, an error code saying why (``esni_core.codes``:
+``MoveError``, ``PickupError``, ``DropError``; the codes of the Move, Pickup and Drop
+services) and a message naming the cell or the object.
 """
 
 from dataclasses import dataclass, replace
 from typing import Optional, Union
 
+from esni_core.codes import DropError, MoveError, PickupError
 from esni_core.grid import Cell, Direction, disc_offsets, in_bounds, line_cells
 from esni_core.home import Home, PlacedObject
 from esni_core.home_io import load_home_cached
@@ -69,6 +72,7 @@ class MoveResult:
     message: str                  # why it was refused; '' on success
     cell: Cell
     observation: Observation
+    code: MoveError = MoveError.NONE  # why it was refused
 
 
 @dataclass(slots=True)
@@ -79,6 +83,7 @@ class ActionResult:
     message: str                  # why it was refused; '' on success
     # the object held (pickup) or as it now lies (drop)
     object: Optional[WorldObject]  # noqa: A003 (the srv field name)
+    code: Union[PickupError, DropError] = PickupError.NONE  # why it was refused
 
 
 @dataclass(slots=True)
@@ -362,13 +367,14 @@ class World:
             try:
                 direction = Direction.parse(direction)
             except ValueError as error:
-                return MoveResult(False, f'cannot move: {error}', self._robot, self.observe())
+                return MoveResult(False, f'cannot move: {error}', self._robot, self.observe(),
+                                  MoveError.INVALID_DIRECTION)
         x, y = self._robot
         dx, dy = direction.delta
         target = (x + dx, y + dy)
         height, width = self._walls.shape
         if not (0 <= target[0] < width and 0 <= target[1] < height):
-            reason = f'is outside the {width}x{height} map'
+            reason, code = f'is outside the {width}x{height} map', MoveError.OUT_OF_MAP
         elif self._walkable[target[1], target[0]]:
             self._robot = target
             if self._held is not None:
@@ -378,11 +384,12 @@ class World:
             self._step += 1
             return MoveResult(True, '', target, self.observe())
         elif self._walls[target[1], target[0]]:
-            reason = 'is a wall'
+            reason, code = 'is a wall', MoveError.WALL
         else:
             reason = f'is occupied by {self._furniture[target].label()}'
+            code = MoveError.FURNITURE
         return MoveResult(False, f'cannot move {direction.name} from {_fmt(self._robot)}: '
-                          f'{_fmt(target)} {reason}', self._robot, self.observe())
+                          f'{_fmt(target)} {reason}', self._robot, self.observe(), code)
 
     def observe(self) -> Observation:
         """Return what the robot sees from its cell (a lookup: walls never change)."""
@@ -451,16 +458,17 @@ class World:
             object_id = int(name_or_id)
             if object_id not in self._objects:
                 return ActionResult(False, f'no object with id {object_id}: ids are '
-                                    f'1..{len(self._objects)}', None)
+                                    f'1..{len(self._objects)}', None, PickupError.NOT_FOUND)
             target = self._objects[object_id]
         elif isinstance(name_or_id, str):
             if not name_or_id.strip():
-                return ActionResult(False, 'cannot pick up: give an object id or name', None)
+                return ActionResult(False, 'cannot pick up: give an object id or name', None,
+                                    PickupError.INVALID_REQUEST)
             name = self._resolve_name(name_or_id)
             ids = self._ids_by_name.get(name, [])
             if not ids:
                 return ActionResult(False, f'no object named {name_or_id!r} in this world; '
-                                    f'{self._describe_adjacent()}', None)
+                                    f'{self._describe_adjacent()}', None, PickupError.NOT_FOUND)
             adjacent = [o for o in self._adjacent_objects() if o.name == name]
             others = [self._objects[i] for i in ids if i != self._held]
             if adjacent:
@@ -472,18 +480,21 @@ class World:
                                                     + abs(o.cell[1] - self._robot[1]), o.id))
         else:
             return ActionResult(False, f'cannot pick up {name_or_id!r}: give an object id '
-                                f'(int) or name (str)', None)
+                                f'(int) or name (str)', None, PickupError.INVALID_REQUEST)
         if self._held is not None:
             held = self._objects[self._held]
             if held.id == target.id:
-                return ActionResult(False, f'already holding {held.label()}', held)
+                return ActionResult(False, f'already holding {held.label()}', held,
+                                    PickupError.ALREADY_HELD)
             return ActionResult(False, f'cannot pick up {target.label()}: already holding '
-                                f'{held.label()}; drop it first', None)
+                                f'{held.label()}; drop it first', None, PickupError.HANDS_FULL)
         if not target.movable:
-            return ActionResult(False, f'{target.label()} cannot be moved', None)
+            return ActionResult(False, f'{target.label()} cannot be moved', None,
+                                PickupError.IMMOVABLE)
         if target.cell not in self._adjacent_cells():
             return ActionResult(False, f'{target.label()} at {_fmt(target.cell)} is not on or '
-                                f'next to the robot at {_fmt(self._robot)}', None)
+                                f'next to the robot at {_fmt(self._robot)}', None,
+                                PickupError.NOT_ADJACENT)
         self._unplace(target.id, target.cell)
         held = replace(target, cell=self._robot)
         self._objects[target.id] = held
@@ -500,7 +511,8 @@ class World:
         4-neighbour.
         """
         if self._held is None:
-            return ActionResult(False, 'cannot drop: not holding anything', None)
+            return ActionResult(False, 'cannot drop: not holding anything', None,
+                                DropError.EMPTY_HANDS)
         held = self._objects[self._held]
         if cell is None:
             target = self._robot
@@ -509,29 +521,32 @@ class World:
                 target = (int(cell[0]), int(cell[1]))
             except (TypeError, ValueError, IndexError):
                 return ActionResult(False, f'cannot drop {held.label()}: {cell!r} is not a '
-                                    f'cell (x, y)', None)
+                                    f'cell (x, y)', None, DropError.INVALID_REQUEST)
         where = f'cannot drop {held.label()} on {_fmt(target)}'
         height, width = self._walls.shape
         if target not in self._adjacent_cells():
             return ActionResult(False, f"{where}: it is not the robot's cell "
-                                f'{_fmt(self._robot)} or one of its 4-neighbours', None)
+                                f'{_fmt(self._robot)} or one of its 4-neighbours', None,
+                                DropError.NOT_ADJACENT)
         if not in_bounds(target, self._walls.shape):
-            return ActionResult(False, f'{where}: it is outside the {width}x{height} map', None)
+            return ActionResult(False, f'{where}: it is outside the {width}x{height} map', None,
+                                DropError.OUT_OF_MAP)
         if self._walls[target[1], target[0]]:
-            return ActionResult(False, f'{where}: it is a wall', None)
+            return ActionResult(False, f'{where}: it is a wall', None, DropError.WALL)
         if target in self._furniture:
             return ActionResult(False, f'{where}: it is occupied by '
-                                f'{self._furniture[target].label()}', None)
+                                f'{self._furniture[target].label()}', None, DropError.FURNITURE)
         others = [i for i in self._at.get(target, ()) if i != self._held]
         if others:
             return ActionResult(False, f'{where}: it already holds '
-                                f'{self._objects[min(others)].label()}', None)
+                                f'{self._objects[min(others)].label()}', None,
+                                DropError.CELL_TAKEN)
         self._unplace(held.id, held.cell)
         dropped = replace(held, cell=target)
         self._objects[held.id] = dropped
         self._place(held.id, target)
         self._held = None
-        return ActionResult(True, '', dropped)
+        return ActionResult(True, '', dropped, DropError.NONE)
 
     # --- reset and truth ------------------------------------------------------------------
 

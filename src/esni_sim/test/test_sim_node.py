@@ -83,7 +83,7 @@ def test_move_returns_the_observation_and_publishes_it(client):
     client.wait(lambda: poses, 'the latched pose')
     assert poses[-1].pose.position.x == pytest.approx(8.5 * 0.25)
     reply = move(client, Move.Request.LEFT)
-    assert reply.success and reply.message == ''
+    assert reply.success and reply.message == '' and reply.error_code == Move.Response.NONE
     assert (reply.cell.x, reply.cell.y) == (7, 1)
     seen = {(c.x, c.y) for c in reply.observation.free_cells}
     assert (7, 2) in seen and reply.observation.step == 1
@@ -100,12 +100,21 @@ def test_move_returns_the_observation_and_publishes_it(client):
 
 def test_refused_moves(client):
     reply = move(client, Move.Request.RIGHT)
-    assert not reply.success
+    assert not reply.success and reply.error_code == Move.Response.WALL
     assert reply.message == 'cannot move RIGHT from (8, 1): (9, 1) is a wall'
     assert (reply.cell.x, reply.cell.y) == (8, 1) and reply.observation.step == 0
     reply = move(client, 7)
-    assert not reply.success
+    assert not reply.success and reply.error_code == Move.Response.INVALID_DIRECTION
     assert reply.message == 'unknown direction 7: use UP=0, DOWN=1, LEFT=2, RIGHT=3 or STAY=4'
+
+
+def test_a_move_into_furniture_says_so(client):
+    up, left, right = Move.Request.UP, Move.Request.LEFT, Move.Request.RIGHT
+    for direction in (left, up, up, up, up, up, right):  # (8, 1) to (8, 6)
+        assert move(client, direction).success
+    reply = move(client, up)  # the sofa (id 2) at (8, 7)
+    assert not reply.success and reply.error_code == Move.Response.FURNITURE
+    assert reply.message == 'cannot move UP from (8, 6): (8, 7) is occupied by the sofa (id 2)'
 
 
 def test_stay_answers_with_the_current_view_and_takes_no_step(client):
@@ -113,7 +122,7 @@ def test_stay_answers_with_the_current_view_and_takes_no_step(client):
     assert move(client, Move.Request.LEFT).success
     client.wait(lambda: any(o.step == 1 for o in observations), 'the observation of step 1')
     reply = move(client, Move.Request.STAY)
-    assert reply.success and reply.message == ''
+    assert reply.success and reply.message == '' and reply.error_code == Move.Response.NONE
     assert (reply.cell.x, reply.cell.y) == (7, 1) and reply.observation.step == 1
     assert 'banana' in [o.name for o in reply.observation.objects]
     assert client.call('ground_truth', GetGroundTruth.Request()).step == 1
@@ -129,29 +138,44 @@ def test_pickup_and_drop(client):
     held = client.subscribe(ObjectMsg, 'esni/held', LATCHED)
     client.wait(lambda: held, 'the latched gripper report')
     assert held[-1].id == 0
-    assert client.call('drop', Drop.Request()).message == 'cannot drop: not holding anything'
+    reply = client.call('drop', Drop.Request())
+    assert reply.message == 'cannot drop: not holding anything'
+    assert not reply.success and reply.error_code == Drop.Response.EMPTY_HANDS
     assert move(client, Move.Request.LEFT).success  # (7, 1), the banana (id 6) at (7, 2)
     reply = client.call('pickup', Pickup.Request(id=3))
     assert not reply.success and reply.message == 'the bed (id 3) cannot be moved'
+    assert reply.error_code == Pickup.Response.IMMOVABLE
     reply = client.call('pickup', Pickup.Request(id=42))
     assert not reply.success and reply.message == 'no object with id 42: ids are 1..8'
+    assert reply.error_code == Pickup.Response.NOT_FOUND
     reply = client.call('pickup', Pickup.Request())
     assert not reply.success and 'give an object id or name' in reply.message
+    assert reply.error_code == Pickup.Response.INVALID_REQUEST
+    reply = client.call('pickup', Pickup.Request(id=7))  # the book at (6, 6)
+    assert not reply.success and reply.error_code == Pickup.Response.NOT_ADJACENT
     reply = client.call('pickup', Pickup.Request(name='banana'))
-    assert reply.success, reply.message
+    assert reply.success and reply.error_code == Pickup.Response.NONE, reply.message
     assert reply.object.id == 6 and (reply.object.cell.x, reply.object.cell.y) == (7, 1)
     assert reply.object.movable and reply.object.category == 'fruit'
     client.wait(lambda: held[-1].id == 6, 'the gripper report of the banana')
     assert held[-1].name == 'banana'
     reply = client.call('pickup', Pickup.Request(name='cup'))
     assert not reply.success and 'already holding the banana (id 6)' in reply.message
+    assert reply.error_code == Pickup.Response.HANDS_FULL
+    reply = client.call('pickup', Pickup.Request(id=6))
+    assert not reply.success and reply.error_code == Pickup.Response.ALREADY_HELD
+    assert reply.object.id == 6
     truth = client.call('ground_truth', GetGroundTruth.Request())
-    assert truth.held_id == 6
+    assert truth.success and truth.held_id == 6
     reply = client.call('drop', Drop.Request(use_cell=True, cell=Cell(x=7, y=0)))
     assert not reply.success and reply.message == \
         'cannot drop the banana (id 6) on (7, 0): it is a wall'
+    assert reply.error_code == Drop.Response.WALL
+    reply = client.call('drop', Drop.Request(use_cell=True, cell=Cell(x=5, y=1)))
+    assert not reply.success and reply.error_code == Drop.Response.NOT_ADJACENT
     reply = client.call('drop', Drop.Request(use_cell=True, cell=Cell(x=6, y=1)))
     assert reply.success and (reply.object.cell.x, reply.object.cell.y) == (6, 1)
+    assert reply.error_code == Drop.Response.NONE
     truth = client.call('ground_truth', GetGroundTruth.Request())
     assert truth.held_id == 0
     banana = next(o for o in truth.objects.objects if o.id == 6)
@@ -172,6 +196,7 @@ def test_a_reset_empties_the_hands_and_says_so(client, home_file):
 def test_ground_truth(client):
     assert move(client, Move.Request.LEFT).success
     truth = client.call('ground_truth', GetGroundTruth.Request())
+    assert truth.success and truth.message == ''
     grid = occupancy_to_grid(truth.map)
     expected = np.where(rooms_home().walls, 100, 0)
     for obj in rooms_home().objects[:3]:  # the furniture
@@ -185,6 +210,29 @@ def test_ground_truth(client):
         assert name == home.section_at((x, y)), (x, y)
     assert [o.id for o in truth.objects.objects] == list(range(1, 9))
     assert (truth.robot.x, truth.robot.y) == (7, 1) and truth.step == 1
+
+
+def test_a_failing_ground_truth_answers_success_false_with_the_reason(home_file):
+    import rclpy
+    from esni_sim.sim_node import SimNode
+    from rclpy.parameter import Parameter
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        node = SimNode(context=context,
+                       parameter_overrides=[Parameter('home', value=str(home_file))])
+
+        def broken():
+            raise RuntimeError('the truth is out there')
+
+        node._world.ground_truth = broken
+        reply = node._on_ground_truth(GetGroundTruth.Request(), GetGroundTruth.Response())
+        assert not reply.success
+        assert reply.message == 'internal error in ground_truth: RuntimeError: the truth is ' \
+            'out there'
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=context)
 
 
 def test_latched_map_reaches_a_late_subscriber(client):

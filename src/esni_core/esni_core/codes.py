@@ -1,0 +1,124 @@
+"""
+The enumerations of ESNI's interfaces, as ``IntEnum`` types for pure code.
+
+Pure Python, no rclpy, no messages: the executor, the task queue, the simulated world and
+the planners decide on these members, never on bare ints or on another node's text. Each
+enum mirrors one enumeration of ``esni_interfaces`` member for member (same names, same
+values); ``esni_ros/test/test_codes.py`` fails when one drifts from its message, and
+``esni_ros.codes`` is the one place where message fields become members and back.
+
+| enum | message enumeration |
+|---|---|
+| ``TaskState`` | ``msg/TaskStatus`` ``state`` |
+| ``ExecuteError`` | ``action/ExecuteTask`` result ``error_code`` |
+| ``ExploreError`` | ``action/Explore`` result ``error_code`` |
+| ``NavigateError`` | ``action/Navigate`` result ``error_code`` |
+| ``MoveError`` | ``srv/Move`` response ``error_code`` |
+| ``PickupError`` | ``srv/Pickup`` response ``error_code`` |
+| ``DropError`` | ``srv/Drop`` response ``error_code`` |
+
+Members of different enums compare equal when their values do (they are ints): compare a
+code with members of its own enum only.
+"""
+
+import enum
+
+
+class TaskState(enum.IntEnum):
+    """A command's state on ``esni/task_status`` (``TaskStatus.state``)."""
+
+    ACCEPTED = 1   # parsed and queued
+    STARTED = 2    # execution began
+    RUNNING = 3    # a basic task began
+    SUCCEEDED = 4  # every basic task done
+    FAILED = 5     # a basic task failed
+    CANCELED = 6   # stopped by the user
+    REFUSED = 7    # not understood, or the queue was full
+
+    @property
+    def final(self) -> bool:
+        """Return whether a task in this state is over."""
+        return self in FINAL_STATES
+
+
+FINAL_STATES = frozenset((TaskState.SUCCEEDED, TaskState.FAILED, TaskState.CANCELED,
+                          TaskState.REFUSED))
+
+
+class ExecuteError(enum.IntEnum):
+    """Why an ``esni/execute`` goal failed (``ExecuteTask.Result.error_code``)."""
+
+    NONE = 0
+    NOT_UNDERSTOOD = 1  # the parser refused the command
+    STEP_FAILED = 2     # a basic task failed
+    CANCELED = 3
+    QUEUE_FULL = 4
+
+
+class ExploreError(enum.IntEnum):
+    """Why an ``esni/explore`` goal failed (``Explore.Result.error_code``)."""
+
+    NONE = 0
+    UNKNOWN_STRATEGY = 1
+    INVALID_GOAL = 2
+    SIM_UNAVAILABLE = 3
+    CANCELED = 4
+    MOVE_FAILED = 5
+
+
+class NavigateError(enum.IntEnum):
+    """Why an ``esni/navigate`` goal failed (``Navigate.Result.error_code``)."""
+
+    NONE = 0
+    UNKNOWN_TARGET = 1   # no such section, object or cell
+    UNREACHABLE = 2      # known but no path on the known map
+    NO_MAP = 3           # no map or section map yet
+    UNKNOWN_PLANNER = 4
+    BLOCKED = 5          # moves kept failing after replanning
+    SIM_UNAVAILABLE = 6
+    CANCELED = 7
+    PREEMPTED = 8
+    INVALID_GOAL = 9
+    INTERNAL = 10        # an unexpected error in the navigator (a bug)
+
+
+class MoveError(enum.IntEnum):
+    """Why the sim refused a move (``Move.Response.error_code``)."""
+
+    NONE = 0
+    WALL = 1               # the target cell is a wall
+    FURNITURE = 2          # the target cell holds furniture
+    OUT_OF_MAP = 3         # the target cell is outside the map
+    INVALID_DIRECTION = 4  # not UP, DOWN, LEFT, RIGHT or STAY
+    INTERNAL = 5           # the sim failed unexpectedly (a bug)
+
+
+class PickupError(enum.IntEnum):
+    """Why the sim refused a pickup (``Pickup.Response.error_code``)."""
+
+    NONE = 0
+    NOT_FOUND = 1        # no object with that id or name
+    INVALID_REQUEST = 2  # neither an id nor a name
+    HANDS_FULL = 3       # already holding another object
+    ALREADY_HELD = 4     # already holding this very object
+    IMMOVABLE = 5        # furniture
+    NOT_ADJACENT = 6     # not on the robot's cell or a 4-neighbour
+    INTERNAL = 7         # the sim failed unexpectedly (a bug)
+
+
+class DropError(enum.IntEnum):
+    """Why the sim refused a drop (``Drop.Response.error_code``)."""
+
+    NONE = 0
+    EMPTY_HANDS = 1      # nothing is held
+    NOT_ADJACENT = 2     # neither the robot's cell nor a 4-neighbour
+    OUT_OF_MAP = 3
+    WALL = 4
+    FURNITURE = 5
+    CELL_TAKEN = 6       # another object lies there
+    INVALID_REQUEST = 7  # not a cell
+    INTERNAL = 8         # the sim failed unexpectedly (a bug)
+
+
+CODE_ENUMS = (TaskState, ExecuteError, ExploreError, NavigateError, MoveError, PickupError,
+              DropError)
