@@ -9,15 +9,40 @@ For each home and strategy, runs seeds 0..S-1 until the strategy is done or 20 x
 100 % of N visited and seen, the ratio of the mean steps to 100 % visited to N (the lower
 bound is about N - 1; the target for the best strategy is <= 1.10), the worst seed's ratio,
 and steps per second of the whole loop (strategy + World + memory).
+
+``--write [FILE]`` also writes every figure, with the per-seed steps to 100 % visited and
+the mean visited and seen coverage after each MAS of the paper's experiment table (read
+from the same runs: a run of K steps is the first K steps of a longer one), to a JSON result
+file (default ``bench/results/explorer.json``, the file ``./esni report`` renders into the
+READMEs; format: ``esni_bringup.report``). The built-in homes are the ``development`` data
+set. The full run takes about 4 minutes on 2 shared cores.
 """
 
 import argparse
+import datetime
+import os
 import pathlib
 import sys
+import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
 sys.path[:0] = SOURCES
+DEFAULT_OUTPUT = ROOT / 'bench' / 'results' / 'explorer.json'
+
+
+def result_row(home: str, figures: dict, data_set: str) -> dict:
+    """Return the figures of one home and strategy for the result file (runs summarised)."""
+    from esni_eval.exploration_experiment import TABLE_MAS
+    runs = figures['runs']
+    row = {'home': home, 'data_set': data_set,
+           **{key: value for key, value in figures.items() if key not in ('runs', 'home')}}
+    row['steps_to_100_visited_each'] = [r.steps_to(r.visited, 1.0) for r in runs]
+    row['visited_at_mas'] = {str(mas): sum(r.visited_at(mas) for r in runs) / len(runs)
+                             for mas in TABLE_MAS}
+    row['seen_at_mas'] = {str(mas): sum(r.seen_at(mas) for r in runs) / len(runs)
+                          for mas in TABLE_MAS}
+    return row
 
 
 def main() -> int:
@@ -32,7 +57,12 @@ def main() -> int:
     parser.add_argument('--homes', default=','.join(BUILTIN_HOMES))
     parser.add_argument('--strategies', default=','.join(STRATEGIES))
     parser.add_argument('--sensor-radius', type=float, default=3.0)
+    parser.add_argument('--write', nargs='?', const=str(DEFAULT_OUTPUT), metavar='FILE',
+                        help='also write the figures as JSON (default file '
+                             f'{DEFAULT_OUTPUT.relative_to(ROOT)})')
     args = parser.parse_args()
+    started = time.perf_counter()
+    rows = []
     kb = load_knowledge_base()
 
     def fmt(value, width=8):
@@ -55,7 +85,28 @@ def main() -> int:
                   f'{"-" if worst is None else f"{worst:.3f}":>7}'
                   f'{fmt(figures["steps_to_80_seen"])}{fmt(figures["steps_to_100_seen"], 9)}'
                   f'{figures["steps_per_second"]:>9.0f}', flush=True)
+            rows.append(result_row(home, figures, 'development' if home in BUILTIN_HOMES
+                                   else 'other'))
+    if args.write:
+        write_results(pathlib.Path(args.write), args, rows, time.perf_counter() - started)
     return 0
+
+
+def write_results(path: pathlib.Path, args: argparse.Namespace, rows: list[dict],
+                  seconds: float) -> None:
+    """Write the result file (format: ``esni_bringup.report``)."""
+    from esni_bringup.report import dumps, result_document
+    arguments = {'seeds': args.seeds, 'homes': args.homes.split(','),
+                 'strategies': args.strategies.split(','), 'sensor_radius': args.sensor_radius}
+    command = (f'python3 bench/explorer_bench.py --seeds {args.seeds} --homes {args.homes} '
+               f'--strategies {args.strategies} --sensor-radius {args.sensor_radius:g} --write')
+    document = result_document(
+        'bench/explorer_bench.py', command, arguments, seconds,
+        sorted({row['data_set'] for row in rows}), {'results': rows},
+        datetime.date.today().isoformat(), os.cpu_count(), os.getloadavg()[0])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(dumps(document))
+    print(f'wrote {path}')
 
 
 if __name__ == '__main__':

@@ -12,9 +12,16 @@ Prints:
   and over N commands synthesised with espeak-ng (16 kHz, noise floor -36 dB): real-time
   factor (processing time / audio duration), word error rate and intent accuracy (the parse
   of the transcript equals the parse of the text).
+
+``--write [FILE]`` also writes the figures to a JSON result file (default
+``bench/results/language.json``, the file ``./esni report`` renders into the READMEs;
+format: ``esni_bringup.report``). Data sets: ``heldout_corpus`` (the corpus's held-out
+split) and ``synthesised_speech`` (the commands above, synthesised with espeak-ng).
 """
 
 import argparse
+import datetime
+import os
 import pathlib
 import statistics
 import sys
@@ -24,6 +31,7 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
 sys.path[:0] = SOURCES
+DEFAULT_OUTPUT = ROOT / 'bench' / 'results' / 'language.json'
 
 SPOKEN = [
     'bring me a banana', 'I want a banana. I am at bedroom', 'where is my computer',
@@ -39,12 +47,13 @@ def percentile(values: list[float], share: float) -> float:
     return ordered[min(len(ordered) - 1, max(0, round(share * len(ordered)) - 1))]
 
 
-def bench_parser(repeat: int) -> None:
-    """Print the parser's build time, parse latency and held-out accuracy."""
+def bench_parser(repeat: int) -> dict:
+    """Print and return the parser's build time, parse latency and held-out accuracy."""
     from esni_language.parser import Parser
     start = time.perf_counter()
     parser = Parser()
-    print(f'parser build: {time.perf_counter() - start:.2f} s')
+    built = time.perf_counter() - start
+    print(f'parser build: {built:.2f} s')
     texts = [example.text for example in parser.corpus.train + parser.corpus.heldout]
     latencies = []
     for _ in range(repeat):
@@ -58,10 +67,15 @@ def bench_parser(repeat: int) -> None:
     heldout = parser.corpus.heldout
     exact = sum(parser.parse(example.text).expect == example.expect for example in heldout)
     print(f'held-out exact: {exact}/{len(heldout)} ({exact / len(heldout):.1%})')
+    return {'build_seconds': built, 'commands': len(texts), 'repeat': repeat,
+            'latency_ms': {'median': statistics.median(latencies),
+                           'p95': percentile(latencies, 0.95), 'max': max(latencies)},
+            'heldout': {'data_set': 'heldout_corpus', 'exact': int(exact),
+                        'total': len(heldout)}}
 
 
-def bench_speech(count: int, modes: list[str]) -> None:
-    """Print the speech model build time, real-time factor, WER and intent accuracy."""
+def bench_speech(count: int, modes: list[str]) -> list[dict]:
+    """Print and return the speech model build time, real-time factor, WER and intent."""
     from esni_core.knowledge import load_knowledge_base
     from esni_language.language_model import words_of
     from esni_language.parser import Parser
@@ -71,6 +85,7 @@ def bench_speech(count: int, modes: list[str]) -> None:
     parser = Parser()
     knowledge_base = load_knowledge_base()
     texts = (SPOKEN * (count // len(SPOKEN) + 1))[:count]
+    figures = []
     with tempfile.TemporaryDirectory() as directory:
         wavs = [synthesise(text, pathlib.Path(directory) / f'{n}.wav', seed=n)
                 for n, text in enumerate(texts)]
@@ -91,6 +106,11 @@ def bench_speech(count: int, modes: list[str]) -> None:
             print(f'speech {mode}: model + decoder {built:.2f} s; {len(wavs)} commands, '
                   f'{audio:.1f} s of audio: real-time factor {processing / audio:.3f}, '
                   f'WER {errors / words:.1%}, intent {right}/{len(wavs)}')
+            figures.append({'mode': mode, 'data_set': 'synthesised_speech',
+                            'commands': len(wavs), 'audio_seconds': audio,
+                            'model_seconds': built, 'real_time_factor': processing / audio,
+                            'word_error_rate': errors / words, 'intent_right': int(right)})
+    return figures
 
 
 def main() -> int:
@@ -100,10 +120,28 @@ def main() -> int:
     arguments.add_argument('--wavs', type=int, default=12, help='synthesised commands')
     arguments.add_argument('--modes', nargs='+', default=['ngram'],
                            choices=['ngram', 'jsgf', 'default'], help='speech models')
+    arguments.add_argument('--write', nargs='?', const=str(DEFAULT_OUTPUT), metavar='FILE',
+                           help='also write the figures as JSON (default file '
+                                f'{DEFAULT_OUTPUT.relative_to(ROOT)})')
     args = arguments.parse_args()
-    bench_parser(args.repeat)
-    if args.wavs > 0:
-        bench_speech(args.wavs, args.modes)
+    started = time.perf_counter()
+    parser = bench_parser(args.repeat)
+    speech = bench_speech(args.wavs, args.modes) if args.wavs > 0 else []
+    if args.write:
+        from esni_bringup.report import dumps, result_document
+        command = (f'python3 bench/language_bench.py --repeat {args.repeat} --wavs '
+                   f'{args.wavs} --modes {" ".join(args.modes)} --write')
+        document = result_document(
+            'bench/language_bench.py', command,
+            {'repeat': args.repeat, 'wavs': args.wavs, 'modes': args.modes},
+            time.perf_counter() - started,
+            ['heldout_corpus'] + (['synthesised_speech'] if speech else []),
+            {'parser': parser, 'speech': speech}, datetime.date.today().isoformat(),
+            os.cpu_count(), os.getloadavg()[0])
+        path = pathlib.Path(args.write)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(dumps(document))
+        print(f'wrote {path}')
     return 0
 
 

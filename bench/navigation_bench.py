@@ -17,9 +17,16 @@ chosen for the shortest whole route), esni_first (first-found boundary points) a
 For each: success rate over reachable pairs, mean / p95 / max ratio of the path length to
 the BFS optimum, and the planning time median / p95 [ms] (one ``plan_on`` call; the section
 map and graph are prepared once per map, as the node does).
+
+``--write [FILE]`` also writes both reports to a JSON result file (default
+``bench/results/navigation.json``, the file ``./esni report`` renders into the READMEs;
+format: ``esni_bringup.report``). Data sets: the paper home is ``development``, the grid
+``synthetic``. The full run takes about a minute on 2 shared cores.
 """
 
 import argparse
+import datetime
+import os
 import pathlib
 import sys
 import time
@@ -27,6 +34,7 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
 sys.path[:0] = SOURCES
+DEFAULT_OUTPUT = ROOT / 'bench' / 'results' / 'navigation.json'
 
 
 def grid_home(size: int, seed: int):
@@ -87,20 +95,46 @@ def main() -> int:
                         help='pairs on the generated grid (default 200)')
     parser.add_argument('--size', type=int, default=400, help='generated grid side [cells]')
     parser.add_argument('--seed', type=int, default=0, help='seed of pairs and grid')
+    parser.add_argument('--write', nargs='?', const=str(DEFAULT_OUTPUT), metavar='FILE',
+                        help='also write the figures as JSON (default file '
+                             f'{DEFAULT_OUTPUT.relative_to(ROOT)})')
     args = parser.parse_args()
+    started = time.perf_counter()
     from esni_core.home_io import load_home
     from esni_core.knowledge import load_knowledge_base
     from esni_eval.navigation_evaluation import EVALUATED, evaluate_pairs, known_home, sample_pairs
     kb = load_knowledge_base()
     known = known_home(load_home('paper', kb), kb)
     report = evaluate_pairs(known, sample_pairs(known, args.pairs, args.seed), EVALUATED)
-    print_report(f'paper home (40x40, ground-truth sections), {args.pairs} pairs, seed '
-                 f'{args.seed}', report)
+    title = (f'paper home (40x40, ground-truth sections), {args.pairs} pairs, seed '
+             f'{args.seed}')
+    print_report(title, report)
+    cases = {'paper': {'home': 'paper', 'data_set': 'development', 'title': title,
+                       'pairs': args.pairs, 'seed': args.seed, 'report': report}}
     grid, built = grid_home(args.size, args.seed)
     report = evaluate_pairs(grid, grid_pairs(grid, args.grid_pairs, args.seed), EVALUATED)
-    print_report(f'{grid.name} grid, seed {args.seed}: {len(grid.names)} rooms, '
-                 f'{grid.graph.number_of_edges()} graph edges, {int(grid.walkable.sum())} '
-                 f'free cells (built in {built:.2f} s), {args.grid_pairs} pairs', report)
+    title = (f'{grid.name} grid, seed {args.seed}: {len(grid.names)} rooms, '
+             f'{grid.graph.number_of_edges()} graph edges, {int(grid.walkable.sum())} '
+             f'free cells, {args.grid_pairs} pairs')
+    print_report(title.replace(' free cells,', f' free cells (built in {built:.2f} s),'),
+                 report)
+    cases['grid'] = {'home': grid.name, 'data_set': 'synthetic', 'title': title,
+                     'pairs': args.grid_pairs, 'seed': args.seed, 'build_seconds': built,
+                     'report': report}
+    if args.write:
+        from esni_bringup.report import dumps, result_document
+        arguments = {'pairs': args.pairs, 'grid_pairs': args.grid_pairs, 'size': args.size,
+                     'seed': args.seed}
+        command = (f'python3 bench/navigation_bench.py --pairs {args.pairs} --grid-pairs '
+                   f'{args.grid_pairs} --size {args.size} --seed {args.seed} --write')
+        document = result_document(
+            'bench/navigation_bench.py', command, arguments, time.perf_counter() - started,
+            ['development', 'synthetic'], cases, datetime.date.today().isoformat(),
+            os.cpu_count(), os.getloadavg()[0])
+        path = pathlib.Path(args.write)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(dumps(document))
+        print(f'wrote {path}')
     return 0
 
 

@@ -10,9 +10,21 @@ boundary points and section graph time. Cases:
 - a procedurally generated 400x400 home (seeded): rooms made by recursive splitting with
   1-cell walls and a 2-cell door in every split wall, and 200 objects of the knowledge base
   on random free cells (furniture occupies its cell). Target: under 1 s per method.
+
+Then the accuracy of both methods on every built-in home, fully known (as ``./esni evaluate
+segmentation --home H --method M`` scores it), and the paper's segmentation experiment on
+the ``paper`` home (``esni_eval.segmentation_experiment``: ``--experiment-trials`` trials,
+seed = trial, MAS 50..2000 every 50, strategies ``--experiment-strategies``, both methods;
+about 80 s for the default two strategies; 0 trials skips it).
+
+``--write [FILE]`` also writes every figure to a JSON result file (default
+``bench/results/segmentation.json``, the file ``./esni report`` renders into the READMEs;
+format: ``esni_bringup.report``). Data sets: the built-in homes are ``development``, the
+generated grid ``synthetic``.
 """
 
 import argparse
+import datetime
 import os
 import pathlib
 import statistics
@@ -22,12 +34,14 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
 sys.path[:0] = SOURCES
+DEFAULT_OUTPUT = ROOT / 'bench' / 'results' / 'segmentation.json'
 
-from esni_core.agent_view import KnownObject  # noqa: E402
+from esni_core.agent_view import full_view, KnownObject  # noqa: E402
 from esni_core.home_io import load_home  # noqa: E402
+from esni_core.homes import BUILTIN_HOMES  # noqa: E402
 from esni_core.knowledge import load_knowledge_base  # noqa: E402
-from esni_core.agent_view import full_view  # noqa: E402
 from esni_segmentation.graph import section_graph  # noqa: E402
+from esni_segmentation.scoring import score  # noqa: E402
 from esni_segmentation.segmentation import segment  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -100,7 +114,16 @@ def main() -> int:
     parser.add_argument('--seed', type=int, default=0, help='seed of the generated home')
     parser.add_argument('--size', type=int, default=400, help='generated grid side [cells]')
     parser.add_argument('--objects', type=int, default=200, help='objects in the generated home')
+    parser.add_argument('--experiment-trials', type=int, default=20,
+                        help="trials of the paper's experiment (default 20; 0 skips it)")
+    parser.add_argument('--experiment-strategies', default='walking_value,nearest_unvisited',
+                        help='exploration strategies of the experiment (comma list)')
+    parser.add_argument('--write', nargs='?', const=str(DEFAULT_OUTPUT), metavar='FILE',
+                        help='also write the figures as JSON (default file '
+                             f'{DEFAULT_OUTPUT.relative_to(ROOT)})')
     args = parser.parse_args()
+    started = time.perf_counter()
+    timing = []
     knowledge_base = load_knowledge_base()
     home = load_home('paper', knowledge_base)
     cases = [(f'paper 40x40, {len(home.objects)} objects', *full_view(home, knowledge_base))]
@@ -120,10 +143,91 @@ def main() -> int:
             print(f'{label:<42}{method:<8}{1000 * cold:7.1f}ms{1000 * warm:7.1f}ms'
                   f'{1000 * cpu:7.1f}ms{1000 * graph_time:7.1f}ms  {len(result.names)} '
                   f'({graph.number_of_edges()} edges)')
+            timing.append({'case': label, 'data_set': 'synthetic' if label.startswith(
+                'generated') else 'development', 'method': method, 'cold_ms': 1000 * cold,
+                'warm_ms': 1000 * warm, 'cpu_ms': 1000 * cpu, 'graph_ms': 1000 * graph_time,
+                'sections': len(result.names), 'edges': graph.number_of_edges()})
     verdict = 'meets' if worst < 1.0 else 'MISSES'
     print(f'slowest warm method on the generated grid: {1000 * worst:.0f} ms wall ({verdict} '
           f'the 1 s target); load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs')
+    load = os.getloadavg()[0]   # the timings' load: the experiment below adds to it
+    accuracy = builtin_accuracy(knowledge_base)
+    experiment = None
+    if args.experiment_trials > 0:
+        experiment = paper_experiment(knowledge_base, args.experiment_trials,
+                                      args.experiment_strategies.split(','))
+    if args.write:
+        from esni_bringup.report import dumps, result_document
+        arguments = {'repeat': args.repeat, 'seed': args.seed, 'size': args.size,
+                     'objects': args.objects, 'experiment_trials': args.experiment_trials,
+                     'experiment_strategies': args.experiment_strategies.split(',')}
+        command = (f'python3 bench/segmentation_bench.py --repeat {args.repeat} --seed '
+                   f'{args.seed} --size {args.size} --objects {args.objects} '
+                   f'--experiment-trials {args.experiment_trials} --experiment-strategies '
+                   f'{args.experiment_strategies} --write')
+        document = result_document(
+            'bench/segmentation_bench.py', command, arguments, time.perf_counter() - started,
+            ['development', 'synthetic'],
+            {'timing': timing, 'accuracy': accuracy, 'experiment': experiment},
+            datetime.date.today().isoformat(), os.cpu_count(), load)
+        path = pathlib.Path(args.write)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(dumps(document))
+        print(f'wrote {path}')
     return 0
+
+
+def builtin_accuracy(knowledge_base) -> list[dict]:
+    """Print and return the accuracy of both methods on every built-in home, fully known."""
+    rows = []
+    print(f'{"home":<8}{"method":<8}{"cells":>7}{"accuracy":>10}  sections recognised')
+    for name in BUILTIN_HOMES:
+        home = load_home(name, knowledge_base)
+        occupancy, objects = full_view(home, knowledge_base)
+        for method in ('voting', 'rooms'):
+            result = score(segment(method, occupancy, objects, knowledge_base), home,
+                           knowledge_base)
+            height, width = home.shape
+            rows.append({'home': name, 'data_set': 'development', 'method': method,
+                         'shape': [width, height], 'objects': len(objects),
+                         'evaluated_cells': result.evaluated_cells,
+                         'unlabelled_cells': result.unlabelled_cells,
+                         'accuracy': result.accuracy,
+                         'sections_recognised': result.sections_recognised,
+                         'sections_truth': result.sections_truth,
+                         'predicted': result.predicted})
+            print(f'{name:<8}{method:<8}{result.evaluated_cells:>7}'
+                  f'{100 * result.accuracy:>9.2f}%  {result.sections_recognised} of '
+                  f'{result.sections_truth}')
+    return rows
+
+
+def paper_experiment(knowledge_base, trials: int, strategies: list[str]) -> dict:
+    """Run the paper's segmentation experiment on the paper home; print and return it."""
+    from esni_eval.exploration_experiment import parse_mas
+    from esni_eval.segmentation_experiment import (format_table, run_experiment,
+                                                   summary_rows, TABLE_MAS)
+    from esni_segmentation.segmentation import kind
+    from esni_sim.world import World
+    home = load_home('paper', knowledge_base)
+    world = World(home, knowledge_base)
+    mas_values = parse_mas('50:2000:50')
+    methods = ['voting', 'rooms']
+    start = time.perf_counter()
+    rows = run_experiment(world, home, knowledge_base, strategies, methods, trials,
+                          mas_values, lambda method: {})
+    seconds = time.perf_counter() - start
+    summary = summary_rows(rows)
+    print(f'experiment on paper: {trials} trials x {len(mas_values)} MAS, {seconds:.1f} s')
+    print(format_table(summary, mas_values))
+    keep = ('strategy', 'method', 'mas', 'trials', 'recognised_mean', 'recognised_min',
+            'recognised_max', 'accuracy_mean', 'accuracy_min', 'accuracy_max')
+    return {'home': 'paper', 'data_set': 'development', 'trials': trials,
+            'strategies': strategies, 'methods': methods, 'mas': mas_values,
+            'table_mas': list(TABLE_MAS),
+            'sections_truth': len({kind(name) for name in home.section_names}),
+            'seconds': seconds,
+            'summary': [{key: row[key] for key in keep} for row in summary]}
 
 
 if __name__ == '__main__':

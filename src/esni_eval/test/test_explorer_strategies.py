@@ -1,3 +1,6 @@
+import json
+import pathlib
+
 from esni_core.grid import step
 from esni_core.homes import BUILTIN_HOMES
 from esni_eval.exploration_experiment import reachable_cells
@@ -8,6 +11,17 @@ from esni_sim.world import World
 from grids import KB, MAZE, OPEN, rooms_world, world_of
 import numpy as np
 import pytest
+
+BENCH_RESULTS = pathlib.Path(__file__).resolve().parents[3] / 'bench' / 'results' / \
+    'explorer.json'
+
+
+def bench_steps(home: str, strategy: str) -> list:
+    """Return the steps to 100 % visited per seed in the committed explorer bench result."""
+    rows = json.loads(BENCH_RESULTS.read_text())['results']
+    return next(row for row in rows if (row['home'], row['strategy']) == (home, strategy))[
+        'steps_to_100_visited_each']
+
 
 HAND_MADE = {'rooms': lambda: rooms_world(), 'maze': lambda: world_of(MAZE),
              'open': lambda: world_of(OPEN)}
@@ -95,8 +109,10 @@ def test_nearest_unvisited_visits_every_reachable_cell_of_the_built_in_homes(hom
     assert result.complete
     assert (result.memory.visited() == reachable).all()
     assert result.visited_fraction == 1.0
-    # The issue's target (bench/explorer_bench.py measures 20 seeds): at most 1.10 x N.
+    # The issue's target (bench/explorer_bench.py measures 20 seeds): at most 1.10 x N; and
+    # exactly seed 0's steps in the committed bench result (test_bench_figures.py: all seeds).
     assert result.steps <= 1.10 * n
+    assert result.steps == bench_steps(home, 'nearest_unvisited')[0]
 
 
 @pytest.mark.parametrize('home', BUILTIN_HOMES)

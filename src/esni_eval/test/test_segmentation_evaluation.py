@@ -3,6 +3,7 @@
 import argparse
 import csv
 import json
+import pathlib
 
 from esni_core.home_io import load_home
 from esni_core.knowledge import load_knowledge_base
@@ -37,13 +38,22 @@ def parse_args(module, argv):
     return parser.parse_args(argv)
 
 
-@pytest.mark.parametrize('method,floor', [('rooms', 0.97), ('voting', 0.75)])
-def test_evaluate_json_on_the_flat(method, floor, capsys):
+def bench_accuracy(home, method):
+    """Return the accuracy in the committed bench/results/segmentation.json (README figures)."""
+    path = pathlib.Path(__file__).resolve().parents[3] / 'bench' / 'results' / \
+        'segmentation.json'
+    return next(row for row in json.loads(path.read_text())['accuracy']
+                if (row['home'], row['method']) == (home, method))['accuracy']
+
+
+@pytest.mark.parametrize('method', ['rooms', 'voting'])
+def test_evaluate_json_on_the_flat(method, capsys):
     args = parse_args(evaluation, ['--home', 'flat', '--method', method, '--json'])
     assert evaluation.run(args) == 0
     report = json.loads(capsys.readouterr().out)
     assert {'accuracy', 'iou', 'sections_recognised'} <= set(report)
-    assert report['accuracy'] >= floor
+    # What the bench records and the segmentation README shows (100 % rooms, 81.34 % voting).
+    assert report['accuracy'] == pytest.approx(bench_accuracy('flat', method), abs=1e-6)
     assert report['sections_truth'] == 4
     assert report['sections_recognised'] >= (4 if method == 'rooms' else 3)
     assert report['explored'] is None

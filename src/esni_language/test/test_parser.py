@@ -1,5 +1,8 @@
 """The parser: the paper's examples, the held-out corpus, every refusal, and robustness."""
 
+import json
+import pathlib
+
 from esni_core.knowledge import load_knowledge_base, parse_knowledge_base
 from esni_language import parser as language
 from esni_language.corpus import load_corpus
@@ -10,6 +13,10 @@ from hypothesis import strategies as st
 import pytest
 
 HELDOUT_FLOOR = 0.95  # share of held-out commands parsed exactly (query and arguments)
+# The committed result of bench/language_bench.py --write, which ./esni report renders into
+# README.md (126/126 held-out commands parsed exactly).
+BENCH_RESULTS = pathlib.Path(__file__).resolve().parents[3] / 'bench' / 'results' / \
+    'language.json'
 
 
 @pytest.fixture(scope='module')
@@ -46,6 +53,10 @@ def test_the_heldout_corpus(parser):
     wrong = [item for item in wrong if item[1] != item[2]]
     accuracy = 1 - len(wrong) / len(heldout)
     assert accuracy >= HELDOUT_FLOOR, f'{accuracy:.1%} exact; wrong: {wrong}'
+    claimed = json.loads(BENCH_RESULTS.read_text())['parser']['heldout']
+    assert (len(heldout) - len(wrong), len(heldout)) == (claimed['exact'], claimed['total']), \
+        f'differs from the committed bench result: rerun bench/language_bench.py --write, ' \
+        f'then ./esni report; wrong: {wrong}'
 
 
 @pytest.mark.parametrize('text, code, words', [

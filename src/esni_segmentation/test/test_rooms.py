@@ -1,6 +1,8 @@
 """The rooms method: geometry, one label per room, no label through a wall, accuracy."""
 
 import functools
+import json
+import pathlib
 
 from esni_core.agent_view import full_view
 from esni_core.home_io import load_home
@@ -14,6 +16,16 @@ import pytest
 from scipy import ndimage
 
 FOUR = ndimage.generate_binary_structure(2, 1)
+# The committed result of bench/segmentation_bench.py --write, which ./esni report renders
+# into the READMEs: the accuracy tests recompute its figures, so claim and test agree.
+BENCH_RESULTS = pathlib.Path(__file__).resolve().parents[3] / 'bench' / 'results' / \
+    'segmentation.json'
+
+
+def bench_accuracy(home: str, method: str) -> dict:
+    """Return the committed bench figures of ``method`` on ``home``, fully known."""
+    rows = json.loads(BENCH_RESULTS.read_text())['accuracy']
+    return next(row for row in rows if (row['home'], row['method']) == (home, method))
 
 
 @functools.lru_cache(maxsize=None)
@@ -89,10 +101,16 @@ def test_no_label_crosses_a_wall(name):
 
 @pytest.mark.parametrize('name', BUILTIN_HOMES)
 def test_accuracy_on_builtin_homes_fully_known(name):
+    # Pinned to the committed bench figures (README: 99.5 % on paper, 100 % flat, 99.95 %
+    # house); after a deliberate change, rerun the bench with --write and ./esni report.
     home, _, _, result = builtin(name)
     result_score = score(result, home, KB)
-    assert result_score.accuracy >= 0.97, result_score
-    assert result_score.sections_recognised == result_score.sections_truth
+    claimed = bench_accuracy(name, 'rooms')
+    assert result_score.accuracy == pytest.approx(claimed['accuracy'], abs=1e-6), result_score
+    assert result_score.evaluated_cells == claimed['evaluated_cells']
+    assert result_score.sections_recognised == result_score.sections_truth == \
+        claimed['sections_truth']
+    assert result_score.predicted == claimed['predicted']
 
 
 def test_the_house_has_two_bedrooms():

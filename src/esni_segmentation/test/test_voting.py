@@ -1,7 +1,13 @@
 """Histogram voting: the vectorised method against a slow reference, and the paper's rules."""
 
-from esni_core.agent_view import KnownObject
+import json
+import pathlib
+
+from esni_core.agent_view import full_view, KnownObject
 from esni_core.grid import line_cells
+from esni_core.home_io import load_home
+from esni_core.homes import BUILTIN_HOMES
+from esni_segmentation.scoring import score
 from esni_segmentation.segmentation import segment
 from esni_segmentation.voting import histograms, sight_lines, sight_radius
 from handmade import KB, parse, reference_votes
@@ -216,3 +222,20 @@ def test_memory_order_does_not_matter():
     backward = segment('voting', occupancy, {o.id: o for o in reversed(objects)}, KB)
     assert forward.names == backward.names
     assert np.array_equal(forward.labels, backward.labels)
+
+
+@pytest.mark.parametrize('name', BUILTIN_HOMES)
+def test_accuracy_on_builtin_homes_fully_known(name):
+    # Pinned to the committed result of bench/segmentation_bench.py --write, which ./esni
+    # report renders into the READMEs (88.9 % on paper); after a deliberate change, rerun the
+    # bench with --write and ./esni report.
+    path = pathlib.Path(__file__).resolve().parents[3] / 'bench' / 'results' / \
+        'segmentation.json'
+    claimed = next(row for row in json.loads(path.read_text())['accuracy']
+                   if (row['home'], row['method']) == (name, 'voting'))
+    home = load_home(name, KB)
+    occupancy, objects = full_view(home, KB)
+    result = score(segment('voting', occupancy, objects, KB), home, KB)
+    assert result.accuracy == pytest.approx(claimed['accuracy'], abs=1e-6), result
+    assert result.evaluated_cells == claimed['evaluated_cells']
+    assert result.sections_recognised == claimed['sections_recognised']
