@@ -15,7 +15,7 @@ the mean visited and seen coverage after each MAS of the paper's experiment tabl
 from the same runs: a run of K steps is the first K steps of a longer one), to a JSON result
 file (default ``bench/results/explorer.json``, the file ``./esni report`` renders into the
 READMEs; format: ``esni_bringup.report``). The built-in homes are the ``development`` data
-set. The full run takes about 4 minutes on 2 shared cores.
+set. The full run takes 3-4.5 minutes on 2 shared cores (load 5-7); every run is full size.
 """
 
 import argparse

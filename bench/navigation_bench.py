@@ -21,7 +21,8 @@ map and graph are prepared once per map, as the node does).
 ``--write [FILE]`` also writes both reports to a JSON result file (default
 ``bench/results/navigation.json``, the file ``./esni report`` renders into the READMEs;
 format: ``esni_bringup.report``). Data sets: the paper home is ``development``, the grid
-``synthetic``. The full run takes about a minute on 2 shared cores.
+``synthetic``. The full run took 5 minutes on 2 shared cores at load 7 (the A* plans on
+the 400x400 grid dominate); every run is full size.
 """
 
 import argparse
