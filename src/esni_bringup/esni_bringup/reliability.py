@@ -6,9 +6,11 @@ The reliability harness: the whole graph as processes, a user node, and the load
 
 - ``ReliabilityGraph``: the real ``esni_bringup.supervisor.Supervisor`` starting each node of
   ``config/graph.yaml`` as ``python -m PKG.EXE`` (so it runs from the sources as well as
-  from install/), with per-node parameter overrides, SIGKILL and restart of one node;
+  from install/), with per-node parameter overrides, SIGKILL, restart and a clean stop of
+  one node;
 - ``User``: a test node that says commands through ``esni_ros.task_client.TaskClient``,
-  follows their statuses, sends goals and asks the sim for the truth;
+  follows their statuses, the robot's moves (``/esni/pose``) and the gripper's report
+  (``esni/held``), sends goals and asks the sim for the truth;
 - the load cases ``case_burst``, ``case_moves``, ``case_pipeline`` and ``soak``, each
   returning a ``Row`` (case, expected, observed, ok); ``bench/reliability.py`` documents them.
 """
@@ -145,6 +147,28 @@ class ReliabilityGraph:
 
     def alive(self, name: str) -> bool:
         """Return whether the node's process runs."""
+    def stop_node(self, name: str, grace: float = 10.0, timeout: float = 60.0) -> None:
+        """
+        Stop one node as Ctrl-C does and forget it, as if it had never been started.
+
+        SIGINT first (SIGKILL after ``grace`` s), then a wait until its endpoints have left
+        this process's ROS graph: a cleanly stopped node's leave at once, a SIGKILLed one's
+        only when their DDS lease runs out, and until then its servers still look available.
+        """
+        managed = self.supervisor.nodes.pop(name, None)
+        if managed is None:
+            return
+        self._old_gids[name] = self._gids(name) | self._old_gids.get(name, set())
+        managed.signal(signal.SIGINT)
+        if not managed.wait(grace):
+            managed.signal(signal.SIGKILL)
+            managed.wait(5.0)
+        wait(lambda: not self._gids(name), timeout, f'the endpoints of {name} to leave the graph')
+
+    def started(self, name: str) -> float:
+        """Return when the node's current process was started [s, ``time.monotonic()``]."""
+        return self.supervisor.nodes[name].started
+
         managed = self.supervisor.nodes.get(name)
         return managed is not None and managed.returncode is None
 
@@ -194,11 +218,12 @@ class User:
         from esni_ros.executors import SingleQueueExecutor
         from action_msgs.msg import GoalStatusArray
         from esni_interfaces.action import Explore, Navigate
-        from esni_interfaces.msg import SectionMap, TaskStatus
+        from esni_interfaces.msg import Object, SectionMap, TaskStatus
         from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
         from esni_ros.qos import EVENTS, LATCHED
         from nav_msgs.msg import OccupancyGrid
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from geometry_msgs.msg import PoseStamped
         from std_msgs.msg import String
         self._rclpy = rclpy
         self.context = rclpy.Context()
@@ -214,11 +239,17 @@ class User:
         self.map_count = 0  # how many /map messages arrived
         self.goal_status: dict[str, object] = {}
         self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
+        self.position = None  # the robot's latest position on /esni/pose, (x, y) [m]
+        self.moves = 0  # how many times that position changed (a move, or a new world)
+        self.held_id: Optional[int] = None  # the gripper's latest report (esni/held; 0: none)
+        self.held_since: Optional[float] = None  # when that report changed [time.monotonic()]
         self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
         self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
         self.node.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED)
         status_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.node.create_subscription(PoseStamped, 'esni/pose', self._on_pose, LATCHED)
+        self.node.create_subscription(Object, 'esni/held', self._on_held, LATCHED)
         for action in ('navigate', 'explore'):
             self.node.create_subscription(
                 GoalStatusArray, f'esni/{action}/_action/status',
@@ -256,6 +287,30 @@ class User:
 
     def known_mask(self):
         """Return the bool ``[y, x]`` mask of the cells the latest /map knows (None: no map)."""
+    def _on_pose(self, msg) -> None:
+        position = (msg.pose.position.x, msg.pose.position.y)
+        with self.lock:
+            if position != self.position:
+                self.position = position
+                self.moves += 1
+
+    def _on_held(self, msg) -> None:
+        with self.lock:
+            if int(msg.id) != self.held_id:
+                self.held_id, self.held_since = int(msg.id), time.monotonic()
+
+    def wait_moved(self, moves: int, timeout: float = 60.0,
+                   unless: Callable[[], bool] = lambda: False) -> bool:
+        """
+        Wait for a move: the position on /esni/pose changed since ``self.moves`` was ``moves``.
+
+        :param unless: stop waiting when this becomes true (e.g. the task ended first).
+        :returns: whether the robot moved.
+        :raises TimeoutError: if neither happened within ``timeout`` s.
+        """
+        wait(lambda: self.moves > moves or unless(), timeout, 'a move on /esni/pose')
+        return self.moves > moves
+
         from esni_ros.conversions import occupancy_to_grid
         with self.lock:
             msg = self.map
