@@ -34,7 +34,7 @@ from esni_ros.qos import LATCHED, OBSERVATIONS
 from nav_msgs.msg import OccupancyGrid
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
-from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 
 SAVE_EVERY = OBSERVATIONS.depth // 2
@@ -92,8 +92,12 @@ class ExplorerNode(Node):
         if self._params['memory_file']:
             self.create_timer(self._params['memory_save_period'], self._on_save_timer,
                               callback_group=group)
+        # Observations are merged one at a time, in arrival order: a restarted explorer gets
+        # the sim's latched history in one burst, and two threads taking two of them at once
+        # could merge the later first, so that the earlier one is dropped as late and its
+        # cells are lost. Their own mutually exclusive group keeps the order.
         self.create_subscription(ObservationMsg, 'esni/observation', self._on_observation,
-                                 OBSERVATIONS, callback_group=group)
+                                 OBSERVATIONS, callback_group=MutuallyExclusiveCallbackGroup())
         self._server = ActionServer(self, Explore, 'esni/explore',
                                     execute_callback=self._execute,
                                     goal_callback=self._on_goal,

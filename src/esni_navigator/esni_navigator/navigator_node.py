@@ -41,13 +41,12 @@ from esni_ros.conversions import (from_cell_msg, graph_from_msg, map_origin, obj
                                   occupancy_to_grid, pose_to_cell, section_map_to_labels,
                                   to_cell_msg)
 from esni_ros.node_main import run_node
-from esni_ros.parameters import checked_value, declare_parameters, Param
+from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import LATCHED
 from esni_ros.services import call_with_timeout, wait_for_sim
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
@@ -103,8 +102,8 @@ class NavigatorNode(Node):
 
     def __init__(self, **kwargs: Any):
         super().__init__('navigator', **kwargs)
-        self._values = declare_parameters(self, PARAMETERS)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
+        # All live: goals read them from _values at each use.
+        self._values = declare_parameters(self, PARAMETERS, on_change=self._on_parameters)
         # Subscriptions write the state on their own group while goals read it: one lock.
         self._state_lock = threading.Lock()
         self._map: Optional[np.ndarray] = None
@@ -153,21 +152,9 @@ class NavigatorNode(Node):
 
     # --- parameters -----------------------------------------------------------------------
 
-    def _on_set_parameters(self, parameters) -> SetParametersResult:
-        table = {param.name: param for param in PARAMETERS}
-        for parameter in parameters:
-            param = table.get(parameter.name)
-            if param is None:
-                continue
-            try:
-                # Also ranges: an int for a float parameter escapes rclpy's range check.
-                checked_value(param, parameter.value)
-            except ValueError as error:
-                return SetParametersResult(successful=False, reason=str(error))
-        for parameter in parameters:
-            if parameter.name in table:
-                self._values[parameter.name] = parameter.value
-        return SetParametersResult(successful=True)
+    def _on_parameters(self, values: dict[str, Any]) -> None:
+        """Take changed values (esni_ros.parameters has checked them)."""
+        self._values.update(values)
 
     # --- inputs ---------------------------------------------------------------------------
 
