@@ -37,9 +37,8 @@ from esni_language.corpus import load_corpus
 from esni_language.parse_service import ParseCommandService
 from esni_language.parser import Parser
 from esni_ros.node_main import run_node
-from esni_ros.parameters import check_choice, declare_parameters, Param
+from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import COMMANDS, EVENTS
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
@@ -126,7 +125,8 @@ class CommanderNode(Node):
 
     def __init__(self, **kwargs: Any):
         super().__init__('commander', **kwargs)
-        values = declare_parameters(self, PARAMETERS)
+        values = declare_parameters(self, PARAMETERS, check=self._check_parameter,
+                                    on_change=self._apply)
         self.knowledge_base = load_knowledge_base(values['knowledge_base'] or None)
         self._check_place(values['default_user_place'])
         self.parser = Parser(self.knowledge_base, load_corpus(values['corpus'] or None))
@@ -134,7 +134,6 @@ class CommanderNode(Node):
         self.robot = RosRobot(self, group, RobotSettings())
         self.task_executor = Executor(self.robot, self.knowledge_base, ExecutorConfig())
         self._apply(values)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
 
         self._status_pub = self.create_publisher(TaskStatus, 'esni/task_status', EVENTS)
         self._plan_pub = self.create_publisher(TaskPlanMsg, 'esni/task_plan', EVENTS)
@@ -163,6 +162,11 @@ class CommanderNode(Node):
 
     # --- parameters -----------------------------------------------------------------------
 
+    def _check_parameter(self, name: str, value: Any) -> None:
+        """Refuse a default_user_place that is no section (esni_ros checks the rest)."""
+        if name == 'default_user_place':
+            self._check_place(value)
+
     def _check_place(self, place: str) -> None:
         if place not in self.knowledge_base.sections:
             raise ValueError(f'parameter default_user_place: {place!r} is not a section; use '
@@ -181,23 +185,6 @@ class CommanderNode(Node):
         settings.service_timeout = values.get('timeouts.service', settings.service_timeout)
         settings.navigate_timeout = values.get('timeouts.navigate', settings.navigate_timeout)
         settings.explore_timeout = values.get('timeouts.explore', settings.explore_timeout)
-
-    def _on_set_parameters(self, parameters) -> SetParametersResult:
-        table = {param.name: param for param in PARAMETERS}
-        values = {}
-        for parameter in parameters:
-            param = table.get(parameter.name)
-            if param is None:
-                continue
-            try:
-                check_choice(param, parameter.value)
-                if param.name == 'default_user_place':
-                    self._check_place(parameter.value)
-            except ValueError as error:
-                return SetParametersResult(successful=False, reason=str(error))
-            values[param.name] = parameter.value
-        self._apply(values)
-        return SetParametersResult(successful=True)
 
     # --- publishing -----------------------------------------------------------------------
 

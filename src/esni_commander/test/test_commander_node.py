@@ -241,3 +241,12 @@ def test_live_parameters_are_checked(graph):
     assert not results[0].successful
     assert commander.set_parameters([Parameter('planner', value='astar')])[0].successful
     assert commander.robot.settings.planner == 'astar'
+    # An integer below a float range (issue 14: was stored as the int 0).
+    timeout = commander.robot.settings.server_timeout
+    results = commander.set_parameters([Parameter('timeouts.server', value=0)])
+    assert not results[0].successful and 'timeouts.server' in results[0].reason
+    assert commander.robot.settings.server_timeout == timeout
+    assert commander.set_parameters([Parameter('hands_wait', value=2)])[0].successful
+    assert commander.task_executor.config.hands_wait == 2.0
+    assert isinstance(commander.task_executor.config.hands_wait, float)
+    commander.set_parameters([Parameter('hands_wait', value=1.0)])

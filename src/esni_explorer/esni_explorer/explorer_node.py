@@ -29,10 +29,9 @@ from esni_interfaces.msg import ObjectArray
 from esni_interfaces.msg import Observation as ObservationMsg
 from esni_ros.conversions import grid_to_occupancy, header, to_object_msg
 from esni_ros.node_main import run_node
-from esni_ros.parameters import checked_value, declare_parameters, Param
+from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import LATCHED, OBSERVATIONS
 from nav_msgs.msg import OccupancyGrid
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
@@ -62,7 +61,6 @@ PARAMETERS = [
           f'(also saved after {SAVE_EVERY} observations)',
           bounds=(0.01, 3600.0), read_only=True),
 ]
-LIVE = {param.name: param for param in PARAMETERS if not param.read_only}
 
 
 class ExplorerNode(Node):
@@ -70,7 +68,7 @@ class ExplorerNode(Node):
 
     def __init__(self, **kwargs: Any):
         super().__init__('explorer', **kwargs)
-        self._params = declare_parameters(self, PARAMETERS)
+        self._params = declare_parameters(self, PARAMETERS, on_change=self._on_parameters)
         self._lock = threading.Lock()
         self._memory: Optional[AgentMemory] = None
         self._geometry = (1.0, (0.0, 0.0))  # resolution [m], origin [m], from observations
@@ -102,7 +100,6 @@ class ExplorerNode(Node):
                                     execute_callback=self._execute,
                                     goal_callback=self._on_goal,
                                     cancel_callback=self._on_cancel, callback_group=group)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
         self.get_logger().info(f'ready: strategies {", ".join(STRATEGIES)} (default '
                                f'{self._params["default_strategy"]})')
 
@@ -346,19 +343,11 @@ class ExplorerNode(Node):
 
     # --- live parameters --------------------------------------------------------------------
 
-    def _on_set_parameters(self, parameters) -> SetParametersResult:
-        accepted = {}
-        for parameter in parameters:
-            if parameter.name not in LIVE:
-                continue
-            try:
-                accepted[parameter.name] = checked_value(LIVE[parameter.name], parameter.value)
-            except (ValueError, TypeError) as error:
-                return SetParametersResult(successful=False, reason=str(error))
-        self._params.update(accepted)
-        if 'move_timeout' in accepted:
-            self._world.timeout = accepted['move_timeout']
-        return SetParametersResult(successful=True)
+    def _on_parameters(self, values: dict[str, Any]) -> None:
+        """Take changed values (esni_ros.parameters has checked them)."""
+        self._params.update(values)
+        if 'move_timeout' in values:
+            self._world.timeout = values['move_timeout']
 
     # --- shutdown -------------------------------------------------------------------------
 

@@ -1,4 +1,9 @@
-"""Live parameter changes are checked against the node's table, in process."""
+"""
+Live parameter changes reach the navigator's goals, in process.
+
+The checks themselves (range, type, read-only, choices) are esni_ros.parameters', tested
+for every node from its descriptors in esni_bringup/test/test_bad_input_params.py.
+"""
 
 from esni_navigator.navigator_node import NavigatorNode
 import pytest
@@ -18,22 +23,14 @@ def node():
         rclpy.shutdown(context=context)
 
 
-@pytest.mark.parametrize('name, value, words', [
-    ('planner', 'dijkstra', ["'dijkstra' is not accepted", 'esni, astar']),
-    ('section_goal', 'middle', ["'middle'", 'inside, nearest']),
-    ('feedback_rate', 0, ['feedback_rate: 0.0 is out of range']),  # an int: not rclpy's check
-    ('step_delay', 'slow', ["step_delay: 'slow' is not a number"]),
-])
-def test_a_bad_live_value_is_refused_with_a_reason(node, name, value, words):
-    before = node.get_parameter(name).value
-    result = node.set_parameters([Parameter(name, value=value)])[0]
-    assert not result.successful
-    for word in words:
-        assert word in result.reason, result.reason
-    assert node.get_parameter(name).value == before
-
-
-def test_good_live_values_are_taken(node):
+def test_good_live_values_reach_the_goals(node):
     assert node.set_parameters([Parameter('planner', value='astar')])[0].successful
-    assert node.set_parameters([Parameter('step_delay', value=1)])[0].successful
-    assert node.get_parameter('planner').value == 'astar'
+    assert node.set_parameters([Parameter('step_delay', value=1)])[0].successful  # as 1.0
+    assert node._values['planner'] == 'astar'
+    assert node._values['step_delay'] == 1.0 and isinstance(node._values['step_delay'], float)
+
+
+def test_a_refused_value_does_not_reach_the_goals(node):
+    result = node.set_parameters([Parameter('move_timeout', value=0)])[0]
+    assert not result.successful and 'move_timeout' in result.reason
+    assert node._values['move_timeout'] == 5.0

@@ -2,6 +2,7 @@
 
 from esni_ros.parameters import check_choice, checked_value, declare_parameters, Param
 import pytest
+from rcl_interfaces.msg import ParameterType
 import rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -91,3 +92,108 @@ def test_unknown_choice_names_the_value_and_the_choices():
 def test_bounds_need_a_numeric_default():
     with pytest.raises(TypeError, match='bounds need a numeric default'):
         Param('name', 'text', 'A string', bounds=(0, 1)).descriptor()
+
+
+def test_an_integer_override_becomes_a_float_and_the_type_is_fixed(context):
+    node = make_node(context, [Parameter('sensor_radius', value=2)])
+    try:
+        declare_parameters(node, TABLE)
+        assert node.get_parameter('sensor_radius').type_ == Parameter.Type.DOUBLE
+        descriptor = node.describe_parameter('sensor_radius')
+        assert not descriptor.dynamic_typing and descriptor.type == ParameterType.PARAMETER_DOUBLE
+    finally:
+        node.destroy_node()
+
+
+LIVE = [
+    Param('rate', 2.0, 'Rate [Hz]', bounds=(0.5, 10.0), step=0.5),
+    Param('count', 4, 'Count', bounds=(0, 10), step=2),
+    Param('method', 'rooms', 'Method', choices=('voting', 'rooms')),
+    Param('place', 'kitchen', 'A place'),
+    Param('home', 'paper', 'Home', read_only=True),
+    Param('radius', 3.0, 'Radius [cells]', bounds=(0.5, 50.0), read_only=True),
+]
+
+
+@pytest.fixture
+def guarded(context):
+    """Return a node with LIVE declared, and the changes its on_change hook saw."""
+    node = make_node(context)
+    changes = []
+
+    def check(name, value):
+        if name == 'place' and value == 'attic':
+            raise ValueError(f'parameter place: {value!r} is no room')
+
+    declare_parameters(node, LIVE, check=check, on_change=changes.append)
+    try:
+        yield node, changes
+    finally:
+        node.destroy_node()
+
+
+@pytest.mark.parametrize('name, value, words', [
+    ('rate', 0, ['rate out of range', 'Min: 0.5', 'Max: 10.0', 'value: 0.0']),  # an int
+    ('rate', 11.0, ['rate out of range', 'value: 11.0']),
+    ('rate', 1.25, ['rate', 'step', '1.25']),
+    ('rate', 'fast', ['expected', 'DOUBLE', 'STRING']),
+    ('rate', True, ['expected', 'DOUBLE', 'BOOL']),
+    ('count', 3, ['count', 'step', '3']),
+    ('count', 12, ['count out of range', 'value: 12']),
+    ('count', 4.0, ['expected', 'INTEGER', 'DOUBLE']),
+    ('method', 'kmeans', ["parameter method: 'kmeans' is not accepted; use one of voting, rooms"]),
+    ('method', 3, ['expected', 'STRING']),
+    ('place', 'attic', ["parameter place: 'attic' is no room"]),
+    ('home', 'flat', ['read-only', 'home']),
+    ('radius', 2.0, ['read-only', 'radius']),
+])
+def test_a_bad_change_is_refused_with_a_reason_and_nothing_changes(guarded, name, value, words):
+    node, changes = guarded
+    before = node.get_parameter(name).get_parameter_value()
+    descriptor_type = node.describe_parameter(name).type
+    result = node.set_parameters([Parameter(name, value=value)])[0]
+    assert not result.successful
+    for word in words:
+        assert word in result.reason, result.reason
+    assert node.get_parameter(name).get_parameter_value() == before
+    assert node.describe_parameter(name).type == descriptor_type
+    assert changes == []
+
+
+@pytest.mark.parametrize('name, value, stored', [
+    ('rate', 3, 3.0), ('rate', 0.5, 0.5), ('rate', 10.0, 10.0), ('count', 10, 10),
+    ('count', 0, 0), ('method', 'voting', 'voting'), ('place', 'attic_room', 'attic_room'),
+])
+def test_a_good_change_is_stored_and_reaches_on_change(guarded, name, value, stored):
+    node, changes = guarded
+    assert node.set_parameters([Parameter(name, value=value)])[0].successful
+    value = node.get_parameter(name).value
+    assert value == stored and type(value) is type(stored)
+    assert changes == [{name: stored}] and type(changes[0][name]) is type(stored)
+
+
+def test_an_atomic_change_is_refused_whole(guarded):
+    node, changes = guarded
+    result = node.set_parameters_atomically([Parameter('rate', value=4.0),
+                                             Parameter('method', value='kmeans')])
+    assert not result.successful and 'kmeans' in result.reason
+    assert node.get_parameter('rate').value == 2.0 and changes == []
+
+
+def test_choices_are_in_the_descriptor(guarded):
+    node, _ = guarded
+    descriptor = node.describe_parameter('method')
+    assert descriptor.additional_constraints == 'one of: voting, rooms'
+    assert node.describe_parameter('rate').floating_point_range[0].step == 0.5
+    assert node.describe_parameter('count').integer_range[0].step == 2
+
+
+@pytest.mark.parametrize('index, value, message', [
+    (0, 1.25, r'parameter rate: 1.25 is not on a step; accepted: 0.5 to 10.0 in steps of 0.5'),
+    (1, 5, r'parameter count: 5 is not on a step'),
+    (1, 2.0, r'parameter count: 2.0 is not an integer'),
+    (2, 3, r'parameter method: 3 is not a string'),
+])
+def test_checked_value_checks_steps_and_types(index, value, message):
+    with pytest.raises(ValueError, match=message):
+        checked_value(LIVE[index], value)

@@ -21,13 +21,12 @@ from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_ros.conversions import (graph_to_msg, labels_to_section_map, object_from_msg,
                                   occupancy_to_grid)
 from esni_ros.node_main import run_node
-from esni_ros.parameters import checked_value, declare_parameters, Param
+from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import LATCHED
 from esni_segmentation.graph import section_graph
 from esni_segmentation.rooms import EMPTY_ROOMS
 from esni_segmentation.segmentation import METHODS, segment
 from nav_msgs.msg import OccupancyGrid
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
@@ -46,7 +45,6 @@ PARAMETERS = [
           'inside it) or none (unlabelled)', choices=EMPTY_ROOMS),
     Param('max_rate', 2.0, 'most recomputations per second [Hz]', bounds=(0.01, 100.0)),
 ]
-_TABLE = {param.name: param for param in PARAMETERS}
 
 
 class SegmentationNode(Node):
@@ -54,7 +52,7 @@ class SegmentationNode(Node):
 
     def __init__(self, **kwargs: Any):
         super().__init__('segmentation', **kwargs)
-        self._values = declare_parameters(self, PARAMETERS)
+        self._values = declare_parameters(self, PARAMETERS, on_change=self._on_parameters)
         self._knowledge_base = load_knowledge_base()
         # Inputs arrive on the subscription group while the timer group computes: one lock
         # for the inputs and the dirty flag.
@@ -72,35 +70,18 @@ class SegmentationNode(Node):
                                  callback_group=inputs)
         self.create_subscription(ObjectArray, 'esni/objects', self._on_objects, LATCHED,
                                  callback_group=inputs)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.add_post_set_parameters_callback(self._on_parameters_set)
         self._timer = self._make_timer()
         self.get_logger().info(f'started: method {self._values["method"]}, at most '
                                f'{self._values["max_rate"]:g} recomputations/s')
 
     # --- parameters -----------------------------------------------------------------------
 
-    def _on_set_parameters(self, parameters) -> SetParametersResult:
-        """Reject unknown choices, non-numbers and out-of-range values with a reason."""
-        for parameter in parameters:
-            if parameter.name not in _TABLE:
-                continue
-            try:
-                # An int for a float parameter (max_rate:=0) escapes rclpy's range check.
-                checked_value(_TABLE[parameter.name], parameter.value)
-            except ValueError as error:
-                return SetParametersResult(successful=False, reason=str(error))
-        return SetParametersResult(successful=True)
-
-    def _on_parameters_set(self, parameters) -> None:
-        rate_changed = False
+    def _on_parameters(self, values: dict[str, Any]) -> None:
+        """Take changed values (esni_ros.parameters has checked them) and recompute."""
         with self._lock:
-            for parameter in parameters:
-                if parameter.name in self._values:
-                    value = checked_value(_TABLE[parameter.name], parameter.value)
-                    rate_changed |= parameter.name == 'max_rate' and \
-                        value != self._values['max_rate']
-                    self._values[parameter.name] = value
+            rate_changed = values.get('max_rate', self._values['max_rate']) != \
+                self._values['max_rate']
+            self._values.update(values)
             self._dirty = self._map is not None
         if rate_changed:
             self._timer.timer_period_ns = int(1e9 / self._values['max_rate'])

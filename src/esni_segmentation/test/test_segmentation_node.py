@@ -125,8 +125,9 @@ def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, pa
     assert 'voting' in result.reason and node.get_parameter('method').value == 'rooms'
     result = node.set_parameters([Parameter('rooms.empty_rooms', value='maybe')])[0]
     assert not result.successful and 'vote, none' in result.reason
-    result = node.set_parameters([Parameter('max_rate', value=0)])[0]  # an int: not rclpy's
-    assert not result.successful and 'max_rate: 0.0 is out of range' in result.reason
+    result = node.set_parameters([Parameter('max_rate', value=0)])[0]  # an int: as 0.0
+    assert not result.successful and 'max_rate out of range' in result.reason
+    assert 'value: 0.0' in result.reason and node.get_parameter('max_rate').value == 20.0
 
     # A live change recomputes with the new method.
     count = len(peer.sections)
