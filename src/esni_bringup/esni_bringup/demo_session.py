@@ -13,9 +13,11 @@ import threading
 import time
 
 from esni_bringup.robot_client import RobotClient
+from esni_core.codes import ExploreError, TaskState
 from esni_core.home import Home
 from esni_core.knowledge import KnowledgeBase
-from esni_ros.task_client import STATE_NAMES, TaskClient, TaskOutcome
+from esni_ros.codes import code_name, code_of
+from esni_ros.task_client import TaskClient, TaskOutcome
 import numpy as np
 
 PAPER_COMMANDS = [
@@ -125,7 +127,7 @@ def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotCli
         print(f'esni demo: exploration failed: {error}', file=sys.stderr)
         return 1
     progress.done()
-    explored = result.error_code == 0
+    explored = code_of(result) is ExploreError.NONE
     print(f'  {"done" if explored else "FAILED"}: {result.steps} steps, '
           f'{100 * result.visited_fraction:.1f} % visited, {100 * result.seen_fraction:.1f} % '
           f'seen, {result.objects_found} objects remembered'
@@ -201,5 +203,5 @@ def _print_outcome(index: int, outcome: TaskOutcome, finished: bool) -> None:
     if not finished:
         print('     outcome: TIMED OUT (no final status)')
         return
-    state = STATE_NAMES.get(outcome.final.state, str(outcome.final.state))
+    state = code_name(TaskState, outcome.final.state)
     print(f'     outcome: {state}: {outcome.reply} ({_steps(outcome)} steps)')

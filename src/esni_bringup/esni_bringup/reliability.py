@@ -27,6 +27,8 @@ import threading
 import time
 from typing import Callable, Optional
 
+from esni_core.codes import FINAL_STATES, TaskState
+
 NODE_NAMES = ('sim', 'explorer', 'segmentation', 'navigator', 'commander')
 # A topic each node publishes: a restarted node is back once a publisher of it with a new
 # endpoint id appears (a SIGKILLed node's endpoints stay in the ROS graph until their DDS
@@ -415,6 +417,8 @@ class User:
         """Return the sim's truth: robot cell, held id, objects {id: (name, cell, movable)}."""
         from esni_interfaces.srv import GetGroundTruth
         response = self.call('ground_truth', GetGroundTruth.Request(), timeout)
+        if not response.success:
+            raise RuntimeError(f'esni/sim/ground_truth failed: {response.message}')
         return {'robot': (response.robot.x, response.robot.y), 'held': int(response.held_id),
                 'step': int(response.step), 'sections': _present_sections(response.sections),
                 'objects': {int(o.id): (o.name, (o.cell.x, o.cell.y), bool(o.movable))
@@ -536,22 +540,24 @@ def case_burst(user: User, count: int = BURST, queue_size: int = 10,
         pass
     replies = len(user.replies) - replies_before
     states = collections.Counter(o.final.state for o in outcomes)
-    full = sum(1 for o in outcomes if o.final.state == 7 and 'queue is full' in o.final.message)
+    full = sum(1 for o in outcomes
+               if o.final.state == TaskState.REFUSED and 'queue is full' in o.final.message)
     ids = sorted(o.task_id for o in outcomes)
     contiguous = ids == list(range(ids[0], ids[0] + count))
     # Counted on every status heard: an outcome never takes a second final, so a duplicate
     # final would not show in the outcomes.
     finals = collections.Counter(s.task_id for s in user.statuses[statuses_before:]
-                                 if s.state >= 4)
+                                 if s.state in FINAL_STATES)
     finals_each = all(finals[o.task_id] == 1 for o in outcomes)
-    ran = states.get(4, 0) + states.get(5, 0)
-    failures = sorted({o.final.message for o in outcomes if o.final.state == 5})
+    succeeded, failed = states[TaskState.SUCCEEDED], states[TaskState.FAILED]
+    ran = succeeded + failed
+    failures = sorted({o.final.message for o in outcomes if o.final.state == TaskState.FAILED})
     ok = (contiguous and finals_each and full == count - ran and ran >= queue_size + 1
-          and states.get(4, 0) == ran and replies == count)
+          and succeeded == ran and replies == count)
     return Row(f'burst of {count} commands', f'each one final status; {queue_size + 1}+ run, '
                'the rest REFUSED (queue full)',
-               f'{sum(states.values())}/{count} final in {elapsed:.1f} s: {states.get(4, 0)} '
-               f'succeeded, {states.get(5, 0)} failed, {full} refused (queue full); ids '
+               f'{sum(states.values())}/{count} final in {elapsed:.1f} s: {succeeded} '
+               f'succeeded, {failed} failed, {full} refused (queue full); ids '
                f'{"contiguous" if contiguous else "NOT contiguous"}; {replies} replies'
                + ''.join(f'; failed: {message}' for message in failures), ok)
 
@@ -706,6 +712,7 @@ def soak(graph: ReliabilityGraph, user: User, seconds: float, seed: int = 0,
     from esni_core.home_io import save_home
     from esni_core.knowledge import load_knowledge_base
     from esni_interfaces.srv import Reset
+    from esni_ros.codes import code_name
     kb = load_knowledge_base()
     rng = random.Random(seed)
     movable = sorted(kb.movable_objects()) if callable(getattr(kb, 'movable_objects', None)) \
@@ -749,7 +756,8 @@ def soak(graph: ReliabilityGraph, user: User, seconds: float, seed: int = 0,
                                     f'{COMMAND_TIMEOUT:g} s')
                 break
             report.states[final.state] += 1
-            log(f'  [{time.monotonic() - started:5.1f} s] {text!r} -> {final.state}: '
+            log(f'  [{time.monotonic() - started:5.1f} s] {text!r} -> '
+                f'{code_name(TaskState, final.state)}: '
                 f'{final.message[:100]}')
             after = user.truth()
             report.lost += [f'{text!r}: {p}' for p in objects_accounted(before, after)]
@@ -773,8 +781,8 @@ def soak_row(report: SoakReport, seconds: float) -> Row:
     worst = max(growth.values()) if growth else 0.0
     ok = not report.stuck and not report.lost and not report.left_active and \
         worst <= RSS_BOUND_MB and report.commands > 0
-    from esni_ros.task_client import STATE_NAMES
-    states = ', '.join(f'{STATE_NAMES.get(k, str(k)).lower()} {v}'
+    from esni_ros.codes import code_name
+    states = ', '.join(f'{code_name(TaskState, k).lower()} {v}'
                        for k, v in sorted(report.states.items()))
     rss = ', '.join(f'{name} {report.rss_first[name]:.0f}->{report.rss_last.get(name, 0):.0f}'
                     for name in report.rss_first)

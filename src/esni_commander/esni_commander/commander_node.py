@@ -26,8 +26,8 @@ from typing import Any, Optional
 
 from esni_commander.execution import Executor, ExecutorConfig
 from esni_commander.ros_robot import RobotSettings, RosRobot
-from esni_commander.task_queue import (CANCELED, Commander, FINAL_STATES, RUNNING, STARTED,
-                                       STATE_NAMES, Status, SUCCEEDED, Task)
+from esni_commander.task_queue import Commander, Status, Task
+from esni_core.codes import TaskState
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.action import ExecuteTask
 from esni_interfaces.msg import TaskPlan as TaskPlanMsg
@@ -95,14 +95,14 @@ class _Goal:
         self._executing = False
 
     def on_status(self, status: Status) -> None:
-        if status.state == RUNNING:
+        if status.state is TaskState.RUNNING:
             try:
                 self.handle.publish_feedback(ExecuteTask.Feedback(
                     step_index=status.step_index, step_count=status.step_count,
                     current_step=status.current_step))
             except Exception:  # noqa: B902 - feedback is best effort (goal may be gone)
                 pass
-        elif status.state == STARTED or status.state in FINAL_STATES:
+        elif status.state is TaskState.STARTED or status.final:
             with self._lock:
                 self._wanted = True
             self._start()
@@ -199,7 +199,7 @@ class CommanderNode(Node):
             robot_steps=status.robot_steps))
         if status.final:
             self._reply_pub.publish(String(data=status.message))
-            self.get_logger().info(f'task {status.task_id} {STATE_NAMES[status.state]} '
+            self.get_logger().info(f'task {status.task_id} {status.state.name} '
                                    f'({status.robot_steps} steps): {status.message}')
 
     def _publish_plan(self, task: Task) -> None:
@@ -240,13 +240,13 @@ class CommanderNode(Node):
         task = goal.task
         task.wait()
         final = task.final
-        result = ExecuteTask.Result(success=final.state == SUCCEEDED,
+        result = ExecuteTask.Result(success=final.state is TaskState.SUCCEEDED,
                                     error_code=task.error_code, message=final.message,
                                     robot_steps=final.robot_steps)
         result.error_msg = '' if result.success else final.message
         if task.plan is not None:
             result.plan = to_task_plan_msg(task.plan, self.get_clock().now().to_msg())
-        if final.state == CANCELED and goal.cancel_asked:
+        if final.state is TaskState.CANCELED and goal.cancel_asked:
             waited = threading.Event()
             for _ in range(int(_CANCEL_STATE_WAIT / 0.01)):
                 if handle.is_cancel_requested:
@@ -254,9 +254,9 @@ class CommanderNode(Node):
                 waited.wait(0.01)
         with self._goals_lock:
             self._goals.pop(bytes(handle.goal_id.uuid), None)
-        if final.state == SUCCEEDED:
+        if final.state is TaskState.SUCCEEDED:
             handle.succeed()
-        elif final.state == CANCELED and handle.is_cancel_requested:
+        elif final.state is TaskState.CANCELED and handle.is_cancel_requested:
             handle.canceled()
         else:
             handle.abort()

@@ -34,11 +34,13 @@ the robot still holds from before, and says so.
 
 import abc
 from dataclasses import dataclass, field, replace
+import enum
 import threading
 import time
 from typing import Callable, Optional, Sequence
 
 from esni_core.agent_view import KnownObject
+from esni_core.codes import DropError, NavigateError, TaskState
 from esni_core.grid import bfs_distances, Cell, neighbours4
 from esni_core.knowledge import KnowledgeBase
 from esni_language.plans import (BasicTask, DROP, FIND, NAVIGATE, PICKUP, TARGET_OBJECT,
@@ -47,16 +49,14 @@ import numpy as np
 
 # Navigation errors that mean "the navigator has not heard yet" (of a just-seen object or
 # section): retried until ExecutorConfig.memory_wait has passed.
-RETRY_CODES = frozenset(('UNKNOWN_TARGET', 'NO_MAP'))
+RETRY_CODES = frozenset((NavigateError.UNKNOWN_TARGET, NavigateError.NO_MAP))
 
-# Final states of a task, mirroring esni_interfaces/msg/TaskStatus (checked by a test).
-SUCCEEDED = 4
-FAILED = 5
-CANCELED = 6
+# Final states of a task (esni_core.codes.TaskState, the states of TaskStatus).
+SUCCEEDED = TaskState.SUCCEEDED
+FAILED = TaskState.FAILED
+CANCELED = TaskState.CANCELED
 
 FREE = 0  # known-map value of a free cell (OccupancyGrid convention)
-# How esni_sim refuses a drop with empty hands ("cannot drop: not holding anything").
-EMPTY_HANDS = 'not holding anything'
 _POLL = 0.05  # how often the object memory is looked at while waiting for it [s]
 _RETRY = 0.25  # pause before a navigate goal is sent again [s]
 
@@ -82,7 +82,9 @@ class Outcome:
     item: Optional[KnownObject] = None     # pickup / drop: the object as it now lies
     seen: bool = False                     # explore: a wanted object is remembered
     complete: bool = False                 # explore: nothing is left to explore
-    code: str = ''                         # the node's error code name (UNKNOWN_TARGET, ...)
+    # why not: the node's error code (esni_core.codes: NavigateError, DropError, ...); None
+    # when no answer came (a timeout, a server that is not there)
+    code: Optional[enum.IntEnum] = None
 
 
 @dataclass(frozen=True)
@@ -148,7 +150,7 @@ class ExecutorConfig:
 class ExecutionResult:
     """How a plan ended: SUCCEEDED, FAILED or CANCELED, with the sentence for the user."""
 
-    state: int
+    state: TaskState  # SUCCEEDED, FAILED or CANCELED
     message: str
     robot_steps: int
     failed_step: Optional[int] = None  # index of the basic task that failed
@@ -305,9 +307,8 @@ class Executor:
         """Put down what the robot holds from before this task (a fault ended that one)."""
         name = spoken(self.held.name)
         lies, reason = self._put_down(run)
-        if lies is None and EMPTY_HANDS in reason:
-            self.held = None  # the robot says its hands are empty: a report was missed
-            return
+        if lies is None and self.held is None:
+            return  # the robot said its hands are empty (EMPTY_HANDS): a report was missed
         if lies is None:
             raise StepFailed(f'I am still holding the {name} and could not put it down '
                              f'({reason}), so I cannot pick anything up.', reason)
@@ -469,6 +470,9 @@ class Executor:
         """
         Drop the held object on the robot's cell or a free neighbour.
 
+        A drop refused with ``DropError.EMPTY_HANDS`` ends the attempts: the robot holds
+        nothing, so the executor forgets what it believed held (``held`` becomes None).
+
         :returns: the object as it now lies (None if every cell was refused) and the last
             refusal.
         """
@@ -476,6 +480,10 @@ class Executor:
         reason = 'no free cell next to me'
         for cell in self._drop_cells(held):
             outcome = self.robot.drop(cell)
+            if outcome.code is DropError.EMPTY_HANDS:
+                self.held = None  # a missed report, a restarted sim: the robot knows
+                run.picked.discard(held.id)
+                return None, 'I was not holding it'
             if outcome.success:
                 robot = self.robot.cell()
                 lies = outcome.item or replace(held, cell=cell or robot or held.cell)
@@ -523,6 +531,8 @@ class Executor:
         if run.drop_refused:
             return name, None, 'every cell was refused'
         lies, reason = self._put_down(run)
+        if lies is None and self.held is None:
+            return '', None, ''  # its hands were empty (EMPTY_HANDS): nothing to put down
         return name, lies, reason
 
     def _failed(self, run: _Run, index: int, failure: StepFailed) -> ExecutionResult:

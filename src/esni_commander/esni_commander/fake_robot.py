@@ -6,16 +6,20 @@ the top row): ``#`` a wall, a letter a free cell of that section (``sections`` m
 to names), ``.`` a free cell of no section. Objects lie on free cells; immovable ones
 block movement like furniture. The robot remembers the objects listed as ``known``; an
 exploration reveals the others (all of them, or the first that matches what it looks for).
-Navigation walks a BFS path cell by cell and stops at once when the cancel event is set;
-faults are injected per call kind (``fail``, ``silent``) and observed through ``calls``.
+Navigation walks a BFS path cell by cell and stops at once when the cancel event is set.
+Refusals carry the error codes of the real nodes (``esni_core.codes``); faults are injected
+per call kind (``fail``: the message, ``fail_codes``: its code) and observed through
+``calls``.
 """
 
 from dataclasses import dataclass, replace
+from enum import IntEnum
 import threading
 from typing import Callable, Optional, Sequence
 
 from esni_commander.execution import Hands, NavGoal, Outcome, Robot
 from esni_core.agent_view import KnownObject
+from esni_core.codes import DropError, NavigateError, PickupError
 from esni_core.grid import bfs_distances, bfs_path, Cell, neighbours4
 import numpy as np
 
@@ -64,6 +68,7 @@ class FakeRobot(Robot):
         self.calls: list[tuple] = []         # (kind, argument) of every action call
         self.fail: dict[str, str] = {}       # call kind -> refusal message (one-shot if listed)
         self.fail_once: set[str] = set()     # kinds in ``fail`` that fail only once
+        self.fail_codes: dict[str, IntEnum] = {}  # call kind -> the code of its ``fail``
         self.on_move: Optional[Callable[[int], None]] = None  # called after every move
         self.steps = 0                       # moves made in total [steps]
         self._lock = threading.Lock()
@@ -89,11 +94,14 @@ class FakeRobot(Robot):
         return [(x, y) for y in range(self.height) for x in range(self.width)
                 if self.letters[y][x] in letters and not blocked[y, x]]
 
-    def _fails(self, kind: str) -> Optional[str]:
+    def _fails(self, kind: str) -> Optional[Outcome]:
+        """Return the injected refusal of ``kind`` (message and code), or None."""
         message = self.fail.get(kind)
-        if message is not None and kind in self.fail_once:
+        if message is None:
+            return None
+        if kind in self.fail_once:
             del self.fail[kind]
-        return message
+        return Outcome(False, message, code=self.fail_codes.get(kind))
 
     # --- Robot ----------------------------------------------------------------------------
 
@@ -133,21 +141,22 @@ class FakeRobot(Robot):
         self.calls.append(('navigate', goal))
         refused = self._fails('navigate')
         if refused is not None:
-            return Outcome(False, refused)
+            return refused
         walkable = ~self.blocked()
         walkable[self.robot[1], self.robot[0]] = True
         target = self._goal_cell(goal, walkable)
         if target is None:
             return Outcome(False, f'unknown target {goal} (UNKNOWN_TARGET)',
-                           code='UNKNOWN_TARGET')
+                           code=NavigateError.UNKNOWN_TARGET)
         path = bfs_path(walkable, self.robot, target)
         if path is None:
             return Outcome(False, f'no path from {self.robot} to {target} (UNREACHABLE)',
-                           code='UNREACHABLE')
+                           code=NavigateError.UNREACHABLE)
         steps = 0
         for cell in path[1:]:
             if cancel.is_set():
-                return Outcome(False, 'canceled (CANCELED)', steps, canceled=True)
+                return Outcome(False, 'canceled (CANCELED)', steps, canceled=True,
+                               code=NavigateError.CANCELED)
             self.robot = cell
             steps += 1
             self.steps += 1
@@ -177,7 +186,7 @@ class FakeRobot(Robot):
         self.calls.append(('explore', tuple(names)))
         refused = self._fails('explore')
         if refused is not None:
-            return Outcome(False, refused)
+            return refused
         if cancel.is_set():
             return Outcome(False, 'canceled (CANCELED)', canceled=True)
         steps = min(self.explore_cost, max_steps)
@@ -197,17 +206,19 @@ class FakeRobot(Robot):
         self.calls.append(('pickup', object_id))
         refused = self._fails('pickup')
         if refused is not None:
-            return Outcome(False, refused)
+            return refused
         obj = self.world.get(object_id)
         if obj is None:
-            return Outcome(False, f'no object with id {object_id}')
+            return Outcome(False, f'no object with id {object_id}', code=PickupError.NOT_FOUND)
         if not obj.movable:
-            return Outcome(False, f'the {obj.name} (id {obj.id}) cannot be moved')
+            return Outcome(False, f'the {obj.name} (id {obj.id}) cannot be moved',
+                           code=PickupError.IMMOVABLE)
         if self.held is not None:
-            return Outcome(False, f'already holding id {self.held}')
+            code = PickupError.ALREADY_HELD if self.held == obj.id else PickupError.HANDS_FULL
+            return Outcome(False, f'already holding id {self.held}', code=code)
         if abs(obj.cell[0] - self.robot[0]) + abs(obj.cell[1] - self.robot[1]) > 1:
             return Outcome(False, f'the {obj.name} (id {obj.id}) at {obj.cell} is not on or '
-                           f'next to the robot at {self.robot}')
+                           f'next to the robot at {self.robot}', code=PickupError.NOT_ADJACENT)
         with self._lock:
             self.held = obj.id
             obj.cell = self.robot
@@ -218,18 +229,21 @@ class FakeRobot(Robot):
         self.calls.append(('drop', cell))
         refused = self._fails('drop')
         if refused is not None:
-            return Outcome(False, refused)
+            return refused
         if self.held is None:
-            return Outcome(False, 'cannot drop: not holding anything')
+            return Outcome(False, 'cannot drop: not holding anything', code=DropError.EMPTY_HANDS)
         target = self.robot if cell is None else cell
         if abs(target[0] - self.robot[0]) + abs(target[1] - self.robot[1]) > 1:
-            return Outcome(False, f'{target} is not next to the robot')
+            return Outcome(False, f'{target} is not next to the robot',
+                           code=DropError.NOT_ADJACENT)
         if self.blocked()[target[1], target[0]]:
-            return Outcome(False, f'{target} is a wall or furniture')
+            code = DropError.WALL if self.walls[target[1], target[0]] else DropError.FURNITURE
+            return Outcome(False, f'{target} is a wall or furniture', code=code)
         others = [obj for obj in self.world.values()
                   if obj.id != self.held and obj.cell == target]
         if others:
-            return Outcome(False, f'{target} already holds the {others[0].name}')
+            return Outcome(False, f'{target} already holds the {others[0].name}',
+                           code=DropError.CELL_TAKEN)
         obj = self.world[self.held]
         with self._lock:
             obj.cell = target

@@ -16,10 +16,13 @@ and waits for its answer on the node's executor threads, with a timeout: a serve
 not there, does not accept a goal, or does not answer in time ends the call with a message
 saying which and how long it waited; so does a server that leaves the graph while its
 goal runs (its process died). Moves are counted from the action results; when a
-goal gives none (a timeout), from the pose changes seen meanwhile.
+goal gives none (a timeout), from the pose changes seen meanwhile. Every answer's error
+code becomes its ``esni_core.codes`` member (``esni_ros.codes.code_of``) in
+``Outcome.code``: the executor decides on it, never on a node's text.
 """
 
 from dataclasses import dataclass
+import enum
 import threading
 import time
 from typing import Any, Optional, Sequence
@@ -27,10 +30,12 @@ from typing import Any, Optional, Sequence
 from action_msgs.msg import GoalStatus
 from esni_commander.execution import Hands, NavGoal, Outcome, Robot
 from esni_core.agent_view import KnownObject
+from esni_core.codes import ExploreError, NavigateError
 from esni_core.grid import Cell
 from esni_interfaces.action import Explore, Navigate
 from esni_interfaces.msg import Object as ObjectMsg, ObjectArray, SectionMap
 from esni_interfaces.srv import Drop, Pickup
+from esni_ros.codes import code_of
 from esni_ros.conversions import (map_origin, object_from_msg, occupancy_to_grid, pose_to_cell,
                                   section_map_to_labels, to_cell_msg)
 from esni_ros.qos import LATCHED
@@ -42,10 +47,6 @@ from rclpy.node import Node
 
 _POLL = 0.05  # how often a waiting call looks at the cancel event [s]
 
-_NAVIGATE_CODES = {getattr(Navigate.Result, name): name for name in dir(Navigate.Result)
-                   if name.isupper() and isinstance(getattr(Navigate.Result, name), int)}
-_EXPLORE_CODES = {getattr(Explore.Result, name): name for name in dir(Explore.Result)
-                  if name.isupper() and isinstance(getattr(Explore.Result, name), int)}
 _NAV_KINDS = {'section': Navigate.Goal.TARGET_SECTION, 'object': Navigate.Goal.TARGET_OBJECT,
               'cell': Navigate.Goal.TARGET_CELL}
 
@@ -201,13 +202,11 @@ class RosRobot(Robot):
             self._navigate, request, self.settings.navigate_timeout, cancel, 'the navigator')
         if result is None:
             return Outcome(False, failure, self.pose_moves - moves, canceled=cancel.is_set())
-        canceled = status == GoalStatus.STATUS_CANCELED or \
-            result.error_code == Navigate.Result.CANCELED
-        code = '' if result.success else \
-            str(_NAVIGATE_CODES.get(result.error_code, result.error_code))
-        message = f'{result.error_msg} ({code})' if code else ''
-        return Outcome(bool(result.success), message, int(result.steps), canceled=canceled,
-                       code=code)
+        code, unknown = _code(result)
+        canceled = status == GoalStatus.STATUS_CANCELED or code is NavigateError.CANCELED
+        success = bool(result.success)
+        return Outcome(success, '' if success else _said(result.error_msg, code, unknown),
+                       int(result.steps), canceled=canceled, code=code)
 
     def explore(self, names: Sequence[str], max_steps: int,
                 cancel: threading.Event) -> Outcome:
@@ -219,13 +218,12 @@ class RosRobot(Robot):
             self._explore, request, self.settings.explore_timeout, cancel, 'the explorer')
         if result is None:
             return Outcome(False, failure, self.pose_moves - moves, canceled=cancel.is_set())
-        canceled = status == GoalStatus.STATUS_CANCELED or \
-            result.error_code == Explore.Result.CANCELED
-        success = result.error_code == Explore.Result.NONE
-        code = '' if success else str(_EXPLORE_CODES.get(result.error_code, result.error_code))
-        message = f'{result.error_msg} ({code})' if code else ''
-        return Outcome(success, message, int(result.steps), canceled=canceled,
-                       seen=bool(result.target_seen), complete=bool(result.complete), code=code)
+        code, unknown = _code(result)
+        canceled = status == GoalStatus.STATUS_CANCELED or code is ExploreError.CANCELED
+        success = code is ExploreError.NONE
+        return Outcome(success, '' if success else _said(result.error_msg, code, unknown),
+                       int(result.steps), canceled=canceled, seen=bool(result.target_seen),
+                       complete=bool(result.complete), code=code)
 
     def pickup(self, object_id: int) -> Outcome:
         """Call esni/sim/pickup by id."""
@@ -233,8 +231,7 @@ class RosRobot(Robot):
                                        'the pickup service (esni/sim/pickup)')
         if response is None:
             return Outcome(False, failure)
-        return Outcome(bool(response.success), response.message,
-                       item=object_from_msg(response.object) if response.success else None)
+        return _service_outcome(response)
 
     def drop(self, cell: Optional[Cell]) -> Outcome:
         """Call esni/sim/drop on the robot's cell (None) or on ``cell``."""
@@ -244,8 +241,7 @@ class RosRobot(Robot):
         response, failure = self._call(self._drop, request, 'the drop service (esni/sim/drop)')
         if response is None:
             return Outcome(False, failure)
-        return Outcome(bool(response.success), response.message,
-                       item=object_from_msg(response.object) if response.success else None)
+        return _service_outcome(response)
 
     # --- waiting --------------------------------------------------------------------------
 
@@ -336,6 +332,27 @@ class RosRobot(Robot):
         if response is None:
             return None, unknown, f'{what} returned no result'
         return response.result, response.status, ''
+
+
+def _code(msg: Any) -> tuple[Optional[enum.IntEnum], str]:
+    """Return (the code of ``msg``, '') or (None, why not) for a value its enum lacks."""
+    try:
+        return code_of(msg), ''
+    except ValueError as error:  # a node built from other interfaces: say so, do not crash
+        return None, str(error)
+
+
+def _said(error_msg: str, code: Optional[enum.IntEnum], unknown: str) -> str:
+    """Return a failed goal's message, naming its code (``no path ... (UNREACHABLE)``)."""
+    return f'{error_msg} ({code.name if code is not None else unknown})'
+
+
+def _service_outcome(response: Any) -> Outcome:
+    """Return the Outcome of a Pickup or Drop response, with its error code."""
+    code, unknown = _code(response)
+    message = response.message if not unknown else f'{response.message} ({unknown})'
+    return Outcome(bool(response.success), message, code=code,
+                   item=object_from_msg(response.object) if response.success else None)
 
 
 def _cancel_when_accepted(future) -> None:

@@ -24,27 +24,15 @@ from dataclasses import dataclass
 import threading
 from typing import Callable, Optional
 
-from esni_commander.execution import CANCELED, ExecutionResult, Executor, FAILED, SUCCEEDED
+from esni_commander.execution import ExecutionResult, Executor
+from esni_core.codes import ExecuteError, FINAL_STATES, TaskState
 from esni_core.knowledge import KnowledgeBase
 from esni_language.parser import IMMOVABLE, ParseResult
 from esni_language.plans import BasicTask, make_plan, TaskPlan
 
-# TaskStatus.state, mirroring esni_interfaces/msg/TaskStatus (checked by a test).
-ACCEPTED = 1
-STARTED = 2
-RUNNING = 3
-REFUSED = 7
-FINAL_STATES = frozenset((SUCCEEDED, FAILED, CANCELED, REFUSED))
-STATE_NAMES = {ACCEPTED: 'ACCEPTED', STARTED: 'STARTED', RUNNING: 'RUNNING',
-               SUCCEEDED: 'SUCCEEDED', FAILED: 'FAILED', CANCELED: 'CANCELED',
-               REFUSED: 'REFUSED'}
-
-# ExecuteTask.Result.error_code, mirroring esni_interfaces/action/ExecuteTask.
-NONE = 0
-NOT_UNDERSTOOD = 1
-STEP_FAILED = 2
-CANCELED_CODE = 3
-QUEUE_FULL = 4
+# The ExecuteTask error code of a plan that ended so; any other end is STEP_FAILED.
+_RESULT_CODES = {TaskState.SUCCEEDED: ExecuteError.NONE,
+                 TaskState.CANCELED: ExecuteError.CANCELED}
 
 KIND_QUERY = 'query'
 KIND_STATEMENT = 'statement'
@@ -58,7 +46,7 @@ class Status:
 
     task_id: int
     command: str
-    state: int
+    state: TaskState
     step_index: int = 0
     step_count: int = 0
     current_step: str = ''
@@ -72,7 +60,7 @@ class Status:
 
     def __str__(self) -> str:
         step = f' {self.current_step}' if self.current_step else ''
-        return f'#{self.task_id} {STATE_NAMES.get(self.state, self.state)}{step}: {self.message}'
+        return f'#{self.task_id} {self.state.name}{step}: {self.message}'
 
 
 StatusListener = Callable[[Status], None]
@@ -91,7 +79,7 @@ class Task:
         self.cancel = threading.Event()  # set to stop the running plan
         self.done = threading.Event()    # set once the final status is out
         self.statuses: list[Status] = []
-        self.error_code = NONE
+        self.error_code = ExecuteError.NONE
         self.result: Optional[ExecutionResult] = None
 
     @property
@@ -102,7 +90,7 @@ class Task:
     @property
     def success(self) -> bool:
         """Return whether the task ended SUCCEEDED."""
-        return self.final is not None and self.final.state == SUCCEEDED
+        return self.final is not None and self.final.state is TaskState.SUCCEEDED
 
     def wait(self, timeout: Optional[float] = None) -> bool:
         """Wait for the final status; return whether it came within ``timeout`` [s]."""
@@ -209,8 +197,8 @@ class Commander:
                 self._running.cancel.set()
             self._wake.notify_all()
         for task in waiting:
-            self._finish(task, CANCELED, 'I am shutting down: I did not start this task.',
-                         CANCELED_CODE)
+            self._finish(task, TaskState.CANCELED, 'I am shutting down: I did not start this '
+                         'task.', ExecuteError.CANCELED)
         if self._worker is not None:
             self._worker.join(timeout)
 
@@ -251,14 +239,15 @@ class Commander:
                 return self._queue_query(task_id, text, result, listener)
             if result.is_statement:
                 task = Task(task_id, text, KIND_STATEMENT, listener=listener)
-                self._finish(task, SUCCEEDED, result.message())
+                self._finish(task, TaskState.SUCCEEDED, result.message())
                 return task
             if result.is_cancel:
                 task = Task(task_id, text, KIND_CANCEL, listener=listener)
-                self._finish(task, SUCCEEDED, self._cancel_running())
+                self._finish(task, TaskState.SUCCEEDED, self._cancel_running())
                 return task
             task = Task(task_id, text, KIND_REFUSAL, listener=listener)
-            self._finish(task, REFUSED, refusal_message(result), NOT_UNDERSTOOD)
+            self._finish(task, TaskState.REFUSED, refusal_message(result),
+                         ExecuteError.NOT_UNDERSTOOD)
             return task
 
     def _queue_query(self, task_id: int, text: str, result: ParseResult,
@@ -267,21 +256,24 @@ class Commander:
             plan = make_plan(text, result.query, self.knowledge_base)
         except ValueError as error:
             task = Task(task_id, text, KIND_REFUSAL, listener=listener)
-            self._finish(task, REFUSED, f'Sorry, I cannot plan that: {error}.', NOT_UNDERSTOOD)
+            self._finish(task, TaskState.REFUSED, f'Sorry, I cannot plan that: {error}.',
+                         ExecuteError.NOT_UNDERSTOOD)
             return task
         task = Task(task_id, text, KIND_QUERY, plan, listener)
         if self._closing:
-            self._finish(task, REFUSED, 'Sorry, I am shutting down.', QUEUE_FULL)
+            self._finish(task, TaskState.REFUSED, 'Sorry, I am shutting down.',
+                         ExecuteError.QUEUE_FULL)
             return task
         if self._queue.full:
-            self._finish(task, REFUSED, f'Sorry, my queue is full ({self._queue.size} commands '
-                         f'are waiting, the most it holds), so I cannot take {text!r} now. '
-                         'Please ask again when I have finished one.', QUEUE_FULL)
+            self._finish(task, TaskState.REFUSED, f'Sorry, my queue is full ({self._queue.size} '
+                         f'commands are waiting, the most it holds), so I cannot take {text!r} '
+                         'now. Please ask again when I have finished one.',
+                         ExecuteError.QUEUE_FULL)
             return task
         ahead = len(self._queue) + (self._running is not None)
         later = f' I will do it after {ahead} other task{"s" if ahead > 1 else ""}.' \
             if ahead else ''
-        self._emit(task, Status(task.id, text, ACCEPTED, step_count=len(plan.steps),
+        self._emit(task, Status(task.id, text, TaskState.ACCEPTED, step_count=len(plan.steps),
                                 message=f'{result.message()}{later}'))
         self._queue.put(task)
         self._wake.notify_all()
@@ -306,7 +298,8 @@ class Commander:
                 return True
             removed = self._queue.remove(task)
         if removed:
-            self._finish(task, CANCELED, 'Canceled before it started.', CANCELED_CODE)
+            self._finish(task, TaskState.CANCELED, 'Canceled before it started.',
+                         ExecuteError.CANCELED)
         return removed
 
     # --- the worker ---------------------------------------------------------------------
@@ -331,22 +324,22 @@ class Commander:
         count = len(plan.steps)
         if self._publish_plan is not None:
             self._publish_plan(task)
-        self._emit(task, Status(task.id, task.command, STARTED, step_count=count,
+        self._emit(task, Status(task.id, task.command, TaskState.STARTED, step_count=count,
                                 message=f'Starting {plan.query}[{", ".join(plan.args)}]: '
                                 f'{count} basic task{"s" if count != 1 else ""}.'))
 
         def on_step(index: int, total: int, step: BasicTask, steps: int) -> None:
-            self._emit(task, Status(task.id, task.command, RUNNING, index, total, step.text,
-                                    f'{step.text} ({index + 1} of {total})', steps))
+            self._emit(task, Status(task.id, task.command, TaskState.RUNNING, index, total,
+                                    step.text, f'{step.text} ({index + 1} of {total})', steps))
 
         try:
             result = self.executor.execute(plan, task.cancel, on_step)
         except Exception as error:  # noqa: B902 - a bug must still end the task
-            result = ExecutionResult(FAILED, f'Sorry, something went wrong: '
+            result = ExecutionResult(TaskState.FAILED, f'Sorry, something went wrong: '
                                      f'{type(error).__name__}: {error}.', 0,
                                      reason='internal error')
         task.result = result
-        code = {SUCCEEDED: NONE, CANCELED: CANCELED_CODE}.get(result.state, STEP_FAILED)
+        code = _RESULT_CODES.get(result.state, ExecuteError.STEP_FAILED)
         index = result.failed_step if result.failed_step is not None else 0
         self._finish(task, result.state, result.message, code, result.robot_steps, index,
                      count)
@@ -359,7 +352,8 @@ class Commander:
         if task.listener is not None:
             task.listener(status)
 
-    def _finish(self, task: Task, state: int, message: str, code: int = NONE,
+    def _finish(self, task: Task, state: TaskState, message: str,
+                code: ExecuteError = ExecuteError.NONE,
                 robot_steps: int = 0, step_index: int = 0,
                 step_count: Optional[int] = None) -> None:
         count = step_count if step_count is not None else \

@@ -2,13 +2,12 @@
 
 import threading
 
-from esni_commander import execution, task_queue
+from esni_commander import execution
 from esni_commander.execution import Executor, ExecutorConfig, NavGoal, Outcome
 from esni_commander.fake_robot import FakeObject, FakeRobot
 from esni_core.agent_view import KnownObject
+from esni_core.codes import DropError, NavigateError, TaskState
 from esni_core.knowledge import load_knowledge_base
-from esni_interfaces.action import ExecuteTask
-from esni_interfaces.msg import TaskStatus
 from esni_language.parser import ContextualQuery
 from esni_language.plans import make_plan, NAVIGATE, TARGET_ORIGIN, task, TaskPlan
 import pytest
@@ -60,17 +59,14 @@ def adjacent(a, b):
     return abs(a[0] - b[0]) + abs(a[1] - b[1]) <= 1
 
 
-def test_constants_mirror_the_messages():
-    assert (execution.SUCCEEDED, execution.FAILED, execution.CANCELED) == \
-        (TaskStatus.SUCCEEDED, TaskStatus.FAILED, TaskStatus.CANCELED)
-    assert (task_queue.ACCEPTED, task_queue.STARTED, task_queue.RUNNING,
-            task_queue.REFUSED) == (TaskStatus.ACCEPTED, TaskStatus.STARTED,
-                                    TaskStatus.RUNNING, TaskStatus.REFUSED)
-    result = ExecuteTask.Result
-    assert (task_queue.NONE, task_queue.NOT_UNDERSTOOD, task_queue.STEP_FAILED,
-            task_queue.CANCELED_CODE, task_queue.QUEUE_FULL) == \
-        (result.NONE, result.NOT_UNDERSTOOD, result.STEP_FAILED, result.CANCELED,
-         result.QUEUE_FULL)
+def test_plans_end_in_task_states(kb):
+    # The states are esni_core.codes.TaskState (esni_ros/test/test_codes.py checks them
+    # against TaskStatus): a member, not an int copied from the message.
+    robot, executor = make(kb)
+    result = executor.execute(plan_of(kb, 'Navigate', 'bedroom'))
+    assert result.state is TaskState.SUCCEEDED
+    robot.fail['navigate'] = 'no'
+    assert executor.execute(plan_of(kb, 'Navigate', 'kitchen')).state is TaskState.FAILED
 
 
 def test_bring_runs_the_papers_five_steps(kb):
@@ -352,10 +348,57 @@ def test_without_a_gripper_report_a_refused_drop_of_the_leftover_empties_the_bel
     del robot.fail['drop']
     robot.held = None  # unseen by the executor: it has no report to go by
     result = executor.execute(plan_of(kb, 'Bring', 'apple', 'bedroom'))
-    # The robot refuses to put down what it does not hold ("not holding anything"): the
-    # executor takes its word, forgets the banana and carries the apple.
+    # The robot refuses to put down what it does not hold (EMPTY_HANDS): the executor
+    # takes its word, forgets the banana and carries the apple.
     assert result.success, result.message
     assert result.message == 'I brought the apple to the bedroom.'
+
+
+def believing_the_banana_held(kb):
+    """Return a robot with empty hands and no report; its executor believes it holds the banana."""
+    robot, executor = make(kb, hands_wait=0.1)
+    robot.reports_hands = False
+    robot.fail['drop'] = 'the floor is lava'
+    executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    assert executor.held is not None and executor.held.id == 1
+    del robot.fail['drop']
+    robot.held = None
+    robot.calls.clear()
+    return robot, executor
+
+
+def test_an_empty_hands_code_is_believed_whatever_the_text(kb):
+    robot, executor = believing_the_banana_held(kb)
+    robot.fail['drop'] = 'Ich halte nichts'  # no English the executor could match
+    robot.fail_codes['drop'] = DropError.EMPTY_HANDS
+    robot.fail_once.add('drop')
+    result = executor.execute(plan_of(kb, 'Bring', 'apple', 'bedroom'))
+    assert result.success, result.message
+    assert result.message == 'I brought the apple to the bedroom.'
+    # One refused drop of the leftover (no other cell tried), one of the apple.
+    assert [call for call in robot.calls if call[0] == 'drop'] == [('drop', None)] * 2
+
+
+def test_the_empty_hands_text_without_its_code_is_not_believed(kb):
+    robot, executor = believing_the_banana_held(kb)
+    robot.fail['drop'] = 'cannot drop: not holding anything'  # the sim's words, no code
+    result = executor.execute(plan_of(kb, 'Bring', 'apple', 'bedroom'))
+    assert result.state is TaskState.FAILED and result.failed_step == 0
+    assert result.message.startswith('I am still holding the banana and could not put it '
+                                     'down')
+    assert executor.held is not None and executor.held.id == 1
+
+
+def test_a_drop_step_refused_with_empty_hands_fails_and_forgets_the_object(kb):
+    robot, executor = make(kb)
+    robot.fail['drop'] = 'nothing to drop, sorry'
+    robot.fail_codes['drop'] = DropError.EMPTY_HANDS
+    result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    assert result.state is TaskState.FAILED and result.failed_step == 4
+    assert result.message == 'I could not put the banana down (drop(banana)): I was not ' \
+        'holding it.'
+    assert executor.held is None
+    assert [call for call in robot.calls if call[0] == 'drop'] == [('drop', None)]
 
 
 def test_a_lagging_report_does_not_undo_a_fresh_drop(kb):
@@ -390,7 +433,8 @@ class LaggingNavigator(FakeRobot):
         if self.lag > 0:
             self.lag -= 1
             self.calls.append(('navigate', goal))
-            return Outcome(False, 'no remembered object (UNKNOWN_TARGET)', code='UNKNOWN_TARGET')
+            return Outcome(False, 'no remembered object (UNKNOWN_TARGET)',
+                           code=NavigateError.UNKNOWN_TARGET)
         return super().navigate(goal, cancel)
 
 

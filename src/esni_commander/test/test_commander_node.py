@@ -5,6 +5,7 @@ import time
 
 from action_msgs.msg import GoalStatus
 from esni_commander.commander_node import CommanderNode
+from esni_core.codes import FINAL_STATES
 from esni_interfaces.action import ExecuteTask
 from esni_interfaces.msg import TaskPlan, TaskStatus
 from esni_interfaces.srv import ParseCommand
@@ -157,7 +158,7 @@ def test_ids_increase_across_topic_and_action(graph):
     client.say('cancel')
     wait_for(lambda: any(s.command == 'cancel' for s in client.statuses), TIMEOUT,
              lambda: time.sleep(0.05), 'the cancel status')
-    ids = [s.task_id for s in client.statuses if s.state >= 4]
+    ids = [s.task_id for s in client.statuses if s.state in FINAL_STATES]
     assert ids == sorted(ids) and len(set(ids)) == len(ids)
     cancel = [s for s in client.statuses if s.command == 'cancel'][0]
     assert cancel.state == TaskStatus.SUCCEEDED

@@ -4,9 +4,8 @@ import threading
 
 from esni_commander.execution import Executor, ExecutorConfig
 from esni_commander.fake_robot import FakeRobot
-from esni_commander.task_queue import (ACCEPTED, CANCELED, Commander, FAILED, NOT_UNDERSTOOD,
-                                       QUEUE_FULL, REFUSED, RUNNING, STARTED, SUCCEEDED,
-                                       TaskQueue)
+from esni_commander.task_queue import Commander, TaskQueue
+from esni_core.codes import ExecuteError, TaskState
 from esni_core.knowledge import load_knowledge_base
 from esni_language.parser import parse
 import pytest
@@ -81,9 +80,9 @@ def test_a_command_goes_through_every_state(harness):
     task = harness.commander.submit('I want a banana. I am at bedroom')
     assert task.id == 1 and task.wait(WAIT)
     states = harness.states(1)
-    assert states[:2] == [ACCEPTED, STARTED]
-    assert states[2:-1] == [RUNNING] * 5 and states[-1] == SUCCEEDED
-    running = [s for s in harness.statuses(1) if s.state == RUNNING]
+    assert states[:2] == [TaskState.ACCEPTED, TaskState.STARTED]
+    assert states[2:-1] == [TaskState.RUNNING] * 5 and states[-1] == TaskState.SUCCEEDED
+    running = [s for s in harness.statuses(1) if s.state == TaskState.RUNNING]
     assert [s.current_step for s in running] == ['find(banana)', 'navigate(banana)',
                                                  'pickup(banana)', 'navigate(bedroom)',
                                                  'drop(banana)']
@@ -94,7 +93,7 @@ def test_a_command_goes_through_every_state(harness):
     assert final.robot_steps == harness.robot.steps > 0 and final.current_step == ''
     # The plan goes out before STARTED.
     kinds = [(kind, getattr(event, 'state', None)) for kind, event in harness.events]
-    assert kinds.index(('plan', None)) == kinds.index(('status', STARTED)) - 1
+    assert kinds.index(('plan', None)) == kinds.index(('status', TaskState.STARTED)) - 1
     # "I am at bedroom" was remembered too.
     assert harness.executor.user_place == 'bedroom'
 
@@ -104,10 +103,11 @@ def test_ids_increase_also_for_refusals(harness):
     statement = harness.commander.submit('I am in the bathroom')
     go = harness.commander.submit('come to the bedroom')
     assert (refused.id, statement.id, go.id) == (1, 2, 3)
-    assert harness.states(1) == [REFUSED] and refused.error_code == NOT_UNDERSTOOD
+    assert harness.states(1) == [TaskState.REFUSED]
+    assert refused.error_code is ExecuteError.NOT_UNDERSTOOD
     assert refused.final.message == ("Sorry, I can't do that: the bed can't be moved; I can "
                                      'only carry small things.')
-    assert harness.states(2) == [SUCCEEDED]
+    assert harness.states(2) == [TaskState.SUCCEEDED]
     assert statement.final.message == 'OK, you are in the bathroom.'
     assert go.wait(WAIT) and go.success
 
@@ -129,10 +129,10 @@ def test_commands_are_queued_in_order_and_none_lost(kb):
         waiting = [harness.commander.submit(text) for text in
                    ('go to the kitchen', 'go to the bathroom', 'come to the bedroom')]
         full = harness.commander.submit('go to the kitchen')
-        assert full.done.is_set() and harness.states(full.id) == [REFUSED]
-        assert full.error_code == QUEUE_FULL
+        assert full.done.is_set() and harness.states(full.id) == [TaskState.REFUSED]
+        assert full.error_code == ExecuteError.QUEUE_FULL
         assert 'queue is full' in full.final.message and '3' in full.final.message
-        assert [harness.states(t.id) for t in waiting] == [[ACCEPTED]] * 3
+        assert [harness.states(t.id) for t in waiting] == [[TaskState.ACCEPTED]] * 3
         assert harness.statuses(waiting[0].id)[0].message.endswith(
             'I will do it after 1 other task.')
         assert harness.statuses(waiting[2].id)[0].message.endswith('after 3 other tasks.')
@@ -141,7 +141,7 @@ def test_commands_are_queued_in_order_and_none_lost(kb):
             assert task.wait(WAIT) and task.success, harness.statuses(task.id)
         finals = [s.task_id for s in harness.statuses() if s.final]
         assert finals == [5, 1, 2, 3, 4]
-        started = [s.task_id for s in harness.statuses() if s.state == STARTED]
+        started = [s.task_id for s in harness.statuses() if s.state == TaskState.STARTED]
         assert started == [1, 2, 3, 4]
         assert harness.robot.section_at(harness.robot.robot) == 'bedroom'
     finally:
@@ -159,7 +159,7 @@ def test_stop_cancels_the_running_task_at_once(harness):
     assert stop.final.message == "OK, I am stopping 'bring the banana to the bedroom'."
     harness.gate.set()
     assert bring.wait(WAIT)
-    assert bring.final.state == CANCELED and bring.error_code == 3
+    assert bring.final.state == TaskState.CANCELED and bring.error_code is ExecuteError.CANCELED
     assert bring.final.message.startswith('I stopped and put the banana down in the ')
     assert harness.robot.held is None
     banana = harness.robot.world[1].cell
@@ -178,12 +178,12 @@ def test_a_waiting_task_can_be_canceled(harness):
     assert harness.moving.wait(WAIT)
     second = harness.commander.submit('go to the kitchen')
     assert harness.commander.cancel(second)
-    assert second.done.is_set() and second.final.state == CANCELED
-    assert harness.states(second.id) == [ACCEPTED, CANCELED]
+    assert second.done.is_set() and second.final.state == TaskState.CANCELED
+    assert harness.states(second.id) == [TaskState.ACCEPTED, TaskState.CANCELED]
     harness.gate.set()
     assert first.wait(WAIT) and first.success
     assert not harness.commander.cancel(second)
-    assert STARTED not in harness.states(second.id)
+    assert TaskState.STARTED not in harness.states(second.id)
 
 
 def test_a_failure_ends_the_task_and_the_next_one_runs(harness):
@@ -191,7 +191,7 @@ def test_a_failure_ends_the_task_and_the_next_one_runs(harness):
     harness.robot.fail_once.add('pickup')
     failed = harness.commander.submit('bring the banana to the bedroom')
     after = harness.commander.submit('bring the banana to the bedroom')
-    assert failed.wait(WAIT) and failed.final.state == FAILED
+    assert failed.wait(WAIT) and failed.final.state == TaskState.FAILED
     assert 'pickup(banana)' in failed.final.message and 'gripper' in failed.final.message
     assert failed.final.step_index == 2
     assert after.wait(WAIT) and after.success
@@ -205,5 +205,5 @@ def test_stop_ends_waiting_tasks(kb):
     second = harness.commander.submit('go to the kitchen')
     threading.Timer(0.2, harness.gate.set).start()
     harness.commander.stop()
-    assert second.done.is_set() and second.final.state == CANCELED
-    assert first.wait(WAIT) and first.final.state == CANCELED
+    assert second.done.is_set() and second.final.state == TaskState.CANCELED
+    assert first.wait(WAIT) and first.final.state == TaskState.CANCELED

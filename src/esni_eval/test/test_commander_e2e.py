@@ -134,6 +134,7 @@ class Observer:
         future = self.truth_client.call_async(GetGroundTruth.Request())
         wait_for(future.done, 10.0, lambda: time.sleep(0.02), 'the ground truth')
         response = future.result()
+        assert response.success, response.message
         labels = section_map_to_labels(response.sections)
         names = list(response.sections.names)
         objects = {obj.name: from_cell_msg(obj.cell) for obj in response.objects.objects}

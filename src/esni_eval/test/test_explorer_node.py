@@ -3,6 +3,7 @@
 import sys
 import time
 
+from action_msgs.msg import GoalStatus
 from esni_interfaces.action import Explore
 from esni_interfaces.msg import ObjectArray
 from esni_interfaces.srv import GetGroundTruth, Reset
@@ -87,12 +88,13 @@ def test_exploration_to_the_end_with_feedback_and_a_true_map(client):
     reset(node, spin)
     handle, response, feedback = run_goal(action, spin, Explore.Goal(max_steps=5000))
     result = response.result
-    assert response.status == 4, result.error_msg  # SUCCEEDED
+    assert response.status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
     assert result.error_code == Explore.Result.NONE and result.complete
     assert result.visited_fraction == pytest.approx(1.0)
     assert feedback and all(b.step >= a.step for a, b in zip(feedback, feedback[1:]))
     assert feedback[-1].step <= result.steps
     truth = call(node, spin, GetGroundTruth, 'esni/sim/ground_truth', GetGroundTruth.Request())
+    assert truth.success, truth.message
     assert result.objects_found == len(truth.objects.objects)
 
     maps, objects = [], []  # a late subscriber gets the current map and objects at once
@@ -112,7 +114,7 @@ def test_cancel_stops_early_and_reports_canceled(client):
     reset(node, spin)
     handle, response, feedback = run_goal(action, spin, Explore.Goal(max_steps=5000),
                                           cancel_after=3)
-    assert response.status == 5  # CANCELED
+    assert response.status == GoalStatus.STATUS_CANCELED
     assert response.result.error_code == Explore.Result.CANCELED
     assert 0 < response.result.steps < 150
     assert not response.result.complete
@@ -139,11 +141,11 @@ def test_stop_when_seen_ends_once_the_object_is_remembered(client):
 def test_bad_goals_abort_with_a_reason_and_the_node_keeps_serving(client, goal, code, words):
     node, action, spin = client
     handle, response, feedback = run_goal(action, spin, goal)
-    assert response.status == 6  # ABORTED
+    assert response.status == GoalStatus.STATUS_ABORTED
     assert response.result.error_code == code
     assert words in response.result.error_msg
     handle, response, feedback = run_goal(action, spin, Explore.Goal(max_steps=3))
-    assert response.status == 4 and response.result.steps <= 3
+    assert response.status == GoalStatus.STATUS_SUCCEEDED and response.result.steps <= 3
 
 
 def test_a_second_goal_while_one_runs_is_rejected(client):
@@ -197,7 +199,7 @@ def test_no_sim_aborts_with_sim_unavailable_naming_the_service(client):
         result = sent.result().get_result_async()
         wait_for(result.done, 60, spin, 'result')
         response = result.result()
-        assert response.status == 6  # ABORTED
+        assert response.status == GoalStatus.STATUS_ABORTED
         assert response.result.error_code == Explore.Result.SIM_UNAVAILABLE
         assert 'esni/sim/move' in response.result.error_msg, response.result.error_msg
     finally:

@@ -28,6 +28,7 @@ import threading
 import time
 from typing import Any, Optional
 
+from esni_core.codes import MoveError
 from esni_core.grid import Cell, direction_between, in_bounds
 from esni_interfaces.action import Navigate
 from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
@@ -76,6 +77,8 @@ TARGET_KINDS = {Navigate.Goal.TARGET_SECTION: 'section', Navigate.Goal.TARGET_OB
 
 # Sleep slice of step_delay, so that cancel and preemption are noticed at once.
 _SLICE = 0.01
+# Move refusals that say the target cell cannot be entered: it is marked blocked.
+_BLOCKING = (MoveError.WALL, MoveError.FURNITURE, MoveError.OUT_OF_MAP)
 
 
 class _Stop(Exception):
@@ -405,8 +408,9 @@ class NavigatorNode(Node):
             self._pause(run.goal_handle)
             return
         self._robot = cell
-        if cell == here:
-            # Only a refusal from where we thought we were tells that ``there`` is blocked.
+        if cell == here and response.error_code in _BLOCKING:
+            # Only a refusal from where we thought we were tells that ``there`` is blocked
+            # (not an INTERNAL one: the sim failed, the cell may be free).
             with self._state_lock:
                 self._blocked.add(there)
                 self._version += 1

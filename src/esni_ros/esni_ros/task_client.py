@@ -15,17 +15,11 @@ import threading
 import time
 from typing import Callable, Optional
 
+from esni_core.codes import FINAL_STATES, TaskState
 from esni_interfaces.msg import TaskPlan, TaskStatus
 from esni_ros.qos import COMMANDS, EVENTS
 from rclpy.node import Node
 from std_msgs.msg import String
-
-STATE_NAMES = {TaskStatus.ACCEPTED: 'ACCEPTED', TaskStatus.STARTED: 'STARTED',
-               TaskStatus.RUNNING: 'RUNNING', TaskStatus.SUCCEEDED: 'SUCCEEDED',
-               TaskStatus.FAILED: 'FAILED', TaskStatus.CANCELED: 'CANCELED',
-               TaskStatus.REFUSED: 'REFUSED'}
-FINAL_STATES = {TaskStatus.SUCCEEDED, TaskStatus.FAILED, TaskStatus.CANCELED,
-                TaskStatus.REFUSED}
 
 
 class TaskOutcome:
@@ -52,7 +46,7 @@ class TaskOutcome:
     @property
     def succeeded(self) -> bool:
         """Return whether the task ended in SUCCEEDED."""
-        return self.final is not None and self.final.state == TaskStatus.SUCCEEDED
+        return self.final is not None and self.final.state == TaskState.SUCCEEDED
 
 
 class TaskClient:

@@ -5,13 +5,16 @@ import sys
 import threading
 import time
 
+from esni_core.codes import TaskState
+from esni_ros.codes import code_name
 from esni_ros.qos import EVENTS
-from esni_ros.task_client import STATE_NAMES, TaskClient
+from esni_ros.task_client import TaskClient
 from std_msgs.msg import String
 
 HELP = 'publish a command on /esni/command and follow it until the task ends'
 
-EXIT_CODES = {'SUCCEEDED': 0, 'FAILED': 1, 'REFUSED': 2, 'CANCELED': 3}
+EXIT_CODES = {TaskState.SUCCEEDED: 0, TaskState.FAILED: 1, TaskState.REFUSED: 2,
+              TaskState.CANCELED: 3}
 EXIT_NO_COMMANDER = 4
 EXIT_TIMEOUT = 5
 REPLY_WAIT = 5.0  # longest wait for the reply sentence after the final status [s]
@@ -75,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
         deadline = time.monotonic() + REPLY_WAIT
         while not replies and time.monotonic() < deadline:
             time.sleep(0.02)
-        return EXIT_CODES[STATE_NAMES[outcome.final.state]]
+        return EXIT_CODES[TaskState(outcome.final.state)]
     finally:
         # Join the spin thread before rclpy goes: a thread still inside the executor at
         # interpreter exit aborts the process ("terminate called without an active exception").
@@ -89,4 +92,4 @@ def _status_line(status) -> str:
     step = f' [{status.step_index + 1}/{status.step_count}] {status.current_step}' \
         if status.current_step else ''
     message = f': {status.message}' if status.message else ''
-    return f'task {status.task_id} {STATE_NAMES.get(status.state, status.state)}{step}{message}'
+    return f'task {status.task_id} {code_name(TaskState, status.state)}{step}{message}'

@@ -7,22 +7,11 @@ from typing import Callable, Optional, TextIO
 
 HELP = 'print task statuses, replies, task plans and pose changes live (until Ctrl-C)'
 
-# TaskStatus.state constants, by value (read from the message class at run time).
-STATE_CONSTANTS = ('ACCEPTED', 'STARTED', 'RUNNING', 'SUCCEEDED', 'FAILED', 'CANCELED',
-                   'REFUSED')
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``watch``."""
     parser.add_argument('--duration', type=float, metavar='S',
                         help='stop after S seconds (default: at Ctrl-C)')
-
-
-def state_names() -> dict[int, str]:
-    """Return TaskStatus state values -> constant names (``4 -> 'SUCCEEDED'``)."""
-    from esni_interfaces.msg import TaskStatus
-    return {getattr(TaskStatus, name): name for name in STATE_CONSTANTS
-            if hasattr(TaskStatus, name)}
 
 
 def stamp(now: Optional[float] = None) -> str:
@@ -44,7 +33,6 @@ class Watcher:
         from esni_bringup.topic_snapshot import SceneState
         self.write = write
         self.state = SceneState() if state is None else state
-        self.names = state_names()
         self._last_cell = None
         self._last_point = None
 
@@ -53,7 +41,9 @@ class Watcher:
 
     def on_status(self, msg) -> None:
         """Print a TaskStatus: task id, state name, step, moves, message."""
-        state = self.names.get(msg.state, f'STATE_{msg.state}')
+        from esni_core.codes import TaskState
+        from esni_ros.codes import code_name
+        state = code_name(TaskState, msg.state)
         parts = [f'#{msg.task_id} {state}']
         if msg.step_count:
             step = min(msg.step_index + 1, msg.step_count)
