@@ -82,47 +82,35 @@ def bench_world(home: str, steps: int, seed: int) -> float:
 
 def bench_node(home: str, calls: int, seed: int) -> None:
     """Start sim_node, call esni/sim/move ``calls`` times, print the round-trip figures."""
-    import rclpy
     from esni_interfaces.srv import Move
-    from esni_ros.testing import claim_domain_id, NodeProcess
-    from rclpy.executors import SingleThreadedExecutor
+    from esni_ros.testing import claim_domain_id, ClientNode, NodeProcess
     claim_domain_id()
     env = {'PYTHONPATH': os.pathsep.join(SOURCES + [os.environ.get('PYTHONPATH', '')])}
     command = [sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p', f'home:={home}']
-    with NodeProcess(command, env=env) as process:
-        context = rclpy.Context()
-        rclpy.init(context=context)
-        node = rclpy.create_node('sim_bench', context=context)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
-        client = node.create_client(Move, 'esni/sim/move')
-        try:
-            if not client.wait_for_service(timeout_sec=30.0):
-                sys.exit(f'esni/sim/move never appeared:\n{process.output()}')
-            rng = random.Random(seed)
-            times = []
-            refused = 0
-            options = [0, 1, 2, 3]
-            for _ in range(calls):
-                request = Move.Request(direction=rng.choice(options))
-                start = time.perf_counter()
-                future = client.call_async(request)
-                executor.spin_until_future_complete(future, timeout_sec=10.0)
-                times.append(time.perf_counter() - start)
-                reply = future.result()
-                if reply is None:
-                    sys.exit(f'no reply from esni/sim/move:\n{process.output()}')
-                refused += not reply.success
-                # Next direction: a legal one as seen in the reply's observation.
-                cell = (reply.cell.x, reply.cell.y)
-                free = {(c.x, c.y) for c in reply.observation.free_cells}
-                options = [value for value, (dx, dy) in
-                           enumerate(((0, 1), (0, -1), (-1, 0), (1, 0)))
-                           if (cell[0] + dx, cell[1] + dy) in free] or [0, 1, 2, 3]
-        finally:
-            executor.shutdown()
-            node.destroy_node()
-            rclpy.shutdown(context=context)
+    with NodeProcess(command, env=env) as process, ClientNode('sim_bench') as bench:
+        client = bench.node.create_client(Move, 'esni/sim/move')
+        if not client.wait_for_service(timeout_sec=30.0):
+            sys.exit(f'esni/sim/move never appeared:\n{process.output()}')
+        rng = random.Random(seed)
+        times = []
+        refused = 0
+        options = [0, 1, 2, 3]
+        for _ in range(calls):
+            request = Move.Request(direction=rng.choice(options))
+            start = time.perf_counter()
+            future = client.call_async(request)
+            bench.executor.spin_until_future_complete(future, timeout_sec=10.0)
+            times.append(time.perf_counter() - start)
+            reply = future.result()
+            if reply is None:
+                sys.exit(f'no reply from esni/sim/move:\n{process.output()}')
+            refused += not reply.success
+            # Next direction: a legal one as seen in the reply's observation.
+            cell = (reply.cell.x, reply.cell.y)
+            free = {(c.x, c.y) for c in reply.observation.free_cells}
+            options = [value for value, (dx, dy) in
+                       enumerate(((0, 1), (0, -1), (-1, 0), (1, 0)))
+                       if (cell[0] + dx, cell[1] + dy) in free] or [0, 1, 2, 3]
     times_ms = sorted(t * 1000 for t in times)
     p95 = times_ms[min(len(times_ms) - 1, int(round(0.95 * len(times_ms))) - 1)]
     print(f'esni/sim/move round trip from another process ({calls} calls, {refused} refused): '

@@ -9,7 +9,6 @@ ground truth.
 import argparse
 import pathlib
 import sys
-import threading
 import time
 
 from esni_bringup.robot_client import RobotClient
@@ -85,25 +84,13 @@ class Progress:
 def run_session(args: argparse.Namespace, home: Home, knowledge_base: KnowledgeBase,
                 out: pathlib.Path, clock: Stopwatch, supervisor) -> int:
     """Run the demo against the started graph; return the exit code."""
-    import rclpy
-    from esni_ros.executors import SingleQueueExecutor
-    from rclpy.node import Node
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = Node('esni_demo', context=context, start_parameter_services=False)
-    executor = SingleQueueExecutor(num_threads=2, context=context)
-    executor.add_node(node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
-    spinner.start()
-    try:
-        robot = RobotClient(node)
-        tasks = TaskClient(node)
+    from esni_ros.testing import ClientNode
+    # Its close() joins the spin thread before rclpy goes (see ClientNode.close).
+    with ClientNode('esni_demo', num_threads=2, start_parameter_services=False) as session:
+        session.spin_in_background()
+        robot = RobotClient(session.node)
+        tasks = TaskClient(session.node)
         return _session(args, home, knowledge_base, out, clock, supervisor, robot, tasks)
-    finally:
-        executor.shutdown()
-        spinner.join(5.0)  # see esni say: no thread may be inside the executor at exit
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
 
 
 def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotClient,

@@ -86,12 +86,9 @@ class ReliabilityGraph:
 
     def _probe_node(self):
         if self._probe is None:
-            import rclpy
-            context = rclpy.Context()
-            rclpy.init(context=context)
-            self._probe = rclpy.create_node('reliability_probe', context=context,
-                                            start_parameter_services=False)
-        return self._probe
+            from esni_ros.testing import ClientNode
+            self._probe = ClientNode('reliability_probe', start_parameter_services=False)
+        return self._probe.node
 
     def _gids(self, name: str) -> set:
         """Return the endpoint ids of the node's publishers of its sign-of-life topic."""
@@ -193,10 +190,7 @@ class ReliabilityGraph:
         """Stop every node (SIGINT, then SIGKILL); return the exit codes."""
         codes = self.supervisor.stop(grace=10.0)
         if self._probe is not None:
-            context = self._probe.context
-            self._probe.destroy_node()
-            import rclpy
-            rclpy.shutdown(context=context)
+            self._probe.close()
             self._probe = None
         for handle in self._files.values():
             handle.close()
@@ -214,10 +208,9 @@ class User:
     """
 
     def __init__(self, name: str = 'reliability_user'):
-        import rclpy
         from rclpy.action import ActionClient
         from esni_ros.task_client import TaskClient
-        from esni_ros.executors import SingleQueueExecutor
+        from esni_ros.testing import ClientNode
         from action_msgs.msg import GoalStatusArray
         from esni_interfaces.action import Explore, Navigate
         from esni_interfaces.msg import Object, SectionMap, TaskStatus
@@ -227,10 +220,8 @@ class User:
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
         from geometry_msgs.msg import PoseStamped
         from std_msgs.msg import String
-        self._rclpy = rclpy
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node(name, context=self.context)
+        self._session = ClientNode(name, num_threads=3)
+        self.context, self.node = self._session.context, self._session.node
         self.lock = threading.Lock()
         self.tasks = TaskClient(self.node)
         self.replies: list[str] = []
@@ -262,10 +253,7 @@ class User:
                             ('reset', Reset), ('ground_truth', GetGroundTruth))}
         self.navigate_client = ActionClient(self.node, Navigate, 'esni/navigate')
         self.explore_client = ActionClient(self.node, Explore, 'esni/explore')
-        self.executor = SingleQueueExecutor(num_threads=3, context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
+        self._session.spin_in_background()
 
     # commands
 
@@ -458,10 +446,7 @@ class User:
 
     def close(self) -> None:
         """Shut the node down."""
-        self.executor.shutdown()
-        self.node.destroy_node()
-        self._rclpy.shutdown(context=self.context)
-        self.thread.join(5.0)
+        self._session.close()
 
 
 def wait(predicate: Callable[[], bool], timeout: float, what: str) -> None:

@@ -15,13 +15,12 @@ from esni_bringup.recording import (default_topic_filter, message_definition,
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_ros.conversions import grid_to_occupancy, labels_to_section_map, map_info
 from esni_ros.qos import EVENTS, LATCHED
-from esni_ros.testing import NodeProcess
+from esni_ros.testing import ClientNode, NodeProcess
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
 import pytest
-import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 import yaml
@@ -110,10 +109,8 @@ def section_map(index: int) -> SectionMap:
 def recording(tmp_path_factory):
     """Record what a publisher node sends; return (path, recorder output)."""
     path = str(tmp_path_factory.mktemp('rec') / 'test.mcap')
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    try:
-        node = rclpy.create_node('recording_test_publisher', context=context)
+    with ClientNode('recording_test_publisher') as publisher:
+        node = publisher.node
         # Latched and published before the recorder exists: recorded through transient local.
         map_pub = node.create_publisher(OccupancyGrid, '/map', LATCHED)
         map_pub.publish(grid_to_occupancy(grid(), 0.25))
@@ -144,8 +141,6 @@ def recording(tmp_path_factory):
             code = recorder.stop()
             output = recorder.output()
         assert code == 0, output
-    finally:
-        rclpy.shutdown(context=context)
     return path, output
 
 

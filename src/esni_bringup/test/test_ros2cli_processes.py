@@ -16,14 +16,11 @@ import time
 
 from esni_bringup.ros2cli import api, main
 from esni_interfaces.action import Explore
-from esni_ros.executors import SingleQueueExecutor
-from esni_ros.testing import NodeProcess
+from esni_ros.testing import ClientNode, NodeProcess
 import numpy
 import pytest
-import rclpy
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.node import Node
 import yaml
 
 ROS2 = [sys.executable, '-m', 'esni_bringup.ros2cli.main']
@@ -213,22 +210,17 @@ def test_run_errors(fake_prefix, monkeypatch, capsys, args, message):
 
 # --- ros2 action send_goal ------------------------------------------------------------------
 
-class FakeExplorer:
+class FakeExplorer(ClientNode):
     """A tiny esni_interfaces/action/Explore server: ``max_steps`` steps of 0.2 s each."""
 
     def __init__(self, name):
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = Node('fake_explorer', context=self.context)
+        super().__init__('fake_explorer', num_threads=2)  # execute blocks a thread
         self.canceled = threading.Event()
         self.server = ActionServer(
             self.node, Explore, name, execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=lambda _: CancelResponse.ACCEPT,
             callback_group=ReentrantCallbackGroup())
-        self.executor = SingleQueueExecutor(num_threads=2, context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
+        self.spin_in_background()
 
     def _on_goal(self, goal):
         return GoalResponse.ACCEPT if goal.max_steps > 0 else GoalResponse.REJECT
@@ -261,8 +253,7 @@ class FakeExplorer:
     def close(self):
         self.executor.shutdown()
         self.server.destroy()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
+        super().close()
 
 
 @pytest.fixture(scope='module')

@@ -1,8 +1,9 @@
 """
 `esni up` end to end: the whole graph as processes, driven with standard ROS 2 messages only.
 
-A user's view: start `esni up`, publish a std_msgs/String on /esni/command, watch the
-latched /map and /esni/sections and the task status, then Ctrl-C: no ESNI process is left.
+A user's view: start `esni up`, publish a std_msgs/String on /esni/command and follow its
+/esni/task_status (``esni_ros.task_client.TaskClient``, which speaks only those topics),
+watch the latched /map and /esni/sections, then Ctrl-C: no ESNI process is left.
 """
 
 import os
@@ -12,13 +13,11 @@ import subprocess
 import sys
 
 from esni_interfaces.msg import SectionMap, TaskStatus
-from esni_ros.testing import wait_for
+from esni_ros.task_client import TaskClient
+from esni_ros.testing import ClientNode, wait_for
 from nav_msgs.msg import OccupancyGrid
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from std_msgs.msg import String
 
 NODE_EXECUTABLES = ('sim_node', 'explorer_node', 'segmentation_node', 'navigator_node',
                     'commander_node')
@@ -48,19 +47,13 @@ def alive(pid: int) -> bool:
 
 @pytest.fixture
 def ros():
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = rclpy.create_node('user', context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-    yield node, executor
-    executor.shutdown()
-    node.destroy_node()
-    rclpy.shutdown(context=context)
+    with ClientNode('user') as user:
+        yield user
 
 
 def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_path):
-    node, executor = ros
+    user = ros
+    node = user.node
     log = open(tmp_path / 'up.log', 'w+')
     up = subprocess.Popen([sys.executable, '-m', 'esni_bringup.cli', 'up', '--home', 'paper',
                            '--state-dir', str(tmp_path / 'state')],
@@ -72,7 +65,7 @@ def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_pa
         return (tmp_path / 'up.log').read_text()
 
     def spin() -> None:
-        executor.spin_once(timeout_sec=0.1)
+        user.spin()
         node_pids.update(children_of(up.pid))
         assert up.poll() is None, f'esni up exited early:\n{output()}'
 
@@ -82,22 +75,14 @@ def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_pa
             assert f'[esni] ready: {name}' in output()
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        maps, sections, statuses = [], [], []
+        maps, sections = [], []
         node.create_subscription(OccupancyGrid, '/map', maps.append, latched)
         node.create_subscription(SectionMap, '/esni/sections', sections.append, latched)
-        node.create_subscription(TaskStatus, '/esni/task_status', statuses.append, 10)
-        publisher = node.create_publisher(String, '/esni/command', 10)
-        wait_for(lambda: publisher.get_subscription_count() > 0, 30, spin, 'a commander')
-        command = "Hey, where is my computer? I can't find it."
-        publisher.publish(String(data=command))
-
-        def final() -> bool:
-            return any(s.command == command and s.state in (
-                TaskStatus.SUCCEEDED, TaskStatus.FAILED, TaskStatus.REFUSED,
-                TaskStatus.CANCELED) for s in statuses)
-        wait_for(final, 300, spin, 'the task to end')
-        last = [s for s in statuses if s.command == command][-1]
-        assert last.state == TaskStatus.SUCCEEDED, last.message
+        tasks = TaskClient(node)  # its callbacks run in spin(), on this thread
+        wait_for(lambda: tasks.commander_count() > 0, 30, spin, 'a commander')
+        outcome = tasks.send("Hey, where is my computer? I can't find it.")
+        wait_for(lambda: outcome.final is not None, 300, spin, 'the task to end')
+        assert outcome.final.state == TaskStatus.SUCCEEDED, outcome.final.message
         wait_for(lambda: maps and sections, 30, spin, 'the latched map and sections')
         assert maps[-1].info.width == 40 and maps[-1].header.frame_id == 'map'
         assert sections[-1].names and sections[-1].info.width == 40

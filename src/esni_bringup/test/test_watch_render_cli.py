@@ -19,13 +19,12 @@ from esni_interfaces.msg import (BasicTask, ObjectArray, SectionEdge, SectionGra
 from esni_ros.conversions import (cell_to_pose, grid_to_occupancy, labels_to_section_map,
                                   map_info, to_cell_msgs, to_object_msg)
 from esni_ros.qos import EVENTS, LATCHED
-from esni_ros.testing import NodeProcess
+from esni_ros.testing import ClientNode, NodeProcess
 from geometry_msgs.msg import PoseStamped
 import matplotlib.image
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
 import pytest
-import rclpy
 from std_msgs.msg import String
 
 CLI = [sys.executable, '-m', 'esni_bringup.cli']
@@ -49,9 +48,8 @@ def home_arrays():
 @pytest.fixture
 def robot():
     """Yield a node publishing the latched topics of a robot standing in the kitchen."""
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = rclpy.create_node('render_watch_test_robot', context=context)
+    robot = ClientNode('render_watch_test_robot')
+    node = robot.node
     occupancy, labels = home_arrays()
     info = map_info(occupancy.shape, RESOLUTION)
     publishers = {}
@@ -75,7 +73,7 @@ def robot():
     try:
         yield node, publishers
     finally:
-        rclpy.shutdown(context=context)
+        robot.close()
 
 
 def test_render_from_live_topics(robot, tmp_path):

@@ -6,7 +6,8 @@ never raises (hypothesis, incl. 10 kB, control characters and non-ASCII). This f
 each kind of bad command a user can send: that the refusal *names the value* and says what
 is accepted, and that the next good command works, first on the pure parser, then on
 ``esni/command`` to a ``commander_node`` process (statuses ``REFUSED`` with the reason, one
-reply each, ids counting on, then a statement that succeeds), on ``esni/parse_command`` and
+reply each, ids counting on, then a statement that succeeds; said and followed with
+``esni_ros.task_client.TaskClient``), on ``esni/parse_command`` and
 on the ``esni/execute`` action (``NOT_UNDERSTOOD``). The commander runs without its peers:
 refusing needs none.
 
@@ -30,12 +31,11 @@ from esni_interfaces.srv import ParseCommand
 from esni_language import parser as language
 from esni_language.corpus import load_corpus
 from esni_language.parser import Parser, Refusal
-from esni_ros.executors import SingleQueueExecutor
-from esni_ros.qos import COMMANDS, EVENTS
-from esni_ros.testing import NodeProcess, wait_for
+from esni_ros.qos import EVENTS
+from esni_ros.task_client import TaskClient, TaskOutcome
+from esni_ros.testing import ClientNode, NodeProcess, wait_for
 from hypothesis import given, HealthCheck, settings, strategies as st
 import pytest
-import rclpy
 from rclpy.action import ActionClient
 from std_msgs.msg import String
 
@@ -143,59 +143,37 @@ def test_any_text_gives_the_same_answer_twice_and_a_short_reason(parser, text):
 
 # --- over DDS --------------------------------------------------------------------------------
 
-class User:
-    """The test's node: says commands, records statuses and replies, calls the services."""
+class User(ClientNode):
+    """The test's node: says commands (``TaskClient``), records replies, calls the services."""
 
     def __init__(self):
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('bad_input_user', context=self.context)
+        super().__init__('bad_input_user', num_threads=2)
         self.lock = threading.Lock()
-        self.statuses: list[TaskStatus] = []
         self.replies: list[str] = []
-        self.publisher = self.node.create_publisher(String, 'esni/command', COMMANDS)
-        self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
+        self.tasks = TaskClient(self.node)
         self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
         self.parse = self.node.create_client(ParseCommand, 'esni/parse_command')
         self.execute = ActionClient(self.node, ExecuteTask, 'esni/execute')
-        self.executor = SingleQueueExecutor(num_threads=2, context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
-        self.sent = 0
-
-    def _on_status(self, msg):
-        with self.lock:
-            self.statuses.append(msg)
+        self.spin_in_background()
 
     def _on_reply(self, msg):
         with self.lock:
             self.replies.append(msg.data)
 
-    def say(self, text: str) -> int:
-        self.sent += 1
-        self.publisher.publish(String(data=text))
-        return self.sent
+    def say(self, text: str) -> TaskOutcome:
+        """Say ``text`` and wait for its final status; return its outcome."""
+        outcome = self.tasks.send(text)
+        if not self.tasks.wait(outcome, TIMEOUT):
+            raise TimeoutError(f'the end of {text[:40]!r} not reached within {TIMEOUT:.0f} s')
+        return outcome
 
     def of(self, task_id: int) -> list[TaskStatus]:
-        with self.lock:
-            return [s for s in self.statuses if s.task_id == task_id]
-
-    def wait_final(self, task_id: int) -> TaskStatus:
-        def final():
-            return [s for s in self.of(task_id) if s.state >= TaskStatus.SUCCEEDED]
-        wait_for(final, TIMEOUT, lambda: time.sleep(0.02), f'the end of task {task_id}')
-        return final()[0]
+        """Return every status heard with ``task_id``, whatever its command."""
+        return [s for s in self.tasks.statuses if s.task_id == task_id]
 
     def wait(self, future, what: str):
         wait_for(future.done, TIMEOUT, lambda: time.sleep(0.02), what)
         return future.result()
-
-    def close(self):
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
-        self.thread.join(5.0)
 
 
 @pytest.fixture(scope='module')
@@ -205,7 +183,7 @@ def commander():
     with NodeProcess(command) as process:
         user = User()
         try:
-            wait_for(lambda: user.publisher.get_subscription_count() > 0 and
+            wait_for(lambda: user.tasks.commander_count() > 0 and
                      user.parse.service_is_ready() and user.execute.server_is_ready(),
                      60.0, lambda: time.sleep(0.1), 'the commander')
             yield user, process
@@ -218,18 +196,22 @@ def commander():
 
 def test_every_bad_command_is_refused_naming_it_and_the_next_one_works(commander):
     user, process = commander
+    last_id = 0  # ids count on from 1, one per command said
     for name, text, code, words in BAD:
-        task_id = user.say(text)
-        final = user.wait_final(task_id)
+        refused = user.say(text)
+        final = refused.final
         assert final.state == TaskStatus.REFUSED, (name, final)
         assert final.command == text, name
+        assert refused.task_id == last_id + 1, (name, refused.task_id)
         for word in words:
             assert word in final.message, (name, final.message)
-        assert [s.state for s in user.of(task_id)] == [TaskStatus.REFUSED], name
+        assert [s.state for s in user.of(refused.task_id)] == [TaskStatus.REFUSED], name
         good = user.say(GOOD)
-        final = user.wait_final(good)
+        final = good.final
+        assert good.task_id == refused.task_id + 1, (name, good.task_id)
         assert final.state == TaskStatus.SUCCEEDED, (name, final.message)
         assert final.message == 'OK, you are in the bedroom.'
+        last_id = good.task_id
     wait_for(lambda: len(user.replies) >= 2 * len(BAD), TIMEOUT, lambda: time.sleep(0.05),
              'one reply per command')
     assert len(user.replies) == 2 * len(BAD)

@@ -1,6 +1,5 @@
 """The commander node in-process, without the other nodes: topics, action and services."""
 
-import threading
 import time
 
 from action_msgs.msg import GoalStatus
@@ -9,9 +8,9 @@ from esni_core.codes import FINAL_STATES
 from esni_interfaces.action import ExecuteTask
 from esni_interfaces.msg import TaskPlan, TaskStatus
 from esni_interfaces.srv import ParseCommand
-from esni_ros.executors import SingleQueueExecutor
-from esni_ros.qos import COMMANDS, EVENTS
-from esni_ros.testing import wait_for
+from esni_ros.qos import EVENTS
+from esni_ros.task_client import TaskClient, TaskOutcome
+from esni_ros.testing import ClientNode, wait_for
 import pytest
 import rclpy
 from rclpy.action import ActionClient
@@ -21,65 +20,60 @@ from std_msgs.msg import String
 TIMEOUT = 20.0  # [s]
 
 
-class Client:
-    """A test node that sends commands and records statuses, plans and replies."""
+class Client(ClientNode):
+    """
+    A test node that sends commands (``TaskClient``) and records plans and replies.
 
-    def __init__(self, node):
-        self.node = node
-        self.statuses, self.plans, self.replies = [], [], []
-        self.publisher = node.create_publisher(String, 'esni/command', COMMANDS)
-        node.create_subscription(TaskStatus, 'esni/task_status', self.statuses.append, EVENTS)
-        node.create_subscription(TaskPlan, 'esni/task_plan', self.plans.append, EVENTS)
-        node.create_subscription(String, 'esni/reply', lambda m: self.replies.append(m.data),
-                                 EVENTS)
-        self.execute = ActionClient(node, ExecuteTask, 'esni/execute')
-        self.parse = node.create_client(ParseCommand, 'esni/parse_command')
+    The commander under test spins with it, on its four threads.
+    """
 
-    def say(self, text):
-        self.publisher.publish(String(data=text))
+    def __init__(self):
+        super().__init__('commander_test_client', num_threads=4)
+        self.plans, self.replies = [], []
+        self.tasks = TaskClient(self.node)
+        self.node.create_subscription(TaskPlan, 'esni/task_plan', self.plans.append, EVENTS)
+        self.node.create_subscription(String, 'esni/reply',
+                                      lambda m: self.replies.append(m.data), EVENTS)
+        self.execute = ActionClient(self.node, ExecuteTask, 'esni/execute')
+        self.parse = self.node.create_client(ParseCommand, 'esni/parse_command')
 
-    def final(self, task_id):
-        finals = [s for s in self.statuses if s.task_id == task_id and s.state >= 4]
-        return finals[0] if finals else None
+    @property
+    def statuses(self) -> list[TaskStatus]:
+        """Return every status heard, in arrival order (the action's tasks' too)."""
+        return self.tasks.statuses
 
-    def wait_final(self, task_id, timeout=TIMEOUT):
-        wait_for(lambda: self.final(task_id) is not None, timeout, lambda: time.sleep(0.05),
-                 f'a final status of task {task_id}')
-        return self.final(task_id)
+    def say(self, text) -> TaskOutcome:
+        return self.tasks.send(text)
+
+    def wait_final(self, outcome, timeout=TIMEOUT) -> TaskStatus:
+        if not self.tasks.wait(outcome, timeout):
+            raise TimeoutError(f'a final status of {outcome.command!r} not reached within '
+                               f'{timeout:.0f} s')
+        return outcome.final
 
 
 @pytest.fixture(scope='module')
 def graph():
-    context = rclpy.Context()
-    rclpy.init(context=context)
     overrides = [Parameter('timeouts.server', value=0.5),
                  Parameter('default_user_place', value='bedroom'),
                  Parameter('queue_size', value=2)]
-    commander = CommanderNode(context=context, parameter_overrides=overrides)
-    client_node = rclpy.create_node('commander_test_client', context=context)
-    executor = SingleQueueExecutor(num_threads=4, context=context)
-    executor.add_node(commander)
-    executor.add_node(client_node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
-    spinner.start()
-    client = Client(client_node)
+    client = Client()
     try:
-        wait_for(lambda: client.publisher.get_subscription_count() > 0, TIMEOUT,
+        commander = client.add_node(CommanderNode(context=client.context,
+                                                  parameter_overrides=overrides))
+        client.spin_in_background()
+        wait_for(lambda: client.tasks.commander_count() > 0, TIMEOUT,
                  lambda: time.sleep(0.05), 'the commander subscribing esni/command')
         yield commander, client
     finally:
-        executor.shutdown()
-        commander.destroy_node()
-        client_node.destroy_node()
-        rclpy.shutdown(context=context)
-        spinner.join(5.0)
+        client.close()
 
 
 def test_a_refusal_and_a_statement_over_topics(graph):
     commander, client = graph
-    client.say('bring me the bed')
-    client.say('I am in the studio')
-    refused, statement = client.wait_final(1), client.wait_final(2)
+    outcomes = [client.say('bring me the bed'), client.say('I am in the studio')]
+    refused, statement = [client.wait_final(outcome) for outcome in outcomes]
+    assert [outcome.task_id for outcome in outcomes] == [1, 2]
     assert refused.state == TaskStatus.REFUSED and refused.command == 'bring me the bed'
     assert refused.message.startswith("Sorry, I can't do that: the bed can't be moved")
     assert statement.state == TaskStatus.SUCCEEDED
@@ -91,8 +85,9 @@ def test_a_refusal_and_a_statement_over_topics(graph):
 
 def test_without_a_navigator_the_step_fails_naming_it(graph):
     commander, client = graph
-    client.say('come to the bedroom')
-    final = client.wait_final(3)
+    outcome = client.say('come to the bedroom')
+    final = client.wait_final(outcome)
+    assert outcome.task_id == 3
     assert final.state == TaskStatus.FAILED
     assert final.message == ('I could not go to the bedroom (navigate(bedroom)): the '
                              'navigator is not available (waited 0.5 s).')

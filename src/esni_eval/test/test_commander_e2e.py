@@ -21,11 +21,10 @@ from esni_interfaces.action import Explore
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_interfaces.srv import GetGroundTruth
 from esni_ros.conversions import from_cell_msg, section_map_to_labels
-from esni_ros.executors import SingleQueueExecutor
-from esni_ros.qos import COMMANDS, EVENTS, LATCHED
-from esni_ros.testing import NodeProcess, wait_for
+from esni_ros.qos import EVENTS, LATCHED
+from esni_ros.task_client import TaskClient, TaskOutcome
+from esni_ros.testing import ClientNode, NodeProcess, wait_for
 import pytest
-import rclpy
 from rclpy.action import ActionClient
 from std_msgs.msg import String
 
@@ -62,32 +61,20 @@ def node_command(module: str, name: str, package: str, params: str, *overrides: 
     return command
 
 
-class Observer:
-    """The test's node: says commands, records statuses, asks the sim for the truth."""
+class Observer(ClientNode):
+    """The test's node: says commands (``TaskClient``), records replies, asks for the truth."""
 
     def __init__(self):
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('commander_e2e', context=self.context)
+        super().__init__('commander_e2e', num_threads=2)
         self.lock = threading.Lock()
-        self.statuses: list[TaskStatus] = []
         self.replies: list[str] = []
         self.sections = None
-        self.publisher = self.node.create_publisher(String, 'esni/command', COMMANDS)
-        self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
+        self.tasks = TaskClient(self.node)
         self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
         self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
         self.truth_client = self.node.create_client(GetGroundTruth, 'esni/sim/ground_truth')
         self.explore = ActionClient(self.node, Explore, 'esni/explore')
-        self.executor = SingleQueueExecutor(num_threads=2, context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
-        self.sent = 0
-
-    def _on_status(self, msg):
-        with self.lock:
-            self.statuses.append(msg)
+        self.spin_in_background()
 
     def _on_reply(self, msg):
         with self.lock:
@@ -96,37 +83,29 @@ class Observer:
     def _on_sections(self, msg):
         self.sections = msg
 
-    def close(self):
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
-        self.thread.join(5.0)
-
     # --- commands -------------------------------------------------------------------------
 
-    def say(self, text: str) -> int:
-        """Publish a command; return its task id (ids count every command from 1)."""
-        self.sent += 1
-        self.publisher.publish(String(data=text))
-        return self.sent
+    def say(self, text: str) -> TaskOutcome:
+        """Publish a command; return its outcome, which fills in from its statuses."""
+        return self.tasks.send(text)
 
     def of(self, task_id: int) -> list[TaskStatus]:
-        with self.lock:
-            return [s for s in self.statuses if s.task_id == task_id]
+        """Return every status heard with ``task_id``, in arrival order."""
+        return [s for s in self.tasks.statuses if s.task_id == task_id]
 
-    def final(self, task_id: int):
-        finals = [s for s in self.of(task_id) if s.state in FINAL]
-        return finals[0] if finals else None
+    def wait_final(self, outcome: TaskOutcome, timeout: float = COMMAND) -> TaskStatus:
+        """Wait for the final status of ``outcome``; ids count every command from 1."""
+        if not self.tasks.wait(outcome, timeout):
+            raise TimeoutError(f'the end of {outcome.command!r} (task {outcome.task_id}) not '
+                               f'reached within {timeout:.0f} s')
+        said = self.tasks.outcomes.index(outcome) + 1
+        assert outcome.task_id == said, f'command {said} has task id {outcome.task_id}'
+        return outcome.final
 
-    def wait_final(self, task_id: int, timeout: float = COMMAND) -> TaskStatus:
-        wait_for(lambda: self.final(task_id) is not None, timeout, lambda: time.sleep(0.05),
-                 f'the end of task {task_id}')
-        return self.final(task_id)
-
-    def wait_step(self, task_id: int, text: str, timeout: float = COMMAND) -> None:
+    def wait_step(self, outcome: TaskOutcome, text: str, timeout: float = COMMAND) -> None:
         wait_for(lambda: any(s.state == TaskStatus.RUNNING and s.current_step == text
-                             for s in self.of(task_id)), timeout, lambda: time.sleep(0.02),
-                 f'task {task_id} at {text}')
+                             for s in list(outcome.statuses)), timeout,
+                 lambda: time.sleep(0.02), f'{outcome.command!r} at {text}')
 
     # --- the truth --------------------------------------------------------------------------
 
@@ -190,7 +169,7 @@ def graph():
                                       node.get_topic_names_and_types()}
             return all(name in services for name in names) and all(
                 f'{action}/_action/send_goal' in graph_names for action in actions) and \
-                observer.publisher.get_subscription_count() > 0
+                observer.tasks.commander_count() > 0
         try:
             wait_for(ready, READY, lambda: time.sleep(0.1), 'the five nodes')
         except TimeoutError:
@@ -238,14 +217,14 @@ def test_explore_the_home_first(graph):
 
 
 def run_command(observer, text, capsys):
-    task_id = observer.say(text)
+    outcome = observer.say(text)
     start = time.monotonic()
-    final = observer.wait_final(task_id)
+    final = observer.wait_final(outcome)
     wall = time.monotonic() - start
     with capsys.disabled():
         print(f'\n[e2e] {text!r}: {TaskStatus_name(final.state)} in {wall:.1f} s, '
               f'{final.robot_steps} steps: {final.message}')
-    states = [s.state for s in observer.of(task_id)]
+    states = [s.state for s in observer.of(outcome.task_id)]
     assert states[:2] == [TaskStatus.ACCEPTED, TaskStatus.STARTED], states
     return final
 
@@ -331,13 +310,13 @@ def test_commands_said_at_once_are_queued_in_order(graph):
     observer, _ = graph
     texts = ['go to the living room', 'bring me the bed', 'go to the studio',
              'come to my bedroom']
-    ids = [observer.say(text) for text in texts]
-    finals = [observer.wait_final(task_id, 2 * COMMAND) for task_id in ids]
+    outcomes = [observer.say(text) for text in texts]
+    finals = [observer.wait_final(outcome, 2 * COMMAND) for outcome in outcomes]
     assert [f.state for f in finals] == [TaskStatus.SUCCEEDED, TaskStatus.REFUSED,
                                          TaskStatus.SUCCEEDED, TaskStatus.SUCCEEDED]
     assert [f.command for f in finals] == texts
-    with observer.lock:
-        order = [(s.task_id, s.state) for s in observer.statuses if s.task_id in ids]
+    ids = [outcome.task_id for outcome in outcomes]
+    order = [(s.task_id, s.state) for s in observer.tasks.statuses if s.task_id in ids]
     accepted = [task for task, state in order if state == TaskStatus.ACCEPTED]
     started = [task for task, state in order if state == TaskStatus.STARTED]
     ended = [task for task, state in order if state in FINAL and task != ids[1]]
@@ -353,14 +332,13 @@ def test_commands_said_at_once_are_queued_in_order(graph):
 
 def test_stop_mid_task_puts_the_object_down(graph):
     observer, _ = graph
-    task_id = observer.say('bring the book to the bathroom')
-    observer.wait_step(task_id, 'navigate(bathroom)')
+    task = observer.say('bring the book to the bathroom')
+    observer.wait_step(task, 'navigate(bathroom)')
     time.sleep(0.1)  # a few moves with the book
-    stop_id = observer.say('stop')
-    stop = observer.wait_final(stop_id)
+    stop = observer.wait_final(observer.say('stop'))
     assert stop.state == TaskStatus.SUCCEEDED
     assert stop.message == "OK, I am stopping 'bring the book to the bathroom'."
-    final = observer.wait_final(task_id)
+    final = observer.wait_final(task)
     assert final.state == TaskStatus.CANCELED, final.message
     assert final.message.startswith('I stopped and put the book down ')
     truth = observer.truth()
@@ -372,10 +350,10 @@ def test_stop_mid_task_puts_the_object_down(graph):
 
 def test_a_navigator_that_goes_away_fails_the_step(graph):
     observer, processes = graph
-    task_id = observer.say('bring the cup to the bathroom')
-    observer.wait_step(task_id, 'navigate(bathroom)')
+    task = observer.say('bring the cup to the bathroom')
+    observer.wait_step(task, 'navigate(bathroom)')
     processes['navigator'].stop()
-    final = observer.wait_final(task_id, timeout=30.0)
+    final = observer.wait_final(task, timeout=30.0)
     assert final.state == TaskStatus.FAILED, final.message
     assert final.message.startswith('I could not go to the bathroom (navigate(bathroom)): '
                                     'the navigator stopped answering')

@@ -9,13 +9,11 @@ from esni_interfaces.msg import ObjectArray
 from esni_interfaces.srv import GetGroundTruth, Reset
 from esni_ros.conversions import occupancy_to_grid
 from esni_ros.qos import LATCHED
-from esni_ros.testing import NodeProcess, wait_for
+from esni_ros.testing import ClientNode, NodeProcess, wait_for
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
 import pytest
-import rclpy
 from rclpy.action import ActionClient
-from rclpy.executors import SingleThreadedExecutor
 
 FREE, OCCUPIED, UNKNOWN = 0, 100, -1
 
@@ -34,23 +32,16 @@ def graph():
 
 @pytest.fixture
 def client(graph):
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = rclpy.create_node('explore_client', context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-    action = ActionClient(node, Explore, 'esni/explore')
+    with ClientNode('explore_client') as client:
+        action = ActionClient(client.node, Explore, 'esni/explore')
 
-    def spin():
-        executor.spin_once(timeout_sec=0.05)
-        for process in graph:
-            assert process.alive(), process.output()
+        def spin():
+            client.spin()
+            for process in graph:
+                assert process.alive(), process.output()
 
-    wait_for(lambda: action.server_is_ready(), 60, spin, 'the Explore action server')
-    yield node, action, spin
-    executor.shutdown()
-    node.destroy_node()
-    rclpy.shutdown(context=context)
+        wait_for(lambda: action.server_is_ready(), 60, spin, 'the Explore action server')
+        yield client.node, action, spin
 
 
 def call(node, spin, srv_type, name, request, timeout=30.0):

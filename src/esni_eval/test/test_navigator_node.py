@@ -21,13 +21,11 @@ from esni_interfaces.msg import Cell, ObjectArray
 from esni_ros.conversions import (cell_to_pose, graph_to_msg, grid_to_occupancy, header,
                                   labels_to_section_map, map_info, pose_to_cell, to_object_msg)
 from esni_ros.qos import LATCHED
-from esni_ros.testing import NodeProcess, wait_for
+from esni_ros.testing import ClientNode, NodeProcess, wait_for
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 import pytest
-import rclpy
 from rclpy.action import ActionClient
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 TIMEOUT = 20.0
@@ -36,16 +34,11 @@ KB = load_knowledge_base()
 MAP_SETTLE = 1.0  # [s] for the navigator to take in a new map (loaded 2-core machines)
 
 
-class Client:
+class Client(ClientNode):
     """The test's node: map publishers, the action client, the robot's pose and the plans."""
 
     def __init__(self, namespace: str = ''):
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('navigator_test', namespace=namespace,
-                                      context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
+        super().__init__('navigator_test', namespace=namespace)
         self.action = ActionClient(self.node, Navigate, 'esni/navigate')
         self.map_pub = self.node.create_publisher(OccupancyGrid, 'map', LATCHED)
         self.poses: list = []
@@ -55,9 +48,6 @@ class Client:
         history = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.node.create_subscription(Path, 'esni/plan', self.plans.append, history)
-
-    def spin(self) -> None:
-        self.executor.spin_once(timeout_sec=0.02)
 
     def wait(self, predicate, what: str, timeout: float = TIMEOUT) -> None:
         wait_for(predicate, timeout, self.spin, what)
@@ -91,9 +81,7 @@ class Client:
 
     def close(self) -> None:
         self.action.destroy()
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
+        super().close()
 
 
 def section_goal(name: str, planner: str = '') -> Navigate.Goal:

@@ -4,39 +4,26 @@ import sys
 
 from esni_interfaces.msg import BasicTask
 from esni_interfaces.srv import ParseCommand
-from esni_ros.testing import NodeProcess, wait_for
+from esni_ros.testing import call_service, ClientNode, NodeProcess
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 
 TIMEOUT = 30.0
 
 
 @pytest.fixture(scope='module')
 def call():
-    with NodeProcess([sys.executable, '-m', 'esni_language.parser_node']) as process:
-        context = rclpy.Context()
-        rclpy.init(context=context)
-        node = rclpy.create_node('parser_test_client', context=context)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
-        client = node.create_client(ParseCommand, 'esni/parse_command')
-        try:
-            if not client.wait_for_service(timeout_sec=TIMEOUT):
-                raise AssertionError(f'esni/parse_command never appeared:\n{process.output()}')
+    with NodeProcess([sys.executable, '-m', 'esni_language.parser_node']) as process, \
+            ClientNode('parser_test_client') as user:
+        client = user.node.create_client(ParseCommand, 'esni/parse_command')
+        if not client.wait_for_service(timeout_sec=TIMEOUT):
+            raise AssertionError(f'esni/parse_command never appeared:\n{process.output()}')
 
-            def call(text: str) -> ParseCommand.Response:
-                future = client.call_async(ParseCommand.Request(text=text))
-                wait_for(future.done, TIMEOUT, lambda: executor.spin_once(timeout_sec=0.05),
-                         'a reply from esni/parse_command')
-                assert process.alive(), process.output()
-                return future.result()
+        def call(text: str) -> ParseCommand.Response:
+            reply = call_service(client, ParseCommand.Request(text=text), TIMEOUT, user.spin)
+            assert process.alive(), process.output()
+            return reply
 
-            yield call
-        finally:
-            executor.shutdown()
-            node.destroy_node()
-            rclpy.shutdown(context=context)
+        yield call
 
 
 def test_a_command_becomes_a_plan(call):

@@ -17,11 +17,9 @@ from esni_language.speech_synth import espeak_path, synthesise
 from esni_language.transcribe import (read_wav, resample, SAMPLE_RATE, StreamTranscriber,
                                       to_pcm16, Transcriber)
 from esni_ros.qos import COMMANDS, EVENTS
-from esni_ros.testing import NodeProcess, wait_for
+from esni_ros.testing import ClientNode, NodeProcess, wait_for
 import numpy as np
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from std_msgs.msg import String
 
 # Measured on this machine (espeak-ng 1.51, pocketsphinx 5.1.1, ngram model): 24 of 25
@@ -177,31 +175,23 @@ def test_a_stream_is_cut_into_utterances(wavs, transcriber, parser):
 def test_speech_node_publishes_what_it_hears(wavs, cache):
     command = [sys.executable, '-m', 'esni_language.speech_node', '--ros-args', '-p',
                f'cache_dir:={cache}']
-    with NodeProcess(command) as process:
-        context = rclpy.Context()
-        rclpy.init(context=context)
-        node = rclpy.create_node('speech_test_client', context=context)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
+    with NodeProcess(command) as process, ClientNode('speech_test_client') as client:
+        node = client.node
         heard = []
         node.create_subscription(String, 'esni/command', lambda msg: heard.append(msg.data),
                                  COMMANDS)
         publisher = node.create_publisher(String, 'esni/audio_file', EVENTS)
-        try:
-            def spin():
-                executor.spin_once(timeout_sec=0.05)
-                assert process.alive(), process.output()
 
-            wait_for(lambda: publisher.get_subscription_count() > 0
-                     and node.count_publishers('/esni/command') > 0, TIMEOUT, spin,
-                     'the speech node')
-            publisher.publish(String(data=str(wavs[0].parent / 'missing.wav')))
-            publisher.publish(String(data=str(wavs[0])))
-            wait_for(lambda: heard, TIMEOUT, spin, 'a transcript on esni/command')
-            assert heard == ['bring me a banana']
-            wait_for(lambda: 'cannot transcribe' in process.output(), TIMEOUT, spin,
-                     'the error line for the missing file')
-        finally:
-            executor.shutdown()
-            node.destroy_node()
-            rclpy.shutdown(context=context)
+        def spin():
+            client.spin()
+            assert process.alive(), process.output()
+
+        wait_for(lambda: publisher.get_subscription_count() > 0
+                 and node.count_publishers('/esni/command') > 0, TIMEOUT, spin,
+                 'the speech node')
+        publisher.publish(String(data=str(wavs[0].parent / 'missing.wav')))
+        publisher.publish(String(data=str(wavs[0])))
+        wait_for(lambda: heard, TIMEOUT, spin, 'a transcript on esni/command')
+        assert heard == ['bring me a banana']
+        wait_for(lambda: 'cannot transcribe' in process.output(), TIMEOUT, spin,
+                 'the error line for the missing file')

@@ -1,9 +1,10 @@
 """
 Send a command on /esni/command and follow it through /esni/task_status to its end.
 
-Used by ``esni say`` and ``esni demo``; it speaks only the public topics, as any ROS user
-could. A command's statuses carry its text and task id; the final status's message is the
-sentence the commander also publishes on /esni/reply.
+Used by ``esni say``, ``esni demo``, the reliability harness and every test that gives the
+commander commands; it speaks only the public topics, as any ROS user could. A command's
+statuses carry its text and task id; the final status's message is the sentence the
+commander also publishes on /esni/reply.
 
 The first status of a text goes to the oldest outcome of that text still waiting for one
 (commands are taken in arrival order). A command published just after a commander started
@@ -57,6 +58,7 @@ class TaskClient:
         self._lock = threading.Lock()
         self._outcomes: list[TaskOutcome] = []
         self._plans: list[TaskPlan] = []
+        self._statuses: list[TaskStatus] = []
         self.on_status: Optional[Callable[[TaskOutcome, TaskStatus], None]] = None
         self._publisher = node.create_publisher(String, 'esni/command', COMMANDS)
         node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
@@ -80,6 +82,17 @@ class TaskClient:
         """Return every outcome sent and not forgotten, oldest first."""
         with self._lock:
             return list(self._outcomes)
+
+    @property
+    def statuses(self) -> list[TaskStatus]:
+        """
+        Return every status heard, in arrival order, also those that went to no outcome.
+
+        The order across tasks (which ended before which started), and the tasks that others
+        started (the ``esni/execute`` action's, another client's), show only here.
+        """
+        with self._lock:
+            return list(self._statuses)
 
     def forget(self, outcomes: list[TaskOutcome]) -> None:
         """
@@ -131,6 +144,7 @@ class TaskClient:
 
     def _on_status(self, status: TaskStatus) -> None:
         with self._lock:
+            self._statuses.append(status)
             outcome = self._outcome_for(status.task_id, status.command)
             if outcome is None:
                 return

@@ -3,12 +3,16 @@
 import os
 import subprocess
 import sys
+import threading
 import time
 
+from esni_ros.executors import SingleQueueExecutor
 from esni_ros.qos import EVENTS
 from esni_ros.testing import (assert_start_refused, claim_domain_id, ClientNode, NodeProcess,
                               wait_for)
 import pytest
+import rclpy
+from rclpy.callback_groups import ReentrantCallbackGroup
 from std_msgs.msg import String
 
 CLAIM = ('from esni_ros.testing import claim_domain_id; import time; '
@@ -89,3 +93,39 @@ def test_two_client_nodes_talk_over_dds_and_close_their_contexts():
         wait_for(lambda: heard, 30.0, talker.spin, 'the message')
     assert [msg.data for msg in heard] == ['hello']
     assert not listener.context.ok() and not talker.context.ok()
+
+
+def test_a_client_node_with_threads_runs_a_callback_while_another_blocks():
+    # The node's keyword arguments reach rclpy.create_node (here its namespace).
+    with ClientNode('testing_threads', num_threads=2, namespace='/threads') as client:
+        assert isinstance(client.executor, SingleQueueExecutor)
+        assert client.node.get_fully_qualified_name() == '/threads/testing_threads'
+        released = threading.Event()
+        waited = []
+
+        def block():
+            blocker.cancel()
+            waited.append(released.wait(10.0))
+
+        group = ReentrantCallbackGroup()
+        blocker = client.node.create_timer(0.01, block, callback_group=group)
+        client.node.create_timer(0.1, released.set, callback_group=group)
+        client.spin_in_background()
+        wait_for(lambda: waited, 20.0, lambda: time.sleep(0.05), 'the blocking callback')
+    assert waited == [True]  # released by the other timer, on the other thread
+
+
+def test_a_node_under_test_spins_with_the_client_node_and_goes_at_close():
+    heard = []
+    with ClientNode('testing_host') as client:
+        hosted = client.add_node(rclpy.create_node('testing_hosted', context=client.context))
+        hosted.create_subscription(String, 'testing_hosted_chatter', heard.append, EVENTS)
+        publisher = client.node.create_publisher(String, 'testing_hosted_chatter', EVENTS)
+        wait_for(lambda: publisher.get_subscription_count() > 0, 30.0, client.spin,
+                 'the hosted node')
+        publisher.publish(String(data='hello'))
+        wait_for(lambda: heard, 30.0, client.spin, 'the message')
+    assert [msg.data for msg in heard] == ['hello']
+    with pytest.raises(Exception, match='destruction was requested'):
+        hosted.get_name()
+    assert not client.context.ok()

@@ -9,7 +9,7 @@ from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_ros.conversions import (from_cell_msg, grid_to_occupancy, header,
                                   section_map_to_labels, to_object_msg)
 from esni_ros.qos import LATCHED
-from esni_ros.testing import assert_start_refused, NodeProcess, wait_for
+from esni_ros.testing import assert_start_refused, ClientNode, NodeProcess, wait_for
 from esni_segmentation.graph import section_graph
 from esni_segmentation.segmentation import segment
 from esni_segmentation.segmentation_node import SegmentationNode
@@ -17,8 +17,6 @@ from handmade import KB
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 TIMEOUT = 20.0
@@ -41,11 +39,11 @@ def objects_msg(objects) -> ObjectArray:
         for i, o in enumerate(objects)])
 
 
-class Peer:
+class Peer(ClientNode):
     """A test node that publishes the inputs (latched) and records the outputs."""
 
-    def __init__(self, context):
-        self.node = rclpy.create_node('segmentation_test_peer', context=context)
+    def __init__(self):
+        super().__init__('segmentation_test_peer')
         self.map_pub = self.node.create_publisher(OccupancyGrid, 'map', LATCHED)
         self.objects_pub = self.node.create_publisher(ObjectArray, 'esni/objects', LATCHED)
         self.sections, self.graphs = [], []
@@ -77,36 +75,33 @@ def settled(spin_until, node, peer, at_least):
 
 @pytest.fixture
 def in_process():
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    nodes = []
-    executor = SingleThreadedExecutor(context=context)
+    peers = []
 
     def make(**overrides):
-        node = SegmentationNode(context=context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in overrides.items()])
-        peer = Peer(context)
-        for each in (node, peer.node):
-            executor.add_node(each)
-            nodes.append(each)
+        peer = Peer()  # the node under test runs in the peer's context, spun with it
+        peers.append(peer)
+        node = peer.add_node(SegmentationNode(context=peer.context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in overrides.items()]))
         return node, peer
 
+    def spin_once(timeout):
+        for peer in peers:
+            peer.executor.spin_once(timeout_sec=timeout)
+
     def spin_until(predicate, what):
-        wait_for(predicate, TIMEOUT, lambda: executor.spin_once(timeout_sec=0.05), what)
+        wait_for(predicate, TIMEOUT, lambda: spin_once(0.05), what)
 
     def spin_for(seconds):
         end = time.monotonic() + seconds
         while time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.01)
+            spin_once(0.01)
 
     spin_until.spin_for = spin_for
     try:
         yield make, spin_until
     finally:
-        executor.shutdown()
-        for node in nodes:
-            node.destroy_node()
-        rclpy.shutdown(context=context)
+        for peer in peers:
+            peer.close()
 
 
 def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, paper):
@@ -168,11 +163,7 @@ def test_node_over_dds_from_another_process(paper):
     command = [sys.executable, '-m', 'esni_segmentation.segmentation_node', '--ros-args',
                '-p', 'method:=rooms', '-p', 'max_rate:=10.0']
     with NodeProcess(command) as process:
-        context = rclpy.Context()
-        rclpy.init(context=context)
-        executor = SingleThreadedExecutor(context=context)
-        peer = Peer(context)
-        executor.add_node(peer.node)
+        peer = Peer()
         try:
             peer.map_pub.publish(map_msg(occupancy, home))
             peer.objects_pub.publish(objects_msg(objects))
@@ -184,7 +175,7 @@ def test_node_over_dds_from_another_process(paper):
                         and len(peer.graphs[-1].edges) > 0)
 
             try:
-                wait_for(complete, TIMEOUT, lambda: executor.spin_once(timeout_sec=0.05),
+                wait_for(complete, TIMEOUT, peer.spin,
                          'sections and graph from the node process')
             except TimeoutError:
                 raise AssertionError(process.output()) from None
@@ -194,14 +185,11 @@ def test_node_over_dds_from_another_process(paper):
             # A late subscriber gets the latched results at once.
             late = []
             peer.node.create_subscription(SectionMap, 'esni/sections', late.append, LATCHED)
-            wait_for(lambda: late, TIMEOUT, lambda: executor.spin_once(timeout_sec=0.05),
-                     'the latched section map')
+            wait_for(lambda: late, TIMEOUT, peer.spin, 'the latched section map')
             assert list(late[-1].names) == expected.names
             assert process.alive(), process.output()
         finally:
-            executor.shutdown()
-            peer.node.destroy_node()
-            rclpy.shutdown(context=context)
+            peer.close()
         process.stop()
         output = process.output()
     assert 'Traceback' not in output, output

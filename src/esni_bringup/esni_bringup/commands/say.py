@@ -2,7 +2,6 @@
 
 import argparse
 import sys
-import threading
 import time
 
 from esni_core.codes import TaskState
@@ -46,17 +45,11 @@ def run(args: argparse.Namespace) -> int:
             print(f'esni say: cannot transcribe {args.wav}: {error}', file=sys.stderr)
             return 2
         print(f'heard: "{text}"')
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.node import Node
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = Node('esni_say', context=context, start_parameter_services=False)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
-    spinner.start()
-    try:
+    from esni_ros.testing import ClientNode
+    # Its close() joins the spin thread before rclpy goes (see ClientNode.close).
+    with ClientNode('esni_say', start_parameter_services=False) as session:
+        session.spin_in_background()
+        node = session.node
         client = TaskClient(node)
         replies = []
 
@@ -79,13 +72,6 @@ def run(args: argparse.Namespace) -> int:
         while not replies and time.monotonic() < deadline:
             time.sleep(0.02)
         return EXIT_CODES[TaskState(outcome.final.state)]
-    finally:
-        # Join the spin thread before rclpy goes: a thread still inside the executor at
-        # interpreter exit aborts the process ("terminate called without an active exception").
-        executor.shutdown()
-        spinner.join(5.0)
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
 
 
 def _status_line(status) -> str:
