@@ -19,17 +19,18 @@ is recorded even when it was published before recording began. The graph is sear
 every ``DISCOVERY_PERIOD`` seconds, so topics that appear later are recorded too.
 """
 
-import importlib
 import os
 import re
 import threading
 import time
 from typing import Callable, Iterable, Optional
 
+from esni_bringup.ros2cli.api import (ament_prefixes, get_package_prefix, import_interface,
+                                      is_hidden_name, PackageNotFound)
+from esni_bringup.ros2cli.node import subscription_qos
 from esni_bringup.topic_snapshot import RosSession
 from mcap.writer import CompressionType, Writer
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
-                       ReliabilityPolicy)
+from rclpy.qos import QoSProfile
 
 PROFILE = 'ros2'
 MESSAGE_ENCODING = 'cdr'
@@ -55,12 +56,6 @@ class DefinitionNotFoundError(LookupError):
 
 # Message definitions -------------------------------------------------------------------
 
-def ament_prefixes() -> list[str]:
-    """Return the ``AMENT_PREFIX_PATH`` entries, in order."""
-    return [entry for entry in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep)
-            if entry]
-
-
 def package_share(package: str, prefixes: Optional[Iterable[str]] = None) -> str:
     """
     Return the share directory of a package registered in the ament index.
@@ -68,13 +63,12 @@ def package_share(package: str, prefixes: Optional[Iterable[str]] = None) -> str
     :raises DefinitionNotFoundError: if no prefix registers the package.
     """
     prefixes = ament_prefixes() if prefixes is None else list(prefixes)
-    for prefix in prefixes:
-        marker = os.path.join(prefix, 'share', 'ament_index', 'resource_index', 'packages',
-                              package)
-        if os.path.isfile(marker):
-            return os.path.join(prefix, 'share', package)
-    raise DefinitionNotFoundError(f'package {package!r} is not in the ament index '
-                                  f'(AMENT_PREFIX_PATH: {os.pathsep.join(prefixes)})')
+    try:
+        return os.path.join(get_package_prefix(package, prefixes), 'share', package)
+    except PackageNotFound:
+        raise DefinitionNotFoundError(f'package {package!r} is not in the ament index '
+                                      f'(AMENT_PREFIX_PATH: {os.pathsep.join(prefixes)})'
+                                      ) from None
 
 
 def _read_interface(type_name: str, extension: str, prefixes) -> tuple[str, str]:
@@ -138,22 +132,6 @@ def message_definition(type_name: str,
         return IDL_SCHEMA_ENCODING, f'{DEFINITION_SEPARATOR}\nIDL: {idl_name}\n{text}'
 
 
-def import_message_type(type_name: str):
-    """
-    Return the Python class of ``pkg/msg/Type``.
-
-    :raises ValueError: if the name is malformed or the type cannot be imported.
-    """
-    match = _TYPE_NAME.match(type_name)
-    if not match:
-        raise ValueError(f'type name {type_name!r} is not pkg/msg/Type')
-    package, namespace, name = match.group(1), (match.group(2) or 'msg/')[:-1], match.group(3)
-    try:
-        return getattr(importlib.import_module(f'{package}.{namespace}'), name)
-    except (ImportError, AttributeError) as error:
-        raise ValueError(f'cannot import {type_name}: {error}') from None
-
-
 # QoS -----------------------------------------------------------------------------------
 
 def _duration_yaml(duration, indent: str) -> str:
@@ -192,37 +170,11 @@ def qos_profiles_yaml(profiles: Iterable[QoSProfile]) -> str:
     return '\n'.join(entries) if entries else '[]'
 
 
-def subscription_qos(offered: list[QoSProfile], depth: int = 100) -> QoSProfile:
-    """
-    Return the QoS to subscribe with, given the publishers' offers (as ``ros2 bag record``).
-
-    Reliable only if every publisher is reliable, transient local only if every publisher
-    is (then the last latched message arrives); the rest never hinders matching.
-    """
-    reliable = bool(offered) and all(p.reliability == ReliabilityPolicy.RELIABLE
-                                     for p in offered)
-    latched = bool(offered) and all(p.durability == DurabilityPolicy.TRANSIENT_LOCAL
-                                    for p in offered)
-    if not offered:
-        reliable = True
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
-                      reliability=ReliabilityPolicy.RELIABLE if reliable
-                      else ReliabilityPolicy.BEST_EFFORT,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
-                      else DurabilityPolicy.VOLATILE,
-                      liveliness=LivelinessPolicy.SYSTEM_DEFAULT)
-
-
 # Topic selection -----------------------------------------------------------------------
-
-def is_hidden(topic: str) -> bool:
-    """Return whether a topic is hidden (a name token starts with ``_``, e.g. actions)."""
-    return any(token.startswith('_') for token in topic.split('/') if token)
-
 
 def default_topic_filter(topic: str) -> bool:
     """Return whether ``esni record`` records a topic by default: ``/esni/*`` and ``/map``."""
-    return (topic == '/map' or topic.startswith('/esni/')) and not is_hidden(topic)
+    return (topic == '/map' or topic.startswith('/esni/')) and not is_hidden_name(topic)
 
 
 # The MCAP side ---------------------------------------------------------------------------
@@ -359,7 +311,7 @@ class Recorder:
 
     def _subscribe(self, topic: str, type_name: str, publishers) -> bool:
         try:
-            msg_type = import_message_type(type_name)
+            msg_type = import_interface(type_name)
             offered = [info.qos_profile for info in publishers]
             type_hash = str(publishers[0].topic_type_hash)
             self.writer.add_topic(topic, type_name, qos_profiles_yaml(offered),
@@ -368,7 +320,7 @@ class Recorder:
             self.log(f'skipping {topic}: {error}')
             self._skipped.add(topic)
             return False
-        qos = subscription_qos(offered)
+        qos, _ = subscription_qos(offered, depth=100)  # as ros2 bag record chooses
         self._subscriptions[topic] = self.node.create_subscription(
             msg_type, topic, self._callback(topic), qos, raw=True)
         self.log(f'recording {topic} ({type_name}, {_policy_name(qos.reliability)}, '
@@ -515,7 +467,7 @@ def iter_recording(path: str, topics: Optional[Iterable[str]] = None):
             name = schema.name if schema is not None else ''
             if name not in classes:
                 try:
-                    classes[name] = import_message_type(name)
+                    classes[name] = import_interface(name)
                 except ValueError:
                     classes[name] = None
             msg_type = classes[name]

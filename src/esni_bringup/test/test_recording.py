@@ -10,8 +10,8 @@ import subprocess
 import sys
 import time
 
-from esni_bringup.recording import (default_topic_filter, message_definition,
-                                    qos_profiles_yaml, subscription_qos)
+from esni_bringup.recording import default_topic_filter, message_definition, qos_profiles_yaml
+from esni_bringup.ros2cli.node import subscription_qos
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_ros.conversions import grid_to_occupancy, labels_to_section_map, map_info
 from esni_ros.qos import EVENTS, LATCHED
@@ -65,10 +65,16 @@ def test_qos_yaml_and_adapted_subscription():
     assert parsed[0]['avoid_ros_namespace_conventions'] is False
     assert qos_profiles_yaml([]) == '[]'
     volatile = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
-    assert subscription_qos([profile]).durability == DurabilityPolicy.TRANSIENT_LOCAL
-    mixed = subscription_qos([profile, volatile])
+    latched, notes = subscription_qos([profile], depth=100)
+    assert latched.durability == DurabilityPolicy.TRANSIENT_LOCAL and latched.depth == 100
+    assert latched.reliability == ReliabilityPolicy.RELIABLE and not notes
+    mixed, notes = subscription_qos([profile, volatile])
     assert mixed.durability == DurabilityPolicy.VOLATILE
     assert mixed.reliability == ReliabilityPolicy.BEST_EFFORT
+    assert len(notes) == 2  # ros2cli's lines for both fallbacks
+    nobody, _ = subscription_qos([])
+    assert nobody.reliability == ReliabilityPolicy.RELIABLE
+    assert nobody.durability == DurabilityPolicy.VOLATILE
 
 
 def test_default_topics():

@@ -14,7 +14,7 @@ to the old commander's tasks of the same id.
 
 from esni_bringup import reliability
 from esni_interfaces.msg import TaskStatus
-from esni_ros.qos import COMMANDS, EVENTS
+from esni_ros.qos import EVENTS
 from esni_ros.testing import ClientNode
 import pytest
 from std_msgs.msg import String
@@ -29,7 +29,7 @@ class StandInCommander(ClientNode):
         self.heard: list[str] = []
         self.next_id = 1
         self.publisher = self.node.create_publisher(TaskStatus, 'esni/task_status', EVENTS)
-        self.node.create_subscription(String, 'esni/command', self._on_command, COMMANDS)
+        self.node.create_subscription(String, 'esni/command', self._on_command, EVENTS)
         self.spin_in_background()
 
     def _on_command(self, msg: String) -> None:

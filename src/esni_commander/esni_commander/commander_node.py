@@ -3,7 +3,7 @@ The commander node: commands to robot actions, one task at a time, with a status
 
 ``ros2 run esni_language commander_node --ros-args --params-file config/commander.yaml``
 
-Subscribes ``esni/command`` (std_msgs/String, COMMANDS QoS). Publishes ``esni/task_plan``
+Subscribes ``esni/command`` (std_msgs/String, EVENTS QoS). Publishes ``esni/task_plan``
 (TaskPlan, just before a task starts), ``esni/task_status`` (TaskStatus: ACCEPTED, STARTED,
 RUNNING per basic task, then one of SUCCEEDED / FAILED / CANCELED / REFUSED) and
 ``esni/reply`` (std_msgs/String: the final status's message), all with EVENTS QoS. Serves
@@ -38,7 +38,7 @@ from esni_language.parse_service import ParseCommandService
 from esni_language.parser import Parser
 from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
-from esni_ros.qos import COMMANDS, EVENTS
+from esni_ros.qos import EVENTS
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
@@ -58,10 +58,9 @@ PARAMETERS = [
           'matching object is remembered [steps]', bounds=(1, 1000000)),
     Param('explore.strategy', 'frontier', 'strategy of those explorations (frontier sees '
           "the most per step); empty: the explorer's default"),
-    Param('explore.memory_wait', 2.0, 'longest wait for memory to catch up: an object an '
-          'exploration saw to reach esni/objects, a navigate goal the navigator answers '
-          'UNKNOWN_TARGET or NO_MAP (it has not heard yet) to be sent again [s]',
-          bounds=(0.0, 60.0)),
+    Param('explore.memory_wait', 2.0, 'longest wait for an object an exploration saw to '
+          "reach esni/objects (navigate goals are sent once: the navigator's input_wait "
+          'waits for their targets) [s]', bounds=(0.0, 60.0)),
     Param('hands_wait', 1.0, "longest lag of the gripper's report (esni/held) behind a "
           'pickup or drop; a report that disagrees for longer is believed [s]',
           bounds=(0.0, 60.0)),
@@ -143,9 +142,9 @@ class CommanderNode(Node):
                                    values['queue_size'])
         self._goals: dict[bytes, _Goal] = {}
         self._goals_lock = threading.Lock()
-        # Bursts of commands are kept by the COMMANDS QoS depth until read; a mutually
+        # Bursts of commands are kept by the EVENTS QoS depth until read; a mutually
         # exclusive group takes them one at a time, so task ids follow the arrival order.
-        self.create_subscription(String, 'esni/command', self._on_command, COMMANDS,
+        self.create_subscription(String, 'esni/command', self._on_command, EVENTS,
                                  callback_group=MutuallyExclusiveCallbackGroup())
         self.parse_service = ParseCommandService(self, self.parser, callback_group=group)
         self._action = ActionServer(self, ExecuteTask, 'esni/execute',

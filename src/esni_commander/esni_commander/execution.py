@@ -39,17 +39,16 @@ import threading
 import time
 from typing import Callable, Optional, Sequence
 
+from esni_commander import replies
+from esni_commander.replies import clause, could_not
 from esni_core.agent_view import KnownObject
-from esni_core.codes import DropError, NavigateError, TaskState
+from esni_core.codes import DropError, TaskState
 from esni_core.grid import bfs_distances, Cell, neighbours4
 from esni_core.knowledge import KnowledgeBase
+from esni_core.reach import approach_distance
 from esni_language.plans import (BasicTask, DROP, FIND, NAVIGATE, PICKUP, TARGET_OBJECT,
                                  TARGET_ORIGIN, TARGET_SECTION, TARGET_USER, TaskPlan)
 import numpy as np
-
-# Navigation errors that mean "the navigator has not heard yet" (of a just-seen object or
-# section): retried until ExecutorConfig.memory_wait has passed.
-RETRY_CODES = frozenset((NavigateError.UNKNOWN_TARGET, NavigateError.NO_MAP))
 
 # Final states of a task (esni_core.codes.TaskState, the states of TaskStatus).
 SUCCEEDED = TaskState.SUCCEEDED
@@ -58,7 +57,6 @@ CANCELED = TaskState.CANCELED
 
 FREE = 0  # known-map value of a free cell (OccupancyGrid convention)
 _POLL = 0.05  # how often the object memory is looked at while waiting for it [s]
-_RETRY = 0.25  # pause before a navigate goal is sent again [s]
 
 
 @dataclass(frozen=True)
@@ -142,7 +140,7 @@ class ExecutorConfig:
 
     default_user_place: str = 'living_room'  # where the user is until they say [section]
     explore_max_steps: int = 2000             # step budget of one find's exploration [steps]
-    memory_wait: float = 2.0                  # wait for memory to catch up (see RETRY_CODES) [s]
+    memory_wait: float = 2.0                  # wait for a seen object to reach objects() [s]
     hands_wait: float = 1.0                   # longest lag of the gripper's report [s]
 
 
@@ -192,24 +190,6 @@ class _Run:
     notes: list[str] = field(default_factory=list)  # sentences that begin the reply
     steps: int = 0
     user_section: str = ''
-
-
-def spoken(name: str) -> str:
-    """Return a name as said (``living_room`` -> ``living room``)."""
-    return name.replace('_', ' ')
-
-
-def _a(name: str, knowledge_base: KnowledgeBase) -> str:
-    said = spoken(name)
-    if name in knowledge_base.categories:
-        return f'any {said}'
-    return f'an {said}' if said[:1] in 'aeiou' else f'a {said}'
-
-
-def _clause(message: str) -> str:
-    """Return a node's message fit to end a sentence (no trailing period)."""
-    message = message.strip().rstrip('.')
-    return message or 'no reason given'
 
 
 class Executor:
@@ -272,8 +252,9 @@ class Executor:
             handler = handlers.get(step.action)
             try:
                 if handler is None:
-                    raise StepFailed(f'I cannot do {step.text}: unknown basic task '
-                                     f'{step.action}.', f'unknown action {step.action}')
+                    raise StepFailed(replies.cannot_do(step.text, 'unknown basic task '
+                                                       f'{step.action}'),
+                                     f'unknown action {step.action}')
                 handler(run, step)
             except _Canceled:
                 return self._canceled(run)
@@ -281,8 +262,8 @@ class Executor:
                 if run.cancel.is_set():  # e.g. a goal aborted because it was canceled
                     return self._canceled(run)
                 return self._failed(run, index, failure)
-        return ExecutionResult(SUCCEEDED, self._said(run, self._success_message(run)),
-                               run.steps)
+        message = replies.succeeded(run.plan, run.bindings, run.user_section, self._where)
+        return ExecutionResult(SUCCEEDED, replies.with_notes(run.notes, message), run.steps)
 
     # --- what the robot holds -----------------------------------------------------------
 
@@ -305,14 +286,13 @@ class Executor:
 
     def _put_down_leftover(self, run: _Run) -> None:
         """Put down what the robot holds from before this task (a fault ended that one)."""
-        name = spoken(self.held.name)
+        name = self.held.name
         lies, reason = self._put_down(run)
         if lies is None and self.held is None:
             return  # the robot said its hands are empty (EMPTY_HANDS): a report was missed
         if lies is None:
-            raise StepFailed(f'I am still holding the {name} and could not put it down '
-                             f'({reason}), so I cannot pick anything up.', reason)
-        run.notes.append(f'I put down the {name} I was still holding {self._where(lies.cell)}.')
+            raise StepFailed(replies.leftover_kept(name, reason), reason)
+        run.notes.append(replies.leftover_put_down(name, self._where(lies.cell)))
 
     # --- basic tasks --------------------------------------------------------------------
 
@@ -335,14 +315,14 @@ class Executor:
                                self.config.memory_wait if outcome.seen else 0.0)
         if found is not None:
             return found
-        not_seen = f'I could not find {_a(target, self.knowledge_base)}: I have not seen one'
+        kb = self.knowledge_base
         if not outcome.success:
-            raise StepFailed(f'{not_seen}, and I could not explore: {_clause(outcome.message)}.',
-                             _clause(outcome.message))
+            why = clause(outcome.message)
+            raise StepFailed(replies.not_found(target, kb, explore_error=why), why)
         if not outcome.complete and outcome.steps >= self.config.explore_max_steps:
-            raise StepFailed(f'{not_seen}, and I stopped exploring after {outcome.steps} '
-                             'steps.', 'not seen within the exploration budget')
-        raise StepFailed(f'{not_seen}.', 'not seen')
+            raise StepFailed(replies.not_found(target, kb, stopped_after=outcome.steps),
+                             'not seen within the exploration budget')
+        raise StepFailed(replies.not_found(target, kb), 'not seen')
 
     def _wait_for(self, target: str, movable: bool, cancel: threading.Event,
                   timeout: float) -> Optional[KnownObject]:
@@ -371,11 +351,12 @@ class Executor:
         if not candidates:
             return None
         robot = self.robot.cell()
-        distances = self._distances(robot)
+        reach = self._reach(robot)
         category = target in self.knowledge_base.categories
 
         def rank(obj: KnownObject) -> tuple:
-            path = _object_distance(distances, obj.cell)
+            # Where the navigator will stand (esni_core.reach), so nearest means nearest there.
+            path = None if reach is None else approach_distance(*reach, obj.cell, obj.movable)
             straight = 0.0 if robot is None else float(np.hypot(obj.cell[0] - robot[0],
                                                                 obj.cell[1] - robot[1]))
             return (category and obj.id in self.delivered, path is None,
@@ -383,7 +364,8 @@ class Executor:
 
         return min(candidates, key=rank)
 
-    def _distances(self, robot: Optional[Cell]) -> Optional[np.ndarray]:
+    def _reach(self, robot: Optional[Cell]) -> Optional[tuple[np.ndarray, np.ndarray]]:
+        """Return ``(walkable, BFS distances from the robot)`` on the known map, or None."""
         known = self.robot.known_map()
         if robot is None or known is None:
             return None
@@ -391,63 +373,54 @@ class Executor:
         if not (0 <= robot[0] < walkable.shape[1] and 0 <= robot[1] < walkable.shape[0]):
             return None
         walkable[robot[1], robot[0]] = True
-        return bfs_distances(walkable, robot)
+        return walkable, bfs_distances(walkable, robot)
 
     def _navigate(self, run: _Run, step: BasicTask) -> None:
         if step.target_type == TARGET_OBJECT:
             obj = run.bindings.get(step.target) or self._locate(run, step.target)
             run.bindings[step.target] = obj
-            goal, where = NavGoal('object', obj.name, obj.id), f'the {spoken(obj.name)}'
+            goal, where = NavGoal('object', obj.name, obj.id), replies.the(obj.name)
         elif step.target_type == TARGET_SECTION:
-            goal, where = NavGoal('section', step.target), f'the {spoken(step.target)}'
+            goal, where = NavGoal('section', step.target), replies.the(step.target)
         elif step.target_type == TARGET_USER:
             run.user_section = self.user_place
             goal = NavGoal('section', run.user_section)
-            where = f'you in the {spoken(run.user_section)}'
+            where = replies.you_in(run.user_section)
         elif step.target_type == TARGET_ORIGIN:
             origin = run.origins.get(step.target)
-            where = f'where the {spoken(step.target)} was'
+            where = replies.where_was(step.target)
             if origin is None:
-                raise StepFailed(f'I could not go back to {where} ({step.text}): I did not '
-                                 'pick it up.', 'no origin')
+                raise StepFailed(could_not(f'go back to {where}', step.text,
+                                           'I did not pick it up'), 'no origin')
             goal = NavGoal('cell', cell=origin)
         else:
-            raise StepFailed(f'I cannot do {step.text}: unknown target type '
-                             f'{step.target_type}.', f'unknown target type {step.target_type}')
-        waited = 0.0
-        while True:
-            outcome = self.robot.navigate(goal, run.cancel)
-            run.steps += outcome.steps
-            if outcome.canceled or run.cancel.is_set():
-                raise _Canceled()
-            if outcome.success or outcome.code not in RETRY_CODES or \
-                    waited >= self.config.memory_wait:
-                break
-            # Memory reaches each node on its own: the navigator may not have the object
-            # (or section) this executor has just seen.
-            if run.cancel.wait(_RETRY):
-                raise _Canceled()
-            waited += _RETRY
+            raise StepFailed(replies.cannot_do(step.text,
+                                               f'unknown target type {step.target_type}'),
+                             f'unknown target type {step.target_type}')
+        # Sent once: the navigator waits for a target it has not heard of yet (input_wait).
+        outcome = self.robot.navigate(goal, run.cancel)
+        run.steps += outcome.steps
+        if outcome.canceled or run.cancel.is_set():
+            raise _Canceled()
         if not outcome.success:
-            raise StepFailed(f'I could not go to {where} ({step.text}): '
-                             f'{_clause(outcome.message)}.', _clause(outcome.message))
+            why = clause(outcome.message)
+            raise StepFailed(could_not(f'go to {where}', step.text, why), why)
 
     def _pickup(self, run: _Run, step: BasicTask) -> None:
-        said = spoken(step.target)
         obj = run.bindings.get(step.target) or self._nearest(step.target, movable=True)
         if obj is None:
-            raise StepFailed(f'I could not pick up the {said} ({step.text}): I do not know '
-                             'where one is.', 'unknown object')
-        said = spoken(obj.name)
+            raise StepFailed(could_not(f'pick up {replies.the(step.target)}', step.text,
+                                       'I do not know where one is'), 'unknown object')
+        doing = f'pick up {replies.the(obj.name)}'
         if self.held is not None:
-            raise StepFailed(f'I could not pick up the {said} ({step.text}): I am already '
-                             f'holding the {spoken(self.held.name)}.', 'hands full')
+            raise StepFailed(could_not(doing, step.text, 'I am already holding '
+                                       f'{replies.the(self.held.name)}'), 'hands full')
         # Where it lies now (memory follows every observation) is where it came from.
         now = next((known for known in self.robot.objects() if known.id == obj.id), obj)
         outcome = self.robot.pickup(obj.id)
         if not outcome.success:
-            raise StepFailed(f'I could not pick up the {said} ({step.text}): '
-                             f'{_clause(outcome.message)}.', _clause(outcome.message))
+            why = clause(outcome.message)
+            raise StepFailed(could_not(doing, step.text, why), why)
         self.held = outcome.item or now
         run.picked.add(self.held.id)
         run.origins[step.target] = now.cell
@@ -456,14 +429,14 @@ class Executor:
 
     def _drop(self, run: _Run, step: BasicTask) -> None:
         if self.held is None:
-            raise StepFailed(f'I could not put the {spoken(step.target)} down ({step.text}): '
-                             'I am not holding anything.', 'empty hands')
+            raise StepFailed(could_not(f'put {replies.the(step.target)} down', step.text,
+                                       'I am not holding anything'), 'empty hands')
         held = self.held
         dropped, reason = self._put_down(run)
         if dropped is None:
             run.drop_refused = True
-            raise StepFailed(f'I could not put the {spoken(held.name)} down ({step.text}): '
-                             f'{reason}.', reason)
+            raise StepFailed(could_not(f'put {replies.the(held.name)} down', step.text,
+                                       reason), reason)
         self.delivered.add(held.id)
 
     def _put_down(self, run: _Run) -> tuple[Optional[KnownObject], str]:
@@ -490,7 +463,7 @@ class Executor:
                 self.held = None
                 run.picked.discard(held.id)
                 return lies, ''
-            reason = _clause(outcome.message)
+            reason = clause(outcome.message)
         return None, reason
 
     def _drop_cells(self, held: KnownObject) -> list[Optional[Cell]]:
@@ -513,21 +486,22 @@ class Executor:
     # --- endings ------------------------------------------------------------------------
 
     def _where(self, cell: Optional[Cell]) -> str:
+        """Return how to say where ``cell`` is: its section, else the cell (``replies.place``)."""
         if cell is None:
-            return 'where I am'
+            return replies.place(None, None)
         # A cell seen a moment ago may not be segmented yet: its neighbours may be.
         x, y = cell
         for near in ((x, y), (x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
             section = self.robot.section_at(near)
             if section:
-                return f'in the {spoken(section)}'
-        return f'at ({x}, {y})'
+                return replies.place(section, cell)
+        return replies.place(None, cell)
 
     def _hands(self, run: _Run) -> tuple[str, Optional[KnownObject], str]:
         """Put down what was picked up for this task: (its name, how it lies, why not)."""
         if self.held is None or self.held.id not in run.picked:
             return '', None, ''
-        name = spoken(self.held.name)
+        name = self.held.name
         if run.drop_refused:
             return name, None, 'every cell was refused'
         lies, reason = self._put_down(run)
@@ -537,76 +511,15 @@ class Executor:
 
     def _failed(self, run: _Run, index: int, failure: StepFailed) -> ExecutionResult:
         name, lies, reason = self._hands(run)
-        message = failure.sentence
-        if lies is not None:
-            message += f' I put the {name} down {self._where(lies.cell)}.'
-        elif name and run.drop_refused:
-            message += f' I am still holding the {name}.'
-        elif name:
-            message += f' I could not put the {name} down ({reason}): I am still holding it.'
-        return ExecutionResult(FAILED, self._said(run, message), run.steps, index,
+        put_where = None if lies is None else self._where(lies.cell)
+        message = replies.failed(failure.sentence, name, put_where, run.drop_refused, reason)
+        return ExecutionResult(FAILED, replies.with_notes(run.notes, message), run.steps, index,
                                failure.reason)
 
     def _canceled(self, run: _Run) -> ExecutionResult:
         name, lies, reason = self._hands(run)
-        if lies is not None:
-            message = f'I stopped and put the {name} down {self._where(lies.cell)}.'
-        elif name:
-            message = f'I stopped, but I could not put the {name} down ({reason}): I am ' \
-                'still holding it.'
-        else:
-            message = f'I stopped {self._where(self.robot.cell())}.'
-        return ExecutionResult(CANCELED, self._said(run, message), run.steps,
+        put_where = None if lies is None else self._where(lies.cell)
+        stopped_where = self._where(self.robot.cell()) if not name else ''
+        message = replies.canceled(stopped_where, name, put_where, reason)
+        return ExecutionResult(CANCELED, replies.with_notes(run.notes, message), run.steps,
                                reason='canceled')
-
-    @staticmethod
-    def _said(run: _Run, message: str) -> str:
-        return ' '.join([*run.notes, message])
-
-    def _success_message(self, run: _Run) -> str:
-        plan = run.plan
-        if not plan.steps:
-            return 'There was nothing to do.'
-
-        def thing(name: str) -> str:
-            obj = run.bindings.get(name)
-            return spoken(obj.name if obj is not None else name)
-
-        places = [step for step in plan.steps if step.action == NAVIGATE]
-        last = places[-1] if places else None
-        if plan.query == 'Bring' and plan.args and last is not None:
-            return f'I brought the {thing(plan.args[0])} to {self._destination(run, last)}.'
-        if plan.query == 'Navigate' and last is not None:
-            if last.target_type == TARGET_USER:
-                return f'I came to you in the {spoken(run.user_section)}.'
-            if last.target_type == TARGET_SECTION:
-                return f'I am in the {spoken(last.target)}.'
-            return f'I am at the {thing(last.target)}.'
-        if plan.query == 'Find' and plan.args:
-            obj = run.bindings.get(plan.args[0])
-            if obj is not None:
-                return f'I found the {spoken(obj.name)} {self._where(obj.cell)}: I am next ' \
-                    'to it.'
-        if plan.query == 'Swap' and len(plan.args) == 2:
-            return f'I swapped the {thing(plan.args[0])} and the {thing(plan.args[1])}.'
-        return f'I did {", ".join(step.text for step in plan.steps)}.'
-
-    @staticmethod
-    def _destination(run: _Run, step: BasicTask) -> str:
-        if step.target_type == TARGET_USER:
-            return f'you in the {spoken(run.user_section)}'
-        obj = run.bindings.get(step.target)
-        return f'the {spoken(obj.name if obj is not None else step.target)}'
-
-
-def _object_distance(distances: Optional[np.ndarray], cell: Cell) -> Optional[int]:
-    """Return the path steps to stand on or next to ``cell``, or None if unreachable."""
-    if distances is None:
-        return None
-    height, width = distances.shape
-    x, y = cell
-    if 0 <= x < width and 0 <= y < height and distances[y, x] >= 0:
-        return int(distances[y, x])
-    near = [int(distances[ny, nx]) for nx, ny in neighbours4(cell, distances.shape)
-            if distances[ny, nx] >= 0]
-    return min(near) + 1 if near else None

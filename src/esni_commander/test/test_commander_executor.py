@@ -438,20 +438,15 @@ class LaggingNavigator(FakeRobot):
         return super().navigate(goal, cancel)
 
 
-def test_a_navigator_that_has_not_heard_yet_is_asked_again(kb):
-    robot = LaggingNavigator(PLAN, SECTIONS, objects(), START, lag=2)
+def test_a_navigate_goal_is_sent_once(kb):
+    # The navigator waits for a target it has not heard of (its input_wait, tested in
+    # esni_eval's test_navigator_node): its UNKNOWN_TARGET is final, not asked again.
+    robot = LaggingNavigator(PLAN, SECTIONS, objects(), START, lag=1)
     executor = Executor(robot, kb, ExecutorConfig(memory_wait=2.0))
     result = executor.execute(plan_of(kb, 'Find', 'computer'))
-    assert result.success, result.message
-    assert [call[0] for call in robot.calls] == ['navigate'] * 3
-
-
-def test_a_target_unknown_for_good_fails_after_the_wait(kb):
-    robot = LaggingNavigator(PLAN, SECTIONS, objects(), START, lag=100)
-    executor = Executor(robot, kb, ExecutorConfig(memory_wait=0.5))
-    result = executor.execute(plan_of(kb, 'Find', 'computer'))
     assert result.state == execution.FAILED
-    assert 'UNKNOWN_TARGET' in result.message and len(robot.calls) == 3
+    assert 'UNKNOWN_TARGET' in result.message
+    assert [call[0] for call in robot.calls] == ['navigate']
 
 
 def test_a_category_to_carry_skips_furniture(kb):

@@ -26,6 +26,8 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 import pytest
 from rclpy.action import ActionClient
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 TIMEOUT = 20.0
@@ -78,6 +80,15 @@ class Client(ClientNode):
         feedback: list = []
         status, result = self.result(self.send(goal, feedback))
         return status, result, feedback
+
+    def set_parameter(self, node: str, name: str, value) -> None:
+        """Set a parameter of another node through its parameter services."""
+        parameters = AsyncParameterClient(self.node, node)  # its clients live with the node
+        self.wait(parameters.services_are_ready, f'the parameter services of {node}')
+        future = parameters.set_parameters([Parameter(name, value=value)])
+        self.wait(future.done, f'{node} to set {name}')
+        answer = future.result().results[0]
+        assert answer.successful, answer.reason
 
     def close(self) -> None:
         self.action.destroy()
@@ -170,13 +181,21 @@ def test_section_goal_succeeds_with_feedback_plan_and_pose_in_sync(system, clien
 
 def test_unknown_and_unreachable_targets_abort_naming_them(system, client):
     _, known, _ = system
-    status, result, _ = client.navigate(section_goal('attic'))
-    assert status == GoalStatus.STATUS_ABORTED
-    assert result.error_code == Navigate.Result.UNKNOWN_TARGET
-    assert "'attic'" in result.error_msg and 'kitchen' in result.error_msg
-    status, result, _ = client.navigate(Navigate.Goal(
-        target_type=Navigate.Goal.TARGET_OBJECT, target_name='unicorn'))
-    assert result.error_code == Navigate.Result.UNKNOWN_TARGET and 'unicorn' in result.error_msg
+    # An unknown target is final once input_wait has passed without news of it.
+    client.set_parameter('navigator', 'input_wait', 0.5)
+    try:
+        started = time.monotonic()
+        status, result, _ = client.navigate(section_goal('attic'))
+        assert time.monotonic() - started >= 0.5
+        assert status == GoalStatus.STATUS_ABORTED
+        assert result.error_code == Navigate.Result.UNKNOWN_TARGET
+        assert "'attic'" in result.error_msg and 'kitchen' in result.error_msg
+        status, result, _ = client.navigate(Navigate.Goal(
+            target_type=Navigate.Goal.TARGET_OBJECT, target_name='unicorn'))
+        assert result.error_code == Navigate.Result.UNKNOWN_TARGET
+        assert 'unicorn' in result.error_msg
+    finally:
+        client.set_parameter('navigator', 'input_wait', 10.0)
     status, result, _ = client.navigate(cell_goal(0, 0))
     assert result.error_code == Navigate.Result.INVALID_GOAL and '(0, 0)' in result.error_msg
     status, result, _ = client.navigate(section_goal('kitchen', planner='dijkstra'))
@@ -316,6 +335,44 @@ def test_no_map_no_sections_and_no_sim():
         assert result.error_code == Navigate.Result.SIM_UNAVAILABLE
         assert 'esni/sim/move' in result.error_msg
         assert client.plans and len(client.plans[0].poses) == 7 + 4 + 1  # (37,1) -> (30,5)
+
+
+def test_a_goal_waits_for_a_section_map_and_a_target_it_has_not_heard_of():
+    # Memory reaches each node on its own: the commander may send a goal for an object or a
+    # section that the navigator's esni/objects or esni/sections does not name yet.
+    with lonely_navigator('/late', input_wait=20.0) as client:
+        home = load_home('paper', KB)
+        known = known_home(home, KB)
+        info = map_info(home.shape, home.resolution, home.origin)
+        client.map_pub.publish(grid_to_occupancy(known.occupancy, home.resolution, home.origin))
+        pose_pub = client.node.create_publisher(PoseStamped, 'esni/pose', LATCHED)
+        pose_pub.publish(cell_to_pose((37, 1), home.resolution, home.origin))
+        objects_pub = client.node.create_publisher(ObjectArray, 'esni/objects', LATCHED)
+        client.settle(MAP_SETTLE)
+        banana = next(obj for obj in known.objects if obj.name == 'banana')
+        handle = client.send(Navigate.Goal(target_type=Navigate.Goal.TARGET_OBJECT,
+                                           object_id=banana.id, planner='astar'), [])
+        client.settle(1.0)
+        assert not client.plans  # still waiting for the object
+        objects_pub.publish(ObjectArray(header=header(), objects=[
+            to_object_msg(banana.id, banana.name, banana.cell, banana.movable)]))
+        status, result = client.result(handle)
+        # It planned to the banana; then no sim answered its first move.
+        assert result.error_code == Navigate.Result.SIM_UNAVAILABLE, result.error_msg
+        assert any(plan.poses for plan in client.plans)
+        plans = len(client.plans)
+        handle = client.send(section_goal('kitchen', planner='astar'), [])
+        client.settle(1.0)
+        assert len(client.plans) == plans  # still waiting for a section map
+        sections = labels_to_section_map(known.labels, known.names, info, 'ground_truth')
+        sections_pub = client.node.create_publisher(type(sections), 'esni/sections', LATCHED)
+        sections_pub.publish(sections)
+        graph = graph_to_msg(known.graph, known.names)
+        graph_pub = client.node.create_publisher(type(graph), 'esni/section_graph', LATCHED)
+        graph_pub.publish(graph)
+        status, result = client.result(handle)
+        assert result.error_code == Navigate.Result.SIM_UNAVAILABLE, result.error_msg
+        assert any(plan.poses for plan in client.plans[plans:])
 
 
 def test_a_goal_waits_for_the_robot_to_be_on_the_map_after_a_reset():

@@ -20,7 +20,7 @@ from esni_language.corpus import load_corpus
 from esni_language.transcribe import MODES, SAMPLE_RATE, StreamTranscriber, Transcriber
 from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
-from esni_ros.qos import COMMANDS, EVENTS
+from esni_ros.qos import EVENTS
 from rclpy.node import Node
 from std_msgs.msg import String
 
@@ -50,7 +50,7 @@ class SpeechNode(Node):
         corpus = load_corpus(values['corpus'] or None)
         self.transcriber = Transcriber(knowledge_base, values['mode'],
                                        values['cache_dir'] or None, corpus)
-        self._publisher = self.create_publisher(String, 'esni/command', COMMANDS)
+        self._publisher = self.create_publisher(String, 'esni/command', EVENTS)
         self.create_subscription(String, 'esni/audio_file', self._on_audio_file, EVENTS)
         self._microphone = None
         self._stop = threading.Event()

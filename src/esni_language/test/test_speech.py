@@ -16,7 +16,7 @@ from esni_language.parser import Parser
 from esni_language.speech_synth import espeak_path, synthesise
 from esni_language.transcribe import (read_wav, resample, SAMPLE_RATE, StreamTranscriber,
                                       to_pcm16, Transcriber)
-from esni_ros.qos import COMMANDS, EVENTS
+from esni_ros.qos import EVENTS
 from esni_ros.testing import ClientNode, NodeProcess, wait_for
 import numpy as np
 import pytest
@@ -179,7 +179,7 @@ def test_speech_node_publishes_what_it_hears(wavs, cache):
         node = client.node
         heard = []
         node.create_subscription(String, 'esni/command', lambda msg: heard.append(msg.data),
-                                 COMMANDS)
+                                 EVENTS)
         publisher = node.create_publisher(String, 'esni/audio_file', EVENTS)
 
         def spin():

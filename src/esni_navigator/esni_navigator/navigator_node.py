@@ -20,7 +20,9 @@ Blocked marks last until a new map of another size arrives, or the map itself ma
 cell occupied. Errors come back in the result: ``NO_MAP`` (no map, or no section map for
 the esni planner or a section target), ``UNKNOWN_TARGET``, ``UNREACHABLE``,
 ``INVALID_GOAL``, ``UNKNOWN_PLANNER``, ``SIM_UNAVAILABLE``, each with a message naming
-the target, the cell or the service.
+the target, the cell or the service. A goal **waits for its inputs** up to ``input_wait``
+first: a map, a pose on it, and (the memory of each node lags on its own) the section map
+and the target, so ``NO_MAP`` and ``UNKNOWN_TARGET`` are final answers.
 """
 
 from dataclasses import dataclass
@@ -65,9 +67,11 @@ PARAMETERS = [
     Param('max_replans', 10, 'replans after refused moves before a goal ends BLOCKED',
           bounds=(0, 1000)),
     Param('feedback_rate', 10.0, 'highest rate of action feedback [Hz]', bounds=(0.1, 1000.0)),
-    Param('input_wait', 2.0, 'how long a goal waits for a map and a robot pose on it (a sim '
-          'reset sends them one after the other) before it ends NO_MAP, SIM_UNAVAILABLE or '
-          'UNREACHABLE [s]', bounds=(0.0, 60.0)),
+    Param('input_wait', 2.0, 'how long a goal waits for its inputs: a map and a robot pose on '
+          'it (a sim reset sends them one after the other), the section map and its target '
+          '(an object or section just seen may reach the navigator after the goal), before it '
+          'ends NO_MAP, SIM_UNAVAILABLE, UNREACHABLE or UNKNOWN_TARGET [s]',
+          bounds=(0.0, 60.0)),
     Param('step_delay', 0.0, 'pause after each move, to watch the robot [s]; cancel and '
           'preemption still act at once', bounds=(0.0, 10.0)),
 ]
@@ -79,6 +83,8 @@ TARGET_KINDS = {Navigate.Goal.TARGET_SECTION: 'section', Navigate.Goal.TARGET_OB
 _SLICE = 0.01
 # Move refusals that say the target cell cannot be entered: it is marked blocked.
 _BLOCKING = (MoveError.WALL, MoveError.FURNITURE, MoveError.OUT_OF_MAP)
+# Errors that may only mean "not heard yet": a goal waits up to input_wait for news.
+_WAIT_CODES = (ErrorCode.NO_MAP, ErrorCode.UNKNOWN_TARGET)
 
 
 class _Stop(Exception):
@@ -113,7 +119,6 @@ class NavigatorNode(Node):
         self._info = None
         self._labels: Optional[np.ndarray] = None
         self._names: list[str] = []
-        self._section_info = None
         self._graph = None
         self._objects: list = []
         self._pose: Optional[PoseStamped] = None
@@ -181,7 +186,7 @@ class NavigatorNode(Node):
             self.get_logger().warning(f'ignored a section map: {error}')
             return
         with self._state_lock:
-            self._labels, self._names, self._section_info = labels, list(msg.names), msg.info
+            self._labels, self._names = labels, list(msg.names)
             self._version += 1
 
     def _on_graph(self, msg: SectionGraph) -> None:
@@ -309,7 +314,8 @@ class NavigatorNode(Node):
                 raise PlanningError(ErrorCode.INVALID_GOAL, f'unknown target_type '
                                     f'{goal.target_type}: use 1 (SECTION), 2 (OBJECT) or 3 '
                                     '(CELL)')
-            have_map = self._wait_for_inputs(goal_handle)
+            deadline = time.monotonic() + self._values['input_wait']
+            have_map = self._wait_for_inputs(goal_handle, deadline)
             with self._state_lock:
                 self._robot = self._start_cell()
             if not have_map:
@@ -317,7 +323,7 @@ class NavigatorNode(Node):
             if self._robot is None:
                 raise PlanningError(ErrorCode.SIM_UNAVAILABLE, 'no robot pose on /esni/pose '
                                     'yet')
-            self._plan(run, planner, kind, goal)
+            self._plan_when_known(run, planner, kind, goal, deadline)
             # An answered STAY (no step) first: answers to real moves then reach us.
             timeout = self._values['move_timeout']
             if wait_for_sim(self._move_client, timeout,
@@ -339,15 +345,14 @@ class NavigatorNode(Node):
             return self._finish(run, ErrorCode.INTERNAL,
                                 f'internal error: {type(error).__name__}: {error}')
 
-    def _wait_for_inputs(self, goal_handle: ServerGoalHandle) -> bool:
+    def _wait_for_inputs(self, goal_handle: ServerGoalHandle, deadline: float) -> bool:
         """
-        Wait up to ``input_wait`` for a map and a pose on it; return whether a map is there.
+        Wait until ``deadline`` for a map and a pose on it; return whether a map is there.
 
         A goal sent right after start-up must not fail while the latched inputs are still on
         their way, nor one sent right after a sim reset to another home while the new pose
         or map is (the robot cell off the map it has).
         """
-        deadline = time.monotonic() + self._values['input_wait']
         while True:
             with self._state_lock:
                 have_map = self._map is not None
@@ -356,6 +361,32 @@ class NavigatorNode(Node):
                 return have_map
             self._check(goal_handle)
             time.sleep(_SLICE)
+
+    def _plan_when_known(self, run: '_Run', planner: str, kind: str, goal: Navigate.Goal,
+                         deadline: float) -> None:
+        """
+        Plan the goal; on NO_MAP or UNKNOWN_TARGET try again on new inputs until ``deadline``.
+
+        Memory reaches each node on its own: a goal for an object or section that its sender
+        has just seen may arrive before the esni/objects or esni/sections message that names
+        it, and one sent right after start-up before the first section map. This is the one
+        wait for it (the commander sends a goal once).
+        """
+        while True:
+            with self._state_lock:
+                heard = (self._version, self._objects)
+            try:
+                self._plan(run, planner, kind, goal)
+                return
+            except PlanningError as error:
+                if error.code not in _WAIT_CODES or time.monotonic() >= deadline:
+                    raise
+            while time.monotonic() < deadline:
+                self._check(run.goal_handle)
+                with self._state_lock:
+                    if self._version != heard[0] or self._objects is not heard[1]:
+                        break
+                time.sleep(_SLICE)
 
     def _plan(self, run: '_Run', planner: str, kind: str, goal: Navigate.Goal) -> None:
         """Resolve the target and plan from the robot's cell; publish the plan."""
@@ -376,8 +407,7 @@ class NavigatorNode(Node):
             if error.code == ErrorCode.UNREACHABLE:
                 raise PlanningError(error.code, f'{target.description}: {error.message}')
             raise
-        run.target, run.plan, run.layout, run.info = target, result, snapshot.layout, \
-            snapshot.info
+        run.target, run.plan, run.layout = target, result, snapshot.layout
         run.path, run.index = result.path, 0
         run.planned_total = run.steps + result.length
         self._plan_pub.publish(path_to_msg(result.path, snapshot.info,
@@ -495,7 +525,6 @@ class _Run:
         self.target = None
         self.plan = None
         self.layout: Optional[SectionLayout] = None
-        self.info = None
         self.path: list[Cell] = []
         self.index = 0
         self.steps = 0

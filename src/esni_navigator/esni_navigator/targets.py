@@ -26,9 +26,10 @@ A name with no exact match also matches the numbered sections of that kind (``be
 ``bedroom_1``, ``bedroom_2``); the one nearest to the robot by path distance wins.
 
 **Object**: by ``object_id`` that object, else by name the remembered object of that
-name nearest to the robot by path distance (ties: lowest id). The goal is the object's own
-cell if it is movable and walkable (the robot may stand on it), else the walkable
-4-neighbour of it nearest to the robot by path distance (ties: Direction order).
+name nearest to the robot by path distance (ties: lowest id). The goal is the object's
+approach cell (``esni_core.reach``, the rule the commander ranks objects by: its own cell
+if it is movable and walkable, else a walkable 4-neighbour) nearest to the robot by path
+distance (ties: Direction order).
 
 **Cell**: the cell itself; it must be on the map and walkable.
 
@@ -41,7 +42,8 @@ from dataclasses import dataclass
 import re
 from typing import Iterable, Optional, Protocol
 
-from esni_core.grid import bfs_distances, Cell, in_bounds, neighbours4
+from esni_core.grid import bfs_distances, Cell
+from esni_core.reach import approach_cells
 from esni_navigator.errors import check_free_cell, ErrorCode, PlanningError
 from esni_navigator.sections import SectionLayout
 import numpy as np
@@ -178,18 +180,6 @@ def matching_sections(names: list[str], name: str) -> list[str]:
     return [candidate for candidate in names if pattern.match(candidate)]
 
 
-def approach_cells(walkable: np.ndarray, obj: KnownObject) -> list[Cell]:
-    """
-    Return the cells from which the robot reaches ``obj``.
-
-    Its own cell if it is movable and walkable, else its walkable 4-neighbours.
-    """
-    cell = (int(obj.cell[0]), int(obj.cell[1]))
-    if obj.movable and in_bounds(cell, walkable.shape) and walkable[cell[1], cell[0]]:
-        return [cell]
-    return [n for n in neighbours4(cell, walkable.shape) if walkable[n[1], n[0]]]
-
-
 def resolve_object(walkable: np.ndarray, objects: list[KnownObject], name: str = '',
                    object_id: int = 0, distances: Optional[np.ndarray] = None) -> Target:
     """
@@ -214,7 +204,7 @@ def resolve_object(walkable: np.ndarray, objects: list[KnownObject], name: str =
         what = f'object {name!r}'
     best: Optional[tuple[int, int, Cell, KnownObject]] = None
     for obj in sorted(matches, key=lambda o: o.id):
-        for cell in approach_cells(walkable, obj):
+        for cell in approach_cells(walkable, obj.cell, obj.movable):
             if distances is None:
                 cost = 0
             else:

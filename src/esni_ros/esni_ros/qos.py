@@ -8,17 +8,13 @@ LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-# Commands, statuses, replies and per-step events: none may be dropped, none replayed.
-# Deep, because a burst of 200 commands gives 200+ statuses at once: with depth 10 a
-# subscriber that fell behind lost some of them (bench/reliability.py, burst).
+# Commands, statuses, plans, replies and per-step events: none may be dropped, none
+# replayed. Deep, because commands arrive in bursts (200 at once in the load test) and a
+# burst gives 200+ statuses at once: with depth 10 a subscriber that fell behind lost some
+# of them (bench/reliability.py, burst). One profile: a command is an event too.
 EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                     reliability=ReliabilityPolicy.RELIABLE,
                     durability=DurabilityPolicy.VOLATILE)
-
-# Commands may arrive in bursts (200 at once in the load test): keep them all until read.
-COMMANDS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
 
 # The sim's per-step observations: none dropped, and a node that starts late (or restarts)
 # still receives the recent ones, so it learns what the robot sees now without a move.

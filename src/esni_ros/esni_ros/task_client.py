@@ -18,7 +18,7 @@ from typing import Callable, Optional
 
 from esni_core.codes import FINAL_STATES, TaskState
 from esni_interfaces.msg import TaskPlan, TaskStatus
-from esni_ros.qos import COMMANDS, EVENTS
+from esni_ros.qos import EVENTS
 from rclpy.node import Node
 from std_msgs.msg import String
 
@@ -60,7 +60,7 @@ class TaskClient:
         self._plans: list[TaskPlan] = []
         self._statuses: list[TaskStatus] = []
         self.on_status: Optional[Callable[[TaskOutcome, TaskStatus], None]] = None
-        self._publisher = node.create_publisher(String, 'esni/command', COMMANDS)
+        self._publisher = node.create_publisher(String, 'esni/command', EVENTS)
         node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
         node.create_subscription(TaskPlan, 'esni/task_plan', self._on_plan, EVENTS)
 

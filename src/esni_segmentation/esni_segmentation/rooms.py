@@ -30,9 +30,15 @@ The ``rooms`` method: split the known space into rooms geometrically, then label
 
 A room is never split between labels. Only free cells are labelled (furniture cells are -1
 like in voting).
+
+One function per step, in that order in ``segment_rooms``: ``space_mask`` (1);
+``room_regions`` (2-4: ``distance_to_walls``, ``room_cores``, ``flood``, ``merge_small``);
+``room_evidence``, ``room_kinds`` (with ``RoomVotes``, the voting run only when a room
+needs it) and ``merge_alcoves`` (5); ``name_rooms`` (6).
 """
 
 from collections import Counter
+from dataclasses import dataclass
 from typing import Iterable, Optional
 
 from esni_core.knowledge import KnowledgeBase
@@ -226,37 +232,39 @@ def segment_rooms(occupancy: np.ndarray, objects: Iterable, knowledge_base: Know
         raise ValueError(f'empty_rooms={empty_rooms!r}: use one of {", ".join(EMPTY_ROOMS)}')
     occupancy = check_occupancy(occupancy)
     objs = known_objects(objects, knowledge_base, occupancy.shape)
+    # Steps 1-4: the geometric rooms.
     space = space_mask(occupancy, objs, knowledge_base)
     regions = room_regions(space, min_room_size=min_room_size, min_core=min_core)
     free = free_mask(occupancy)
+    # Step 5: one section kind per room, alcoves merged into their room.
+    votes = RoomVotes(occupancy, objs, knowledge_base, regions, free, discount, sight_range)
+    evidence = room_evidence(regions, objs, knowledge_base)
+    kinds = room_kinds(evidence, votes, empty_rooms)
+    rooms = merge_alcoves(regions, evidence.has_objects, kinds)
+    # Step 6: names, then the labels of the free cells.
+    names, section_of = name_rooms(regions, free, kinds, rooms, knowledge_base.section_names)
+    labels = np.where(free, section_of[regions], NO_SECTION).astype(np.int16)
+    return compact(labels, names, 'rooms')
+
+
+@dataclass(frozen=True)
+class RoomEvidence:
+    """What the objects inside each room say; row r is room r (row 0: outside space)."""
+
+    keys: np.ndarray         # int64 [room, section]: key objects of that section inside
+    weights: np.ndarray      # float [room, section]: summed knowledge-base weights inside
+    has_objects: np.ndarray  # bool [room]: any known object inside
+
+
+def room_evidence(regions: np.ndarray, objects: Iterable,
+                  knowledge_base: KnowledgeBase) -> RoomEvidence:
+    """Count the key objects and sum the section weights of the objects in each room."""
     sections = knowledge_base.section_names
     count = int(regions.max())
-    counts_cache = []
-
-    def voted_counts() -> np.ndarray:
-        """Return the voting method's cell count per (room, section), computed once."""
-        if not counts_cache:
-            votes = histograms(occupancy, objs, knowledge_base, discount=discount,
-                               sight_range=sight_range)
-            labels = votes.labels(free)
-            voted = (labels >= 0) & (regions > 0)
-            counts = np.bincount(regions[voted] * len(sections) + labels[voted],
-                                 minlength=(count + 1) * len(sections))
-            counts_cache.append(counts.reshape(count + 1, len(sections)))
-        return counts_cache[0]
-
-    def vote_majority(region: int, among: Optional[list[int]] = None) -> int:
-        counts = voted_counts()[region]
-        if among is not None:
-            counts = np.where(np.isin(np.arange(len(sections)), among), counts, -1)
-        if counts.max() <= 0:
-            return NO_SECTION if among is None else min(among)
-        return int(np.argmax(counts))
-
     keys = np.zeros((count + 1, len(sections)), dtype=np.int64)
     weights = np.zeros((count + 1, len(sections)))
     has_objects = np.zeros(count + 1, dtype=bool)
-    for obj in objs:
+    for obj in objects:
         region = int(regions[int(obj.cell[1]), int(obj.cell[0])])
         if region == 0:
             continue
@@ -266,23 +274,89 @@ def segment_rooms(occupancy: np.ndarray, objects: Iterable, knowledge_base: Know
             weights[region, sections.index(section)] += weight
         if info.key:
             keys[region, sections.index(info.key_section)] += 1
+    return RoomEvidence(keys, weights, has_objects)
 
-    kind = np.full(count + 1, NO_SECTION, dtype=np.int64)
+
+class RoomVotes:
+    """
+    The voting method's verdict per room, for ties and empty rooms.
+
+    The voting runs on first use only: rooms with decisive objects never need it.
+    """
+
+    def __init__(self, occupancy: np.ndarray, objects: list, knowledge_base: KnowledgeBase,
+                 regions: np.ndarray, free: np.ndarray, discount: float,
+                 sight_range: Optional[float]):
+        self._inputs = (occupancy, objects, knowledge_base, discount, sight_range)
+        self._regions = regions
+        self._free = free
+        self._sections = len(knowledge_base.section_names)
+        self._counts: Optional[np.ndarray] = None
+
+    def counts(self) -> np.ndarray:
+        """Return the voting method's cell count per (room, section), computed once."""
+        if self._counts is None:
+            occupancy, objects, knowledge_base, discount, sight_range = self._inputs
+            votes = histograms(occupancy, objects, knowledge_base, discount=discount,
+                               sight_range=sight_range)
+            labels = votes.labels(self._free)
+            voted = (labels >= 0) & (self._regions > 0)
+            count = int(self._regions.max())
+            counts = np.bincount(self._regions[voted] * self._sections + labels[voted],
+                                 minlength=(count + 1) * self._sections)
+            self._counts = counts.reshape(count + 1, self._sections)
+        return self._counts
+
+    def majority(self, region: int, among: Optional[list[int]] = None) -> int:
+        """
+        Return the section most voted cells of ``region`` have (among ``among`` if given).
+
+        :returns: a section index; with no voted cell NO_SECTION, or ``min(among)``.
+        """
+        counts = self.counts()[region]
+        if among is not None:
+            counts = np.where(np.isin(np.arange(self._sections), among), counts, -1)
+        if counts.max() <= 0:
+            return NO_SECTION if among is None else min(among)
+        return int(np.argmax(counts))
+
+
+def room_kinds(evidence: RoomEvidence, votes: RoomVotes, empty_rooms: str) -> np.ndarray:
+    """
+    Return the section index of each room (NO_SECTION for none; index 0 unused).
+
+    Key objects decide (ties: summed weights), else the largest summed weight (exact ties:
+    the vote), else, for a room without objects, the vote if ``empty_rooms`` is ``vote``.
+    """
+    keys, weights = evidence.keys, evidence.weights
+    count = keys.shape[0] - 1
+    kinds = np.full(count + 1, NO_SECTION, dtype=np.int64)
     for region in range(1, count + 1):
         if keys[region].any():
             best = np.flatnonzero(keys[region] == keys[region].max())
             if best.size > 1:
                 top = weights[region, best]
                 best = best[top == top.max()]
-            kind[region] = int(best[0])
+            kinds[region] = int(best[0])
         elif weights[region].sum() > 0:
             best = np.flatnonzero(weights[region] == weights[region].max())
-            kind[region] = int(best[0]) if best.size == 1 else \
-                vote_majority(region, best.tolist())
+            kinds[region] = int(best[0]) if best.size == 1 else \
+                votes.majority(region, best.tolist())
         elif empty_rooms == 'vote':
-            kind[region] = vote_majority(region)
+            kinds[region] = votes.majority(region)
+    return kinds
 
-    # An object-less room voted like an adjacent room is an alcove of it: merge.
+
+def merge_alcoves(regions: np.ndarray, has_objects: np.ndarray,
+                  kinds: np.ndarray) -> dict[int, list[int]]:
+    """
+    Merge each object-less room into the adjacent room of its kind it shares most border with.
+
+    An object-less room voted like an adjacent room is an alcove of it.
+
+    :returns: the merged rooms: a representative region -> its regions, in region order.
+    """
+    count = int(regions.max())
     parent = list(range(count + 1))
 
     def root(r: int) -> int:
@@ -293,30 +367,40 @@ def segment_rooms(occupancy: np.ndarray, objects: Iterable, knowledge_base: Know
 
     borders = _adjacency(regions)
     for region in range(1, count + 1):
-        if has_objects[region] or kind[region] == NO_SECTION:
+        if has_objects[region] or kinds[region] == NO_SECTION:
             continue
         same = [(n, b if a == region else a) for (a, b), n in borders.items()
-                if region in (a, b) and kind[b if a == region else a] == kind[region]]
+                if region in (a, b) and kinds[b if a == region else a] == kinds[region]]
         if same:
             _, target = max(same, key=lambda item: (item[0], -item[1]))
             parent[root(region)] = root(target)
-
-    # One section per merged room; rooms of one kind numbered by size (largest first).
-    rooms = {}
+    rooms: dict[int, list[int]] = {}
     for region in range(1, count + 1):
         rooms.setdefault(root(region), []).append(region)
+    return rooms
+
+
+def name_rooms(regions: np.ndarray, free: np.ndarray, kinds: np.ndarray,
+               rooms: dict[int, list[int]], sections: list[str]
+               ) -> tuple[list[str], np.ndarray]:
+    """
+    Name the merged rooms: rooms of one kind ``bedroom``, ``bedroom_2``, … largest first.
+
+    :returns: the names (by section, then size) and, per region, the index of its name
+        (int16, NO_SECTION for an unlabelled room).
+    """
+    count = int(regions.max())
     area = np.bincount(regions[free], minlength=count + 1)
-    by_kind: dict[int, list[tuple[int, int]]] = {}
+    by_kind: dict[int, list[tuple[int, int, int]]] = {}
     for top, members in rooms.items():
-        if kind[top] != NO_SECTION:
-            by_kind.setdefault(int(kind[top]), []).append(
-                (-int(area[members].sum()), min(members)))
+        if kinds[top] != NO_SECTION:
+            by_kind.setdefault(int(kinds[top]), []).append(
+                (-int(area[members].sum()), min(members), top))
     names, section_of = [], np.full(count + 1, NO_SECTION, dtype=np.int16)
     for section in sorted(by_kind):
-        for number, (_, first) in enumerate(sorted(by_kind[section])):
+        for number, (_, _, top) in enumerate(sorted(by_kind[section])):
             index = len(names)
             names.append(numbered_name(sections[section], number))
-            for region in rooms[root(first)]:
+            for region in rooms[top]:
                 section_of[region] = index
-    labels = np.where(free, section_of[regions], NO_SECTION).astype(np.int16)
-    return compact(labels, names, 'rooms')
+    return names, section_of

@@ -2,8 +2,9 @@
 
 import os
 import time
-from typing import Any, Callable, Optional
+from typing import Any, Callable, Optional, Sequence
 
+from esni_bringup.ros2cli import api
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -46,6 +47,29 @@ def apply_qos_arguments(profile: QoSProfile, args) -> QoSProfile:
     if args.qos_durability is not None:
         profile.durability = DurabilityPolicy.get_from_short_key(args.qos_durability)
     return profile
+
+
+def subscription_qos(offered: Sequence[QoSProfile],
+                     depth: int = 10) -> tuple[QoSProfile, list[str]]:
+    """
+    Return the QoS to subscribe with, given the publishers' offers, and ros2cli's notes.
+
+    The choice is ``api.choose_qos_policies``: reliable (transient local) only when every
+    publisher offers it, so a latched topic's last message arrives and no publisher is left
+    unmatched. ``ros2 topic echo`` and ``esni record`` (as ``ros2 bag record``) both use it.
+
+    :param offered: the QoS profile of each publisher of the topic.
+    :param depth: the history depth [messages].
+    """
+    reliable, transient_local, notes = api.choose_qos_policies(
+        [(profile.reliability == ReliabilityPolicy.RELIABLE,
+          profile.durability == DurabilityPolicy.TRANSIENT_LOCAL) for profile in offered])
+    profile = QoSProfile(
+        depth=depth,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=(DurabilityPolicy.TRANSIENT_LOCAL if transient_local
+                    else DurabilityPolicy.VOLATILE))
+    return profile, notes
 
 
 class DirectNode:

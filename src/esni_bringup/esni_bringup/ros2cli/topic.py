@@ -8,10 +8,10 @@ from typing import Optional, Union
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
 from esni_bringup.ros2cli.node import add_qos_arguments, add_spin_time_argument
-from esni_bringup.ros2cli.node import apply_qos_arguments, DirectNode
+from esni_bringup.ros2cli.node import apply_qos_arguments, DirectNode, subscription_qos
 from rclpy.exceptions import InvalidTopicNameException
 from rclpy.expand_topic_name import expand_topic_name
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile
 from rclpy.validate_full_topic_name import validate_full_topic_name
 
 
@@ -149,17 +149,10 @@ def _graph_type(node: DirectNode, topic: str, include_hidden: bool = True) -> Op
 
 
 def _subscription_qos(node: DirectNode, topic: str, args: argparse.Namespace) -> QoSProfile:
-    offers = [(info.qos_profile.reliability == ReliabilityPolicy.RELIABLE,
-               info.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL)
-              for info in node.node.get_publishers_info_by_topic(topic)]
-    reliable, transient_local, notes = api.choose_qos_policies(offers)
+    profile, notes = subscription_qos(
+        [info.qos_profile for info in node.node.get_publishers_info_by_topic(topic)])
     for note in notes:
         print(note)
-    profile = QoSProfile(
-        depth=10,
-        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-        durability=(DurabilityPolicy.TRANSIENT_LOCAL if transient_local
-                    else DurabilityPolicy.VOLATILE))
     return apply_qos_arguments(profile, args)
 
 

@@ -1,0 +1,172 @@
+"""
+What the commander says: every sentence of a task's reply, built from plain values.
+
+Pure Python, no rclpy. :mod:`esni_commander.execution` decides what happened and calls
+these functions for the words, so the wording lives in one module and the executor in
+another. Names are knowledge-base names (``living_room``) and are said the way the parser
+says them (``esni_language.parser.spoken``: ``living room``).
+
+A failed step is said as ``I could not <do> (<step>): <why>.``, then what became of what the
+robot held for the task; a canceled task as ``I stopped …``; a finished one by its query
+(``I brought the apple to you in the bedroom.``). Sentences the executor noted on the way
+(a leftover put down first) come before the reply.
+"""
+
+from typing import Callable, Mapping, Optional, Sequence
+
+from esni_core.agent_view import KnownObject
+from esni_core.grid import Cell
+from esni_core.knowledge import KnowledgeBase
+from esni_language.parser import spoken
+from esni_language.plans import BasicTask, NAVIGATE, TARGET_SECTION, TARGET_USER, TaskPlan
+
+
+def clause(message: str) -> str:
+    """Return a node's message fit to end a sentence (no trailing period)."""
+    message = message.strip().rstrip('.')
+    return message or 'no reason given'
+
+
+def indefinite(name: str, knowledge_base: KnowledgeBase) -> str:
+    """Return ``a computer``, ``an apple``, or ``any fruit`` for a category."""
+    said = spoken(name)
+    if name in knowledge_base.categories:
+        return f'any {said}'
+    return f'an {said}' if said[:1] in 'aeiou' else f'a {said}'
+
+
+def the(name: str) -> str:
+    """Return ``the living room`` for ``living_room``."""
+    return f'the {spoken(name)}'
+
+
+def you_in(section: str) -> str:
+    """Return ``you in the bedroom``: where the user is."""
+    return f'you in the {spoken(section)}'
+
+
+def where_was(name: str) -> str:
+    """Return ``where the cloth was``: an object's origin."""
+    return f'where the {spoken(name)} was'
+
+
+def place(section: Optional[str], cell: Optional[Cell]) -> str:
+    """Return ``in the kitchen``, else ``at (x, y)``, else (no cell) ``where I am``."""
+    if section:
+        return f'in the {spoken(section)}'
+    if cell is None:
+        return 'where I am'
+    return f'at ({cell[0]}, {cell[1]})'
+
+
+def cannot_do(step_text: str, why: str) -> str:
+    """Return ``I cannot do <step>: <why>.`` (a plan the executor cannot run)."""
+    return f'I cannot do {step_text}: {why}.'
+
+
+def could_not(doing: str, step_text: str, why: str) -> str:
+    """Return ``I could not <doing> (<step>): <why>.``, the sentence of a failed step."""
+    return f'I could not {doing} ({step_text}): {why}.'
+
+
+def not_found(target: str, knowledge_base: KnowledgeBase, explore_error: str = '',
+              stopped_after: int = 0) -> str:
+    """
+    Return the sentence of a find that found nothing.
+
+    :param explore_error: why the exploration could not run, if it could not.
+    :param stopped_after: the exploration's steps, when its budget ended it [steps].
+    """
+    not_seen = f'I could not find {indefinite(target, knowledge_base)}: I have not seen one'
+    if explore_error:
+        return f'{not_seen}, and I could not explore: {explore_error}.'
+    if stopped_after:
+        return f'{not_seen}, and I stopped exploring after {stopped_after} steps.'
+    return f'{not_seen}.'
+
+
+def leftover_kept(name: str, reason: str) -> str:
+    """Return why nothing can be picked up: the robot still holds ``name``."""
+    return (f'I am still holding the {spoken(name)} and could not put it down ({reason}), so '
+            'I cannot pick anything up.')
+
+
+def leftover_put_down(name: str, where: str) -> str:
+    """Return the note that what the robot held from before was put down ``where``."""
+    return f'I put down the {spoken(name)} I was still holding {where}.'
+
+
+def failed(sentence: str, held: str = '', put_where: Optional[str] = None,
+           drop_refused: bool = False, reason: str = '') -> str:
+    """
+    Return a failure's reply: the step's sentence, then what became of the task's object.
+
+    :param held: the name of what the robot picked up for the task ('' for nothing).
+    :param put_where: where it was put down (a ``place``), None if it was not.
+    :param drop_refused: every cell was refused before (so no second try was made).
+    :param reason: why it could not be put down.
+    """
+    if put_where is not None:
+        return f'{sentence} I put the {spoken(held)} down {put_where}.'
+    if held and drop_refused:
+        return f'{sentence} I am still holding the {spoken(held)}.'
+    if held:
+        return f'{sentence} I could not put the {spoken(held)} down ({reason}): I am still ' \
+            'holding it.'
+    return sentence
+
+
+def canceled(stopped_where: str, held: str = '', put_where: Optional[str] = None,
+             reason: str = '') -> str:
+    """Return a cancel's reply: where the robot stopped, or what became of the held object."""
+    if put_where is not None:
+        return f'I stopped and put the {spoken(held)} down {put_where}.'
+    if held:
+        return f'I stopped, but I could not put the {spoken(held)} down ({reason}): I am ' \
+            'still holding it.'
+    return f'I stopped {stopped_where}.'
+
+
+def with_notes(notes: Sequence[str], message: str) -> str:
+    """Return the reply: the notes made on the way, then ``message``."""
+    return ' '.join([*notes, message])
+
+
+def succeeded(plan: TaskPlan, bindings: Mapping[str, KnownObject], user_section: str,
+              where: Callable[[Cell], str]) -> str:
+    """
+    Return the reply of a plan that was carried out, by its query.
+
+    :param bindings: plan target -> the object it turned out to be.
+    :param user_section: the section the user was taken to be in.
+    :param where: the ``place`` of a cell.
+    """
+    if not plan.steps:
+        return 'There was nothing to do.'
+
+    def thing(name: str) -> str:
+        obj = bindings.get(name)
+        return spoken(obj.name if obj is not None else name)
+
+    def destination(step: BasicTask) -> str:
+        if step.target_type == TARGET_USER:
+            return you_in(user_section)
+        return f'the {thing(step.target)}'
+
+    places = [step for step in plan.steps if step.action == NAVIGATE]
+    last = places[-1] if places else None
+    if plan.query == 'Bring' and plan.args and last is not None:
+        return f'I brought the {thing(plan.args[0])} to {destination(last)}.'
+    if plan.query == 'Navigate' and last is not None:
+        if last.target_type == TARGET_USER:
+            return f'I came to you in the {spoken(user_section)}.'
+        if last.target_type == TARGET_SECTION:
+            return f'I am in the {spoken(last.target)}.'
+        return f'I am at the {thing(last.target)}.'
+    if plan.query == 'Find' and plan.args:
+        obj = bindings.get(plan.args[0])
+        if obj is not None:
+            return f'I found the {spoken(obj.name)} {where(obj.cell)}: I am next to it.'
+    if plan.query == 'Swap' and len(plan.args) == 2:
+        return f'I swapped the {thing(plan.args[0])} and the {thing(plan.args[1])}.'
+    return f'I did {", ".join(step.text for step in plan.steps)}.'
