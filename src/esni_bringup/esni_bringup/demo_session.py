@@ -15,17 +15,10 @@ from esni_bringup.robot_client import RobotClient
 from esni_core.codes import ExploreError, TaskState
 from esni_core.home import Home
 from esni_core.knowledge import KnowledgeBase
+from esni_language.corpus import PAPER_COMMANDS
 from esni_ros.codes import code_name, code_of
 from esni_ros.task_client import TaskClient, TaskOutcome
 import numpy as np
-
-PAPER_COMMANDS = [
-    'I want a banana. I am at bedroom',
-    'Can you come to my bedroom to serve me?',
-    "Hey, where is my computer? I can't find it.",
-    'Hey, I want to take a shower. Can you swap my cloth and toothbrush?',
-    'There are guests in the balcony, can you carry some fruits to serve our guests?',
-]
 
 
 class Stopwatch:

@@ -20,6 +20,7 @@ from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.action import Explore
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_interfaces.srv import GetGroundTruth
+from esni_language.corpus import PAPER_COMMANDS
 from esni_ros.conversions import from_cell_msg, section_map_to_labels
 from esni_ros.qos import EVENTS, LATCHED
 from esni_ros.task_client import TaskClient, TaskOutcome
@@ -34,14 +35,6 @@ COMMAND = 60.0    # one command [s]
 FINAL = (TaskStatus.SUCCEEDED, TaskStatus.FAILED, TaskStatus.CANCELED, TaskStatus.REFUSED)
 KB = load_knowledge_base()
 SERVER_TIMEOUT = 2.0  # the commander's timeouts.server [s]
-
-PAPER_COMMANDS = [
-    'I want a banana. I am at bedroom',
-    'Can you come to my bedroom to serve me?',
-    "Hey, where is my computer? I can't find it.",
-    'Hey, I want to take a shower. Can you swap my cloth and toothbrush?',
-    'There are guests in the balcony, can you carry some fruits to serve our guests?',
-]
 
 
 def params_file(package: str, name: str) -> str:

@@ -12,6 +12,14 @@ import yaml
 _LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
 EXPECT_PATTERN = re.compile(r'^(?P<kind>[A-Za-z]+)(\[(?P<args>[^\]]*)\])?$')
 KINDS = ('Bring', 'Navigate', 'Find', 'Swap', 'Statement', 'Cancel', 'Refusal')
+# The paper's five example commands (its figure of query classes), as the paper writes them.
+PAPER_COMMANDS = [
+    'I want a banana. I am at bedroom',
+    'Can you come to my bedroom to serve me?',
+    "Hey, where is my computer? I can't find it.",
+    'Hey, I want to take a shower. Can you swap my cloth and toothbrush?',
+    'There are guests in the balcony, can you carry some fruits to serve our guests?',
+]
 
 
 @dataclass(frozen=True)
