@@ -144,8 +144,6 @@ class ReliabilityGraph:
             self.kill(name)
         self.start(name, timeout=timeout)
 
-    def alive(self, name: str) -> bool:
-        """Return whether the node's process runs."""
     def stop_node(self, name: str, grace: float = 10.0, timeout: float = 60.0) -> None:
         """
         Stop one node as Ctrl-C does and forget it, as if it had never been started.
@@ -168,6 +166,8 @@ class ReliabilityGraph:
         """Return when the node's current process was started [s, ``time.monotonic()``]."""
         return self.supervisor.nodes[name].started
 
+    def alive(self, name: str) -> bool:
+        """Return whether the node's process runs."""
         managed = self.supervisor.nodes.get(name)
         return managed is not None and managed.returncode is None
 
@@ -216,9 +216,9 @@ class User:
         from esni_interfaces.msg import Object, SectionMap, TaskStatus
         from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
         from esni_ros.qos import EVENTS, LATCHED
+        from geometry_msgs.msg import PoseStamped
         from nav_msgs.msg import OccupancyGrid
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-        from geometry_msgs.msg import PoseStamped
         from std_msgs.msg import String
         self._session = ClientNode(name, num_threads=3)
         self.context, self.node = self._session.context, self._session.node
@@ -230,19 +230,19 @@ class User:
         self.section_names: set = set()  # of the latest section map
         self.map = None  # the latest /map (nav_msgs/OccupancyGrid)
         self.map_count = 0  # how many /map messages arrived
-        self.goal_status: dict[str, object] = {}
-        self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
         self.position = None  # the robot's latest position on /esni/pose, (x, y) [m]
         self.moves = 0  # how many times that position changed (a move, or a new world)
         self.held_id: Optional[int] = None  # the gripper's latest report (esni/held; 0: none)
         self.held_since: Optional[float] = None  # when that report changed [time.monotonic()]
+        self.goal_status: dict[str, object] = {}
+        self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
         self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
         self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
         self.node.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED)
-        status_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                                durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.node.create_subscription(PoseStamped, 'esni/pose', self._on_pose, LATCHED)
         self.node.create_subscription(Object, 'esni/held', self._on_held, LATCHED)
+        status_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                                durability=DurabilityPolicy.TRANSIENT_LOCAL)
         for action in ('navigate', 'explore'):
             self.node.create_subscription(
                 GoalStatusArray, f'esni/{action}/_action/status',
@@ -275,8 +275,6 @@ class User:
             self.map = msg
             self.map_count += 1
 
-    def known_mask(self):
-        """Return the bool ``[y, x]`` mask of the cells the latest /map knows (None: no map)."""
     def _on_pose(self, msg) -> None:
         position = (msg.pose.position.x, msg.pose.position.y)
         with self.lock:
@@ -301,6 +299,8 @@ class User:
         wait(lambda: self.moves > moves or unless(), timeout, 'a move on /esni/pose')
         return self.moves > moves
 
+    def known_mask(self):
+        """Return the bool ``[y, x]`` mask of the cells the latest /map knows (None: no map)."""
         from esni_ros.conversions import occupancy_to_grid
         with self.lock:
             msg = self.map
