@@ -28,7 +28,7 @@ and the target, so ``NO_MAP`` and ``UNKNOWN_TARGET`` are final answers.
 from dataclasses import dataclass
 import threading
 import time
-from typing import Any, Optional
+from typing import Any, Callable, Optional
 
 from esni_core.codes import MoveError
 from esni_core.grid import Cell, direction_between, in_bounds
@@ -353,12 +353,25 @@ class NavigatorNode(Node):
         their way, nor one sent right after a sim reset to another home while the new pose
         or map is (the robot cell off the map it has).
         """
+        self._wait_until(goal_handle, deadline,
+                         lambda: self._map is not None and self._robot_on_map())
+        with self._state_lock:
+            return self._map is not None
+
+    def _wait_until(self, goal_handle: ServerGoalHandle, deadline: float,
+                    ready: Callable[[], bool]) -> bool:
+        """
+        Poll ``ready()`` (under the state lock) until it holds or ``deadline`` passes.
+
+        :returns: whether it held; cancel and preemption are checked between polls.
+        :raises _Stop: when the goal is canceled or preempted meanwhile.
+        """
         while True:
             with self._state_lock:
-                have_map = self._map is not None
-                ready = have_map and self._robot_on_map()
-            if ready or time.monotonic() >= deadline:
-                return have_map
+                if ready():
+                    return True
+            if time.monotonic() >= deadline:
+                return False
             self._check(goal_handle)
             time.sleep(_SLICE)
 
@@ -381,12 +394,8 @@ class NavigatorNode(Node):
             except PlanningError as error:
                 if error.code not in _WAIT_CODES or time.monotonic() >= deadline:
                     raise
-            while time.monotonic() < deadline:
-                self._check(run.goal_handle)
-                with self._state_lock:
-                    if self._version != heard[0] or self._objects is not heard[1]:
-                        break
-                time.sleep(_SLICE)
+            self._wait_until(run.goal_handle, deadline, lambda: self._version != heard[0]
+                             or self._objects is not heard[1])
 
     def _plan(self, run: '_Run', planner: str, kind: str, goal: Navigate.Goal) -> None:
         """Resolve the target and plan from the robot's cell; publish the plan."""
