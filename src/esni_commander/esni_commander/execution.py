@@ -50,11 +50,6 @@ from esni_language.plans import (BasicTask, DROP, FIND, NAVIGATE, PICKUP, TARGET
                                  TARGET_ORIGIN, TARGET_SECTION, TARGET_USER, TaskPlan)
 import numpy as np
 
-# Final states of a task (esni_core.codes.TaskState, the states of TaskStatus).
-SUCCEEDED = TaskState.SUCCEEDED
-FAILED = TaskState.FAILED
-CANCELED = TaskState.CANCELED
-
 FREE = 0  # known-map value of a free cell (OccupancyGrid convention)
 _POLL = 0.05  # how often the object memory is looked at while waiting for it [s]
 
@@ -157,7 +152,7 @@ class ExecutionResult:
     @property
     def success(self) -> bool:
         """Return whether every basic task was done."""
-        return self.state == SUCCEEDED
+        return self.state == TaskState.SUCCEEDED
 
 
 # on_step(index, count, basic task, robot steps so far): a basic task begins.
@@ -263,7 +258,8 @@ class Executor:
                     return self._canceled(run)
                 return self._failed(run, index, failure)
         message = replies.succeeded(run.plan, run.bindings, run.user_section, self._where)
-        return ExecutionResult(SUCCEEDED, replies.with_notes(run.notes, message), run.steps)
+        return ExecutionResult(TaskState.SUCCEEDED, replies.with_notes(run.notes, message),
+                               run.steps)
 
     # --- what the robot holds -----------------------------------------------------------
 
@@ -513,13 +509,13 @@ class Executor:
         name, lies, reason = self._hands(run)
         put_where = None if lies is None else self._where(lies.cell)
         message = replies.failed(failure.sentence, name, put_where, run.drop_refused, reason)
-        return ExecutionResult(FAILED, replies.with_notes(run.notes, message), run.steps, index,
-                               failure.reason)
+        return ExecutionResult(TaskState.FAILED, replies.with_notes(run.notes, message),
+                               run.steps, index, failure.reason)
 
     def _canceled(self, run: _Run) -> ExecutionResult:
         name, lies, reason = self._hands(run)
         put_where = None if lies is None else self._where(lies.cell)
         stopped_where = self._where(self.robot.cell()) if not name else ''
         message = replies.canceled(stopped_where, name, put_where, reason)
-        return ExecutionResult(CANCELED, replies.with_notes(run.notes, message), run.steps,
-                               reason='canceled')
+        return ExecutionResult(TaskState.CANCELED, replies.with_notes(run.notes, message),
+                               run.steps, reason='canceled')

@@ -153,7 +153,7 @@ def test_find_says_when_it_has_not_seen_one(kb):
     robot, executor = make(kb)
     del robot.world[6]
     result = executor.execute(plan_of(kb, 'Find', 'computer'))
-    assert result.state == execution.FAILED
+    assert result.state == TaskState.FAILED
     assert result.message == 'I could not find a computer: I have not seen one.'
     assert result.failed_step == 0
     assert ('explore', ('computer',)) in robot.calls
@@ -164,7 +164,7 @@ def test_find_says_when_it_has_not_seen_one(kb):
 def test_find_says_when_the_budget_ran_out(kb):
     robot, executor = make(kb, known=[1, 2, 3], explore_max_steps=5)
     result = executor.execute(plan_of(kb, 'Find', 'phone'))
-    assert result.state == execution.FAILED
+    assert result.state == TaskState.FAILED
     assert result.message == ('I could not find a phone: I have not seen one, and I stopped '
                               'exploring after 5 steps.')
 
@@ -173,7 +173,7 @@ def test_find_without_an_explorer(kb):
     robot, executor = make(kb, known=[])
     robot.fail['explore'] = 'the explorer is not available (waited 5 s)'
     result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
-    assert result.state == execution.FAILED
+    assert result.state == TaskState.FAILED
     assert result.message == ('I could not find a banana: I have not seen one, and I could '
                               'not explore: the explorer is not available (waited 5 s).')
 
@@ -206,7 +206,7 @@ def test_the_user_place_is_remembered(kb):
 def test_an_unreachable_place_fails_and_the_hands_are_emptied(kb):
     robot, executor = make(kb)
     result = executor.execute(plan_of(kb, 'Bring', 'banana', 'balcony'))
-    assert result.state == execution.FAILED
+    assert result.state == TaskState.FAILED
     assert result.failed_step == 3
     assert 'navigate(balcony)' in result.message and 'UNREACHABLE' in result.message
     assert result.message.endswith('I put the banana down in the kitchen.')
@@ -218,7 +218,7 @@ def test_a_refused_pickup_fails_naming_the_step(kb):
     robot, executor = make(kb)
     robot.fail['pickup'] = 'the gripper is broken'
     result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
-    assert result.state == execution.FAILED and result.failed_step == 2
+    assert result.state == TaskState.FAILED and result.failed_step == 2
     assert result.message == ('I could not pick up the banana (pickup(banana)): the gripper '
                               'is broken.')
     assert result.reason == 'the gripper is broken'
@@ -228,7 +228,7 @@ def test_a_navigator_that_does_not_answer(kb):
     robot, executor = make(kb)
     robot.fail['navigate'] = 'the navigator did not finish within 300 s'
     result = executor.execute(plan_of(kb, 'Navigate', 'bedroom'))
-    assert result.state == execution.FAILED
+    assert result.state == TaskState.FAILED
     assert result.message == ('I could not go to the bedroom (navigate(bedroom)): the '
                               'navigator did not finish within 300 s.')
 
@@ -237,7 +237,7 @@ def test_a_refused_drop_keeps_the_object_and_says_so(kb):
     robot, executor = make(kb)
     robot.fail['drop'] = 'the floor is lava'
     result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
-    assert result.state == execution.FAILED and result.failed_step == 4
+    assert result.state == TaskState.FAILED and result.failed_step == 4
     assert result.message == ('I could not put the banana down (drop(banana)): the floor is '
                               'lava. I am still holding the banana.')
     assert executor.held is not None and executor.held.id == 1
@@ -247,7 +247,7 @@ def test_a_failure_after_pickup_that_cannot_drop_says_so(kb):
     robot, executor = make(kb)
     robot.fail['drop'] = 'the floor is lava'
     result = executor.execute(plan_of(kb, 'Bring', 'banana', 'balcony'))
-    assert result.state == execution.FAILED
+    assert result.state == TaskState.FAILED
     assert result.message.endswith('I could not put the banana down (the floor is lava): I am '
                                    'still holding it.')
 
@@ -263,7 +263,7 @@ def test_cancel_mid_move_puts_down_what_was_picked_up(kb):
             robot.on_move = lambda total: cancel.set() if total >= start + 3 else None
 
     result = executor.execute(plan, cancel, on_step)
-    assert result.state == execution.CANCELED
+    assert result.state == TaskState.CANCELED
     assert result.message.startswith('I stopped and put the banana down in the ')
     assert robot.held is None and executor.held is None
     assert adjacent(robot.world[1].cell, robot.robot)
@@ -275,7 +275,7 @@ def test_cancel_before_anything_moves(kb):
     cancel = threading.Event()
     cancel.set()
     result = executor.execute(plan_of(kb, 'Navigate', 'bedroom'), cancel)
-    assert result.state == execution.CANCELED
+    assert result.state == TaskState.CANCELED
     assert result.message == 'I stopped in the kitchen.'
     assert robot.calls == []
 
@@ -288,7 +288,7 @@ def test_cancel_does_not_drop_what_the_task_did_not_pick_up(kb):
     cancel = threading.Event()
     robot.on_move = lambda total: cancel.set()
     result = executor.execute(plan_of(kb, 'Navigate', 'kitchen'), cancel)
-    assert result.state == execution.CANCELED
+    assert result.state == TaskState.CANCELED
     assert result.message.startswith('I stopped in the ')
     assert robot.held == 1
 
@@ -333,7 +333,7 @@ def test_a_leftover_that_cannot_be_put_down_fails_before_anything_moves(kb):
     robot.held = 2
     robot.fail['drop'] = 'the floor is lava'
     result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
-    assert result.state == execution.FAILED and result.failed_step == 0
+    assert result.state == TaskState.FAILED and result.failed_step == 0
     assert result.message.startswith('I am still holding the apple and could not put it down '
                                      '(the floor is lava), so I cannot pick anything up.')
     assert robot.steps == 0 and robot.held == 2
@@ -417,7 +417,7 @@ def test_origin_without_a_pickup_fails(kb):
     plan = TaskPlan('go back', 'Navigate', ('cloth',),
                     (task(NAVIGATE, 'cloth', TARGET_ORIGIN),))
     result = executor.execute(plan)
-    assert result.state == execution.FAILED
+    assert result.state == TaskState.FAILED
     assert result.message == ('I could not go back to where the cloth was (navigate(cloth '
                               'origin)): I did not pick it up.')
 
@@ -444,7 +444,7 @@ def test_a_navigate_goal_is_sent_once(kb):
     robot = LaggingNavigator(PLAN, SECTIONS, objects(), START, lag=1)
     executor = Executor(robot, kb, ExecutorConfig(memory_wait=2.0))
     result = executor.execute(plan_of(kb, 'Find', 'computer'))
-    assert result.state == execution.FAILED
+    assert result.state == TaskState.FAILED
     assert 'UNKNOWN_TARGET' in result.message
     assert [call[0] for call in robot.calls] == ['navigate']
 
