@@ -19,8 +19,6 @@ set. The full run takes 3-4.5 minutes on 2 shared cores (load 5-7); every run is
 """
 
 import argparse
-import datetime
-import os
 import pathlib
 import sys
 import time
@@ -28,7 +26,7 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
 sys.path[:0] = SOURCES
-DEFAULT_OUTPUT = ROOT / 'bench' / 'results' / 'explorer.json'
+from result_file import add_write_argument, write_result  # noqa: E402
 
 
 def result_row(home: str, figures: dict, data_set: str) -> dict:
@@ -57,9 +55,7 @@ def main() -> int:
     parser.add_argument('--homes', default=','.join(BUILTIN_HOMES))
     parser.add_argument('--strategies', default=','.join(STRATEGIES))
     parser.add_argument('--sensor-radius', type=float, default=3.0)
-    parser.add_argument('--write', nargs='?', const=str(DEFAULT_OUTPUT), metavar='FILE',
-                        help='also write the figures as JSON (default file '
-                             f'{DEFAULT_OUTPUT.relative_to(ROOT)})')
+    add_write_argument(parser, 'explorer')
     args = parser.parse_args()
     started = time.perf_counter()
     rows = []
@@ -88,25 +84,19 @@ def main() -> int:
             rows.append(result_row(home, figures, 'development' if home in BUILTIN_HOMES
                                    else 'other'))
     if args.write:
-        write_results(pathlib.Path(args.write), args, rows, time.perf_counter() - started)
+        write_results(args.write, args, rows, time.perf_counter() - started)
     return 0
 
 
-def write_results(path: pathlib.Path, args: argparse.Namespace, rows: list[dict],
+def write_results(path: str, args: argparse.Namespace, rows: list[dict],
                   seconds: float) -> None:
     """Write the result file (format: ``esni_bringup.report``)."""
-    from esni_bringup.report import dumps, result_document
     arguments = {'seeds': args.seeds, 'homes': args.homes.split(','),
                  'strategies': args.strategies.split(','), 'sensor_radius': args.sensor_radius}
     command = (f'python3 bench/explorer_bench.py --seeds {args.seeds} --homes {args.homes} '
                f'--strategies {args.strategies} --sensor-radius {args.sensor_radius:g} --write')
-    document = result_document(
-        'bench/explorer_bench.py', command, arguments, seconds,
-        sorted({row['data_set'] for row in rows}), {'results': rows},
-        datetime.date.today().isoformat(), os.cpu_count(), os.getloadavg()[0])
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(dumps(document))
-    print(f'wrote {path}')
+    write_result(path, 'bench/explorer_bench.py', command, arguments, seconds,
+                 sorted({row['data_set'] for row in rows}), {'results': rows})
 
 
 if __name__ == '__main__':

@@ -20,8 +20,6 @@ split) and ``synthesised_speech`` (the commands above, synthesised with espeak-n
 """
 
 import argparse
-import datetime
-import os
 import pathlib
 import statistics
 import sys
@@ -31,7 +29,7 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
 sys.path[:0] = SOURCES
-DEFAULT_OUTPUT = ROOT / 'bench' / 'results' / 'language.json'
+from result_file import add_write_argument, write_result  # noqa: E402
 
 SPOKEN = [
     'bring me a banana', 'I want a banana. I am at bedroom', 'where is my computer',
@@ -120,28 +118,19 @@ def main() -> int:
     arguments.add_argument('--wavs', type=int, default=12, help='synthesised commands')
     arguments.add_argument('--modes', nargs='+', default=['ngram'],
                            choices=['ngram', 'jsgf', 'default'], help='speech models')
-    arguments.add_argument('--write', nargs='?', const=str(DEFAULT_OUTPUT), metavar='FILE',
-                           help='also write the figures as JSON (default file '
-                                f'{DEFAULT_OUTPUT.relative_to(ROOT)})')
+    add_write_argument(arguments, 'language')
     args = arguments.parse_args()
     started = time.perf_counter()
     parser = bench_parser(args.repeat)
     speech = bench_speech(args.wavs, args.modes) if args.wavs > 0 else []
     if args.write:
-        from esni_bringup.report import dumps, result_document
         command = (f'python3 bench/language_bench.py --repeat {args.repeat} --wavs '
                    f'{args.wavs} --modes {" ".join(args.modes)} --write')
-        document = result_document(
-            'bench/language_bench.py', command,
-            {'repeat': args.repeat, 'wavs': args.wavs, 'modes': args.modes},
-            time.perf_counter() - started,
-            ['heldout_corpus'] + (['synthesised_speech'] if speech else []),
-            {'parser': parser, 'speech': speech}, datetime.date.today().isoformat(),
-            os.cpu_count(), os.getloadavg()[0])
-        path = pathlib.Path(args.write)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(dumps(document))
-        print(f'wrote {path}')
+        write_result(args.write, 'bench/language_bench.py', command,
+                     {'repeat': args.repeat, 'wavs': args.wavs, 'modes': args.modes},
+                     time.perf_counter() - started,
+                     ['heldout_corpus'] + (['synthesised_speech'] if speech else []),
+                     {'parser': parser, 'speech': speech})
     return 0
 
 

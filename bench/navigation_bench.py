@@ -26,8 +26,6 @@ the 400x400 grid dominate); every run is full size.
 """
 
 import argparse
-import datetime
-import os
 import pathlib
 import sys
 import time
@@ -35,7 +33,7 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
 sys.path[:0] = SOURCES
-DEFAULT_OUTPUT = ROOT / 'bench' / 'results' / 'navigation.json'
+from result_file import add_write_argument, write_result  # noqa: E402
 
 
 def grid_home(size: int, seed: int):
@@ -96,9 +94,7 @@ def main() -> int:
                         help='pairs on the generated grid (default 200)')
     parser.add_argument('--size', type=int, default=400, help='generated grid side [cells]')
     parser.add_argument('--seed', type=int, default=0, help='seed of pairs and grid')
-    parser.add_argument('--write', nargs='?', const=str(DEFAULT_OUTPUT), metavar='FILE',
-                        help='also write the figures as JSON (default file '
-                             f'{DEFAULT_OUTPUT.relative_to(ROOT)})')
+    add_write_argument(parser, 'navigation')
     args = parser.parse_args()
     started = time.perf_counter()
     from esni_core.home_io import load_home
@@ -123,19 +119,12 @@ def main() -> int:
                      'pairs': args.grid_pairs, 'seed': args.seed, 'build_seconds': built,
                      'report': report}
     if args.write:
-        from esni_bringup.report import dumps, result_document
         arguments = {'pairs': args.pairs, 'grid_pairs': args.grid_pairs, 'size': args.size,
                      'seed': args.seed}
         command = (f'python3 bench/navigation_bench.py --pairs {args.pairs} --grid-pairs '
                    f'{args.grid_pairs} --size {args.size} --seed {args.seed} --write')
-        document = result_document(
-            'bench/navigation_bench.py', command, arguments, time.perf_counter() - started,
-            ['development', 'synthetic'], cases, datetime.date.today().isoformat(),
-            os.cpu_count(), os.getloadavg()[0])
-        path = pathlib.Path(args.write)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(dumps(document))
-        print(f'wrote {path}')
+        write_result(args.write, 'bench/navigation_bench.py', command, arguments,
+                     time.perf_counter() - started, ['development', 'synthetic'], cases)
     return 0
 
 

@@ -24,7 +24,6 @@ generated grid ``synthetic``.
 """
 
 import argparse
-import datetime
 import os
 import pathlib
 import statistics
@@ -34,7 +33,6 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
 sys.path[:0] = SOURCES
-DEFAULT_OUTPUT = ROOT / 'bench' / 'results' / 'segmentation.json'
 
 from esni_core.agent_view import full_view, KnownObject  # noqa: E402
 from esni_core.home_io import load_home  # noqa: E402
@@ -44,6 +42,7 @@ from esni_segmentation.graph import section_graph  # noqa: E402
 from esni_segmentation.scoring import score  # noqa: E402
 from esni_segmentation.segmentation import segment  # noqa: E402
 import numpy as np  # noqa: E402
+from result_file import add_write_argument, write_result  # noqa: E402
 
 
 def generated_home(size: int, objects: int, seed: int, knowledge_base,
@@ -118,9 +117,7 @@ def main() -> int:
                         help="trials of the paper's experiment (default 20; 0 skips it)")
     parser.add_argument('--experiment-strategies', default='walking_value,nearest_unvisited',
                         help='exploration strategies of the experiment (comma list)')
-    parser.add_argument('--write', nargs='?', const=str(DEFAULT_OUTPUT), metavar='FILE',
-                        help='also write the figures as JSON (default file '
-                             f'{DEFAULT_OUTPUT.relative_to(ROOT)})')
+    add_write_argument(parser, 'segmentation')
     args = parser.parse_args()
     started = time.perf_counter()
     timing = []
@@ -157,7 +154,6 @@ def main() -> int:
         experiment = paper_experiment(knowledge_base, args.experiment_trials,
                                       args.experiment_strategies.split(','))
     if args.write:
-        from esni_bringup.report import dumps, result_document
         arguments = {'repeat': args.repeat, 'seed': args.seed, 'size': args.size,
                      'objects': args.objects, 'experiment_trials': args.experiment_trials,
                      'experiment_strategies': args.experiment_strategies.split(',')}
@@ -165,15 +161,9 @@ def main() -> int:
                    f'{args.seed} --size {args.size} --objects {args.objects} '
                    f'--experiment-trials {args.experiment_trials} --experiment-strategies '
                    f'{args.experiment_strategies} --write')
-        document = result_document(
-            'bench/segmentation_bench.py', command, arguments, time.perf_counter() - started,
-            ['development', 'synthetic'],
-            {'timing': timing, 'accuracy': accuracy, 'experiment': experiment},
-            datetime.date.today().isoformat(), os.cpu_count(), load)
-        path = pathlib.Path(args.write)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(dumps(document))
-        print(f'wrote {path}')
+        write_result(args.write, 'bench/segmentation_bench.py', command, arguments,
+                     time.perf_counter() - started, ['development', 'synthetic'],
+                     {'timing': timing, 'accuracy': accuracy, 'experiment': experiment}, load)
     return 0
 
 
