@@ -213,7 +213,7 @@ class User:
         from esni_ros.testing import ClientNode
         from action_msgs.msg import GoalStatusArray
         from esni_interfaces.action import Explore, Navigate
-        from esni_interfaces.msg import Object, SectionMap, TaskStatus
+        from esni_interfaces.msg import Object, SectionMap
         from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
         from esni_ros.qos import EVENTS, LATCHED
         from geometry_msgs.msg import PoseStamped
@@ -225,7 +225,6 @@ class User:
         self.lock = threading.Lock()
         self.tasks = TaskClient(self.node)
         self.replies: list[str] = []
-        self.statuses: list = []  # every TaskStatus heard, matched or not (duplicates show)
         self.sections: list = []
         self.section_names: set = set()  # of the latest section map
         self.map = None  # the latest /map (nav_msgs/OccupancyGrid)
@@ -236,7 +235,6 @@ class User:
         self.held_since: Optional[float] = None  # when that report changed [time.monotonic()]
         self.goal_status: dict[str, object] = {}
         self.node.create_subscription(String, 'esni/reply', self._on_reply, EVENTS)
-        self.node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
         self.node.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED)
         self.node.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED)
         self.node.create_subscription(PoseStamped, 'esni/pose', self._on_pose, LATCHED)
@@ -261,9 +259,10 @@ class User:
         with self.lock:
             self.replies.append(msg.data)
 
-    def _on_status(self, msg) -> None:
-        with self.lock:
-            self.statuses.append(msg)
+    @property
+    def statuses(self) -> list:
+        """Return every TaskStatus heard, matched to a command or not (duplicates show)."""
+        return self.tasks.statuses
 
     def _on_sections(self, msg) -> None:
         with self.lock:
