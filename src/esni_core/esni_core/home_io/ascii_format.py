@@ -10,8 +10,9 @@ from typing import Optional
 
 from esni_core.home import Home, NO_SECTION
 from esni_core.home_io.errors import Errors, short
-from esni_core.home_io.fields import (check_keys, DEFAULT_RESOLUTION, fill_objects, parse_name,
-                                      parse_origin, parse_resolution, parse_spawn, yaml_scalar)
+from esni_core.home_io.fields import (check_top_level, DEFAULT_RESOLUTION, fill_objects,
+                                      parse_name, parse_origin, parse_resolution, parse_spawn,
+                                      yaml_scalar)
 from esni_core.home_io.reading import key_lines, parse_yaml, shipped_knowledge_base
 from esni_core.knowledge import KnowledgeBase
 import numpy as np
@@ -35,12 +36,7 @@ def parse_ascii_home(text: str, knowledge_base: Optional[KnowledgeBase] = None,
     data = parse_yaml(text, source)
     lines = key_lines(text)
     err = Errors(source, lines)
-    if not isinstance(data, dict):
-        err.fail(None, 'expected a mapping with keys ' + ', '.join(ASCII_KEYS))
-    check_keys(err, data, ASCII_KEYS, '')
-    for key in ('layout', 'spawn'):
-        if key not in data:
-            err.fail(None, f'missing key `{key}`')
+    check_top_level(err, data, ASCII_KEYS, ('layout', 'spawn'), 'a mapping')
     name = parse_name(err, data, default_name)
     resolution = parse_resolution(err, data.get('resolution', DEFAULT_RESOLUTION), 'resolution')
     origin = parse_origin(err, data.get('origin', [0.0, 0.0]), 'origin')

@@ -29,6 +29,20 @@ def check_keys(err, data: dict, accepted, prefix: str) -> None:
                      f'{hint}')
 
 
+def check_top_level(err, data, accepted, required, what: str) -> None:
+    """
+    Refuse a home file whose top level is not a mapping of ``accepted`` keys with ``required``.
+
+    :param what: the format, as the message names it (``a mapping``, ``a map_server mapping``).
+    """
+    if not isinstance(data, dict):
+        err.fail(None, f'expected {what} with keys ' + ', '.join(accepted))
+    check_keys(err, data, accepted, '')
+    for key in required:
+        if key not in data:
+            err.fail(None, f'missing key `{key}`')
+
+
 def parse_name(err, data, default: str) -> str:
     """Return ``data['name']`` (``default`` if absent), a non-empty string."""
     name = data.get('name', default)

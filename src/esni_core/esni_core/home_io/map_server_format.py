@@ -13,8 +13,9 @@ from esni_core import image_io
 from esni_core.grid import Cell
 from esni_core.home import Home, NO_SECTION
 from esni_core.home_io.errors import Errors, HomeFormatError, short
-from esni_core.home_io.fields import (check_keys, fill_objects, parse_fraction, parse_name,
-                                      parse_origin, parse_resolution, parse_spawn, yaml_scalar)
+from esni_core.home_io.fields import (check_keys, check_top_level, fill_objects,
+                                      parse_fraction, parse_name, parse_origin,
+                                      parse_resolution, parse_spawn, yaml_scalar)
 from esni_core.home_io.image_format import floor_plan_spawn
 from esni_core.home_io.reading import (key_lines, parse_yaml, PathLike, read_image, read_text,
                                        shipped_knowledge_base, source_name)
@@ -52,12 +53,8 @@ def load_map_server_home(path: PathLike, knowledge_base: Optional[KnowledgeBase]
     text = read_text(path)
     data = parse_yaml(text, source)
     err = Errors(source, key_lines(text))
-    if not isinstance(data, dict):
-        err.fail(None, 'expected a map_server mapping with keys ' + ', '.join(MAP_SERVER_KEYS))
-    check_keys(err, data, MAP_SERVER_KEYS, '')
-    for key in ('image', 'resolution'):
-        if key not in data:
-            err.fail(None, f'missing key `{key}`')
+    check_top_level(err, data, MAP_SERVER_KEYS, ('image', 'resolution'),
+                    'a map_server mapping')
     resolution = parse_resolution(err, data['resolution'], 'resolution')
     origin = parse_origin(err, data.get('origin', [0.0, 0.0, 0.0]), 'origin')
     mode = data.get('mode', 'trinary')
