@@ -35,6 +35,7 @@ broken.
 import difflib
 import json
 import re
+import textwrap
 from typing import Any, Callable, Mapping, Optional
 
 RESULTS_DIR = 'bench/results'
@@ -357,14 +358,7 @@ def render_navigation_bench(results: Mapping[str, Mapping]) -> str:
 
 def _wrap(text: str, width: int = 92) -> list[str]:
     """Return ``text`` broken at spaces into lines of at most ``width`` characters."""
-    lines, line = [], ''
-    for word in text.split(' '):
-        if line and len(line) + 1 + len(word) > width:
-            lines.append(line)
-            line = word
-        else:
-            line = f'{line} {word}' if line else word
-    return lines + ([line] if line else [])
+    return textwrap.wrap(text, width, break_long_words=False, break_on_hyphens=False)
 
 
 Renderer = Callable[[Mapping[str, Mapping]], str]
