@@ -77,7 +77,7 @@ class Progress:
 def run_session(args: argparse.Namespace, home: Home, knowledge_base: KnowledgeBase,
                 out: pathlib.Path, clock: Stopwatch, supervisor) -> int:
     """Run the demo against the started graph; return the exit code."""
-    from esni_ros.testing import ClientNode
+    from esni_ros.client_node import ClientNode
     # Its close() joins the spin thread before rclpy goes (see ClientNode.close).
     with ClientNode('esni_demo', num_threads=2, start_parameter_services=False) as session:
         session.spin_in_background()

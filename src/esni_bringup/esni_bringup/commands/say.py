@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
             print(f'esni say: cannot transcribe {args.wav}: {error}', file=sys.stderr)
             return 2
         print(f'heard: "{text}"')
-    from esni_ros.testing import ClientNode
+    from esni_ros.client_node import ClientNode
     # Its close() joins the spin thread before rclpy goes (see ClientNode.close).
     with ClientNode('esni_say', start_parameter_services=False) as session:
         session.spin_in_background()
