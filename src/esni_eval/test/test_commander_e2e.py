@@ -345,6 +345,11 @@ def test_a_navigator_that_goes_away_fails_the_step(graph):
     observer, processes = graph
     task = observer.say('bring the cup to the bathroom')
     observer.wait_step(task, 'navigate(bathroom)')
+    # the step starts before the navigator accepts its goal; stop it only once the robot
+    # moves on that step, so the navigator goes away mid-goal, not before accepting it
+    start = observer.truth().robot
+    wait_for(lambda: observer.truth().robot != start, COMMAND, lambda: time.sleep(0.05),
+             'the robot to move towards the bathroom')
     processes['navigator'].stop()
     final = observer.wait_final(task, timeout=30.0)
     assert final.state == TaskStatus.FAILED, final.message
