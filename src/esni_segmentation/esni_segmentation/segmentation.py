@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import importlib
 import inspect
 import re
-from typing import Any, Iterable
+from typing import Any, Iterable, Optional
 
 from esni_core.agent_view import FREE, OCCUPIED
 from esni_core.grid import Cell, in_bounds
@@ -40,6 +40,9 @@ class Segmentation:
     labels: np.ndarray   # int16 (height, width)
     names: list[str]
     method: str
+    # How sure the method is of each name, in [0, 1], parallel to ``names``; None when the
+    # method does not say (voting).
+    confidence: Optional[list[float]] = None
 
     @property
     def shape(self) -> tuple[int, int]:
