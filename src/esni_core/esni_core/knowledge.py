@@ -1,8 +1,8 @@
 """
-The knowledge base: sections, objects and the words for them, loaded from one YAML file.
+The knowledge base: sections, objects, the words for them and priors on rooms, in one file.
 
-The simulator places objects by it, segmentation votes with it and the parser takes its
-vocabulary from it; nothing else in ESNI keeps a word list.
+The simulator places objects by it, segmentation votes and names rooms with it and the
+parser takes its vocabulary from it; nothing else in ESNI keeps a word list or a prior.
 """
 
 from dataclasses import dataclass
@@ -43,15 +43,45 @@ class ObjectInfo:
         return next(iter(self.sections)) if self.key else None
 
 
+@dataclass(frozen=True)
+class RoomPrior:
+    """What a room of one kind (or space with no section) usually is, before its objects."""
+
+    area_m2: float                 # median floor area
+    area_spread: float             # standard deviation of ln(area)
+    count: tuple[float, ...] = ()  # P(a home has n rooms of this kind), n = 0, 1, ...
+    hub: float = 0.0               # log-odds when it is the room most others open onto
+    narrow: float = 0.0            # log-odds when it is narrow (see RoomPriors.narrow_m)
+
+
+@dataclass(frozen=True)
+class RoomPriors:
+    """The priors of the joint room naming (``esni_core.room_types``), with their units."""
+
+    sections: dict[str, RoomPrior]  # section -> prior; sections without one get no size prior
+    no_section: RoomPrior           # corridors, halls, storage: space with no section
+    narrow_m: float = 0.8           # a room whose widest inscribed circle has a smaller radius
+    corridor_ratio: float = 3.0     # or whose area exceeds this many squares of its width
+    object_floor: float = 0.05      # P(an object in a room its weights do not name)
+    movable: float = 0.5            # a movable object's evidence counts this much
+    empty_room: float = 2.5         # log-odds against a section for a room with no object
+    object_in_no_section: float = 0.05  # P(an object stands in a corridor or hall)
+    split: float = 2.0              # log-odds against an open-plan room (two sections, no wall)
+    open_boundary: float = 0.5      # and per metre of the line between its two parts
+
+
 class KnowledgeBase:
     """Sections, objects and categories, with lookups by name and by word."""
 
     def __init__(self, sections: list[SectionInfo], objects: list[ObjectInfo],
-                 categories: dict[str, tuple[str, ...]], source: str = '<memory>'):
+                 categories: dict[str, tuple[str, ...]], source: str = '<memory>',
+                 room_priors: Optional[RoomPriors] = None):
         self.source = source
         self.sections = {section.name: section for section in sections}
         self.objects = {obj.name: obj for obj in objects}
         self.categories = dict(categories)
+        # Without priors every room kind is equally likely at any size (a neutral prior).
+        self.room_priors = room_priors or RoomPriors({}, RoomPrior(1.0, 1e3))
 
     @property
     def section_names(self) -> list[str]:
@@ -186,9 +216,65 @@ def parse_knowledge_base(data: object, source: str = '<memory>') -> KnowledgeBas
         objects.append(ObjectInfo(str(name), {str(s): float(w) for s, w in weights.items()},
                                   key, bool(entry.get('movable', False)), category,
                                   _words(entry.get('synonyms'), fail, name)))
-    knowledge_base = KnowledgeBase(sections, objects, categories, source)
+    room_priors = _room_priors(data.get('rooms'), section_names, fail)
+    knowledge_base = KnowledgeBase(sections, objects, categories, source, room_priors)
     _check_words_unique(knowledge_base, fail)
     return knowledge_base
+
+
+def _room_priors(data: object, section_names: set[str], fail) -> Optional[RoomPriors]:
+    """Parse the optional ``rooms`` mapping (see the shipped file for its meaning)."""
+    if data is None:
+        return None
+    if not isinstance(data, dict) or not isinstance(data.get('sections'), dict) \
+            or not isinstance(data.get('no_section'), dict):
+        fail('rooms: expected a mapping with `sections` and `no_section` mappings')
+    sections = {}
+    for name, entry in data['sections'].items():
+        if name not in section_names:
+            fail(f'rooms: unknown section {name!r} (known: {", ".join(sorted(section_names))})')
+        sections[str(name)] = _room_prior(entry, f'rooms.sections.{name}', fail)
+    no_section = _room_prior(data['no_section'], 'rooms.no_section', fail)
+    scalars = {}
+    for field in set(RoomPriors.__dataclass_fields__) - {'sections', 'no_section'}:
+        if field in data:
+            scalars[field] = _number(data[field], f'rooms.{field}', fail, minimum=0.0)
+    for field in ('object_floor', 'movable', 'object_in_no_section'):
+        if field in scalars and not 0 < scalars[field] <= 1:
+            fail(f'rooms.{field}: {scalars[field]:g} must be in (0, 1]')
+    unknown = sorted(set(data) - {'sections', 'no_section', *RoomPriors.__dataclass_fields__})
+    if unknown:
+        fail(f'rooms: unknown key {", ".join(unknown)}')
+    return RoomPriors(sections, no_section, **scalars)
+
+
+def _room_prior(entry: object, owner: str, fail) -> RoomPrior:
+    if not isinstance(entry, dict):
+        fail(f'{owner}: expected a mapping with `area_m2` and `area_spread`')
+    unknown = sorted(set(entry) - set(RoomPrior.__dataclass_fields__))
+    if unknown:
+        fail(f'{owner}: unknown key {", ".join(unknown)}')
+    count = entry.get('count', [])
+    if not isinstance(count, list) or not all(
+            isinstance(p, (int, float)) and not isinstance(p, bool) and 0 <= p <= 1
+            for p in count):
+        fail(f'{owner}.count: expected a list of probabilities in [0, 1], got {count!r}')
+    if count and not math.isclose(sum(count), 1.0, abs_tol=1e-6):
+        fail(f'{owner}.count: the probabilities sum to {sum(count):g}, not 1')
+    return RoomPrior(_number(entry.get('area_m2'), f'{owner}.area_m2', fail, minimum=1e-6),
+                     _number(entry.get('area_spread'), f'{owner}.area_spread', fail,
+                             minimum=1e-6),
+                     tuple(float(p) for p in count),
+                     _number(entry.get('hub', 0.0), f'{owner}.hub', fail),
+                     _number(entry.get('narrow', 0.0), f'{owner}.narrow', fail))
+
+
+def _number(value: object, owner: str, fail, minimum: Optional[float] = None) -> float:
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
+        fail(f'{owner}: expected a number, got {value!r}')
+    if minimum is not None and value < minimum:
+        fail(f'{owner}: {value!r} must be at least {minimum:g}')
+    return float(value)
 
 
 def _words(value, fail, owner) -> tuple[str, ...]:

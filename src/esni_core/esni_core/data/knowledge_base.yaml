@@ -269,3 +269,45 @@ objects:
     movable: true
     category: reading
     synonyms: [paper, news paper, magazine]
+
+# rooms: priors for naming the rooms of a home jointly (esni_core.room_types), in log-odds
+# (nats) where not a probability. They describe homes in general, never one home.
+#   sections.<name>.area_m2, area_spread: the floor area is log-normal with this median and
+#       this standard deviation of ln(area). Medians from the usual sizes in floor-plan
+#       standards (Neufert, Architects' Data; the UK Nationally Described Space Standard,
+#       2015: a double bedroom 11.5 m², a single 7.5 m²); the spreads are wide on purpose.
+#   count: P(a home has 0, 1, 2, ... rooms of this kind): one kitchen and one living room,
+#       one to three bedrooms and bathrooms, a studio or a balcony often none. The list is
+#       log-concave (each ratio P(n+1)/P(n) no larger than the last), as the joint naming
+#       needs; more rooms than listed cost more still.
+#   hub: the log-odds when the room is the one most other rooms open onto (a living room or
+#       a hall, rarely a bathroom).
+#   narrow: the log-odds when the room is shaped like a corridor: no circle of radius
+#       narrow_m fits in it, or its area is more than corridor_ratio squares of its width
+#       (the diameter of the largest circle that fits).
+#   no_section: the same for corridors, halls, storage and other space with no section.
+#   object_floor: P(an object stands in a room its weights give no share to).
+#   movable: how much a movable object's evidence counts (people carry them about).
+#   empty_room: the log-odds against any section for a room with no object in it.
+#   object_in_no_section: P(an object stands in a corridor or a hall).
+#   split: the log-odds against calling one room with no wall inside two sections (an
+#       open-plan kitchen and living room), paid once per split;
+#   open_boundary: and per metre of the line between the two, so that a split follows
+#       the narrowing between the parts rather than cutting across open floor.
+rooms:
+  sections:
+    kitchen: {area_m2: 10.0, area_spread: 0.6, count: [0.1, 0.85, 0.05]}
+    living_room: {area_m2: 22.0, area_spread: 0.6, count: [0.15, 0.8, 0.05], hub: 1.0}
+    bedroom: {area_m2: 12.0, area_spread: 0.45, count: [0.1, 0.35, 0.3, 0.2, 0.05]}
+    studio: {area_m2: 9.0, area_spread: 0.5, count: [0.6, 0.35, 0.05]}
+    bathroom: {area_m2: 4.5, area_spread: 0.55, count: [0.05, 0.5, 0.3, 0.15], hub: -1.0}
+    balcony: {area_m2: 5.0, area_spread: 0.8, count: [0.5, 0.35, 0.15], narrow: 0.5}
+  no_section: {area_m2: 4.0, area_spread: 1.2, hub: 0.5, narrow: 1.5}
+  narrow_m: 0.8
+  corridor_ratio: 3.0
+  object_floor: 0.05
+  movable: 0.5
+  empty_room: 4.0
+  object_in_no_section: 0.05
+  split: 2.0
+  open_boundary: 0.5
