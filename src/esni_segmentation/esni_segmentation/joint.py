@@ -2,7 +2,7 @@
 The ``joint`` method: geometric rooms, open-plan rooms split, all rooms named at once.
 
 1. **Rooms**: the geometric rooms of the ``rooms`` method (distance-transform cores grown
-   back to the walls, ``rooms.room_regions``): no room crosses a wall.
+   back to the walls, ``esni_core.room_geometry.room_regions``): no room crosses a wall.
 2. **Open plan**: one geometric room may hold two sections with no wall between them (a
    kitchen and a living room). For each room and each section that furniture in it
    anchors, the room is cut where a line at equal walking distance from that furniture is
@@ -23,10 +23,11 @@ from typing import Callable, Iterable, Optional
 
 from esni_core.grid import flat_offset_bfs
 from esni_core.knowledge import KnowledgeBase
+from esni_core.room_geometry import (adjacency, DEFAULT_MIN_CORE, DEFAULT_MIN_ROOM_SIZE,
+                                     distance_to_walls, room_regions)
 from esni_core.room_types import (corridor_shaped, name_rooms, naming_cost, NO_SECTION, Room,
                                   room_costs)
-from esni_segmentation.rooms import (_adjacency, DEFAULT_MIN_CORE, DEFAULT_MIN_ROOM_SIZE,
-                                     distance_to_walls, room_regions, space_mask)
+from esni_segmentation.rooms import space_mask
 from esni_segmentation.segmentation import (check_occupancy, free_mask, is_movable,
                                             known_objects, numbered_name, Segmentation)
 import numpy as np
@@ -91,7 +92,7 @@ def describe(regions: np.ndarray, space: np.ndarray, edt: np.ndarray, objects: l
     for obj in objects:
         inside[int(regions[int(obj.cell[1]), int(obj.cell[0])])].append(obj.name)
     degree = np.zeros(count + 1, dtype=int)
-    for a, b in _adjacency(regions):
+    for a, b in adjacency(regions):
         degree[a] += 1
         degree[b] += 1
     top = int(degree.max()) if count else 0
@@ -131,7 +132,7 @@ def _moves(home: _Home, costs: np.ndarray, edt: np.ndarray, objects: list,
            knowledge_base: KnowledgeBase, resolution: float,
            min_part: int) -> Iterable[tuple[float, Callable[[], np.ndarray]]]:
     """Yield (cost of the home after the move, a function making its region array)."""
-    for (a, b) in sorted(_adjacency(home.regions)):
+    for (a, b) in sorted(adjacency(home.regions)):
         first, second = home.rooms[a - 1], home.rooms[b - 1]
         if not _one_room(first, second, costs[a - 1], costs[b - 1], knowledge_base):
             continue

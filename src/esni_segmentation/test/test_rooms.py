@@ -7,7 +7,8 @@ import pathlib
 from esni_core.agent_view import full_view
 from esni_core.home_io import load_home
 from esni_core.homes import BUILTIN_HOMES
-from esni_segmentation.rooms import flood, merge_small, room_regions, space_mask
+from esni_core.room_geometry import flood, merge_small, room_regions
+from esni_segmentation.rooms import space_mask
 from esni_segmentation.scoring import evaluated_mask, score
 from esni_segmentation.segmentation import kind, segment
 from handmade import KB, parse
