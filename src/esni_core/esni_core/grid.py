@@ -86,6 +86,39 @@ def neighbours4(cell: Cell, shape: tuple[int, int]) -> Iterator[Cell]:
             yield (x + dx, y + dy)
 
 
+def boundary_pairs(labels: np.ndarray, background: int = -1) -> np.ndarray:
+    """
+    Return every (a, b, x, y) with cell (x, y) labelled a and a 4-neighbour labelled b != a.
+
+    Cells labelled ``background`` belong to nothing. The one rule of which labelled regions
+    touch, for the section graph and for naming rooms by their neighbours.
+
+    :returns: an int64 array ``(K, 4)``, unique rows sorted by (a, b, y, x).
+    :raises ValueError: if ``labels`` is not 2-D.
+    """
+    labels = np.asarray(labels)
+    if labels.ndim != 2:
+        raise ValueError(f'labels must be a 2-D array [y, x], got shape {labels.shape}')
+    height, width = labels.shape
+    rows = []
+    for dx, dy in _DELTAS.values():
+        # Cell (x, y) and its neighbour (x + dx, y + dy), both on the map.
+        ys = slice(max(0, -dy), height - max(0, dy))
+        xs = slice(max(0, -dx), width - max(0, dx))
+        nys = slice(max(0, dy), height - max(0, -dy))
+        nxs = slice(max(0, dx), width - max(0, -dx))
+        here, there = labels[ys, xs], labels[nys, nxs]
+        hit = (here != background) & (there != background) & (here != there)
+        y, x = np.nonzero(hit)
+        rows.append(np.stack([here[y, x], there[y, x], x + xs.start, y + ys.start], axis=1))
+    pairs = np.concatenate(rows).astype(np.int64) if rows else np.zeros((0, 4), np.int64)
+    if pairs.size == 0:
+        return pairs.reshape(0, 4)
+    pairs = np.unique(pairs, axis=0)
+    order = np.lexsort((pairs[:, 2], pairs[:, 3], pairs[:, 1], pairs[:, 0]))
+    return pairs[order]
+
+
 def line_cells(a: Cell, b: Cell) -> list[Cell]:
     """
     Return the Bresenham line from ``a`` to ``b``, both ends included.

@@ -9,42 +9,10 @@ exist only on free cells, so two sections touch exactly where free cells of each
 
 from typing import Optional
 
-from esni_core.grid import Cell
+from esni_core.grid import boundary_pairs, Cell
 from esni_segmentation.segmentation import NO_SECTION
 import networkx as nx
 import numpy as np
-
-# The four neighbour offsets (dx, dy), in esni_core.grid Direction order.
-_SHIFTS = ((0, 1), (0, -1), (-1, 0), (1, 0))
-
-
-def boundary_pairs(labels: np.ndarray) -> np.ndarray:
-    """
-    Return every (a, b, x, y) with cell (x, y) in a and a 4-neighbour in b != a.
-
-    :returns: an int64 array ``(K, 4)``, unique rows sorted by (a, b, y, x).
-    """
-    labels = np.asarray(labels)
-    if labels.ndim != 2:
-        raise ValueError(f'labels must be a 2-D array [y, x], got shape {labels.shape}')
-    height, width = labels.shape
-    rows = []
-    for dx, dy in _SHIFTS:
-        # Cell (x, y) and its neighbour (x + dx, y + dy), both on the map.
-        ys = slice(max(0, -dy), height - max(0, dy))
-        xs = slice(max(0, -dx), width - max(0, dx))
-        nys = slice(max(0, dy), height - max(0, -dy))
-        nxs = slice(max(0, dx), width - max(0, -dx))
-        here, there = labels[ys, xs], labels[nys, nxs]
-        hit = (here != NO_SECTION) & (there != NO_SECTION) & (here != there)
-        y, x = np.nonzero(hit)
-        rows.append(np.stack([here[y, x], there[y, x], x + xs.start, y + ys.start], axis=1))
-    pairs = np.concatenate(rows).astype(np.int64) if rows else np.zeros((0, 4), np.int64)
-    if pairs.size == 0:
-        return pairs.reshape(0, 4)
-    pairs = np.unique(pairs, axis=0)
-    order = np.lexsort((pairs[:, 2], pairs[:, 3], pairs[:, 1], pairs[:, 0]))
-    return pairs[order]
 
 
 def boundary_points(labels: np.ndarray) -> dict[tuple[int, int], set[Cell]]:
@@ -55,7 +23,7 @@ def boundary_points(labels: np.ndarray) -> dict[tuple[int, int], set[Cell]]:
     Both ``(a, b)`` and ``(b, a)`` are present when a and b touch.
     """
     points: dict[tuple[int, int], set[Cell]] = {}
-    for a, b, x, y in boundary_pairs(labels).tolist():
+    for a, b, x, y in boundary_pairs(labels, NO_SECTION).tolist():
         points.setdefault((a, b), set()).add((x, y))
     return points
 

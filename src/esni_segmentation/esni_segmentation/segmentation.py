@@ -12,25 +12,25 @@ Inputs are the agent's view of the home (``esni_core.agent_view``): an occupancy
   ``NO_SECTION`` (-1), as ``esni_interfaces/SectionMap`` documents; the evaluation scores
   free cells only, so this is consistent with it.
 - Label ``i`` means ``names[i]``; ``names`` lists only sections that label at least one
-  cell. A home may hold two rooms of one kind: ``bedroom`` and ``bedroom_2`` (see ``kind``).
+  cell. A home may hold two rooms of one kind: ``bedroom`` and ``bedroom_2`` (see ``kind``,
+  from ``esni_core.room_names``).
 """
 
 from collections.abc import Mapping
 from dataclasses import dataclass
 import importlib
 import inspect
-import re
 from typing import Any, Iterable, Optional
 
 from esni_core.agent_view import FREE, OCCUPIED
 from esni_core.grid import Cell, in_bounds
 from esni_core.knowledge import KnowledgeBase
+# kind and numbered_name are esni_core's, so that the commander names rooms by the same rule.
+from esni_core.room_names import kind, numbered_name, section_sizes  # noqa: F401
 import numpy as np
 
 NO_SECTION = -1
 METHODS = ('voting', 'rooms')
-
-_SUFFIX = re.compile(r'^(?P<kind>.+)_(?P<n>[0-9]+)$')
 
 
 @dataclass
@@ -69,19 +69,7 @@ class Segmentation:
 
     def sizes(self) -> dict[str, int]:
         """Return the number of cells of each section."""
-        counts = np.bincount(self.labels[self.labels >= 0].ravel(), minlength=len(self.names))
-        return {name: int(count) for name, count in zip(self.names, counts)}
-
-
-def kind(name: str) -> str:
-    """Return the section kind of a section name: ``bedroom_2`` -> ``bedroom``."""
-    match = _SUFFIX.match(name)
-    return match.group('kind') if match else name
-
-
-def numbered_name(section: str, index: int) -> str:
-    """Return the name of the ``index``-th room (0-based) of one kind: bedroom, bedroom_2, …."""
-    return section if index == 0 else f'{section}_{index + 1}'
+        return dict(zip(self.names, section_sizes(self.labels, len(self.names))))
 
 
 def object_list(objects: Any) -> list:

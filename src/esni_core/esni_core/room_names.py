@@ -1,0 +1,249 @@
+"""
+What to call a room when talking to a person, and which room a person's words mean.
+
+Pure Python (numpy), no rclpy. Section ids on the topics are ``bedroom``, ``bedroom_2``, …:
+rooms of one kind are numbered largest first by the segmentation (``numbered_name``). An
+id means nothing to a person, so every sentence says a room by :func:`person_names`:
+
+- ``the kitchen`` for the only room of its kind;
+- of several rooms of one kind, ``the bedroom next to the bathroom`` when it is the only
+  one of them that touches a room of that other kind (its neighbours tried largest first;
+  ``next to a bathroom`` when the home has several bathrooms);
+- else its place in the numbering: ``the largest bedroom``, ``the second bedroom``, ….
+
+The parser turns the same words back into a *reference* (:func:`reference`): ``bedroom``
+(the kind: its first, largest room), ``bedroom_2`` (the second by the numbering) or
+``bedroom_next_to_bathroom``. :func:`resolve` finds the ids a reference means on a map, so
+"the second bedroom" and "the bedroom next to the bathroom" lead to the room the robot
+calls so; :func:`said` says a reference when there is no map to name it from.
+"""
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+import re
+from typing import Optional
+
+from esni_core.grid import boundary_pairs
+from esni_core.knowledge import KnowledgeBase
+import numpy as np
+
+NO_SECTION = -1
+NEXT_TO = '_next_to_'  # joins a kind and a neighbour kind in a reference
+# The words of a rank in the numbering; the first is said by its size.
+ORDINALS = ('largest', 'second', 'third', 'fourth', 'fifth', 'sixth', 'seventh', 'eighth',
+            'ninth', 'tenth')
+
+_SUFFIX = re.compile(r'^(?P<kind>.+)_(?P<n>[0-9]+)$')
+
+
+def kind(name: str) -> str:
+    """Return the section kind of a section name: ``bedroom_2`` -> ``bedroom``."""
+    match = _SUFFIX.match(name)
+    return match.group('kind') if match else name
+
+
+def number(name: str) -> int:
+    """Return the number of a section name in its kind: ``bedroom`` 1, ``bedroom_2`` 2."""
+    match = _SUFFIX.match(name)
+    return int(match.group('n')) if match else 1
+
+
+def numbered_name(section: str, index: int) -> str:
+    """Return the name of the ``index``-th room (0-based) of one kind: bedroom, bedroom_2, …."""
+    return section if index == 0 else f'{section}_{index + 1}'
+
+
+def section_sizes(labels: np.ndarray, count: int) -> list[int]:
+    """Return the cells labelled 0 .. ``count - 1`` in a label array [cells]."""
+    labels = np.asarray(labels)
+    return np.bincount(labels[labels >= 0].ravel(), minlength=count)[:count].tolist()
+
+
+def checked_confidence(confidence: Optional[Sequence[float]], names: Sequence[str]
+                       ) -> list[float]:
+    """
+    Return the confidences of ``names`` as floats; empty when not known (None or empty).
+
+    :raises ValueError: if they are given but not parallel to ``names``.
+    """
+    values = [float(value) for value in confidence or ()]
+    if values and len(values) != len(names):
+        raise ValueError(f'{len(values)} confidences for {len(names)} section names')
+    return values
+
+
+@dataclass(frozen=True)
+class Rooms:
+    """The sections of one section map, as much as naming and choosing a room needs."""
+
+    names: tuple[str, ...]                     # section ids, in label order
+    sizes: Mapping[str, int]                   # id -> cells [cells]
+    neighbours: Mapping[str, frozenset[str]]   # id -> the ids it touches
+    # id -> how sure the segmentation is of it [1]; empty when the method does not say
+    confidence: Mapping[str, float] = field(default_factory=dict)
+
+    @classmethod
+    def from_labels(cls, labels: np.ndarray, names: Sequence[str],
+                    confidence: Optional[Sequence[float]] = None) -> 'Rooms':
+        """
+        Return the rooms of a label array (``labels[y, x]`` indexes ``names``, -1 none).
+
+        :param confidence: parallel to ``names``; None or empty when not known.
+        :raises ValueError: if ``confidence`` is given but not parallel to ``names``.
+        """
+        names = tuple(names)
+        values = checked_confidence(confidence, names)
+        neighbours: dict[str, set[str]] = {name: set() for name in names}
+        pairs = boundary_pairs(labels, NO_SECTION)
+        for a, b in np.unique(pairs[:, :2], axis=0).tolist() if pairs.size else ():
+            if a < len(names) and b < len(names):
+                neighbours[names[a]].add(names[b])
+        return cls(names, dict(zip(names, section_sizes(labels, len(names)))),
+                   {name: frozenset(near) for name, near in neighbours.items()},
+                   dict(zip(names, values)))
+
+    def of_kind(self, section_kind: str) -> list[str]:
+        """Return the ids of one kind, in their numbering (largest first)."""
+        return sorted((name for name in self.names if kind(name) == section_kind), key=number)
+
+
+def _spoken(name: str) -> str:
+    return name.replace('_', ' ')
+
+
+def ordinal(rank: int) -> str:
+    """Return the word of a rank in the numbering: 1 ``largest``, 2 ``second``, 11 ``11th``."""
+    if rank <= len(ORDINALS):
+        return ORDINALS[rank - 1]
+    suffix = 'th' if 10 <= rank % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(rank % 10, 'th')
+    return f'{rank}{suffix}'
+
+
+def reference(section_kind: str, rank: int = 1, neighbour: str = '') -> str:
+    """Return the reference of "the <rank> <kind>" or "the <kind> next to the <neighbour>"."""
+    if neighbour:
+        return f'{section_kind}{NEXT_TO}{neighbour}'
+    return numbered_name(section_kind, rank - 1)
+
+
+def reference_kind(ref: str) -> str:
+    """Return the section kind a reference (or an id) names: ``bedroom_next_to_x`` bedroom."""
+    return kind(ref.partition(NEXT_TO)[0])
+
+
+def phrase(ref: str) -> str:
+    """Return a reference in words, without article: ``second bedroom``, ``living room``."""
+    head, _, neighbour = ref.partition(NEXT_TO)
+    said = _spoken(kind(head))
+    if neighbour:
+        return f'{said} next to the {_spoken(neighbour)}'
+    rank = number(head)
+    return said if rank == 1 else f'{ordinal(rank)} {said}'
+
+
+def said(ref: str) -> str:
+    """Return a reference (or an id) as a person says it without a map: ``the second bedroom``."""
+    return f'the {phrase(ref)}'
+
+
+def resolve(ref: str, rooms: Rooms) -> list[str]:
+    """
+    Return the ids a reference means on ``rooms`` (none, one, or several to choose from).
+
+    ``bedroom`` is the kind's first room, ``bedroom_2`` its second in the numbering,
+    ``bedroom_next_to_bathroom`` every bedroom that touches a bathroom.
+    """
+    head, _, neighbour = ref.partition(NEXT_TO)
+    candidates = rooms.of_kind(kind(head))
+    if neighbour:
+        return [name for name in candidates
+                if any(kind(near) == neighbour for near in rooms.neighbours.get(name, ()))]
+    rank = number(head)
+    return candidates[rank - 1:rank]
+
+
+def person_names(rooms: Rooms) -> dict[str, str]:
+    """Return, per id, what a person calls the room (module docstring); never an id."""
+    kinds = {section_kind: rooms.of_kind(section_kind)
+             for section_kind in dict.fromkeys(kind(name) for name in rooms.names)}
+    names = {}
+    for section_kind, ids in kinds.items():
+        if len(ids) == 1:
+            names[ids[0]] = f'the {_spoken(section_kind)}'
+            continue
+        for rank, name in enumerate(ids, start=1):
+            neighbour = _telling_neighbour(name, ids, rooms)
+            if neighbour:
+                article = 'the' if len(kinds[neighbour]) == 1 else 'a'
+                names[name] = f'the {_spoken(section_kind)} next to {article} ' \
+                    f'{_spoken(neighbour)}'
+            else:
+                names[name] = f'the {ordinal(rank)} {_spoken(section_kind)}'
+    return names
+
+
+def _telling_neighbour(name: str, siblings: Sequence[str], rooms: Rooms) -> str:
+    """Return a kind that ``name`` touches and none of its ``siblings`` do, or ''."""
+    own = kind(name)
+    near = sorted(rooms.neighbours.get(name, ()), key=lambda n: (-rooms.sizes.get(n, 0), n))
+    for neighbour in dict.fromkeys(kind(n) for n in near if kind(n) != own):
+        if not any(kind(other) == neighbour for sibling in siblings if sibling != name
+                   for other in rooms.neighbours.get(sibling, ())):
+            return neighbour
+    return ''
+
+
+def describe(name: str, rooms: Rooms) -> str:
+    """
+    Return a room by its size and a neighbour, for a room whose kind is in doubt.
+
+    ``the large room next to the kitchen``: largest of all, large (at least the median
+    size) or small; next to its largest neighbour, said by :func:`person_names`.
+    """
+    sizes = sorted(rooms.sizes.values())
+    size = rooms.sizes.get(name, 0)
+    if len(sizes) < 2:
+        size_word = ''
+    elif size >= sizes[-1]:
+        size_word = 'largest '
+    else:
+        size_word = 'large ' if size >= sizes[(len(sizes) - 1) // 2] else 'small '
+    near = sorted(rooms.neighbours.get(name, ()), key=lambda n: (-rooms.sizes.get(n, 0), n))
+    beside = f' next to {person_names(rooms)[near[0]]}' if near else ''
+    return f'the {size_word}room{beside}'
+
+
+@dataclass(frozen=True)
+class Guess:
+    """The room that most looks like a kind the map lacks, and the object that says so."""
+
+    name: str        # the section id
+    evidence: float  # summed knowledge-base weights of its objects for the kind [1]
+    telling: str     # its object with the largest weight for the kind
+
+
+def likeliest_room(section_kind: str, rooms: Rooms, contents: Mapping[str, Sequence[str]],
+                   knowledge_base: KnowledgeBase) -> Optional[Guess]:
+    """
+    Return the room most likely to be a ``section_kind`` after all, or None if none looks so.
+
+    A room's evidence is the sum of the knowledge-base weights for ``section_kind`` of the
+    objects remembered in it, times how unsure the segmentation is of the room's own kind
+    (``1 - confidence``, when known): a room surely a kitchen is not the living room.
+    Ties go to the larger room, then the lower id.
+
+    :param contents: id -> names of the objects remembered in it.
+    """
+    best: Optional[tuple[tuple, Guess]] = None
+    for name in rooms.names:
+        known = [obj for obj in contents.get(name, ()) if obj in knowledge_base.objects]
+        weights = {obj: knowledge_base.objects[obj].sections.get(section_kind, 0.0)
+                   for obj in known}
+        evidence = sum(weights[obj] for obj in known) * (1.0 - rooms.confidence.get(name, 0.0))
+        if evidence <= 0.0:
+            continue
+        telling = min(weights, key=lambda obj: (-weights[obj], obj))
+        key = (-evidence, -rooms.sizes.get(name, 0), name)
+        if best is None or key < best[0]:
+            best = (key, Guess(name, evidence, telling))
+    return best[1] if best is not None else None
