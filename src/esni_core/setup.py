@@ -8,11 +8,13 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test']),
-    package_data={package_name: ['data/*.yaml', 'data/homes/*']},
+    package_data={package_name: ['data/*.yaml', 'data/homes/*', 'data/homes/real/*']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml', 'README.md']),
-        ('share/' + package_name + '/homes', glob('esni_core/data/homes/*')),
+        # Files only: a glob of data/homes/* would include the real/ folder itself.
+        ('share/' + package_name + '/homes', glob('esni_core/data/homes/*.yaml')),
+        ('share/' + package_name + '/homes/real', glob('esni_core/data/homes/real/*')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
