@@ -35,7 +35,7 @@ def test_names_and_default():
     assert DEFAULT_HOME == 'paper' and set(BUILTIN_HOMES) == set(EXPECTED)
     assert builtin_home_path('flat').name == 'flat.yaml'
     with pytest.raises(ValueError, match="unknown built-in home 'castle' \\(built-in homes: "
-                       'paper, flat, house\\)'):
+                       'paper, flat, house; real homes: real/he_0b9a23c7, '):
         builtin_home_path('castle')
 
 

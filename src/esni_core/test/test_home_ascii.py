@@ -138,7 +138,7 @@ def test_ascii_structure_errors(kb, text, message):
 
 def test_file_level_errors(tmp_path, kb):
     with pytest.raises(HomeFormatError, match='nope.yaml: no such file, and not a built-in home '
-                       r'\(built-in homes: paper, flat, house\)'):
+                       r'\(built-in homes: paper, flat, house; real homes: real/he_0b9a23c7, '):
         load_home(str(tmp_path / 'nope.yaml'), kb)
     with pytest.raises(HomeFormatError, match='not a home file: expected an ASCII home'):
         load_home(write(tmp_path, 'name: x\nspawn: [1, 1]\n'), kb)

@@ -11,7 +11,8 @@ from typing import Union
 
 from esni_core import image_io
 from esni_core.home_io.errors import HomeFormatError
-from esni_core.homes import builtin_home_path, BUILTIN_HOMES
+from esni_core.homes import (builtin_home_path, builtin_homes_dir, HOME_SETS, SHIPPED_HOMES,
+                             shipped_homes_text)
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
 import yaml
 
@@ -54,24 +55,24 @@ def shipped_knowledge_base() -> KnowledgeBase:
 
 
 def resolve(name_or_path: PathLike) -> pathlib.Path:
-    """Return the file of a built-in home name or an existing path; raise for neither."""
-    if isinstance(name_or_path, str) and name_or_path in BUILTIN_HOMES:
+    """Return the file of a shipped home name or an existing path; raise for neither."""
+    if isinstance(name_or_path, str) and name_or_path in SHIPPED_HOMES:
         return builtin_home_path(name_or_path)
     path = pathlib.Path(name_or_path)
     if not path.exists():
-        raise HomeFormatError(str(name_or_path), f'no such file, and not a built-in home '
-                              f'(built-in homes: {", ".join(BUILTIN_HOMES)})')
+        # A set name here is a common slip (--home real for --homes real): say what it is.
+        what = 'a set of homes, not a home' if str(name_or_path) in HOME_SETS else \
+            'no such file, and not a built-in home'
+        raise HomeFormatError(str(name_or_path), f'{what} ({shipped_homes_text()})')
     return path
 
 
 def source_name(path: pathlib.Path) -> str:
-    """Return how messages name ``path``: a built-in home by file name, others in full."""
+    """Return how messages name ``path``: a shipped home relative to its folder, others in full."""
     try:
-        if path.parent.resolve() == builtin_home_path(BUILTIN_HOMES[0]).parent.resolve():
-            return path.name
-    except OSError:
-        pass
-    return str(path)
+        return str(path.resolve().relative_to(builtin_homes_dir().resolve()))
+    except (OSError, ValueError):
+        return str(path)
 
 
 def read_text(path: pathlib.Path) -> str:
