@@ -8,11 +8,12 @@ of ``nav_msgs/OccupancyGrid`` (index ``y * width + x``). Cell centres are at
 """
 
 import array
-from typing import Any, Iterable, Optional
+from typing import Any, Iterable, Optional, Sequence
 
 from builtin_interfaces.msg import Time
 from esni_core.agent_view import KnownObject
 from esni_core.grid import Cell
+from esni_core.room_names import checked_confidence, Rooms
 from esni_interfaces.msg import Cell as CellMsg
 from esni_interfaces.msg import Object as ObjectMsg
 from esni_interfaces.msg import SectionEdge, SectionGraph, SectionMap
@@ -116,9 +117,17 @@ def map_origin(info: MapMetaData) -> tuple[float, float]:
 
 
 def labels_to_section_map(labels: np.ndarray, names: list[str], info: MapMetaData, method: str,
-                          stamp: Optional[Time] = None) -> SectionMap:
-    """Return a SectionMap for an int16 label array (-1 = no section)."""
+                          stamp: Optional[Time] = None,
+                          confidence: Optional[Sequence[float]] = None) -> SectionMap:
+    """
+    Return a SectionMap for an int16 label array (-1 = no section).
+
+    :param confidence: how sure the method is of each name, parallel to ``names``, in
+        [0, 1]; None (sent empty) when the method does not say.
+    :raises ValueError: if ``confidence`` is not parallel to ``names``.
+    """
     msg = SectionMap(header=header(stamp), info=info, method=method, names=list(names))
+    msg.confidence = array.array('f', checked_confidence(confidence, names))
     msg.data = array.array('h', np.ascontiguousarray(labels, dtype=np.int16).tobytes())
     return msg
 
@@ -135,6 +144,16 @@ def section_map_to_labels(msg: SectionMap) -> np.ndarray:
         raise ValueError(f'SectionMap data has {data.size} values, expected width * height = '
                          f'{width * height}')
     return data.reshape(height, width).copy()
+
+
+def section_map_to_rooms(msg: SectionMap) -> Rooms:
+    """
+    Return the rooms of a SectionMap (ids, sizes, neighbours, confidence) for naming them.
+
+    :raises ValueError: if ``data`` does not hold width * height values, or ``confidence``
+        is neither empty nor parallel to ``names``.
+    """
+    return Rooms.from_labels(section_map_to_labels(msg), list(msg.names), list(msg.confidence))
 
 
 def graph_to_msg(graph: Any, sections: list[str], stamp: Optional[Time] = None) -> SectionGraph:

@@ -5,8 +5,8 @@ from esni_interfaces.msg import Object, SectionMap
 from esni_ros.conversions import (cell_to_pose, from_cell_msg, graph_from_msg, graph_to_msg,
                                   grid_to_occupancy, labels_to_section_map, map_info,
                                   object_from_msg, object_to_msg, occupancy_to_grid, pose_to_cell,
-                                  section_map_to_labels, to_cell_msg, to_cell_msgs,
-                                  to_object_msg)
+                                  section_map_to_labels, section_map_to_rooms, to_cell_msg,
+                                  to_cell_msgs, to_object_msg)
 from nav_msgs.msg import OccupancyGrid
 import networkx as nx
 import numpy as np
@@ -39,6 +39,25 @@ def test_section_map_round_trip():
     assert msg.method == 'rooms' and list(msg.names) == ['kitchen', 'studio']
     assert list(msg.data) == [SectionMap.NO_SECTION, 0, 1, 1]
     assert np.array_equal(section_map_to_labels(msg), labels)
+
+
+def test_section_map_confidence_round_trip_and_rooms():
+    labels = np.array([[0, 0, 1], [0, 2, 1]], dtype=np.int16)
+    names = ['kitchen', 'studio', 'bedroom']
+    msg = labels_to_section_map(labels, names, map_info(labels.shape, 0.25), 'rooms',
+                                confidence=[0.9, 0.25, 1.0])
+    assert list(msg.confidence) == pytest.approx([0.9, 0.25, 1.0])
+    rooms = section_map_to_rooms(msg)
+    assert rooms.names == tuple(names)
+    assert rooms.sizes == {'kitchen': 3, 'studio': 2, 'bedroom': 1}
+    assert rooms.confidence['studio'] == pytest.approx(0.25)
+    assert rooms.neighbours['bedroom'] == {'kitchen', 'studio'}
+    # A method that does not say sends none; a list that is not parallel is refused.
+    unsure = labels_to_section_map(labels, names, map_info(labels.shape, 0.25), 'voting')
+    assert list(unsure.confidence) == [] and section_map_to_rooms(unsure).confidence == {}
+    with pytest.raises(ValueError, match='2 confidences for 3 section names'):
+        labels_to_section_map(labels, names, map_info(labels.shape, 0.25), 'rooms',
+                              confidence=[0.5, 0.5])
 
 
 def test_section_map_with_wrong_size_is_refused():

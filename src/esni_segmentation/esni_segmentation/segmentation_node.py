@@ -4,8 +4,9 @@ The segmentation node: sections and the section graph of the agent's map.
 ``ros2 run esni_segmentation segmentation_node --ros-args --params-file config/segmentation.yaml``
 
 Subscribes ``map`` (nav_msgs/OccupancyGrid) and ``esni/objects`` (esni_interfaces/ObjectArray),
-both latched; publishes ``esni/sections`` (esni_interfaces/SectionMap) and
-``esni/section_graph`` (esni_interfaces/SectionGraph), both latched. A new map, new objects
+both latched; publishes ``esni/sections`` (esni_interfaces/SectionMap, with the method's
+confidence per section when it gives one) and ``esni/section_graph``
+(esni_interfaces/SectionGraph), both latched. A new map, new objects
 or a parameter change marks the result dirty; a timer at ``max_rate`` Hz recomputes only
 when dirty, so a burst of map updates costs at most ``max_rate`` segmentations a second.
 """
@@ -136,7 +137,8 @@ class SegmentationNode(Node):
             return
         stamp = map_msg.header.stamp
         self._sections_pub.publish(labels_to_section_map(result.labels, result.names,
-                                                         map_msg.info, method, stamp))
+                                                         map_msg.info, method, stamp,
+                                                         result.confidence))
         self._graph_pub.publish(graph_to_msg(section_graph(result.labels, result.names),
                                              result.names, stamp))
         seconds = time.perf_counter() - start

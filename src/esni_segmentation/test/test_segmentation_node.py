@@ -10,6 +10,7 @@ from esni_ros.conversions import (from_cell_msg, grid_to_occupancy, header,
                                   section_map_to_labels, to_object_msg)
 from esni_ros.qos import LATCHED
 from esni_ros.testing import assert_start_refused, ClientNode, NodeProcess, wait_for
+from esni_segmentation import segmentation_node
 from esni_segmentation.graph import section_graph
 from esni_segmentation.segmentation import segment
 from esni_segmentation.segmentation_node import SegmentationNode
@@ -55,6 +56,7 @@ class Peer(ClientNode):
 def check_outputs(section_msg, graph_msg, expected, method):
     assert section_msg.method == method
     assert list(section_msg.names) == expected.names
+    assert list(section_msg.confidence) == pytest.approx(expected.confidence or [])
     assert np.array_equal(section_map_to_labels(section_msg), expected.labels)
     assert list(graph_msg.sections) == expected.names
     graph = section_graph(expected.labels, expected.names)
@@ -104,7 +106,8 @@ def in_process():
             peer.close()
 
 
-def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, paper):
+def first_result(in_process, paper, segmentation):
+    """Start a node, give it the paper home, check its first result against ``segmentation``."""
     home, occupancy, objects = paper
     make, spin_until = in_process
     node, peer = make(max_rate=20.0)
@@ -112,7 +115,14 @@ def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, pa
     peer.map_pub.publish(map_msg(occupancy, home))
     settled(spin_until, node, peer, 1)
     check_outputs(peer.sections[-1], peer.graphs[-1],
-                  segment('rooms', occupancy, objects, KB), 'rooms')
+                  segmentation('rooms', occupancy, objects, KB), 'rooms')
+    return node, peer
+
+
+def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, paper):
+    _, occupancy, objects = paper
+    _, spin_until = in_process
+    node, peer = first_result(in_process, paper, segment)
 
     # An unknown method is refused with a reason; the node keeps its method.
     result = node.set_parameters([Parameter('method', value='magic')])[0]
@@ -134,6 +144,17 @@ def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, pa
     settled(spin_until, node, peer, count + 2)
     check_outputs(peer.sections[-1], peer.graphs[-1],
                   segment('voting', occupancy, objects, KB, discount=3.0), 'voting')
+
+
+def test_a_method_that_says_how_sure_it_is_publishes_it(in_process, paper, monkeypatch):
+    def sure(*args, **params):
+        result = segment(*args, **params)
+        result.confidence = [1.0 - 0.1 * i for i in range(len(result.names))]
+        return result
+
+    monkeypatch.setattr(segmentation_node, 'segment', sure)
+    _, peer = first_result(in_process, paper, sure)
+    assert len(peer.sections[-1].confidence) == len(peer.sections[-1].names) > 1
 
 
 def test_recomputes_at_most_at_max_rate(in_process, paper):
