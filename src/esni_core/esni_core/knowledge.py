@@ -59,7 +59,7 @@ class RoomPriors:
     """The priors of the joint room naming (``esni_core.room_types``), with their units."""
 
     sections: dict[str, RoomPrior]  # section -> prior; sections without one get no size prior
-    no_section: RoomPrior           # corridors, halls, storage: space with no section
+    no_section: Optional[RoomPrior]  # corridors, halls, storage: space with no section
     narrow_m: float = 0.8           # a room whose widest inscribed circle has a smaller radius
     corridor_ratio: float = 3.0     # or whose area exceeds this many squares of its width
     object_floor: float = 0.05      # P(an object in a room its weights do not name)
@@ -81,7 +81,7 @@ class KnowledgeBase:
         self.objects = {obj.name: obj for obj in objects}
         self.categories = dict(categories)
         # Without priors every room kind is equally likely at any size (a neutral prior).
-        self.room_priors = room_priors or RoomPriors({}, RoomPrior(1.0, 1e3))
+        self.room_priors = room_priors or RoomPriors({}, None)
 
     @property
     def section_names(self) -> list[str]:

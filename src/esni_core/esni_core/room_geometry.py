@@ -9,6 +9,7 @@ into a neighbour. Segmentation names these rooms; the floor-plan loader types th
 """
 
 from collections import Counter
+from typing import Optional
 
 import numpy as np
 from scipy import ndimage
@@ -27,12 +28,17 @@ def distance_to_walls(space: np.ndarray) -> np.ndarray:
     return ndimage.distance_transform_edt(np.pad(space, 1))[1:-1, 1:-1]
 
 
-def room_cores(space: np.ndarray, edt: np.ndarray, min_core: int = DEFAULT_MIN_CORE
+def room_cores(space: np.ndarray, edt: np.ndarray, min_core: int = DEFAULT_MIN_CORE,
+               min_passage: Optional[int] = None
                ) -> list[tuple[tuple[slice, slice], np.ndarray]]:
     """
     Return the room cores as ``(bbox slices, bool mask within the bbox)`` pairs.
 
-    Every connected component of ``space`` yields at least one core.
+    Every connected component of ``space`` yields at least one core. Where a component
+    falls apart, what lay between the parts and away from them (more than two cells from
+    any) is a passage; with ``min_passage``, a passage of that many cells or more is a core
+    of its own, so that a corridor is a room rather than shared out among the rooms it
+    joins.
     """
     cores = []
     labels, count = ndimage.label(space, structure=_FOUR)
@@ -49,6 +55,8 @@ def room_cores(space: np.ndarray, edt: np.ndarray, min_core: int = DEFAULT_MIN_C
         if not big:
             cores.append((box, mask))
             continue
+        if min_passage is not None and len(big) > 1:
+            cores.extend(_passages(box, mask, np.isin(parts, big), min_passage))
         for index, part_box in enumerate(ndimage.find_objects(parts), start=1):
             if index in big:
                 absolute = tuple(slice(outer.start + inner.start, outer.start + inner.stop)
@@ -57,6 +65,21 @@ def room_cores(space: np.ndarray, edt: np.ndarray, min_core: int = DEFAULT_MIN_C
     # Deterministic numbering: by the first cell of each core in row-major order.
     cores.sort(key=lambda core: _first_cell(core))
     return cores
+
+
+def _passages(box: tuple[slice, slice], mask: np.ndarray, parts: np.ndarray,
+              min_passage: int) -> list[tuple[tuple[slice, slice], np.ndarray]]:
+    """Return the pieces of ``mask`` more than two cells from ``parts``, of min_passage+."""
+    near = ndimage.binary_dilation(parts, structure=_FOUR, iterations=2)
+    pieces, count = ndimage.label(mask & ~near, structure=_FOUR)
+    sizes = np.bincount(pieces.ravel(), minlength=count + 1)
+    found = []
+    for index, piece_box in enumerate(ndimage.find_objects(pieces), start=1):
+        if piece_box is not None and sizes[index] >= min_passage:
+            absolute = tuple(slice(outer.start + inner.start, outer.start + inner.stop)
+                             for outer, inner in zip(box, piece_box))
+            found.append((absolute, pieces[piece_box] == index))
+    return found
 
 
 def _first_cell(core) -> tuple[int, int]:
@@ -140,10 +163,12 @@ def merge_small(regions: np.ndarray, min_room_size: int) -> np.ndarray:
 
 
 def room_regions(space: np.ndarray, *, min_room_size: int = DEFAULT_MIN_ROOM_SIZE,
-                 min_core: int = DEFAULT_MIN_CORE) -> np.ndarray:
+                 min_core: int = DEFAULT_MIN_CORE, passages: bool = False) -> np.ndarray:
     """
     Return the rooms of ``space``: int32 labels 1..K (0 outside space), numbered 1..K.
 
+    :param passages: make corridors of ``min_room_size`` cells or more rooms of their own
+        (``room_cores``' ``min_passage``), rather than sharing them out among their rooms.
     :raises ValueError: for sizes below 1.
     """
     if min_room_size < 1 or min_core < 1:
@@ -152,7 +177,8 @@ def room_regions(space: np.ndarray, *, min_room_size: int = DEFAULT_MIN_ROOM_SIZ
     space = np.asarray(space, dtype=bool)
     edt = distance_to_walls(space)
     seeds = np.zeros(space.shape, dtype=np.int32)
-    for number, (box, mask) in enumerate(room_cores(space, edt, min_core), start=1):
+    cores = room_cores(space, edt, min_core, min_room_size if passages else None)
+    for number, (box, mask) in enumerate(cores, start=1):
         seeds[box][mask] = number
     regions = merge_small(flood(seeds, edt, space), min_room_size)
     # Renumber 1..K in order of first cell.

@@ -3,6 +3,7 @@ The ``joint`` method: geometric rooms, open-plan rooms split, all rooms named at
 
 1. **Rooms**: the geometric rooms of the ``rooms`` method (distance-transform cores grown
    back to the walls, ``esni_core.room_geometry.room_regions``): no room crosses a wall.
+   A corridor between rooms is a room of its own (``passages``), for the naming to judge.
 2. **Open plan**: one geometric room may hold two sections with no wall between them (a
    kitchen and a living room). For each room and each section that furniture in it
    anchors, the room is cut where a line at equal walking distance from that furniture is
@@ -71,7 +72,8 @@ def segment_joint(occupancy: np.ndarray, objects: Iterable, knowledge_base: Know
     objs = known_objects(objects, knowledge_base, occupancy.shape)
     space = space_mask(occupancy, objs, knowledge_base)
     edt = distance_to_walls(space)
-    regions = room_regions(space, min_room_size=min_room_size, min_core=min_core)
+    regions = room_regions(space, min_room_size=min_room_size, min_core=min_core,
+                           passages=True)
     home = describe(regions, space, edt, objs, knowledge_base, resolution)
     if split:
         home = split_open_plan(home, space, edt, objs, knowledge_base, resolution,
