@@ -63,6 +63,7 @@ class RoomPriors:
     narrow_m: float = 0.8           # a room whose widest inscribed circle has a smaller radius
     corridor_ratio: float = 3.0     # or whose area exceeds this many squares of its width
     object_floor: float = 0.05      # P(an object in a room its weights do not name)
+    key_floor: float = 0.002        # the same for a key object (it decides its room)
     movable: float = 0.5            # a movable object's evidence counts this much
     empty_room: float = 2.5         # log-odds against a section for a room with no object
     object_in_no_section: float = 0.05  # P(an object stands in a corridor or hall)
@@ -239,7 +240,7 @@ def _room_priors(data: object, section_names: set[str], fail) -> Optional[RoomPr
     for field in set(RoomPriors.__dataclass_fields__) - {'sections', 'no_section'}:
         if field in data:
             scalars[field] = _number(data[field], f'rooms.{field}', fail, minimum=0.0)
-    for field in ('object_floor', 'movable', 'object_in_no_section'):
+    for field in ('object_floor', 'key_floor', 'movable', 'object_in_no_section'):
         if field in scalars and not 0 < scalars[field] <= 1:
             fail(f'rooms.{field}: {scalars[field]:g} must be in (0, 1]')
     unknown = sorted(set(data) - {'sections', 'no_section', *RoomPriors.__dataclass_fields__})

@@ -7,8 +7,9 @@ kitchens; a narrow room that every other room opens onto is a hall. So every roo
 gets a cost ``-log P(section s | r)`` per section, from
 
 - its objects: each object ``o`` adds ``log(w(o, s) + floor)``, with ``w`` the knowledge-base
-  weight (a key object has weight 1 for its section); movable objects count less, people
-  carry them about; a room with no object pays ``empty_room`` for any section;
+  weight; a key object has weight 1 for its section and a far lower floor (it decides its
+  room, as in the paper); movable objects count less, people carry them about; a room with
+  no object pays ``empty_room`` for any section;
 - its size: the area is log-normal per section (``rooms.sections.<s>.area_m2``);
 - its place: ``hub`` when most other rooms open onto it, ``narrow`` when it is a corridor;
 
@@ -83,7 +84,8 @@ def object_evidence(objects: Iterable[str], knowledge_base: KnowledgeBase) -> np
             continue
         share = priors.movable if info.movable else 1.0
         weights = np.array([info.sections.get(section, 0.0) for section in sections])
-        evidence[:-1] += share * np.log(weights + priors.object_floor)
+        floor = priors.key_floor if info.key else priors.object_floor
+        evidence[:-1] += share * np.log(weights + floor)
         evidence[-1] += share * math.log(priors.object_in_no_section)
     return evidence
 

@@ -30,7 +30,7 @@ from esni_core.room_names import kind, numbered_name, section_sizes  # noqa: F40
 import numpy as np
 
 NO_SECTION = -1
-METHODS = ('voting', 'rooms')
+METHODS = ('voting', 'rooms', 'joint')
 
 
 @dataclass

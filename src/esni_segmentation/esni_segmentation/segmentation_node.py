@@ -32,7 +32,8 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
 PARAMETERS = [
-    Param('method', 'rooms', 'segmentation method: rooms (geometric rooms, one section each) '
+    Param('method', 'joint', 'segmentation method: joint (rooms split where open-plan and '
+          'named for the whole home at once), rooms (geometric rooms, each named on its own) '
           "or voting (the paper's histogram voting)", choices=METHODS),
     Param('voting.discount', 10.0, 'N: an object whose straight line to a cell crosses a wall '
           'votes weight / (N d^2) instead of weight / d^2 [1]', bounds=(1.0, 1.0e6)),
@@ -42,8 +43,12 @@ PARAMETERS = [
           'share the longest border with [cells]', bounds=(1, 10 ** 7)),
     Param('rooms.min_core', 4, 'a distance-transform part smaller than this is not a room of '
           'its own [cells]', bounds=(1, 10 ** 7)),
-    Param('rooms.empty_rooms', 'vote', 'a room without objects: vote (the voting majority '
-          'inside it) or none (unlabelled)', choices=EMPTY_ROOMS),
+    Param('rooms.empty_rooms', 'vote', 'rooms method: a room without objects: vote (the '
+          'voting majority inside it) or none (unlabelled)', choices=EMPTY_ROOMS),
+    Param('joint.split', True, 'joint method: split a room that holds two sections with no '
+          'wall between them (an open-plan kitchen and living room)'),
+    Param('joint.min_part_m2', 2.5, 'joint method: the smallest part a room is split into '
+          '[m^2]', bounds=(0.01, 1.0e4)),
     Param('max_rate', 2.0, 'most recomputations per second [Hz]', bounds=(0.01, 100.0)),
 ]
 
@@ -91,15 +96,18 @@ class SegmentationNode(Node):
         return self.create_timer(1.0 / self._values['max_rate'], self._on_timer,
                                  callback_group=self._compute_group)
 
-    def params(self) -> dict[str, Any]:
+    def params(self, resolution: float) -> dict[str, Any]:
         """Return the keyword parameters of the current method for ``segment``."""
         values = self._values
+        geometry = {'min_room_size': values['rooms.min_room_size'],
+                    'min_core': values['rooms.min_core']}
+        if values['method'] == 'joint':
+            return {**geometry, 'resolution': resolution, 'split': values['joint.split'],
+                    'min_part_m2': values['joint.min_part_m2']}
         params = {'discount': values['voting.discount'],
                   'sight_range': values['voting.sight_range']}
         if values['method'] == 'rooms':
-            params.update(min_room_size=values['rooms.min_room_size'],
-                          min_core=values['rooms.min_core'],
-                          empty_rooms=values['rooms.empty_rooms'])
+            params.update(geometry, empty_rooms=values['rooms.empty_rooms'])
         return params
 
     # --- inputs ---------------------------------------------------------------------------
@@ -123,7 +131,7 @@ class SegmentationNode(Node):
                 return
             self._dirty = False
             map_msg, objects = self._map, list(self._objects)
-            method, params = self._values['method'], self.params()
+            method, params = self._values['method'], self.params(map_msg.info.resolution)
         start = time.perf_counter()
         try:
             occupancy = occupancy_to_grid(map_msg)

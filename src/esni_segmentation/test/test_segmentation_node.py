@@ -10,7 +10,6 @@ from esni_ros.conversions import (from_cell_msg, grid_to_occupancy, header,
                                   section_map_to_labels, to_object_msg)
 from esni_ros.qos import LATCHED
 from esni_ros.testing import assert_start_refused, ClientNode, NodeProcess, wait_for
-from esni_segmentation import segmentation_node
 from esni_segmentation.graph import section_graph
 from esni_segmentation.segmentation import segment
 from esni_segmentation.segmentation_node import SegmentationNode
@@ -115,7 +114,8 @@ def first_result(in_process, paper, segmentation):
     peer.map_pub.publish(map_msg(occupancy, home))
     settled(spin_until, node, peer, 1)
     check_outputs(peer.sections[-1], peer.graphs[-1],
-                  segmentation('rooms', occupancy, objects, KB), 'rooms')
+                  segmentation('joint', occupancy, objects, KB, resolution=home.resolution),
+                  'joint')
     return node, peer
 
 
@@ -127,7 +127,7 @@ def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, pa
     # An unknown method is refused with a reason; the node keeps its method.
     result = node.set_parameters([Parameter('method', value='magic')])[0]
     assert not result.successful and "'magic' is not accepted" in result.reason
-    assert 'voting' in result.reason and node.get_parameter('method').value == 'rooms'
+    assert 'voting' in result.reason and node.get_parameter('method').value == 'joint'
     result = node.set_parameters([Parameter('rooms.empty_rooms', value='maybe')])[0]
     assert not result.successful and 'vote, none' in result.reason
     result = node.set_parameters([Parameter('max_rate', value=0)])[0]  # an int: as 0.0
@@ -146,15 +146,23 @@ def test_node_publishes_sections_and_graph_and_follows_parameters(in_process, pa
                   segment('voting', occupancy, objects, KB, discount=3.0), 'voting')
 
 
-def test_a_method_that_says_how_sure_it_is_publishes_it(in_process, paper, monkeypatch):
-    def sure(*args, **params):
-        result = segment(*args, **params)
-        result.confidence = [1.0 - 0.1 * i for i in range(len(result.names))]
-        return result
-
-    monkeypatch.setattr(segmentation_node, 'segment', sure)
-    _, peer = first_result(in_process, paper, sure)
-    assert len(peer.sections[-1].confidence) == len(peer.sections[-1].names) > 1
+def test_joint_publishes_how_sure_it_is_and_follows_its_parameters(in_process, paper):
+    home, occupancy, objects = paper
+    _, spin_until = in_process
+    node, peer = first_result(in_process, paper, segment)
+    confidence = list(peer.sections[-1].confidence)
+    assert len(confidence) == len(peer.sections[-1].names) > 1
+    assert all(0.5 <= c <= 1.0 for c in confidence)
+    count = len(peer.sections)
+    assert node.set_parameters([Parameter('joint.split', value=False)])[0].successful
+    settled(spin_until, node, peer, count + 1)
+    check_outputs(peer.sections[-1], peer.graphs[-1],
+                  segment('joint', occupancy, objects, KB, resolution=home.resolution,
+                          split=False), 'joint')
+    # the voting method does not say: no confidence
+    assert node.set_parameters([Parameter('method', value='voting')])[0].successful
+    settled(spin_until, node, peer, count + 2)
+    assert list(peer.sections[-1].confidence) == []
 
 
 def test_recomputes_at_most_at_max_rate(in_process, paper):

@@ -286,7 +286,9 @@ objects:
 #       narrow_m fits in it, or its area is more than corridor_ratio squares of its width
 #       (the diameter of the largest circle that fits).
 #   no_section: the same for corridors, halls, storage and other space with no section.
-#   object_floor: P(an object stands in a room its weights give no share to).
+#   object_floor: P(an object stands in a room its weights give no share to);
+#   key_floor: the same for a key object (a bed, a toilet, a gas cooker): the paper's rule
+#       that a key object decides its room, kept as a very small chance of an exception.
 #   movable: how much a movable object's evidence counts (people carry them about).
 #   empty_room: the log-odds against any section for a room with no object in it.
 #   object_in_no_section: P(an object stands in a corridor or a hall).
@@ -306,6 +308,7 @@ rooms:
   narrow_m: 0.8
   corridor_ratio: 3.0
   object_floor: 0.05
+  key_floor: 0.002
   movable: 0.5
   empty_room: 4.0
   object_in_no_section: 0.05
