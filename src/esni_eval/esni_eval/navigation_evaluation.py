@@ -27,6 +27,10 @@ the first-found boundary points, the naive reading of the paper, for comparison)
   fraction of optimal paths;
 - planning time: ``plan_on`` wall time per pair (the target resolution is timed apart),
   median and p95 [ms]; and how many plans took a fallback (``Plan.notes``).
+
+``--homes SET`` runs every home of a set (``esni_eval.home_sets``): a row per home with each
+planner's success rate and mean length ratio, then each success rate's mean and worst, and
+the homes where every planner planned every reachable pair.
 """
 
 import argparse
@@ -38,7 +42,8 @@ from typing import Any, Optional
 from esni_core.agent_view import objects_from_home, occupancy_from_home
 from esni_core.grid import bfs_distances, Cell
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
-from esni_core.reports import module_main, run_report
+from esni_core.reports import module_main
+from esni_eval.home_sets import add_home_arguments, Column, run_home_or_set, SetTable
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.planners import path_problem, plan_on, PLANNERS
 from esni_navigator.search import spread_labels
@@ -245,9 +250,8 @@ def _summary(record: dict[str, list], reachable: int) -> dict[str, Any]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``esni evaluate navigation``."""
-    parser.add_argument('--home', default='paper',
-                        help='built-in home (paper, flat, house) or a home file (default '
-                             'paper)')
+    add_home_arguments(parser, 'shipped home (paper, flat, house, real/he_0b9a23c7, …) or a '
+                               'home file (default paper)')
     parser.add_argument('--planner', choices=EVALUATED + ('all',), default='all',
                         help='planner to evaluate; esni_first is esni with the first-found '
                              'boundary points (default all)')
@@ -320,13 +324,40 @@ def format_report(report: dict[str, Any]) -> str:
     return '\n'.join(lines)
 
 
+def all_planned(report: dict[str, Any]) -> bool:
+    """Return whether every planner planned every reachable pair of a home's report."""
+    return all(summary['success_rate'] == 1.0 or not report['reachable']
+               for summary in report['planners'].values())
+
+
+def home_row(report: dict[str, Any]) -> dict[str, Any]:
+    """Return the ``--homes`` row of a home's report (``SET_TABLE``)."""
+    row: dict[str, Any] = {'free_cells': report['free_cells'], 'reachable': report['reachable'],
+                           'complete': all_planned(report)}
+    for planner, summary in report['planners'].items():
+        row[f'{planner}_success'] = summary['success_rate']
+        row[f'{planner}_ratio'] = summary['length_ratio_mean']
+    return row
+
+
+SET_TABLE = SetTable(
+    home_row,
+    (Column('free cells', 'free_cells'), Column('reachable', 'reachable'))
+    + tuple(column for planner in EVALUATED for column in (
+        Column(f'{planner} success', f'{planner}_success',
+               lambda row, key=f'{planner}_success': f'{100 * row[key]:.2f} %'),
+        Column('ratio', f'{planner}_ratio',
+               lambda row, key=f'{planner}_ratio': f'{row[key]:.3f}'))),
+    tuple(f'{planner}_success' for planner in EVALUATED),
+    'every reachable pair planned by every planner')
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``esni evaluate navigation``; return the exit code (1 if a planner failed)."""
-    report = run_report(PROG, evaluate, format_report, args)
+    report = run_home_or_set(PROG, evaluate, format_report, SET_TABLE, args)
     if report is None:
         return 2
-    return 0 if all(s['success_rate'] == 1.0 or not report['reachable']
-                    for s in report['planners'].values()) else 1
+    return 0 if all(map(all_planned, report['reports'] if args.homes else [report])) else 1
 
 
 def main(argv: Optional[list[str]] = None) -> int:

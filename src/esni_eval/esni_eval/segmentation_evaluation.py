@@ -6,6 +6,10 @@ The measures are those of ``esni_segmentation.scoring``.
 Without ``--explore`` the agent knows the whole home (true occupancy, every object); with
 it, the agent first explores with the simulated World and that strategy for K steps and
 segments its own map and object memory.
+
+``--homes SET`` runs every home of a set (``esni_eval.home_sets``): a row per home with the
+accuracy, the worst IoU, the sections recognised and missed, then the mean, the worst and
+the homes whose every true section was recognised.
 """
 
 import argparse
@@ -17,7 +21,8 @@ from typing import Any, Optional
 
 from esni_core.agent_view import full_view
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
-from esni_core.reports import module_main, run_report
+from esni_core.reports import module_main
+from esni_eval.home_sets import add_home_arguments, Column, run_home_or_set, SetTable
 from esni_explorer.exploration import explore
 from esni_explorer.strategies import make_strategy
 from esni_segmentation.scoring import IOU_THRESHOLD, score
@@ -65,9 +70,8 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``esni evaluate segmentation``."""
-    parser.add_argument('--home', default='paper',
-                        help='built-in home (paper, flat, house) or a home file with '
-                             'ground-truth section letters (default paper)')
+    add_home_arguments(parser, 'shipped home (paper, flat, house, real/he_0b9a23c7, …) or a '
+                               'home file with ground-truth section letters (default paper)')
     parser.add_argument('--method', choices=METHODS, default='rooms',
                         help="segmentation method (default rooms; voting is the paper's)")
     parser.add_argument('--explore', metavar='STRATEGY', default=None,
@@ -98,6 +102,7 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
     home = load_home(args.home, knowledge_base, seed=args.seed, objects=args.objects)
     if not (home.sections >= 0).any():
         raise ValueError(f'home {args.home} has no ground-truth sections to evaluate against')
+    params = method_params(args, args.method)
     explored: Optional[dict[str, Any]] = None
     if args.explore:
         if args.max_steps < 0:
@@ -113,8 +118,7 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
         occupancy, objects = full_view(home, knowledge_base)
     importlib.import_module(f'esni_segmentation.{args.method}')   # imports are not timed
     start = time.perf_counter()
-    segmentation = segment(args.method, occupancy, objects, knowledge_base,
-                           **method_params(args, args.method))
+    segmentation = segment(args.method, occupancy, objects, knowledge_base, **params)
     seconds = time.perf_counter() - start
     result_score = score(segmentation, home, knowledge_base, args.iou_threshold)
     report = asdict(result_score)
@@ -146,9 +150,37 @@ def format_report(report: dict[str, Any]) -> str:
     return '\n'.join(lines)
 
 
+def home_row(report: dict[str, Any]) -> dict[str, Any]:
+    """Return the ``--homes`` row of a home's report (``SET_TABLE``)."""
+    missed = [section for section in report['truth'] if section not in report['recognised']]
+    worst = min(report['truth'], key=lambda section: report['iou'][section], default=None)
+    row = {'accuracy': report['accuracy'],
+           'worst_iou': report['iou'][worst] if worst else 0.0, 'worst_iou_section': worst,
+           'sections_recognised': report['sections_recognised'],
+           'sections_truth': report['sections_truth'], 'missed': missed,
+           'complete': not missed, 'segmentation_ms': round(1000 * report['seconds'], 1)}
+    if report['explored']:
+        row['known_cells'] = report['explored']['known_cells']
+    return row
+
+
+SET_TABLE = SetTable(
+    home_row,
+    (Column('accuracy', 'accuracy', lambda row: f'{100 * row["accuracy"]:.2f} %'),
+     Column('worst IoU', 'worst_iou',
+            lambda row: f'{row["worst_iou"]:.3f} {row["worst_iou_section"] or ""}', left=True),
+     Column('recognised', 'sections_recognised',
+            lambda row: f'{row["sections_recognised"]}/{row["sections_truth"]}'),
+     Column('missed (IoU < threshold)', 'missed',
+            lambda row: ', '.join(row['missed']) or '-', left=True),
+     Column('known cells', 'known_cells'),
+     Column('seg ms', 'segmentation_ms', lambda row: f'{row["segmentation_ms"]:.1f}')),
+    ('accuracy',), 'every true section recognised')
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``esni evaluate segmentation``; return the exit code (2 on bad options)."""
-    return 2 if run_report(PROG, evaluate, format_report, args) is None else 0
+    return 2 if run_home_or_set(PROG, evaluate, format_report, SET_TABLE, args) is None else 0
 
 
 def main(argv: Optional[list[str]] = None) -> int:
