@@ -1,9 +1,12 @@
-"""``--homes DIR|SET`` of the evaluations and real homes by name."""
+"""``--homes DIR|SET`` of the evaluations, real homes by name, and label stability."""
 
 import json
+from types import SimpleNamespace
 
 from esni_eval import navigation_evaluation, segmentation_evaluation as evaluation
 from esni_eval.home_sets import summarise
+from esni_eval.segmentation_evaluation import (kind_map, label_flips, LabelStability,
+                                               UNKNOWN, UNLABELLED)
 import numpy as np
 import pytest
 from test_segmentation_evaluation import parse_args, TWO_ROOMS  # the single-home tests' own
@@ -103,3 +106,53 @@ def test_summarise_picks_the_first_worst_home():
     summary = summarise(rows, ('x', 'not_in_rows'))
     assert summary == {'homes': 3, 'complete': 2, 'seconds': 3.5,
                        'x': {'mean': pytest.approx(1 / 3), 'worst': 0.25, 'worst_home': 'b'}}
+
+
+def test_label_flips_on_contrived_maps():
+    u, n = UNKNOWN, UNLABELLED
+    first = np.array([[0, 0, 1, n, u]])
+    second = np.array([[0, 1, 1, 2, 0]])   # one flip; the new label at n is not one
+    third = np.array([[2, n, u, 2, 2]])    # 0->2 twice and 1->unlabelled; the wall: not compared
+    assert label_flips(first, second) == (1, 3)
+    assert label_flips(second, third) == (3, 4)
+    assert label_flips(third, third) == (0, 3)
+
+
+def test_kind_map_codes_kinds_not_names():
+    codes = {}
+    occupancy = np.array([[0, 0, 0, 100, -1]], dtype=np.int8)
+    labels = np.array([[0, 1, -1, 0, 1]], dtype=np.int16)
+    kinds = kind_map(labels, ['bedroom', 'bedroom_2'], occupancy, codes)
+    assert kinds.tolist() == [[0, 0, UNLABELLED, UNKNOWN, UNKNOWN]] and codes == {'bedroom': 0}
+    again = kind_map(labels, ['kitchen', 'bedroom'], occupancy, codes)
+    assert again.tolist() == [[1, 0, UNLABELLED, UNKNOWN, UNKNOWN]]
+    assert label_flips(kinds, again) == (1, 2)
+
+
+def test_stability_sums_over_successive_maps():
+    maps = iter(SimpleNamespace(labels=np.array([labels]), names=['kitchen', 'bedroom'])
+                for labels in ([0, 0, 1], [0, 1, 1], [1, 1, 1]))
+    stability = LabelStability(lambda occupancy, objects: next(maps), every=10)
+    memory = SimpleNamespace(occupancy=np.zeros((1, 3), dtype=np.int8), objects={})
+    for step in range(25):
+        assert stability.on_step(step, memory, None) is False
+    assert (stability.maps, stability.last_step) == (3, 20)
+    assert stability.figures() == {'stability_every': 10, 'stability_maps': 3,
+                                   'label_flips': 2, 'flip_cells_compared': 6,
+                                   'flip_rate': 2 / 6}
+
+
+def test_label_flips_on_a_tiny_explored_home(tmp_path, capsys):
+    path = tmp_path / 'two_rooms.yaml'
+    path.write_text(TWO_ROOMS)
+    report = run_json(evaluation, ['--home', str(path), '--explore', 'nearest_unvisited',
+                                   '--max-steps', '30', '--stability-every', '4'], capsys)
+    explored = report['explored']
+    steps = explored['steps']
+    assert explored['stability_maps'] == steps // 4 + 1 + (steps % 4 != 0)
+    assert 0 <= explored['label_flips'] <= explored['flip_cells_compared']
+    assert explored['flip_rate'] == pytest.approx(
+        explored['label_flips'] / explored['flip_cells_compared'])
+    off = run_json(evaluation, ['--home', str(path), '--explore', 'nearest_unvisited',
+                                '--max-steps', '30', '--stability-every', '0'], capsys)
+    assert 'label_flips' not in off['explored'] and off['accuracy'] == report['accuracy']
