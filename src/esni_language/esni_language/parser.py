@@ -7,6 +7,8 @@ The pipeline (all pure Python, NLTK without downloaded data):
 2. sentences and words (``RegexpTokenizer``, ``TreebankWordTokenizer``), tags (a
    ``UnigramTagger`` trained on the corpus, backed off to closed-class patterns);
 3. knowledge-base words (:class:`esni_language.lexicon.Lexicon`: phrases, plurals, typos);
+   a room said by its rank or a neighbour ("the second bedroom", "the bedroom next to the
+   bathroom") is one section mention, named by its reference (:func:`room_references`);
 4. location statements ("I am in the study") give the user's place;
 5. the query class per sentence (:class:`esni_language.intent.IntentClassifier`);
 6. negations and corrections take mentions back; the arguments are filled by the roles of
@@ -19,12 +21,13 @@ The pipeline (all pure Python, NLTK without downloaded data):
 """
 
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import functools
 import pathlib
 from typing import Optional, Union
 import unicodedata
 
+from esni_core import room_names
 from esni_core.knowledge import default_knowledge_base_path, KnowledgeBase, load_knowledge_base
 from esni_language import tokens
 from esni_language.corpus import Corpus, load_corpus
@@ -56,6 +59,10 @@ _TO_WORDS = frozenset(('to', 'into', 'onto', 'towards', 'toward'))
 _STATEMENT_PREPOSITIONS = frozenset(('in', 'at', 'on', 'inside', 'by'))
 _CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'))
 _ARTICLES = frozenset(('a', 'an', 'the', 'some'))
+# "the second bedroom": the rank of a room in its kind (the robot's words, and synonyms).
+ROOM_ORDINALS = {**{word: rank for rank, word in enumerate(room_names.ORDINALS, start=1)},
+                 'first': 1, 'biggest': 1}
+_NEXT_TO = (('next', 'to'), ('beside',), ('near',))  # "the bedroom next to the bathroom"
 
 
 @dataclass(frozen=True)
@@ -156,7 +163,7 @@ class ParseResult:
         if isinstance(self.outcome, Refusal):
             return self.outcome.reason
         if isinstance(self.outcome, Statement):
-            return f'OK, you are in the {spoken(self.outcome.location)}.'
+            return f'OK, you are in {room_names.said(self.outcome.location)}.'
         if isinstance(self.outcome, Cancel):
             return 'OK, cancelled.'
         return f'Understood: {self.outcome}.'
@@ -238,7 +245,7 @@ class Parser:
         result = []
         for raw in tokens.split_sentences(text):
             words = self.lexicon.split_compounds(tokens.tokenize(raw))
-            tagged, mentions = self.lexicon.match(self.tagger.tag(words))
+            tagged, mentions = room_references(words, *self.lexicon.match(self.tagger.tag(words)))
             sentence = _Sentence(tagged, mentions, heard=words)
             self._find_statement(sentence)
             skip = range(sentence.statement[1], sentence.statement[2]) \
@@ -500,6 +507,48 @@ class Parser:
                            f'are {_listing(closest)}.', UNKNOWN_WORD)
         return Refusal(f"I don't know what {word!r} is. The closest things I know are "
                        f'{_listing(closest)}.', UNKNOWN_WORD)
+
+
+def room_references(heard: list[str], tagged: list[tuple[str, str]], mentions: list[Mention]
+                    ) -> tuple[list[tuple[str, str]], list[Mention]]:
+    """
+    Make one section mention of "the second bedroom" and "the bedroom next to the bathroom".
+
+    The robot tells rooms of one kind apart so (``esni_core.room_names``); the mention's
+    name becomes the reference of those words (``bedroom_2``, ``bedroom_next_to_bathroom``),
+    which the commander resolves on its map. Ordinals and "next to" are read from the
+    words as heard, before typo correction (which could make ``second`` a ``send``).
+
+    :returns: the sentence re-tagged (the words of a reference tagged as its section) and
+        the mentions with each reference as one.
+    """
+    tagged, merged = list(tagged), []
+    index = 0
+    while index < len(mentions):
+        mention = mentions[index]
+        index += 1
+        if mention.kind != 'section':
+            merged.append(mention)
+            continue
+        start, end, rank, neighbour = mention.start, mention.end, 1, ''
+        before = heard[start - 1] if start > 0 else ''
+        if before in ROOM_ORDINALS:
+            start, rank = start - 1, ROOM_ORDINALS[before]
+        following = mentions[index] if index < len(mentions) else None
+        if rank == 1 and following is not None and following.kind == 'section':
+            between = tuple(heard[i] for i in range(end, following.start)
+                            if tagged[i][1] != tokens.DET)
+            if between in _NEXT_TO:
+                end, neighbour = following.end, following.name
+                index += 1
+        if (start, end) == (mention.start, mention.end):
+            merged.append(mention)
+            continue
+        for position in range(start, end):
+            tagged[position] = (heard[position], tokens.SECTION)
+        merged.append(replace(mention, name=room_names.reference(mention.name, rank, neighbour),
+                              start=start, end=end, words=' '.join(heard[start:end])))
+    return tagged, merged
 
 
 def _role(tagged: list[tuple[str, str]], mention: Mention) -> str:

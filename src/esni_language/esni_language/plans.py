@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import functools
 from typing import Optional
 
+from esni_core import room_names
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
 from esni_language.parser import ContextualQuery, USER
 
@@ -73,7 +74,9 @@ class TaskPlan:
 
 def task(action: int, target: str, target_type: int = TARGET_OBJECT) -> BasicTask:
     """Return a basic task with its paper-style text (``pickup(banana)``)."""
-    said = target.replace('_', ' ')
+    # A section reference in words: navigate(second bedroom), never navigate(bedroom 2).
+    said = room_names.phrase(target) if target_type == TARGET_SECTION else \
+        target.replace('_', ' ')
     text = f'{ACTION_NAMES[action]}({said} origin)' if target_type == TARGET_ORIGIN \
         else f'{ACTION_NAMES[action]}({said})'
     return BasicTask(action, target_type, target, text)
@@ -83,13 +86,16 @@ def place_type(place: str, knowledge_base: Optional[KnowledgeBase] = None) -> in
     """
     Return the target type of a place argument: user, section or object.
 
-    Without a knowledge base, names that are not ``user`` are taken for sections unless
-    they are objects of the shipped knowledge base.
+    A section may be a room reference of the parser (``bedroom_2``, the second bedroom:
+    ``esni_core.room_names``). Without a knowledge base, names that are not ``user`` are
+    taken for sections unless they are objects of the shipped knowledge base.
     """
     if place == USER:
         return TARGET_USER
     knowledge_base = knowledge_base or _shipped_knowledge_base()
-    return TARGET_SECTION if place in knowledge_base.sections else TARGET_OBJECT
+    if room_names.reference_kind(place) in knowledge_base.sections:
+        return TARGET_SECTION
+    return TARGET_OBJECT
 
 
 @functools.lru_cache(maxsize=1)

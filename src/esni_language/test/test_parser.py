@@ -4,14 +4,17 @@ import json
 import pathlib
 
 from esni_core.knowledge import load_knowledge_base, parse_knowledge_base
+from esni_core.room_names import person_names, resolve, Rooms
 from esni_language import parser as language
 from esni_language.corpus import load_corpus
 from esni_language.parser import (Cancel, ContextualQuery, parse, Parser, ParseResult,
                                   Refusal, Statement)
 from hypothesis import given, HealthCheck, settings
 from hypothesis import strategies as st
+import numpy as np
 import pytest
 
+_ = -1  # no section
 HELDOUT_FLOOR = 0.95  # share of held-out commands parsed exactly (query and arguments)
 # The committed result of bench/language_bench.py --write, which ./esni report renders into
 # README.md (126/126 held-out commands parsed exactly).
@@ -144,6 +147,39 @@ def test_statements_give_the_users_location(parser, text, place):
     result = parser.parse(text)
     assert result.outcome == Statement(place) and result.is_statement and result.ok
     assert result.user_location == place
+
+
+@pytest.mark.parametrize('text, expected', [
+    ('go to the second bedroom', 'Navigate[bedroom_2]'),
+    ('please come to the third bathroom', 'Navigate[bathroom_3]'),
+    ('go to the largest bedroom', 'Navigate[bedroom]'),
+    ('go to the bedroom next to the bathroom', 'Navigate[bedroom_next_to_bathroom]'),
+    ('take the cup to the bedroom beside a bathroom', 'Bring[cup, bedroom_next_to_bathroom]'),
+    ('bring the apple to the second bedroom', 'Bring[apple, bedroom_2]'),
+    ('move next to the bed', 'Navigate[bed]'),  # no room on either side: as before
+])
+def test_rooms_said_as_the_robot_says_them(parser, text, expected):
+    assert parser.parse(text).expect == expected
+
+
+def test_the_robots_names_lead_back_to_its_rooms(parser):
+    # Two bedrooms apart by their neighbours, two bathrooms alike: every name the robot
+    # says, said back in a command, is the room it names.
+    labels = np.array([[0, 0, 1, 1, _, 3, 3, 2, 2, _, 4, 4, 5, 5]], dtype=np.int16)
+    rooms = Rooms.from_labels(labels, ['bedroom', 'bathroom', 'bedroom_2', 'kitchen',
+                                       'bathroom_2', 'studio'])
+    names = person_names(rooms)
+    assert names['bedroom_2'] == 'the bedroom next to the kitchen'
+    assert names['bathroom_2'] == 'the bathroom next to the studio'
+    for section, said in names.items():
+        query = parser.parse(f'please go to {said}').query
+        assert resolve(query.args[0], rooms) == [section], (said, query)
+
+
+def test_a_room_by_rank_in_a_statement(parser):
+    result = parser.parse('I am in the second bedroom')
+    assert result.outcome == Statement('bedroom_2')
+    assert result.message() == 'OK, you are in the second bedroom.'
 
 
 def test_a_stated_location_comes_with_queries_and_refusals(parser):

@@ -48,6 +48,9 @@ def test_swap_returns_to_the_first_objects_origin():
 @pytest.mark.parametrize('place, target_type, text', [
     ('user', plans.TARGET_USER, 'navigate(user)'),
     ('living_room', plans.TARGET_SECTION, 'navigate(living room)'),
+    ('bedroom_2', plans.TARGET_SECTION, 'navigate(second bedroom)'),  # a room reference
+    ('bedroom_next_to_bathroom', plans.TARGET_SECTION,
+     'navigate(bedroom next to the bathroom)'),
     ('sofa', plans.TARGET_OBJECT, 'navigate(sofa)'),
 ])
 def test_places_are_sections_the_user_or_objects(place, target_type, text):
