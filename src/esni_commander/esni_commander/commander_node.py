@@ -5,7 +5,8 @@ The commander node: commands to robot actions, one task at a time, with a status
 
 Subscribes ``esni/command`` (std_msgs/String, EVENTS QoS). Publishes ``esni/task_plan``
 (TaskPlan, just before a task starts), ``esni/task_status`` (TaskStatus: ACCEPTED, STARTED,
-RUNNING per basic task, then one of SUCCEEDED / FAILED / CANCELED / REFUSED) and
+RUNNING per basic task, then one of SUCCEEDED / FAILED / CANCELED / REFUSED: not
+understood, queue full, or a room in doubt, before any move) and
 ``esni/reply`` (std_msgs/String: the final status's message), all with EVENTS QoS. Serves
 the ``esni/execute`` action (ExecuteTask: goals share the command queue; feedback per
 basic task) and ``esni/parse_command`` (the parser node's service, without executing).
@@ -61,6 +62,9 @@ PARAMETERS = [
     Param('explore.memory_wait', 2.0, 'longest wait for an object an exploration saw to '
           "reach esni/objects (navigate goals are sent once: the navigator's input_wait "
           'waits for their targets) [s]', bounds=(0.0, 60.0)),
+    Param('min_confidence', 0.5, 'least confidence of the segmentation in a room (SectionMap '
+          'confidence) for the robot to go there; below it the task is refused, saying which '
+          'room it thinks is meant [1]', bounds=(0.0, 1.0)),
     Param('hands_wait', 1.0, "longest lag of the gripper's report (esni/held) behind a "
           'pickup or drop; a report that disagrees for longer is believed [s]',
           bounds=(0.0, 60.0)),
@@ -177,6 +181,7 @@ class CommanderNode(Node):
         config.explore_max_steps = values.get('explore.max_steps', config.explore_max_steps)
         config.memory_wait = values.get('explore.memory_wait', config.memory_wait)
         config.hands_wait = values.get('hands_wait', config.hands_wait)
+        config.min_confidence = values.get('min_confidence', config.min_confidence)
         settings = self.robot.settings
         settings.planner = values.get('planner', settings.planner)
         settings.explore_strategy = values.get('explore.strategy', settings.explore_strategy)

@@ -21,6 +21,17 @@ What each basic task does (the paper's four, ``esni_language.plans``):
 - ``drop(o)``: on the robot's cell, or when that holds another object, on a free
   4-neighbour (same section first).
 
+**Rooms** are decided in one place, ``Executor._room``, before anything moves: every room
+the plan goes to (a section step, the user's place) is resolved on the section map
+(``esni_core.room_names``: ``bedroom_2`` is the second bedroom, ``bedroom_next_to_bathroom``
+the bedroom that touches a bathroom). A room the map does not have, several rooms for one
+description, or a room the segmentation is less sure of than ``min_confidence``: the task
+is REFUSED, nothing moves, and the reply says which room the robot thinks is meant and
+why it will not guess ("I don't know a living room here. The large room next to the
+kitchen has a sofa; is that it? ..."). Without a section map yet the name goes to the
+navigator as it is (it waits for a map). Every sentence says a room as a person would
+(``room_names.person_names``: "the bedroom next to the bathroom"), never by its id.
+
 A failure ends the task with a sentence naming the step and the reason; a cancel (the
 ``cancel`` event) ends it after the robot's current move. Either way, what the robot
 picked up for the task is put down where it stands, and the sentence says where.
@@ -41,11 +52,13 @@ from typing import Callable, Optional, Sequence
 
 from esni_commander import replies
 from esni_commander.replies import clause, could_not
+from esni_core import room_names
 from esni_core.agent_view import KnownObject
 from esni_core.codes import DropError, TaskState
 from esni_core.grid import bfs_distances, Cell, neighbours4
 from esni_core.knowledge import KnowledgeBase
 from esni_core.reach import approach_distance
+from esni_core.room_names import Rooms
 from esni_language.plans import (BasicTask, DROP, FIND, NAVIGATE, PICKUP, TARGET_OBJECT,
                                  TARGET_ORIGIN, TARGET_SECTION, TARGET_USER, TaskPlan)
 import numpy as np
@@ -108,6 +121,10 @@ class Robot(abc.ABC):
         """Return the section the robot believes ``cell`` is in, or None."""
 
     @abc.abstractmethod
+    def rooms(self) -> Optional[Rooms]:
+        """Return the sections of the section map (ids, sizes, neighbours, confidence)."""
+
+    @abc.abstractmethod
     def hands(self) -> Hands:
         """Return what the gripper reports holding now."""
 
@@ -137,13 +154,14 @@ class ExecutorConfig:
     explore_max_steps: int = 2000             # step budget of one find's exploration [steps]
     memory_wait: float = 2.0                  # wait for a seen object to reach objects() [s]
     hands_wait: float = 1.0                   # longest lag of the gripper's report [s]
+    min_confidence: float = 0.5  # least segmentation confidence to go to a room on [1]
 
 
 @dataclass(frozen=True)
 class ExecutionResult:
-    """How a plan ended: SUCCEEDED, FAILED or CANCELED, with the sentence for the user."""
+    """How a plan ended: SUCCEEDED, FAILED, CANCELED or REFUSED, with the user's sentence."""
 
-    state: TaskState  # SUCCEEDED, FAILED or CANCELED
+    state: TaskState  # SUCCEEDED, FAILED, CANCELED or REFUSED (a room in doubt: no move)
     message: str
     robot_steps: int
     failed_step: Optional[int] = None  # index of the basic task that failed
@@ -185,6 +203,7 @@ class _Run:
     notes: list[str] = field(default_factory=list)  # sentences that begin the reply
     steps: int = 0
     user_section: str = ''
+    rooms: dict[str, str] = field(default_factory=dict)  # room reference -> its section id
 
 
 class Executor:
@@ -227,9 +246,14 @@ class Executor:
 
         :param cancel: set from another thread to stop the plan after the current move.
         :param on_step: called as each basic task begins.
-        :returns: SUCCEEDED, FAILED (naming the step and why) or CANCELED, with the reply.
+        :returns: SUCCEEDED, FAILED (naming the step and why), CANCELED, or REFUSED before
+            any move (a room in doubt), with the reply.
         """
         run = _Run(plan, cancel or threading.Event())
+        try:
+            self._check_rooms(run)
+        except StepFailed as doubt:
+            return ExecutionResult(TaskState.REFUSED, doubt.sentence, 0, reason=doubt.reason)
         handlers = {FIND: self._find, NAVIGATE: self._navigate, PICKUP: self._pickup,
                     DROP: self._drop}
         count = len(plan.steps)
@@ -257,7 +281,9 @@ class Executor:
                 if run.cancel.is_set():  # e.g. a goal aborted because it was canceled
                     return self._canceled(run)
                 return self._failed(run, index, failure)
-        message = replies.succeeded(run.plan, run.bindings, run.user_section, self._where)
+        user_room = self._said(run.user_section) if run.user_section else ''
+        message = replies.succeeded(run.plan, run.bindings, user_room, self._where,
+                                    lambda ref: self._said(run.rooms.get(ref, ref)))
         return ExecutionResult(TaskState.SUCCEEDED, replies.with_notes(run.notes, message),
                                run.steps)
 
@@ -377,11 +403,12 @@ class Executor:
             run.bindings[step.target] = obj
             goal, where = NavGoal('object', obj.name, obj.id), replies.the(obj.name)
         elif step.target_type == TARGET_SECTION:
-            goal, where = NavGoal('section', step.target), replies.the(step.target)
+            section = self._room(run, step.target)
+            goal, where = NavGoal('section', section), self._said(section)
         elif step.target_type == TARGET_USER:
-            run.user_section = self.user_place
+            run.user_section = self._room(run, self.user_place)
             goal = NavGoal('section', run.user_section)
-            where = replies.you_in(run.user_section)
+            where = replies.you_in(self._said(run.user_section))
         elif step.target_type == TARGET_ORIGIN:
             origin = run.origins.get(step.target)
             where = replies.where_was(step.target)
@@ -479,19 +506,89 @@ class Executor:
             cells.append(None)  # memory may be out of date: let the robot try
         return cells
 
+    # --- rooms --------------------------------------------------------------------------
+
+    def _check_rooms(self, run: _Run) -> None:
+        """Resolve every room the plan goes to before anything moves (module docstring)."""
+        for step in run.plan.steps:
+            if step.action == NAVIGATE and step.target_type == TARGET_SECTION:
+                self._room(run, step.target)
+            elif step.action == NAVIGATE and step.target_type == TARGET_USER:
+                self._room(run, self.user_place)
+
+    def _room(self, run: _Run, reference: str) -> str:
+        """
+        Return the section id a room reference means; the one decision on rooms.
+
+        Resolved once per task, so the room checked before the first move is the room
+        driven to.
+
+        :raises StepFailed: for a room the map does not have, several rooms it could be,
+            or one the segmentation is less sure of than ``min_confidence``.
+        """
+        if reference in run.rooms:
+            return run.rooms[reference]
+        rooms = self.robot.rooms()
+        if rooms is None:
+            return reference  # no section map yet: the navigator waits for one
+        ids = room_names.resolve(reference, rooms)
+        names = room_names.person_names(rooms)
+        if len(ids) > 1:
+            raise StepFailed(replies.which_room(room_names.phrase(reference),
+                                                [names[name] for name in ids]),
+                             'ambiguous room')
+        if not ids:
+            guess = room_names.likeliest_room(room_names.reference_kind(reference), rooms,
+                                              self._contents(), self.knowledge_base)
+            said = None if guess is None else (
+                room_names.describe(guess.name, rooms),
+                replies.indefinite(guess.telling, self.knowledge_base), names[guess.name])
+            raise StepFailed(replies.unknown_room(room_names.phrase(reference), said,
+                                                  [names[name] for name in rooms.names]),
+                             'unknown room')
+        confidence = rooms.confidence.get(ids[0])
+        if confidence is not None and confidence < self.config.min_confidence:
+            raise StepFailed(replies.unsure_room(room_names.said(reference),
+                                                 room_names.describe(ids[0], rooms),
+                                                 confidence), 'unsure room')
+        run.rooms[reference] = ids[0]
+        return ids[0]
+
+    def _contents(self) -> dict[str, list[str]]:
+        """Return the names of the remembered objects in each section."""
+        contents: dict[str, list[str]] = {}
+        for obj in self.robot.objects():
+            section = self._section_near(obj.cell)
+            if section:
+                contents.setdefault(section, []).append(obj.name)
+        return contents
+
+    def _section_near(self, cell: Cell) -> Optional[str]:
+        """Return the section of ``cell``, else of a 4-neighbour, else None."""
+        # Furniture cells have no section, nor has a cell seen a moment ago and not yet
+        # segmented: their neighbours may.
+        x, y = cell
+        for near in ((x, y), (x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
+            section = self.robot.section_at(near)
+            if section:
+                return section
+        return None
+
+    def _said(self, section: str) -> str:
+        """Return what a person calls a section id (or a reference): never the id."""
+        rooms = self.robot.rooms()
+        if rooms is not None and section in rooms.names:
+            return room_names.person_names(rooms)[section]
+        return room_names.said(section)
+
     # --- endings ------------------------------------------------------------------------
 
     def _where(self, cell: Optional[Cell]) -> str:
         """Return how to say where ``cell`` is: its section, else the cell (``replies.place``)."""
         if cell is None:
             return replies.place(None, None)
-        # A cell seen a moment ago may not be segmented yet: its neighbours may be.
-        x, y = cell
-        for near in ((x, y), (x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
-            section = self.robot.section_at(near)
-            if section:
-                return replies.place(section, cell)
-        return replies.place(None, cell)
+        section = self._section_near(cell)
+        return replies.place(self._said(section) if section else None, cell)
 
     def _hands(self, run: _Run) -> tuple[str, Optional[KnownObject], str]:
         """Put down what was picked up for this task: (its name, how it lies, why not)."""

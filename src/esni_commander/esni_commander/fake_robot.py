@@ -4,8 +4,10 @@ A small grid-world :class:`esni_commander.execution.Robot` for tests and dry run
 Pure Python (numpy), no rclpy, no other node. The world is an ASCII plan (first line is
 the top row): ``#`` a wall, a letter a free cell of that section (``sections`` maps letters
 to names), ``.`` a free cell of no section. Objects lie on free cells; immovable ones
-block movement like furniture. The robot remembers the objects listed as ``known``; an
-exploration reveals the others (all of them, or the first that matches what it looks for).
+block movement like furniture. Its section map labels the free cells by their letter, with
+a ``confidence`` per section name when a test sets one. The robot remembers the objects
+listed as ``known``; an exploration reveals the others (all of them, or the first that
+matches what it looks for).
 Navigation walks a BFS path cell by cell and stops at once when the cancel event is set.
 Refusals carry the error codes of the real nodes (``esni_core.codes``); faults are injected
 per call kind (``fail``: the message, ``fail_codes``: its code) and observed through
@@ -21,6 +23,7 @@ from esni_commander.execution import Hands, NavGoal, Outcome, Robot
 from esni_core.agent_view import KnownObject
 from esni_core.codes import DropError, NavigateError, PickupError
 from esni_core.grid import bfs_distances, bfs_path, Cell, neighbours4
+from esni_core.room_names import NO_SECTION, Rooms
 import numpy as np
 
 
@@ -59,6 +62,7 @@ class FakeRobot(Robot):
         self.walls = np.array([[char == '#' for char in row] for row in rows], dtype=bool)
         self.letters = rows
         self.sections = dict(sections)
+        self.confidence: dict[str, float] = {}  # section name -> [1]; empty: not said
         self.world = {obj.id: replace(obj) for obj in objects}
         self.robot = robot
         self.known = set(self.world) if known is None else set(known)
@@ -124,6 +128,18 @@ class FakeRobot(Robot):
                 return Hands(known=True)
             obj = self.world[self.held]
             return Hands(True, obj.known(self.robot))
+
+    def rooms(self) -> Rooms:
+        """Return the sections of the letters on free cells, with ``confidence``."""
+        names = list(dict.fromkeys(self.sections.values()))
+        blocked = self.blocked()
+        labels = np.full((self.height, self.width), NO_SECTION, dtype=np.int16)
+        for y, row in enumerate(self.letters):
+            for x, letter in enumerate(row):
+                if letter in self.sections and not blocked[y, x]:
+                    labels[y, x] = names.index(self.sections[letter])
+        confidence = [self.confidence[name] for name in names] if self.confidence else None
+        return Rooms.from_labels(labels, names, confidence)
 
     def known_map(self) -> Optional[np.ndarray]:
         """Return the true map: 0 free, 100 walls and furniture."""

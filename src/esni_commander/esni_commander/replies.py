@@ -3,8 +3,10 @@ What the commander says: every sentence of a task's reply, built from plain valu
 
 Pure Python, no rclpy. :mod:`esni_commander.execution` decides what happened and calls
 these functions for the words, so the wording lives in one module and the executor in
-another. Names are knowledge-base names (``living_room``) and are said the way the parser
-says them (``esni_language.parser.spoken``: ``living room``).
+another. Objects are knowledge-base names (``toy_car``) and are said the way the parser
+says them (``esni_language.parser.spoken``: ``toy car``). Rooms come already said, as a
+person calls them (``esni_core.room_names.person_names``: ``the bedroom next to the
+bathroom``): a section id never reaches a sentence.
 
 A failed step is said as ``I could not <do> (<step>): <why>.``, then what became of what the
 robot held for the task; a canceled task as ``I stopped …``; a finished one by its query
@@ -27,12 +29,16 @@ def clause(message: str) -> str:
     return message or 'no reason given'
 
 
+def _a(words: str) -> str:
+    return f'an {words}' if words[:1] in 'aeiou' else f'a {words}'
+
+
 def indefinite(name: str, knowledge_base: KnowledgeBase) -> str:
     """Return ``a computer``, ``an apple``, or ``any fruit`` for a category."""
     said = spoken(name)
     if name in knowledge_base.categories:
         return f'any {said}'
-    return f'an {said}' if said[:1] in 'aeiou' else f'a {said}'
+    return _a(said)
 
 
 def the(name: str) -> str:
@@ -40,9 +46,9 @@ def the(name: str) -> str:
     return f'the {spoken(name)}'
 
 
-def you_in(section: str) -> str:
-    """Return ``you in the bedroom``: where the user is."""
-    return f'you in the {spoken(section)}'
+def you_in(room: str) -> str:
+    """Return ``you in the bedroom``: where the user is (``room`` as said)."""
+    return f'you in {room}'
 
 
 def where_was(name: str) -> str:
@@ -50,13 +56,49 @@ def where_was(name: str) -> str:
     return f'where the {spoken(name)} was'
 
 
-def place(section: Optional[str], cell: Optional[Cell]) -> str:
-    """Return ``in the kitchen``, else ``at (x, y)``, else (no cell) ``where I am``."""
-    if section:
-        return f'in the {spoken(section)}'
+def place(room: Optional[str], cell: Optional[Cell]) -> str:
+    """Return ``in the kitchen`` (``room`` as said), else ``at (x, y)``, else ``where I am``."""
+    if room:
+        return f'in {room}'
     if cell is None:
         return 'where I am'
     return f'at ({cell[0]}, {cell[1]})'
+
+
+def _joined(items: Sequence[str], last: str) -> str:
+    """Return ``a, b and c`` (``last`` = ``and``) or ``a or b``."""
+    return items[0] if len(items) == 1 else f'{", ".join(items[:-1])} {last} {items[-1]}'
+
+
+def unknown_room(asked: str, guess: Optional[tuple[str, str, str]],
+                 known: Sequence[str]) -> str:
+    """
+    Return the refusal of a room the map does not have, asking about the likeliest one.
+
+    :param asked: the room asked for, in words without article (``living room``).
+    :param guess: the likeliest room: how it looks (``the large room next to the kitchen``),
+        its telling object (``a sofa``) and what the robot calls it; None if none looks so.
+    :param known: what the robot calls each room it knows.
+    """
+    if guess is not None:
+        looks, telling, name = guess
+        return f"I don't know {_a(asked)} here. {looks[:1].upper()}{looks[1:]} has " \
+            f'{telling}; is that it? If so, say "{name}".'
+    if not known:
+        return f"I don't know {_a(asked)} here: I do not know any room yet."
+    return f"I don't know {_a(asked)} here, and nothing I have seen looks like one. I know " \
+        f'{_joined(known, "and")}.'
+
+
+def unsure_room(asked: str, looks: str, confidence: float) -> str:
+    """Return the refusal of a room the segmentation is not sure of (``confidence`` [1])."""
+    return f'I am not sure which room is {asked}; I think it is {looks}, but I am only ' \
+        f'{100 * confidence:.0f} % sure, so I will not go there on a guess.'
+
+
+def which_room(asked: str, rooms: Sequence[str]) -> str:
+    """Return the question for a description that fits several rooms (``asked``: words)."""
+    return f'Which {asked} do you mean: {_joined(rooms, "or")}?'
 
 
 def cannot_do(step_text: str, why: str) -> str:
@@ -132,14 +174,15 @@ def with_notes(notes: Sequence[str], message: str) -> str:
     return ' '.join([*notes, message])
 
 
-def succeeded(plan: TaskPlan, bindings: Mapping[str, KnownObject], user_section: str,
-              where: Callable[[Cell], str]) -> str:
+def succeeded(plan: TaskPlan, bindings: Mapping[str, KnownObject], user_room: str,
+              where: Callable[[Cell], str], room: Callable[[str], str]) -> str:
     """
     Return the reply of a plan that was carried out, by its query.
 
     :param bindings: plan target -> the object it turned out to be.
-    :param user_section: the section the user was taken to be in.
+    :param user_room: the room the user was taken to be in, as said.
     :param where: the ``place`` of a cell.
+    :param room: a section target of the plan -> the room it was, as said.
     """
     if not plan.steps:
         return 'There was nothing to do.'
@@ -150,7 +193,9 @@ def succeeded(plan: TaskPlan, bindings: Mapping[str, KnownObject], user_section:
 
     def destination(step: BasicTask) -> str:
         if step.target_type == TARGET_USER:
-            return you_in(user_section)
+            return you_in(user_room)
+        if step.target_type == TARGET_SECTION:
+            return room(step.target)
         return f'the {thing(step.target)}'
 
     places = [step for step in plan.steps if step.action == NAVIGATE]
@@ -159,9 +204,9 @@ def succeeded(plan: TaskPlan, bindings: Mapping[str, KnownObject], user_section:
         return f'I brought the {thing(plan.args[0])} to {destination(last)}.'
     if plan.query == 'Navigate' and last is not None:
         if last.target_type == TARGET_USER:
-            return f'I came to you in the {spoken(user_section)}.'
+            return f'I came to {you_in(user_room)}.'
         if last.target_type == TARGET_SECTION:
-            return f'I am in the {spoken(last.target)}.'
+            return f'I am in {room(last.target)}.'
         return f'I am at the {thing(last.target)}.'
     if plan.query == 'Find' and plan.args:
         obj = bindings.get(plan.args[0])

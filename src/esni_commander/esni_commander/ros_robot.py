@@ -5,7 +5,7 @@ The executor's :class:`esni_commander.execution.Robot` over the ESNI nodes' ROS 
   geometry of ``map``;
 - what it knows: ``map`` and ``esni/objects`` (latched, from the explorer, which follows
   every observation, also while the navigator drives), ``esni/sections`` (latched, from
-  the segmentation node);
+  the segmentation node: labels, names and their confidence);
 - what it holds: ``esni/held`` (latched, the sim's gripper report);
 - what it does: the ``esni/navigate`` and ``esni/explore`` actions, the ``esni/sim/pickup``
   and ``esni/sim/drop`` services. Never ``esni/sim/ground_truth``: the commander knows only
@@ -32,12 +32,13 @@ from esni_commander.execution import Hands, NavGoal, Outcome, Robot
 from esni_core.agent_view import KnownObject
 from esni_core.codes import ExploreError, NavigateError
 from esni_core.grid import Cell
+from esni_core.room_names import Rooms
 from esni_interfaces.action import Explore, Navigate
 from esni_interfaces.msg import Object as ObjectMsg, ObjectArray, SectionMap
 from esni_interfaces.srv import Drop, Pickup
 from esni_ros.codes import code_of
 from esni_ros.conversions import (map_origin, object_from_msg, occupancy_to_grid, pose_to_cell,
-                                  section_map_to_labels, to_cell_msg)
+                                  section_map_to_labels, section_map_to_rooms, to_cell_msg)
 from esni_ros.qos import LATCHED
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
@@ -49,6 +50,25 @@ _POLL = 0.05  # how often a waiting call looks at the cancel event [s]
 
 _NAV_KINDS = {'section': Navigate.Goal.TARGET_SECTION, 'object': Navigate.Goal.TARGET_OBJECT,
               'cell': Navigate.Goal.TARGET_CELL}
+
+
+class _Converted:
+    """A message's conversion, made once per message (None for a malformed message)."""
+
+    def __init__(self, convert):
+        self._convert = convert
+        self._msg: Any = None
+        self._value: Any = None
+
+    def of(self, msg: Any) -> Any:
+        """Return the conversion of ``msg`` (call with the robot's lock)."""
+        if msg is not self._msg:
+            try:
+                self._value = self._convert(msg)
+            except ValueError:
+                self._value = None  # wrong data length: as if no message had come
+            self._msg = msg
+        return self._value
 
 
 @dataclass
@@ -71,9 +91,10 @@ class RosRobot(Robot):
         self.settings = settings or RobotSettings()
         self._lock = threading.Lock()
         self._map_msg: Optional[OccupancyGrid] = None
-        self._map_cache: tuple[Any, Optional[np.ndarray]] = (None, None)
+        self._grid = _Converted(lambda msg: occupancy_to_grid(msg).astype(np.int8))
         self._sections_msg: Optional[SectionMap] = None
-        self._sections_cache: tuple[Any, Optional[np.ndarray]] = (None, None)
+        self._labels = _Converted(section_map_to_labels)
+        self._rooms = _Converted(section_map_to_rooms)
         self._pose: Optional[PoseStamped] = None
         self._last_cell: Optional[Cell] = None
         self._objects: list[KnownObject] = []
@@ -160,15 +181,14 @@ class RosRobot(Robot):
         """Return a copy of the last map as int8 [y, x], or None."""
         with self._lock:
             msg = self._map_msg
-            if msg is None:
-                return None
-            if self._map_cache[0] is not msg:
-                try:
-                    self._map_cache = (msg, occupancy_to_grid(msg).astype(np.int8))
-                except ValueError:
-                    self._map_cache = (msg, None)
-            grid = self._map_cache[1]
+            grid = None if msg is None else self._grid.of(msg)
             return None if grid is None else grid.copy()
+
+    def rooms(self) -> Optional[Rooms]:
+        """Return the sections of the last section map, or None."""
+        with self._lock:
+            msg = self._sections_msg
+            return None if msg is None else self._rooms.of(msg)
 
     def section_at(self, cell: Cell) -> Optional[str]:
         """Return the section of ``cell`` on the last section map, or None."""
@@ -176,12 +196,7 @@ class RosRobot(Robot):
             msg = self._sections_msg
             if msg is None:
                 return None
-            if self._sections_cache[0] is not msg:
-                try:
-                    self._sections_cache = (msg, section_map_to_labels(msg))
-                except ValueError:
-                    self._sections_cache = (msg, None)
-            labels = self._sections_cache[1]
+            labels = self._labels.of(msg)
             names = list(msg.names)
         if labels is None or not (0 <= cell[0] < labels.shape[1] and
                                   0 <= cell[1] < labels.shape[0]):

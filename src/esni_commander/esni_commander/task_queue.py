@@ -6,7 +6,8 @@ Pure Python, no rclpy. :class:`Commander` gives every received command a task id
 
 - a **query** (``Bring``, ``Navigate``, ``Find``, ``Swap``) is ACCEPTED and queued; the
   worker thread takes tasks in order: STARTED (the plan is published just before), RUNNING
-  at each basic task, then SUCCEEDED, FAILED or CANCELED;
+  at each basic task, then SUCCEEDED, FAILED or CANCELED; or REFUSED before any move, when
+  a room it goes to is in doubt (the executor decides: not on the map, or not surely);
 - a command arriving while ``queue_size`` tasks already wait is REFUSED (queue full);
 - a **refusal** of the parser is REFUSED with its reason;
 - a **statement** ("I am in the bedroom") updates the user's place at once: SUCCEEDED;
@@ -30,9 +31,11 @@ from esni_core.knowledge import KnowledgeBase
 from esni_language.parser import IMMOVABLE, ParseResult
 from esni_language.plans import BasicTask, make_plan, TaskPlan
 
-# The ExecuteTask error code of a plan that ended so; any other end is STEP_FAILED.
+# The ExecuteTask error code of a plan that ended so; any other end is STEP_FAILED. An
+# executor refuses a plan only for a room in doubt.
 _RESULT_CODES = {TaskState.SUCCEEDED: ExecuteError.NONE,
-                 TaskState.CANCELED: ExecuteError.CANCELED}
+                 TaskState.CANCELED: ExecuteError.CANCELED,
+                 TaskState.REFUSED: ExecuteError.UNSURE_ROOM}
 
 KIND_QUERY = 'query'
 KIND_STATEMENT = 'statement'

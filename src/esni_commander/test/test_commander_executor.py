@@ -459,3 +459,81 @@ def test_a_category_to_carry_skips_furniture(kb):
     # but going to one takes the nearest, furniture or not
     assert executor.execute(plan_of(kb, 'Find', 'electronics')).message.startswith(
         'I found the tv')
+
+
+def with_living_room_furniture(kb, **config):
+    """Return a robot whose bedroom holds a sofa and an armchair, and its executor."""
+    world = objects() + [FakeObject(8, 'sofa', (6, 5), False, 'furniture'),
+                         FakeObject(9, 'armchair', (6, 3), False, 'furniture')]
+    robot = FakeRobot(PLAN, SECTIONS, world, START)
+    return robot, Executor(robot, kb, ExecutorConfig(**config))
+
+
+def test_a_room_the_map_lacks_is_refused_with_the_likeliest_room_and_nothing_moves(kb):
+    robot, executor = with_living_room_furniture(kb)
+    result = executor.execute(plan_of(kb, 'Bring', 'banana', 'living_room'))
+    assert result.state is TaskState.REFUSED and result.reason == 'unknown room'
+    assert result.message == (
+        "I don't know a living room here. The large room next to the kitchen has a sofa; is "
+        'that it? If so, say "the bedroom".')
+    assert robot.calls == [] and robot.steps == 0 and result.robot_steps == 0
+    # The user's place counts as a room the plan goes to.
+    executor.set_user_place('living_room')
+    come = executor.execute(plan_of(kb, 'Navigate', 'user'))
+    assert come.state is TaskState.REFUSED and robot.calls == []
+
+
+def test_no_room_looks_like_it_lists_the_rooms_as_people_say_them(kb):
+    robot, executor = make(kb)
+    robot.world = {key: obj for key, obj in robot.world.items() if obj.name == 'toothbrush'}
+    result = executor.execute(plan_of(kb, 'Navigate', 'studio'))
+    assert result.state is TaskState.REFUSED
+    assert result.message == ("I don't know a studio here, and nothing I have seen looks like "
+                              'one. I know the kitchen, the bedroom, the bathroom and the '
+                              'balcony.')
+
+
+def test_a_room_the_segmentation_is_unsure_of_is_refused_below_min_confidence(kb):
+    robot, executor = with_living_room_furniture(kb)
+    robot.confidence = {'kitchen': 0.9, 'bedroom': 0.3, 'bathroom': 0.9, 'balcony': 1.0}
+    result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    assert result.state is TaskState.REFUSED and result.reason == 'unsure room'
+    assert result.message == (
+        'I am not sure which room is the bedroom; I think it is the large room next to the '
+        'kitchen, but I am only 30 % sure, so I will not go there on a guess.')
+    assert robot.calls == []
+    # A sure room is gone to; and a caregiver may lower the bar.
+    assert executor.execute(plan_of(kb, 'Navigate', 'kitchen')).success
+    executor.config.min_confidence = 0.25
+    assert executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom')).success
+
+
+# Two bedrooms: B touches only the bathroom W, C only the kitchen K (through the door '.').
+TWO_BEDROOMS = [
+    '###########',
+    '#KKKK.CCCC#',
+    '#KKKK#CCCC#',
+    '##W########',
+    '#BBBBWWWWW#',
+    '###########',
+]
+
+
+def test_rooms_said_by_neighbour_are_gone_to_and_said_so(kb):
+    sections = {'K': 'kitchen', 'B': 'bedroom', 'C': 'bedroom_2', 'W': 'bathroom',
+                '.': 'kitchen'}
+    robot = FakeRobot(TWO_BEDROOMS, sections, [], (2, 2))
+    executor = Executor(robot, kb)
+    result = executor.execute(plan_of(kb, 'Navigate', 'bedroom_next_to_kitchen'))
+    assert result.success, result.message
+    assert robot.calls[-1][1] == NavGoal('section', 'bedroom_2')
+    assert result.message == 'I am in the bedroom next to the kitchen.'
+    second = executor.execute(plan_of(kb, 'Navigate', 'bedroom_2'))  # "the second bedroom"
+    assert second.message == 'I am in the bedroom next to the kitchen.'
+    assert executor.execute(plan_of(kb, 'Navigate', 'bedroom')).message == \
+        'I am in the bedroom next to the bathroom.'
+    third = executor.execute(plan_of(kb, 'Navigate', 'bedroom_3'))
+    assert third.state is TaskState.REFUSED
+    assert third.message.startswith("I don't know a third bedroom here, and nothing I have "
+                                    'seen looks like one. I know the kitchen, the bedroom '
+                                    'next to the bathroom, ')

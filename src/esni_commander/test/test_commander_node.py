@@ -6,11 +6,13 @@ from action_msgs.msg import GoalStatus
 from esni_commander.commander_node import CommanderNode
 from esni_core.codes import FINAL_STATES
 from esni_interfaces.action import ExecuteTask
-from esni_interfaces.msg import TaskPlan, TaskStatus
+from esni_interfaces.msg import SectionMap, TaskPlan, TaskStatus
 from esni_interfaces.srv import ParseCommand
-from esni_ros.qos import EVENTS
+from esni_ros.conversions import labels_to_section_map, map_info
+from esni_ros.qos import EVENTS, LATCHED
 from esni_ros.task_client import TaskClient, TaskOutcome
 from esni_ros.testing import ClientNode, wait_for
+import numpy as np
 import pytest
 import rclpy
 from rclpy.action import ActionClient
@@ -246,3 +248,32 @@ def test_live_parameters_are_checked(graph):
     assert commander.task_executor.config.hands_wait == 2.0
     assert isinstance(commander.task_executor.config.hands_wait, float)
     commander.set_parameters([Parameter('hands_wait', value=1.0)])
+
+
+def test_a_room_in_doubt_is_refused_over_dds(graph):
+    # Last in the module: the section map it latches stays for the commander.
+    commander, client = graph
+    labels = np.array([[0, 0, 1, 1, 1]], dtype=np.int16)
+    sections = client.node.create_publisher(SectionMap, 'esni/sections', LATCHED)
+    sections.publish(labels_to_section_map(labels, ['kitchen', 'studio'],
+                                           map_info(labels.shape, 0.25), 'joint',
+                                           confidence=[0.9, 0.3]))
+    wait_for(lambda: commander.robot.rooms() is not None, TIMEOUT, lambda: time.sleep(0.05),
+             'the section map at the commander')
+    response = result_of(send_goal(client, 'go to the studio'))
+    assert response.status == GoalStatus.STATUS_ABORTED
+    assert response.result.error_code == ExecuteTask.Result.UNSURE_ROOM
+    assert response.result.message == (
+        'I am not sure which room is the studio; I think it is the largest room next to the '
+        'kitchen, but I am only 30 % sure, so I will not go there on a guess.')
+    outcome = client.say('go to the living room')
+    final = client.wait_final(outcome)
+    assert final.state == TaskStatus.REFUSED and final.robot_steps == 0
+    assert final.message == ("I don't know a living room here, and nothing I have seen looks "
+                             'like one. I know the kitchen and the studio.')
+    wait_for(lambda: final.message in client.replies, TIMEOUT, lambda: time.sleep(0.05),
+             'the reply')
+    # min_confidence is a live parameter in [0, 1].
+    assert not commander.set_parameters([Parameter('min_confidence', value=1.5)])[0].successful
+    assert commander.set_parameters([Parameter('min_confidence', value=0.2)])[0].successful
+    assert commander.task_executor.config.min_confidence == 0.2

@@ -112,6 +112,15 @@ def test_ids_increase_also_for_refusals(harness):
     assert go.wait(WAIT) and go.success
 
 
+def test_a_room_in_doubt_is_refused_with_its_code_before_any_move(harness):
+    task = harness.commander.submit('please go to the living room')
+    assert task.wait(WAIT)
+    assert harness.states(1) == [TaskState.ACCEPTED, TaskState.STARTED, TaskState.REFUSED]
+    assert task.error_code is ExecuteError.UNSURE_ROOM
+    assert task.final.message.startswith("I don't know a living room here")
+    assert harness.robot.calls == [] and task.final.robot_steps == 0
+
+
 def test_a_statement_sends_the_next_bring_to_the_user(harness):
     harness.commander.submit('I am in the bedroom')
     task = harness.commander.submit('bring me the glasses')

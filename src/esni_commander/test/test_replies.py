@@ -17,7 +17,7 @@ def kb():
 def test_names_are_said_as_the_parser_says_them():
     assert replies.spoken is parser.spoken
     assert replies.the('living_room') == 'the living room'
-    assert replies.you_in('living_room') == 'you in the living room'
+    assert replies.you_in('the second bedroom') == 'you in the second bedroom'  # rooms: said
     assert replies.where_was('cloth') == 'where the cloth was'
 
 
@@ -28,7 +28,7 @@ def test_indefinite(kb, name, said):
 
 
 @pytest.mark.parametrize('section, cell, said', [
-    ('living_room', (3, 4), 'in the living room'), (None, (3, 4), 'at (3, 4)'),
+    ('the living room', (3, 4), 'in the living room'), (None, (3, 4), 'at (3, 4)'),
     (None, None, 'where I am')])
 def test_place(section, cell, said):
     assert replies.place(section, cell) == said
@@ -71,9 +71,34 @@ def test_canceled():
 def test_succeeded_by_query(kb):
     bring = make_plan('bring', ContextualQuery('Bring', ('fruit', 'user')), kb)
     apple = KnownObject('apple', (1, 2), True, 7)
-    assert replies.succeeded(bring, {'fruit': apple}, 'bedroom', str) == \
+    assert replies.succeeded(bring, {'fruit': apple}, 'the bedroom', str, str) == \
         'I brought the apple to you in the bedroom.'
     find = make_plan('find', ContextualQuery('Find', ('apple',)), kb)
-    assert replies.succeeded(find, {'apple': apple}, '', lambda cell: f'at {cell}') == \
+    assert replies.succeeded(find, {'apple': apple}, '', lambda cell: f'at {cell}', str) == \
         'I found the apple at (1, 2): I am next to it.'
+    go = make_plan('go', ContextualQuery('Navigate', ('bedroom_2',)), kb)
+    rooms = {'bedroom_2': 'the bedroom next to the bathroom'}
+    assert replies.succeeded(go, {}, '', str, rooms.get) == \
+        'I am in the bedroom next to the bathroom.'
     assert replies.with_notes(['I put down the cup.'], 'Done.') == 'I put down the cup. Done.'
+
+
+def test_a_room_in_doubt_is_a_question_never_an_id():
+    assert replies.unknown_room('living room', ('the large room next to the kitchen', 'a sofa',
+                                                'the second bedroom'), ['the kitchen']) == (
+        "I don't know a living room here. The large room next to the kitchen has a sofa; is "
+        'that it? If so, say "the second bedroom".')
+    assert replies.unknown_room('attic', None, ['the kitchen', 'the largest bedroom',
+                                                'the second bedroom']) == (
+        "I don't know an attic here, and nothing I have seen looks like one. I know the "
+        'kitchen, the largest bedroom and the second bedroom.')
+    assert replies.unknown_room('attic', None, []) == \
+        "I don't know an attic here: I do not know any room yet."
+    assert replies.unsure_room('the living room', 'the large room next to the kitchen',
+                               0.3) == (
+        'I am not sure which room is the living room; I think it is the large room next to '
+        'the kitchen, but I am only 30 % sure, so I will not go there on a guess.')
+    assert replies.which_room('bedroom next to the bathroom', ['the largest bedroom',
+                                                               'the second bedroom']) == (
+        'Which bedroom next to the bathroom do you mean: the largest bedroom or the second '
+        'bedroom?')

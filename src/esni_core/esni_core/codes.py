@@ -33,7 +33,7 @@ class TaskState(enum.IntEnum):
     SUCCEEDED = 4  # every basic task done
     FAILED = 5     # a basic task failed
     CANCELED = 6   # stopped by the user
-    REFUSED = 7    # not understood, or the queue was full
+    REFUSED = 7    # not understood, the queue was full, or the room named is in doubt
 
     @property
     def final(self) -> bool:
@@ -53,6 +53,7 @@ class ExecuteError(enum.IntEnum):
     STEP_FAILED = 2     # a basic task failed
     CANCELED = 3
     QUEUE_FULL = 4
+    UNSURE_ROOM = 5     # the room named is not on the map, or not surely: nothing moved
 
 
 class ExploreError(enum.IntEnum):

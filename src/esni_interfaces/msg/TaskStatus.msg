@@ -6,7 +6,8 @@ uint8 RUNNING=3     # a basic task began (step_index, current_step)
 uint8 SUCCEEDED=4   # every basic task done
 uint8 FAILED=5      # a basic task failed (message names it and why)
 uint8 CANCELED=6    # stopped by the user
-uint8 REFUSED=7     # not understood, or the queue was full (message says why)
+uint8 REFUSED=7     # not understood, the queue was full, or the room named is not known
+                    # surely (message says why)
 
 std_msgs/Header header
 uint32 task_id       # increasing id of the command, starting at 1

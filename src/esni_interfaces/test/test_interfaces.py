@@ -42,8 +42,8 @@ GROUPS = {
                                             'SIM_UNAVAILABLE', 'CANCELED', 'MOVE_FAILED'),
                            'error_code', 'uint16'),
     'ExecuteTask.error_code': (ExecuteTask.Result, ('NONE', 'NOT_UNDERSTOOD', 'STEP_FAILED',
-                                                    'CANCELED', 'QUEUE_FULL'), 'error_code',
-                               'uint16'),
+                                                    'CANCELED', 'QUEUE_FULL', 'UNSURE_ROOM'),
+                               'error_code', 'uint16'),
 }
 
 # Responses and results that say whether they succeeded, and why not.
