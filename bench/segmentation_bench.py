@@ -17,10 +17,19 @@ the ``paper`` home (``esni_eval.segmentation_experiment``: ``--experiment-trials
 seed = trial, MAS 50..2000 every 50, strategies ``--experiment-strategies``, both methods;
 about 80 s for the default two strategies; 0 trials skips it).
 
+Then the real homes (``esni_core/data/homes/real``, HouseExpo): per method of
+``--real-methods`` (default voting,rooms), with the whole home known and after exploring with
+``nearest_unvisited`` for ``--real-max-steps`` steps, the mean and worst accuracy and the
+homes fully recognised (every true section with IoU >= 0.5) on the sets ``real``,
+``real_dev``, ``real_heldout`` and ``builtin``, as ``./esni evaluate segmentation --homes SET
+--method M [--explore nearest_unvisited]`` scores them (each home evaluated once: ``real`` is
+``real_dev`` and ``real_heldout`` together); explored, also the mean label flip rate.
+``--real-methods none`` skips them.
+
 ``--write [FILE]`` also writes every figure to a JSON result file (default
 ``bench/results/segmentation.json``, the file ``./esni report`` renders into the READMEs;
 format: ``esni_bringup.report``). Data sets: the built-in homes are ``development``, the
-generated grid ``synthetic``.
+generated grid ``synthetic``, the real homes ``real_dev``, ``real_heldout`` and ``real`` (both).
 """
 
 import argparse
@@ -36,11 +45,12 @@ sys.path[:0] = SOURCES
 
 from esni_core.agent_view import full_view, KnownObject  # noqa: E402
 from esni_core.home_io import load_home  # noqa: E402
-from esni_core.homes import BUILTIN_HOMES  # noqa: E402
+from esni_core.homes import BUILTIN_HOMES, home_set  # noqa: E402
 from esni_core.knowledge import load_knowledge_base  # noqa: E402
+from esni_eval.segmentation_experiment import parse_list  # noqa: E402
 from esni_segmentation.graph import section_graph  # noqa: E402
 from esni_segmentation.scoring import score  # noqa: E402
-from esni_segmentation.segmentation import segment  # noqa: E402
+from esni_segmentation.segmentation import METHODS, segment  # noqa: E402
 import numpy as np  # noqa: E402
 from result_file import add_write_argument, write_result  # noqa: E402
 
@@ -117,8 +127,18 @@ def main() -> int:
                         help="trials of the paper's experiment (default 20; 0 skips it)")
     parser.add_argument('--experiment-strategies', default='walking_value,nearest_unvisited',
                         help='exploration strategies of the experiment (comma list)')
+    parser.add_argument('--real-methods', default='voting,rooms',
+                        help='methods scored on the real and built-in sets (comma list of '
+                             f'{",".join(METHODS)}, all or none; default voting,rooms)')
+    parser.add_argument('--real-max-steps', type=int, default=2000,
+                        help='exploration steps of the explored real-home figures (default 2000)')
     add_write_argument(parser, 'segmentation')
     args = parser.parse_args()
+    try:
+        real_methods = [] if args.real_methods == 'none' else \
+            parse_list(args.real_methods, '--real-methods', METHODS)
+    except ValueError as error:
+        parser.error(str(error))
     started = time.perf_counter()
     timing = []
     knowledge_base = load_knowledge_base()
@@ -153,17 +173,23 @@ def main() -> int:
     if args.experiment_trials > 0:
         experiment = paper_experiment(knowledge_base, args.experiment_trials,
                                       args.experiment_strategies.split(','))
+    real_homes = real_home_figures(real_methods, args.real_max_steps)
     if args.write:
         arguments = {'repeat': args.repeat, 'seed': args.seed, 'size': args.size,
                      'objects': args.objects, 'experiment_trials': args.experiment_trials,
-                     'experiment_strategies': args.experiment_strategies.split(',')}
+                     'experiment_strategies': args.experiment_strategies.split(','),
+                     'real_methods': real_methods, 'real_max_steps': args.real_max_steps}
         command = (f'python3 bench/segmentation_bench.py --repeat {args.repeat} --seed '
                    f'{args.seed} --size {args.size} --objects {args.objects} '
                    f'--experiment-trials {args.experiment_trials} --experiment-strategies '
-                   f'{args.experiment_strategies} --write')
+                   f'{args.experiment_strategies} --real-methods {args.real_methods} '
+                   f'--real-max-steps {args.real_max_steps} --write')
+        data_sets = ['development', 'synthetic'] + \
+            (['real', 'real_dev', 'real_heldout'] if real_homes else [])
         write_result(args.write, 'bench/segmentation_bench.py', command, arguments,
-                     time.perf_counter() - started, ['development', 'synthetic'],
-                     {'timing': timing, 'accuracy': accuracy, 'experiment': experiment}, load)
+                     time.perf_counter() - started, data_sets,
+                     {'timing': timing, 'accuracy': accuracy, 'experiment': experiment,
+                      'real_homes': real_homes}, load)
     return 0
 
 
@@ -190,6 +216,53 @@ def builtin_accuracy(knowledge_base) -> list[dict]:
                   f'{100 * result.accuracy:>9.2f}%  {result.sections_recognised} of '
                   f'{result.sections_truth}')
     return rows
+
+
+REAL_SETS = {'real': 'real', 'real_dev': 'real_dev', 'real_heldout': 'real_heldout',
+             'builtin': 'development'}   # set -> its data set
+
+
+def real_home_figures(methods: list[str], max_steps: int) -> list[dict]:
+    """Print and return the figures on the real and built-in sets per method and map."""
+    from esni_eval import segmentation_evaluation as evaluation
+    from esni_eval.home_sets import evaluate_homes, summarise
+    if not methods:
+        return []
+    parser = argparse.ArgumentParser()
+    evaluation.add_arguments(parser)   # the defaults of ./esni evaluate segmentation
+    explore = ['--explore', 'nearest_unvisited', '--max-steps', str(max_steps)]
+    cases = []
+    print(f'{"set":<14}{"method":<8}{"map":<24}{"homes":>6}{"mean":>9}{"worst":>9}  '
+          f'{"(home)":<14}{"fully recognised":>17}{"flip rate":>10}')
+    for method in methods:
+        for known in (True, False):
+            argv = ['--method', method] + ([] if known else explore)
+            rows = {}
+            for union in ('real', 'builtin'):    # every home once; the subsets from its rows
+                report = evaluate_homes(evaluation.evaluate, evaluation.SET_TABLE,
+                                        parser.parse_args(argv + ['--homes', union]))
+                rows.update({row['source']: row for row in report['rows']})
+            how = 'known' if known else f'nearest_unvisited {max_steps}'
+            for name, data_set in REAL_SETS.items():
+                members = [rows[home] for home in home_set(name)]
+                summary = summarise(members, ('accuracy',))
+                flip_rate = None if known else \
+                    sum(row['flip_rate'] for row in members) / len(members)
+                cases.append({'set': name, 'data_set': data_set, 'method': method,
+                              'explore': None if known else 'nearest_unvisited',
+                              'max_steps': None if known else max_steps,
+                              'homes': len(members), **summary['accuracy'],
+                              'fully_recognised': summary['complete'],
+                              'flip_rate_mean': flip_rate,
+                              'rows': [{key: row[key] for key in ('home', 'accuracy', 'missed')}
+                                       for row in members]})
+                accuracy = summary['accuracy']
+                fully = f'{summary["complete"]}/{len(members)}'
+                flips = '-' if flip_rate is None else f'{100 * flip_rate:.2f}%'
+                print(f'{name:<14}{method:<8}{how:<24}{len(members):>6}'
+                      f'{100 * accuracy["mean"]:>8.2f}%{100 * accuracy["worst"]:>8.2f}%  '
+                      f'{accuracy["worst_home"]:<14}{fully:>17}{flips:>10}')
+    return cases
 
 
 def paper_experiment(knowledge_base, trials: int, strategies: list[str]) -> dict:

@@ -24,7 +24,8 @@ description of every data set a figure comes from) and the bench's own keys, in 
 case names its ``data_set``. Data sets: ``development`` = the built-in homes (``paper``,
 ``flat``, ``house``), on which the methods were developed and tuned, so their figures are
 not a held-out measure; ``synthetic`` = seeded procedural homes from a generator;
-``heldout_corpus`` and ``synthesised_speech`` for the language figures (``DATA_SETS``).
+``real_dev``, ``real_heldout`` and ``real`` (both) = the real HouseExpo homes and their frozen
+split; ``heldout_corpus`` and ``synthesised_speech`` for the language figures (``DATA_SETS``).
 
 Everything here is pure: text and dicts in, text out (no file access, no ROS, no numpy).
 Renderers raise ``KeyError`` when a result file lacks a figure they need and
@@ -50,6 +51,11 @@ DATA_SETS = {
                       '(only its last 40 commands were scored before any change)',
     'synthesised_speech': "the language bench's commands synthesised with espeak-ng (16 kHz, "
                           'seeded noise floor)',
+    'real_dev': 'five real HouseExpo apartments (esni_core data/homes/real), the split frozen '
+                'by the sha256 of their names before any tuning: the ones to tune on',
+    'real_heldout': 'three real HouseExpo apartments held out by that split: a held-out '
+                    'measure as long as nobody tunes on them',
+    'real': 'the eight real HouseExpo apartments, real_dev and real_heldout together',
 }
 
 # What the paper reports, for the table against it (read from the paper, not measured).
