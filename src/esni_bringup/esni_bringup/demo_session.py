@@ -15,6 +15,7 @@ from esni_bringup.robot_client import RobotClient
 from esni_core.codes import ExploreError, TaskState
 from esni_core.home import Home
 from esni_core.knowledge import KnowledgeBase
+from esni_core.room_names import person_names, Rooms
 from esni_language.corpus import PAPER_COMMANDS
 from esni_ros.codes import code_name, code_of
 from esni_ros.task_client import TaskClient, TaskOutcome
@@ -123,7 +124,8 @@ def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotCli
     labels = robot.labels()
     segmentation = Segmentation(labels, list(sections.names), sections.method)
     quality = score(segmentation, home, knowledge_base)
-    print(f'  {sections.method}: {len(sections.names)} sections ({", ".join(sections.names)}), '
+    rooms = person_names(Rooms.from_labels(labels, sections.names))  # the commander's words
+    print(f'  {sections.method}: {len(sections.names)} sections ({", ".join(rooms.values())}), '
           f'accuracy {100 * quality.accuracy:.1f} % against the ground truth')
     scene = {'occupancy': robot.occupancy(), 'labels': labels,
              'section_names': list(sections.names),

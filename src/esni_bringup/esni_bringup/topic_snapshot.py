@@ -12,6 +12,7 @@ import threading
 import time
 from typing import Any, Callable, Optional
 
+from esni_core.room_names import person_names, Rooms
 from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_ros.conversions import (from_cell_msg, map_origin, occupancy_to_grid, pose_to_cell,
                                   section_map_to_labels)
@@ -70,6 +71,7 @@ class SceneState:
         self.labels: Optional[np.ndarray] = None
         self.section_names: list[str] = []
         self.section_method = ''
+        self._room_names: Optional[dict[str, str]] = None  # of the last section map
         self.boundary_points: Optional[list[Cell]] = None
         self.section_edges: list[tuple[str, str]] = []
         self.objects: Optional[list[tuple[str, Cell, bool]]] = None
@@ -113,6 +115,7 @@ class SceneState:
         self.labels = section_map_to_labels(msg)
         self.section_names = list(msg.names)
         self.section_method = msg.method
+        self._room_names = None
         if self.geometry is None:
             self.geometry = Geometry(msg.info)
 
@@ -151,6 +154,15 @@ class SceneState:
             return None
         index = int(self.labels[cell[1], cell[0]])
         return self.section_names[index] if 0 <= index < len(self.section_names) else None
+
+    def room_at(self, cell: Cell) -> Optional[str]:
+        """Return what a person calls the section of a cell (``the second bedroom``), or None."""
+        section = self.section_at(cell)
+        if section is None:
+            return None
+        if self._room_names is None:
+            self._room_names = person_names(Rooms.from_labels(self.labels, self.section_names))
+        return self._room_names[section]
 
     def trajectory(self) -> list[Cell]:
         """Return the cells the robot went through, repeated cells merged."""

@@ -109,7 +109,8 @@ def test_watch_prints_status_reply_plan_and_pose(robot):
     with NodeProcess(CLI + ['watch'], env={'PYTHONUNBUFFERED': '1'}) as watch:
         deadline = time.monotonic() + 40
         while not (status_pub.get_subscription_count() and reply_pub.get_subscription_count()
-                   and plan_pub.get_subscription_count() and '(3, 4) kitchen' in watch.output()):
+                   and plan_pub.get_subscription_count()
+                   and '(3, 4) in the kitchen' in watch.output()):
             assert time.monotonic() < deadline, watch.output()
             time.sleep(0.05)
         plan_pub.publish(TaskPlan(command='I want a banana', query='Bring',
@@ -136,7 +137,7 @@ def test_watch_prints_status_reply_plan_and_pose(robot):
     assert any('#3 SUCCEEDED' in line and 'banana found' in line for line in lines), output
     assert any('plan' in line and 'Bring[banana, kitchen]: find(banana) -> navigate(banana)'
                in line for line in lines), output
-    assert any('pose' in line and '(8, 4) bedroom' in line for line in lines), output
+    assert any('pose' in line and '(8, 4) in the bedroom' in line for line in lines), output
     # Every line starts with a time stamp.
     assert all(line[2] == ':' and line[8] == '.' for line in lines if line.strip()), output
 
@@ -156,7 +157,7 @@ def test_watcher_lines_use_state_names():
     sections = labels_to_section_map(labels, NAMES, map_info(labels.shape, RESOLUTION), 'voting')
     watcher.state.ingest('/esni/sections', sections)
     watcher.on_snapshot('/esni/sections', sections)  # the geometry arrives: the cell
-    assert lines[3].endswith('pose    (3, 4) kitchen')
+    assert lines[3].endswith('pose    (3, 4) in the kitchen')
     watcher.on_snapshot('/esni/pose', pose)  # same cell and section: no line
     assert len(lines) == 4
     watcher = Watcher(lines.append, SceneState())
@@ -166,4 +167,17 @@ def test_watcher_lines_use_state_names():
     assert lines[4].endswith('pose    (3, 4)')  # no section map yet
     watcher.state.ingest('/esni/sections', sections)
     watcher.on_snapshot('/esni/sections', sections)
-    assert lines[5].endswith('pose    (3, 4) kitchen')
+    assert lines[5].endswith('pose    (3, 4) in the kitchen')
+
+
+def test_watch_says_rooms_as_people_do_never_ids():
+    lines = []
+    watcher = Watcher(lines.append, SceneState())
+    labels = np.array([[0, 0, 0, 1, 1]], dtype=np.int16)
+    sections = labels_to_section_map(labels, ['bedroom', 'bedroom_2'],
+                                     map_info(labels.shape, RESOLUTION), 'rooms')
+    pose = cell_to_pose((4, 0), RESOLUTION)
+    for topic, msg in (('/esni/sections', sections), ('/esni/pose', pose)):
+        watcher.state.ingest(topic, msg)
+        watcher.on_snapshot(topic, msg)
+    assert lines[-1].endswith('pose    (4, 0) in the second bedroom')

@@ -41,8 +41,8 @@ def run(args: argparse.Namespace) -> int:
     title = 'ground truth' if args.truth else 'what the robot knows'
     robot = state.robot_cell()
     if robot is not None:
-        section = state.section_at(robot)
-        title += f': robot at {robot}' + (f' in {section.replace("_", " ")}' if section else '')
+        room = state.room_at(robot)
+        title += f': robot at {robot}' + (f' in {room}' if room else '')
     result = render_scene(args.output, **state.scene(truth=args.truth, title=title))
     print(f'wrote {result.path} ({result.width_px}x{result.height_px}): {state.describe()}')
     for error in state.errors:

@@ -75,8 +75,8 @@ class Watcher:
         Print a change of the robot's cell or of its section (``state`` has the message).
 
         Until a map or section map gives the grid geometry, poses are printed in metres; the
-        cell is printed as soon as the geometry arrives, and again with its section name once
-        the section map names it (or renames it).
+        cell is printed as soon as the geometry arrives, and again with its room once the
+        section map names it (or renames it), said as a person would ("in the kitchen").
         """
         from esni_bringup.topic_snapshot import POSE
         cell = self.state.robot_cell()
@@ -87,11 +87,11 @@ class Watcher:
                     self._last_point = point
                     self._line('pose', f'({point[0]:.2f}, {point[1]:.2f}) m')
             return
-        section = self.state.section_at(cell)
-        if (cell, section) == self._last_cell:
+        room = self.state.room_at(cell)  # as a person says it: in the second bedroom
+        if (cell, room) == self._last_cell:
             return
-        self._last_cell = (cell, section)
-        self._line('pose', f'{cell}' + (f' {section}' if section else ''))
+        self._last_cell = (cell, room)
+        self._line('pose', f'{cell}' + (f' in {room}' if room else ''))
 
 
 def run(args: argparse.Namespace, out: Optional[TextIO] = None) -> int:
