@@ -17,14 +17,12 @@ with ground-truth sections:
 ``count`` limits (or extends) the total: key objects first, then a seeded shuffle of the
 other kinds, then extra movable objects drawn at random.
 
-A home **without** ground-truth sections (a floor plan) is split into room-ish regions
-(``room_regions``: the cores of free space that are three cells wide or more, cut at
-doorways and narrow corridors, then grown back over the free cells) and each region gets a
-section drawn uniformly (distinct sections while they last, largest regions first). The
-home's ``sections`` stay NO_SECTION: the draw only decides where objects go.
+A home **without** ground-truth sections (a floor plan) gets the sections of
+``typed_rooms.typed_sections``: its geometric rooms, each named by size and place with the
+segmentation's priors (a corridor gets no section, so no objects). The home's ``sections``
+stay NO_SECTION: the typing only decides where objects go.
 """
 
-from collections import deque
 import random
 from typing import Optional
 
@@ -33,7 +31,6 @@ from esni_core.home import Home, NO_SECTION, PlacedObject
 from esni_core.knowledge import KnowledgeBase
 import numpy as np
 
-MIN_CORE_CELLS = 4      # smaller cores of free space are not rooms
 MAX_BFS_TRIES = 40      # connectivity checks per furniture before giving up on it
 
 
@@ -49,7 +46,7 @@ def sample_objects(home: Home, knowledge_base: KnowledgeBase, seed: int = 0,
     rng = random.Random(seed)
     walkable = ~home.walls
     reachable = bfs_distances(walkable, home.spawn) >= 0
-    labels, names = _placement_sections(home, knowledge_base, reachable, rng)
+    labels, names = _placement_sections(home, knowledge_base, reachable)
     cells: dict[str, list[Cell]] = {}
     for index, name in enumerate(names):
         ys, xs = np.nonzero((labels == index) & reachable)
@@ -73,65 +70,16 @@ def sample_objects(home: Home, knowledge_base: KnowledgeBase, seed: int = 0,
     return placed
 
 
-def room_regions(walls: np.ndarray, start: Cell) -> np.ndarray:
-    """
-    Split the free space reachable from ``start`` into room-ish regions.
-
-    Cores are the free cells whose eight neighbours are all free; cores of at least
-    MIN_CORE_CELLS cells seed regions, which then grow over the reachable free cells (BFS,
-    nearest core wins). Without any core the whole reachable space is one region.
-
-    :returns: int32 region index per cell (0 = largest region), -1 elsewhere.
-    """
-    free = ~walls
-    reachable = bfs_distances(free, start) >= 0
-    height, width = walls.shape
-    padded = np.zeros((height + 2, width + 2), dtype=bool)
-    padded[1:-1, 1:-1] = reachable
-    core = reachable.copy()
-    for dy in (-1, 0, 1):
-        for dx in (-1, 0, 1):
-            core &= padded[1 + dy:1 + dy + height, 1 + dx:1 + dx + width]
-    labels = np.full(walls.shape, -1, dtype=np.int32)
-    seeds = []
-    for y, x in zip(*np.nonzero(core)):
-        if labels[y, x] >= 0:
-            continue
-        member = bfs_distances(core & (labels < 0), (int(x), int(y))) >= 0
-        if member.sum() >= MIN_CORE_CELLS:
-            labels[member] = len(seeds)
-            seeds.append(member)
-        else:
-            labels[member] = -2  # too small: grown over below
-    labels[labels == -2] = -1
-    if not seeds:
-        return np.where(reachable, 0, -1).astype(np.int32)
-    queue = deque((int(x), int(y)) for y, x in zip(*np.nonzero(labels >= 0)))
-    while queue:
-        x, y = queue.popleft()
-        for nx, ny in ((x, y + 1), (x, y - 1), (x - 1, y), (x + 1, y)):
-            if 0 <= nx < width and 0 <= ny < height and reachable[ny, nx] \
-                    and labels[ny, nx] < 0:
-                labels[ny, nx] = labels[y, x]
-                queue.append((nx, ny))
-    sizes = [int((labels == i).sum()) for i in range(len(seeds))]
-    order = sorted(range(len(seeds)), key=lambda i: (-sizes[i], i))
-    remap = np.full(len(seeds) + 1, -1, dtype=np.int32)
-    for new, old in enumerate(order):
-        remap[old] = new
-    return np.where(labels >= 0, remap[labels], -1).astype(np.int32)
-
-
-def _placement_sections(home, knowledge_base, reachable, rng):
-    """Return (label array, label names): ground truth if any, else sampled regions."""
+def _placement_sections(home: Home, knowledge_base: KnowledgeBase,
+                        reachable: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """Return (section index per cell, section names): ground truth if any, else typed rooms."""
     if ((home.sections != NO_SECTION) & reachable).any():
         return home.sections, list(home.section_names)
-    regions = room_regions(home.walls, home.spawn)
-    count = int(regions.max()) + 1 if (regions >= 0).any() else 0
-    sections = knowledge_base.section_names
-    names = rng.sample(sections, min(count, len(sections)))
-    names += [rng.choice(sections) for _ in range(count - len(names))]
-    return regions, names
+    # Imported here: scipy takes most of a second to import, and only homes without
+    # sections need it; every other loader and command goes without.
+    from esni_core.typed_rooms import typed_sections
+    return (typed_sections(reachable, knowledge_base, home.resolution),
+            list(knowledge_base.section_names))
 
 
 def _plan(knowledge_base: KnowledgeBase, cells: dict, count, rng) -> list[tuple[str, str]]:

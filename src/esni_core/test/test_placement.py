@@ -5,7 +5,9 @@ from esni_core.home import Home, NO_SECTION
 from esni_core.home_io import load_home, parse_ascii_home
 from esni_core.homes import BUILTIN_HOMES
 from esni_core.knowledge import load_knowledge_base
-from esni_core.placement import room_regions, sample_objects
+from esni_core.placement import sample_objects
+from esni_core.room_geometry import room_regions
+from esni_core.typed_rooms import typed_sections
 from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
@@ -81,31 +83,38 @@ def test_negative_count():
         sample_objects(HOMES['flat'], KB, 0, -1)
 
 
-def test_sectionless_home_gets_room_regions():
+def test_sectionless_home_gets_typed_rooms():
     paper = HOMES['paper']
     plain = Home('plain', paper.walls, np.full(paper.shape, NO_SECTION, dtype=np.int16),
                  KB.section_names, [], paper.spawn)
-    regions = room_regions(plain.walls, plain.spawn)
-    assert regions.max() + 1 == 6
-    # each region is one ground-truth room of the paper home (doorway cells aside)
-    for index in range(6):
+    typed = typed_sections(~plain.walls, KB, plain.resolution)
+    # one section per geometric room, and those rooms are the paper home's six rooms
+    regions = room_regions(~plain.walls)
+    assert regions.max() == 6
+    for index in range(1, 7):
+        assert len(np.unique(typed[regions == index])) == 1
         labels, counts = np.unique(paper.sections[regions == index], return_counts=True)
         assert counts.max() >= 0.97 * counts.sum()
+    assert {'living_room', 'kitchen', 'bedroom', 'bathroom'} <= {
+        KB.section_names[i] for i in np.unique(typed) if i != NO_SECTION}
     objects = sample_objects(plain, KB, 2)
     check_placement(plain, objects)
     assert {'toilet', 'bed', 'gas_cooker'} <= {obj.name for obj in objects}
     assert objects == sample_objects(plain, KB, 2)
+    for obj in objects:  # each object in a typed room its knowledge-base entry lists
+        assert KB.section_names[typed[obj.cell[1], obj.cell[0]]] in KB.objects[obj.name].sections
 
 
 def test_narrow_and_tiny_homes():
-    corridor = parse_ascii_home('layout: |\n  #######\n  #.....#\n  #######\nspawn: [1, 1]\n',
-                                KB)
-    assert (room_regions(corridor.walls, corridor.spawn)[1, 1:6] == 0).all()
+    layout = 'layout: |\n  #######\n  #{0}{0}{0}{0}{0}#\n  #######\nspawn: [1, 1]\n'
+    # a corridor is no room: without ground truth it gets no section, so no objects
+    assert sample_objects(parse_ascii_home(layout.format('.'), KB), KB, 0) == []
+    corridor = parse_ascii_home(layout.format('K'), KB)
     objects = sample_objects(corridor, KB, 0)
     check_placement(corridor, objects)
     # furniture can only fill the corridor from its dead end, never between spawn and a cell
     xs = sorted(obj.cell[0] for obj in objects if obj.name in IMMOVABLE)
-    assert xs == list(range(6 - len(xs), 6))
+    assert xs and xs == list(range(6 - len(xs), 6))
     single = parse_ascii_home('layout: |\n  ###\n  #K#\n  ###\nspawn: [1, 1]\n', KB)
     assert sample_objects(single, KB, 0) == []  # only the spawn cell: nothing fits
 
