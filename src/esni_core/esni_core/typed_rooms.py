@@ -3,9 +3,10 @@ The rooms of a map without ground truth, typed by size and place alone.
 
 A floor plan has walls but no sections and no objects yet, and objects must be placed in
 rooms of a plausible kind. The rooms are the geometric rooms segmentation uses
-(``room_geometry.room_regions``) and their kinds come from the same joint naming
-(``room_types.name_rooms``, no objects seen): the knowledge base's priors on area, on the hub
-most rooms open onto, on corridor shape and on how many rooms of a kind a home has. So a
+(``room_geometry.room_regions``, corridors as rooms of their own) and their kinds come from
+the same joint naming (``room_types.name_rooms``, no objects seen): the knowledge base's
+priors on area, on the hub most rooms open onto, on corridor shape and on how many rooms of
+a kind a home has. So a
 large room with two medium rooms and a small one becomes a living room, a kitchen, a
 bedroom and a bathroom; a corridor gets no section.
 """
@@ -62,7 +63,8 @@ def typed_sections(space: np.ndarray, knowledge_base: KnowledgeBase,
         raise ValueError(f'resolution {resolution!r} must be > 0 metres per cell')
     space = np.asarray(space, dtype=bool)
     min_room_size = max(1, int(round(MIN_ROOM_M2 / resolution ** 2)))
-    regions = room_regions(space, min_room_size=min_room_size, min_core=DEFAULT_MIN_CORE)
+    regions = room_regions(space, min_room_size=min_room_size, min_core=DEFAULT_MIN_CORE,
+                           passages=True)
     naming = name_rooms(describe_rooms(regions, space, resolution, knowledge_base),
                         knowledge_base, objects_seen=False)
     lookup = np.array([NO_SECTION] + naming.sections, dtype=np.int16)

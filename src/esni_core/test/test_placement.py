@@ -89,7 +89,7 @@ def test_sectionless_home_gets_typed_rooms():
                  KB.section_names, [], paper.spawn)
     typed = typed_sections(~plain.walls, KB, plain.resolution)
     # one section per geometric room, and those rooms are the paper home's six rooms
-    regions = room_regions(~plain.walls)
+    regions = room_regions(~plain.walls, passages=True)
     assert regions.max() == 6
     for index in range(1, 7):
         assert len(np.unique(typed[regions == index])) == 1
