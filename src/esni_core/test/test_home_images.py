@@ -2,8 +2,9 @@
 
 from esni_core import image_io
 from esni_core.home import NO_SECTION
-from esni_core.home_io import HomeFormatError, load_floor_plan, load_home, save_home
+from esni_core.home_io import HomeFormatError, load_floor_plan, load_home, PlanScale, save_home
 from esni_core.knowledge import load_knowledge_base
+from esni_core.typed_rooms import typed_sections
 import numpy as np
 from PIL import Image
 import pytest
@@ -217,28 +218,36 @@ def test_not_an_image(tmp_path):
 # Floor plans
 
 
-def plan_of(walls: np.ndarray, scale: int, path, colour=(255, 255, 255)):
-    """Write a floor plan picture of ``walls`` (map order) scaled by ``scale``."""
+def plan_of(walls: np.ndarray, scale: int, path, colour=(255, 255, 255), margin=0):
+    """Write a floor plan picture of ``walls`` (map order), ``scale`` px a cell, white margin."""
     image = np.zeros(walls.shape + (3,), dtype=np.uint8)
     image[~np.flipud(walls)] = colour
     image = np.kron(image, np.ones((scale, scale, 1), dtype=np.uint8))
+    image = np.pad(image, ((margin, margin), (margin, margin), (0, 0)), constant_values=255)
     Image.fromarray(image).save(path)
     return path
 
 
-@pytest.mark.parametrize('name, scale', [('paper', 5), ('flat', 3), ('paper', 1)])
-def test_floor_plan_recovers_builtin_walls(tmp_path, name, scale):
+def scale_of(home, pixels_per_cell) -> PlanScale:
+    """Return the PlanScale of a picture drawn by ``plan_of`` at ``pixels_per_cell``."""
+    return PlanScale(home.resolution, pixels_per_metre=pixels_per_cell / home.resolution)
+
+
+@pytest.mark.parametrize('name, scale, margin', [('paper', 5, 7), ('flat', 3, 0),
+                                                 ('paper', 1, 2)])
+def test_floor_plan_recovers_builtin_walls(tmp_path, name, scale, margin):
     home = load_home(name, KB)
-    path = plan_of(home.walls, scale, tmp_path / 'plan.png')
-    plan = load_floor_plan(path, (home.width, home.height), KB, seed=1)
-    assert (plan.walls == home.walls).all()
+    path = plan_of(home.walls, scale, tmp_path / 'plan.png', margin=margin)
+    plan = load_floor_plan(path, KB, seed=1, scale=scale_of(home, scale))
+    assert (plan.walls == home.walls).all()  # the margin is cut off, the grid is aligned
+    assert plan.resolution == home.resolution and plan.metadata['scale'] == 'given'
     assert (plan.sections == NO_SECTION).all()
     ys, xs = np.nonzero(~home.walls)
     nearest = np.argmin((xs - (home.width - 1)) ** 2 + ys ** 2)
     assert plan.spawn == (xs[nearest], ys[nearest])  # nearest the bottom-right corner
     assert plan.metadata['format'] == 'floor_plan' and plan.name == 'plan'
-    assert plan.objects and plan.objects == load_floor_plan(path, (home.width, home.height),
-                                                            KB, seed=1).objects
+    assert plan.objects and plan.objects == load_floor_plan(path, KB, seed=1,
+                                                            scale=scale_of(home, scale)).objects
 
 
 def test_area_sampling_majority_and_threshold(tmp_path):
@@ -246,9 +255,10 @@ def test_area_sampling_majority_and_threshold(tmp_path):
     # more than half)
     image = np.array([[255, 255, 255, 0], [255, 0, 255, 0]], dtype=np.uint8)
     Image.fromarray(image).save(tmp_path / 'p.png')
-    from esni_core.home_io.image_format import _area_sample
+    from esni_core.home_io.image_format import _sample
     white = image_io.white_mask(image_io.read_image(tmp_path / 'p.png', rgba=True)[0], 200)
-    assert _area_sample(white, 2, 1).tolist() == [[True, False]]
+    walls, thin = _sample(white, 2.0)
+    assert walls.tolist() == [[False, True]] and thin == []
     # light grey counts as white only under a low threshold
     grey = np.full((3, 3, 3), 230, dtype=np.uint8)
     assert image_io.white_mask(np.dstack([grey, np.full((3, 3), 255)]), 200).all()
@@ -257,44 +267,159 @@ def test_area_sampling_majority_and_threshold(tmp_path):
     assert not image_io.white_mask(np.dstack([grey, np.zeros((3, 3))]), 200).any()
 
 
-def test_floor_plan_outside_margin_and_specks_become_walls(tmp_path):
+def test_floor_plan_outside_and_specks_become_walls(tmp_path):
     walls = np.ones((12, 14), dtype=bool)
     walls[3:9, 3:11] = False            # the home, closed by walls
-    walls[1, 1] = False                 # a white speck outside the home
-    walls[0:2, 0:14] = False            # a white margin touching the border (outside)
+    walls[10, 1] = False                # a white speck outside the home
+    walls[0:2, 0:14] = False            # a white margin below the drawing
     path = plan_of(walls, 2, tmp_path / 'plan.png')
-    plan = load_floor_plan(path, (14, 12), KB, seed=0)
-    assert plan.spawn == (10, 3)
+    plan = load_floor_plan(path, KB, seed=0, scale=PlanScale(0.25, pixels_per_metre=8))
+    assert plan.shape == (10, 14)       # the margin is cut off
+    assert plan.spawn == (10, 1)
     assert plan.walls[0].all() and plan.walls[-1].all()
     assert plan.walls[:, 0].all() and plan.walls[:, -1].all()
     assert (~plan.walls).sum() == 6 * 8
     assert plan.metadata['unreachable_cells_walled'] > 0
 
 
-@pytest.mark.parametrize('size, message', [
-    ((2, 40), 'size (2, 40) must be (width, height), integers >= 3'),
-    ((40,), 'must be (width, height)'), ((4.5, 4), 'must be (width, height)')])
-def test_floor_plan_bad_size(tmp_path, size, message):
-    path = plan_of(np.zeros((4, 4), dtype=bool), 1, tmp_path / 'plan.png')
-    with pytest.raises(ValueError) as caught:
-        load_floor_plan(path, size, KB)
-    assert message in str(caught.value)
-
-
 def test_floor_plan_errors(tmp_path):
     path = plan_of(np.ones((6, 6), dtype=bool), 2, tmp_path / 'black.png')
-    with pytest.raises(HomeFormatError, match='black.png: no walkable area: no 6x6 cell is '
+    with pytest.raises(HomeFormatError, match='black.png: no walkable area: no cell of 2 px is '
                        'mostly white'):
-        load_floor_plan(path, (6, 6), KB)
+        load_floor_plan(path, KB, scale=PlanScale(0.25, pixels_per_metre=8))
     with pytest.raises(HomeFormatError, match='no such file'):
         load_home(tmp_path / 'missing.png', KB)
     with pytest.raises(ValueError, match='threshold 300 must be an integer 0..255'):
-        load_floor_plan(path, (6, 6), KB, threshold=300)
+        load_floor_plan(path, KB, threshold=300)
 
 
-def test_load_home_dispatches_images_with_size(tmp_path):
+def test_load_home_dispatches_images_with_plan_scale(tmp_path):
     home = load_home('paper', KB)
     path = plan_of(home.walls, 2, tmp_path / 'plan.png')
-    small = load_home(path, KB, size=(20, 20))
-    assert small.shape == (20, 20)
-    assert load_home(path, KB, objects='none').objects == []
+    coarse = load_home(path, KB, plan_scale=PlanScale(0.5, pixels_per_metre=8))
+    assert coarse.shape == (20, 20) and coarse.resolution == 0.5
+    assert load_home(path, KB, objects='none', plan_scale=scale_of(home, 2)).objects == []
+
+
+# A plan drawn in metres (x right, y down): a 22 m² room opening onto two of 12 m² and one of
+# 4.5 m², walls 0.25 m thick, doors 0.8 m wide.
+LARGE, MEDIUM_EAST, MEDIUM_SOUTH, SMALL = ((0.25, 0.25, 5.75, 4.25), (6.0, 0.25, 9.0, 4.25),
+                                           (0.25, 4.5, 4.25, 7.5), (4.5, 4.5, 6.5, 6.75))
+DOORS = ((5.75, 1.0, 6.0, 1.8), (1.0, 4.25, 1.8, 4.5), (4.7, 4.25, 5.5, 4.5))
+
+
+def draw_plan(path, pixels_per_metre, rooms=(LARGE, MEDIUM_EAST, MEDIUM_SOUTH, SMALL),
+              doors=DOORS, wall=0.25, margin=0.5):
+    """Write a picture: black walls around white rooms and doors (rectangles in metres)."""
+    right = max(room[2] for room in rooms) + wall
+    bottom = max(room[3] for room in rooms) + wall
+    shape = tuple(int(round((side + 2 * margin) * pixels_per_metre)) for side in (bottom, right))
+    image = np.full(shape, 255, dtype=np.uint8)
+    for value, rectangles in ((0, [(0, 0, right, bottom)]), (255, list(rooms) + list(doors))):
+        for rectangle in rectangles:
+            x0, y0, x1, y1 = (int(round((v + margin) * pixels_per_metre)) for v in rectangle)
+            image[y0:y1, x0:x1] = value
+    Image.fromarray(image).save(path)
+    return path
+
+
+def test_floor_plan_keeps_the_aspect_ratio(tmp_path):
+    path = draw_plan(tmp_path / 'plan.png', 40)       # drawing 9.25 m x 7.75 m
+    plan = load_floor_plan(path, KB, scale=PlanScale(0.25, pixels_per_metre=40))
+    assert plan.shape == (31, 37)                     # ceil(7.75 / 0.25), ceil(9.25 / 0.25)
+    assert plan.metadata['image_size'] == (410, 350)  # with its 0.5 m margin
+    fine = load_floor_plan(path, KB, scale=PlanScale(0.1, pixels_per_metre=40))
+    assert fine.shape == (78, 93) and fine.resolution == 0.1
+    wide = draw_plan(tmp_path / 'wide.png', 20, rooms=[(0.25, 0.25, 11.75, 2.75)], doors=[])
+    assert load_floor_plan(wide, KB, scale=PlanScale(0.25, pixels_per_metre=20)).shape == \
+        (12, 48)
+
+
+@pytest.mark.parametrize('pixels_per_metre', [40, 200])  # 200: measured on a reduced copy
+@pytest.mark.parametrize('door_width', [0.8, 1.0])
+def test_floor_plan_scale_from_its_doors(tmp_path, pixels_per_metre, door_width):
+    path = draw_plan(tmp_path / 'plan.png', pixels_per_metre)
+    plan = load_floor_plan(path, KB, scale=PlanScale(0.25, door_width=door_width))
+    # the doors are 0.8 m: saying they are 1 m makes the plan 1.25 times larger
+    assert plan.metadata['pixels_per_metre'] == pytest.approx(
+        pixels_per_metre * 0.8 / door_width, rel=0.05)
+    assert plan.metadata['scale'].startswith(f'doors {door_width:g} m wide: median of 3 '
+                                             f'openings')
+
+
+def test_floor_plan_default_scale_assumes_common_doors(tmp_path, caplog):
+    plan = load_floor_plan(draw_plan(tmp_path / 'plan.png', 40), KB)
+    assert plan.resolution == 0.25
+    assert plan.metadata['pixels_per_metre'] == pytest.approx(40, rel=0.05)
+    assert plan.metadata['scale'].startswith('doors assumed 0.8 m wide')
+    assert not caplog.records
+    room = draw_plan(tmp_path / 'room.png', 40, rooms=[(0.25, 0.25, 5.75, 4.25)], doors=[])
+    single = load_floor_plan(room, KB)
+    assert single.shape == (30, 40) and single.metadata['scale'] == \
+        'guessed: longer side 40 cells'
+    assert 'no scale given and no door to measure it by' in caplog.text
+    with pytest.raises(HomeFormatError, match='room.png: no door to measure: no narrowing '
+                       r'splits the plan into rooms, so door_width \(0.9 m\) cannot give its '
+                       'scale; give pixels_per_metre'):
+        load_floor_plan(room, KB, scale=PlanScale(door_width=0.9))
+
+
+@pytest.mark.parametrize('arguments, message', [
+    ({'resolution': 0}, 'resolution 0 must be a number > 0'),
+    ({'pixels_per_metre': -3}, 'pixels_per_metre -3 must be a number > 0'),
+    ({'door_width': float('nan')}, 'door_width nan must be a number > 0'),
+    ({'door_width': True}, 'door_width True must be a number > 0'),
+    ({'pixels_per_metre': 25, 'door_width': 0.8},
+     'give pixels_per_metre (25) or door_width (0.8 m), not both')])
+def test_plan_scale_refuses_bad_values(arguments, message):
+    with pytest.raises(ValueError) as caught:
+        PlanScale(**arguments)
+    assert message in str(caught.value)
+
+
+def test_floor_plan_finer_than_its_picture(tmp_path):
+    path = draw_plan(tmp_path / 'plan.png', 8)
+    with pytest.raises(HomeFormatError, match=r'plan.png: a cell of 0.1 m is 0.80 px at 8 px/m '
+                       r'\(given\): the grid would be finer than the picture; use a '
+                       r'resolution of at least 0.125 m per cell'):
+        load_floor_plan(path, KB, scale=PlanScale(0.1, pixels_per_metre=8))
+
+
+def test_thin_walls_are_kept_with_a_warning(tmp_path, caplog):
+    # walls 0.05 m (2 px) thick, cells 0.25 m (10 px): by area alone every wall would vanish
+    path = draw_plan(tmp_path / 'plan.png', 40, rooms=[(0.05, 0.05, 3.0, 3.0),
+                                                       (3.05, 0.05, 6.0, 3.0)],
+                     doors=[(3.0, 1.0, 3.05, 1.8)], wall=0.05)
+    plan = load_floor_plan(path, KB, scale=PlanScale(0.25, pixels_per_metre=40))
+    column = plan.walls[:, 12]                        # the wall at x = 3 m
+    assert column.sum() == plan.height - 4            # all but the cells the door touches
+    assert plan.metadata['thin_wall_cells'] > 0
+    assert caplog.records[0].levelname == 'WARNING'
+    assert 'plan.png: walls of about 2 px (0.05 m) are thinner than a cell (10 px = 0.25 m): ' \
+        in caplog.text
+    caplog.clear()
+    load_floor_plan(draw_plan(tmp_path / 'thick.png', 40), KB,
+                    scale=PlanScale(0.25, pixels_per_metre=40))
+    assert not caplog.records                         # walls as thick as a cell: no warning
+
+
+def test_drawn_plan_rooms_get_plausible_sections(tmp_path):
+    plan = load_floor_plan(draw_plan(tmp_path / 'plan.png', 40), KB, seed=3,
+                           scale=PlanScale(0.25, pixels_per_metre=40))
+    typed = typed_sections(~plan.walls, KB, plan.resolution)
+
+    def section_at(x_m, y_m):
+        """Return the section of the cell at a point of the drawing (metres, y down)."""
+        index = typed[plan.height - 1 - int(y_m / 0.25), int(x_m / 0.25)]
+        return KB.section_names[index] if index != NO_SECTION else None
+
+    assert section_at(3.0, 2.0) == 'living_room'      # the large room, onto which all open
+    assert section_at(5.5, 5.5) == 'bathroom'         # the small one
+    assert {section_at(7.5, 2.0), section_at(2.0, 6.0)} == {'kitchen', 'bedroom'}
+    by_name = {obj.name: section_at((obj.cell[0] + 0.5) * 0.25,
+                                    (plan.height - obj.cell[1] - 0.5) * 0.25)
+               for obj in plan.objects}
+    assert by_name['toilet'] == 'bathroom' and by_name['gas_cooker'] == 'kitchen'
+    assert by_name['bed'] == 'bedroom' and by_name['sofa'] == 'living_room'
+    for name in ('banana', 'cup', 'computer', 'book', 'cloth', 'toothbrush'):  # the commands'
+        assert by_name[name] in KB.objects[name].sections

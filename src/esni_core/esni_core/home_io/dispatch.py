@@ -11,7 +11,7 @@ from typing import Optional
 from esni_core.home import Home
 from esni_core.home_io.ascii_format import ascii_home_text, parse_ascii_home
 from esni_core.home_io.errors import HomeFormatError
-from esni_core.home_io.image_format import IMAGE_SUFFIXES, load_floor_plan
+from esni_core.home_io.image_format import IMAGE_SUFFIXES, load_floor_plan, PlanScale
 from esni_core.home_io.map_server_format import load_map_server_home, save_map_server
 from esni_core.home_io.reading import (parse_yaml, PathLike, read_text, resolve,
                                        shipped_knowledge_base, source_name)
@@ -22,12 +22,12 @@ OBJECT_MODES = ('home', 'sampled', 'none')
 
 def load_home(name_or_path: PathLike, knowledge_base: Optional[KnowledgeBase] = None,
               seed: int = 0, objects: str = 'home', *,
-              size: tuple[int, int] = (40, 40)) -> Home:
+              plan_scale: PlanScale = PlanScale()) -> Home:
     """
     Load a built-in home by name, or a home file of any supported format.
 
     The format is chosen by content: a YAML file with ``layout`` is an ASCII home, one with
-    ``image`` a map_server pair; an image file is a floor plan scaled to ``size``.
+    ``image`` a map_server pair; an image file is a floor plan cut into cells by ``plan_scale``.
 
     :param name_or_path: a built-in name (``paper``, ``flat``, ``house``) or a file path.
     :param knowledge_base: the knowledge base objects are checked against (the shipped one
@@ -36,7 +36,8 @@ def load_home(name_or_path: PathLike, knowledge_base: Optional[KnowledgeBase] = 
     :param objects: ``home`` (the file's objects; sampled if the file says ``sampled``),
         ``sampled`` (replace them by ``placement.sample_objects(home, kb, seed)``) or
         ``none`` (no objects).
-    :param size: ``(width, height)`` [cells] of the grid a floor-plan image is scaled to.
+    :param plan_scale: the cell size and the picture's scale (or its door width) for a
+        floor-plan image (see ``image_format.PlanScale``).
     :raises HomeFormatError: naming the file, the place and the bad value.
     """
     knowledge_base = knowledge_base or shipped_knowledge_base()
@@ -44,7 +45,7 @@ def load_home(name_or_path: PathLike, knowledge_base: Optional[KnowledgeBase] = 
         raise ValueError(f'objects={objects!r}: expected one of {", ".join(OBJECT_MODES)}')
     path = resolve(name_or_path)
     if path.suffix.lower() in IMAGE_SUFFIXES:
-        home = load_floor_plan(path, size, knowledge_base, seed)
+        home = load_floor_plan(path, knowledge_base, seed, scale=plan_scale)
         if objects == 'none':
             home.objects = []
         return home
