@@ -3,7 +3,7 @@ The demo's conversation with a running graph: explore, segment, command, report,
 
 Only public interfaces are used (the Explore action, latched topics, /esni/command and
 /esni/task_status); the home file is read only to score the segmentation against its
-ground truth.
+ground truth, when it has one (a floor-plan picture has none).
 """
 
 import argparse
@@ -124,9 +124,12 @@ def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotCli
     labels = robot.labels()
     segmentation = Segmentation(labels, list(sections.names), sections.method)
     quality = score(segmentation, home, knowledge_base)
+    # A home without ground-truth sections (a floor plan) has no cell to score.
+    scored = quality.evaluated_cells > 0
     rooms = person_names(Rooms.from_labels(labels, sections.names))  # the commander's words
     print(f'  {sections.method}: {len(sections.names)} sections ({", ".join(rooms.values())}), '
-          f'accuracy {100 * quality.accuracy:.1f} % against the ground truth')
+          + (f'accuracy {100 * quality.accuracy:.1f} % against the ground truth' if scored
+             else 'not scored: the home has no ground truth'))
     scene = {'occupancy': robot.occupancy(), 'labels': labels,
              'section_names': list(sections.names),
              'boundary_points': robot.boundary_points(),
@@ -164,7 +167,9 @@ def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotCli
           f'visited, {100 * result.seen_fraction:.1f} % of the map seen, '
           f'{result.steps} steps')
     print(f'  segmentation: {100 * quality.accuracy:.1f} % of cells right, '
-          f'{quality.sections_recognised}/{quality.sections_truth} sections recognised')
+          f'{quality.sections_recognised}/{quality.sections_truth} sections recognised'
+          if scored else f'  segmentation: {len(sections.names)} sections, no ground truth '
+          f'to score them against')
     print(f'  tasks: {succeeded}/{len(outcomes)} succeeded, '
           f'{sum(_steps(o) for o in outcomes)} robot steps')
     print(f'  pictures: {out}/map.png, {out}/task_1.png … task_{len(outcomes)}.png')

@@ -13,8 +13,8 @@ import threading
 
 from esni_bringup.demo_session import run_session, Stopwatch
 from esni_bringup.graph import load_graph
+from esni_bringup.run_home import add_scale_arguments, load_run_home
 from esni_bringup.supervisor import Supervisor
-from esni_core.home_io import load_home
 from esni_core.homes import DEFAULT_HOME
 from esni_core.knowledge import load_knowledge_base
 
@@ -25,7 +25,8 @@ HELP = ("run the main demo: explore, segment, then the paper's five commands "
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the demo's options."""
     parser.add_argument('--home', default=DEFAULT_HOME,
-                        help=f'built-in home name or home file (default: {DEFAULT_HOME})')
+                        help=f'built-in home name, home file or floor-plan picture '
+                        f'(default: {DEFAULT_HOME})')
     parser.add_argument('--strategy', default='nearest_unvisited',
                         help='exploration strategy (default: nearest_unvisited)')
     parser.add_argument('--max-steps', type=int, default=0, metavar='N',
@@ -35,18 +36,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a command to run instead of the paper's five (repeatable)")
     parser.add_argument('--task-timeout', type=float, default=300.0, metavar='S',
                         help='seconds allowed per command (default: 300)')
+    add_scale_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the demo; return 0 only if every stage and every command succeeded."""
     knowledge_base = load_knowledge_base()
+    out = pathlib.Path(args.out)
     try:
-        home = load_home(args.home, knowledge_base)
+        run_home = load_run_home(args.home, args, knowledge_base, out)
         graph = load_graph()
     except ValueError as error:
         print(f'esni demo: {error}', file=sys.stderr)
         return 1
-    out = pathlib.Path(args.out)
+    home = run_home.home
     (out / 'logs').mkdir(parents=True, exist_ok=True)
     logs = {spec.name: open(out / 'logs' / f'{spec.name}.log', 'w') for spec in graph.nodes}
     logs_lock = threading.Lock()
@@ -59,7 +62,9 @@ def run(args: argparse.Namespace) -> int:
     clock = Stopwatch()
     print(f'ESNI demo on home {home.name!r} ({home.width} x {home.height} cells); '
           f'node logs in {out / "logs"}')
-    supervisor = Supervisor(graph, sink, home=args.home, state_dir=out)
+    if run_home.note:
+        print(f'  {run_home.note}')
+    supervisor = Supervisor(graph, sink, home=run_home.source, state_dir=out)
     try:
         supervisor.start()
         supervisor.wait_ready(120, lambda spec, s: print(f'  ready: {spec.name} ({s:.1f} s)'))

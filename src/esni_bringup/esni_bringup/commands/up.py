@@ -1,20 +1,24 @@
 """``esni up``: start every node of the graph, stream their logs, stop them on Ctrl-C."""
 
 import argparse
+import pathlib
 import signal
 import sys
 import threading
 import time
 
 from esni_bringup.graph import load_graph
+from esni_bringup.run_home import add_scale_arguments, check_scale_without_home, load_run_home
 from esni_bringup.supervisor import Supervisor
+from esni_core.knowledge import load_knowledge_base
 
 HELP = 'start the whole ESNI graph (one process per node) until Ctrl-C'
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``up``."""
-    parser.add_argument('--home', help='home for the sim: built-in name or home file')
+    parser.add_argument('--home', help='home for the sim: built-in name, home file or '
+                        'floor-plan picture')
     parser.add_argument('--params', action='append', default=[], metavar='FILE',
                         help='extra ROS params file for every node (keys: node names); '
                         'may be repeated, later files win')
@@ -26,6 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "explorer's memory; default: out/up)")
     parser.add_argument('--ready-timeout', type=float, default=60.0, metavar='S',
                         help='seconds to wait for every node to be ready (default: 60)')
+    add_scale_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -42,9 +47,17 @@ def run(args: argparse.Namespace) -> int:
     stop = threading.Event()
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda *_: stop.set())
+    note = ''
     try:
+        home = args.home
+        if home is None:
+            check_scale_without_home(args)
+        else:
+            run_home = load_run_home(home, args, load_knowledge_base(),
+                                     pathlib.Path(args.state_dir))
+            home, note = run_home.source, run_home.note
         graph = load_graph(args.graph)
-        supervisor = Supervisor(graph, sink, home=args.home, params_files=tuple(args.params),
+        supervisor = Supervisor(graph, sink, home=home, params_files=tuple(args.params),
                                 restart=args.restart, state_dir=args.state_dir)
         supervisor.start()
     except (ValueError, LookupError) as error:
@@ -52,6 +65,8 @@ def run(args: argparse.Namespace) -> int:
         return 1
     code = 0
     try:
+        if note:
+            say(note)
         say(f'starting {len(graph.nodes)} nodes: {", ".join(s.name for s in graph.nodes)}')
         try:
             supervisor.wait_ready(args.ready_timeout,
