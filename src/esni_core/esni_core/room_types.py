@@ -28,6 +28,7 @@ a picture, with no objects yet).
 """
 
 from dataclasses import dataclass
+from functools import lru_cache
 import math
 from typing import Iterable, Sequence
 
@@ -38,6 +39,7 @@ from scipy.optimize import linear_sum_assignment
 NO_SECTION = -1
 _FORBIDDEN = 1e9       # the cost of an impossible slot (finite: the solver needs numbers)
 _PAST_COUNT = 3.0      # extra nats per room beyond a count list, on top of its last ratio
+_PAST_SLOTS = 4        # slots kept beyond a count list (the next would cost 12+ nats more)
 
 
 @dataclass(frozen=True)
@@ -75,19 +77,28 @@ def object_evidence(objects: Iterable[str], knowledge_base: KnowledgeBase) -> np
 
     Objects the knowledge base does not know say nothing.
     """
+    vectors = _evidence_vectors(knowledge_base)
+    evidence = np.zeros(len(knowledge_base.section_names) + 1)
+    for name in objects:
+        vector = vectors.get(name)
+        if vector is not None:
+            evidence += vector
+    return evidence
+
+
+@lru_cache(maxsize=8)
+def _evidence_vectors(knowledge_base: KnowledgeBase) -> dict[str, np.ndarray]:
+    """Return each object kind's log-likelihood per label (computed once per knowledge base)."""
     priors = knowledge_base.room_priors
     sections = knowledge_base.section_names
-    evidence = np.zeros(len(sections) + 1)
-    for name in objects:
-        info = knowledge_base.objects.get(name)
-        if info is None:
-            continue
+    vectors = {}
+    for name, info in knowledge_base.objects.items():
         share = priors.movable if info.movable else 1.0
         weights = np.array([info.sections.get(section, 0.0) for section in sections])
         floor = priors.key_floor if info.key else priors.object_floor
-        evidence[:-1] += share * np.log(weights + floor)
-        evidence[-1] += share * math.log(priors.object_in_no_section)
-    return evidence
+        vectors[name] = share * np.append(np.log(weights + floor),
+                                          math.log(priors.object_in_no_section))
+    return vectors
 
 
 def room_costs(rooms: Sequence[Room], knowledge_base: KnowledgeBase, *,
@@ -153,13 +164,12 @@ def name_rooms(rooms: Sequence[Room], knowledge_base: KnowledgeBase, *,
     if not rooms:
         return Naming([], [], 0.0)
     costs = room_costs(rooms, knowledge_base, objects_seen=objects_seen)
-    slots = _slots(costs, knowledge_base)
-    labels, total = _solve(costs, slots)
+    labels, total = _solve(costs, knowledge_base)
     confidence = []
     for row, label in enumerate(labels):
         forced = costs.copy()
         forced[row, label] = _FORBIDDEN
-        _, other = _solve(forced, slots)
+        _, other = _solve(forced, knowledge_base)
         confidence.append(_odds(other - total))
     none = costs.shape[1] - 1
     return Naming([NO_SECTION if label == none else int(label) for label in labels],
@@ -175,25 +185,86 @@ def naming_cost(costs: np.ndarray, knowledge_base: KnowledgeBase) -> float:
     """
     if not costs.shape[0]:
         return 0.0
-    return _solve(costs, _slots(costs, knowledge_base))[1]
+    return _solve(costs, knowledge_base)[1]
 
 
-def _slots(costs: np.ndarray, knowledge_base: KnowledgeBase) -> list[tuple[int, float]]:
-    """Return the columns of the assignment: (label, count cost), one per possible room."""
+class HomeNaming:
+    """
+    The best naming of a home's rooms, for costing a change to a few of its rooms quickly.
+
+    ``changed`` keeps the other rooms' labels and gives the new rooms their best labels
+    given those: an upper bound of the best naming after the change (the others might
+    relabel too), exact enough to rank moves, which are then costed in full.
+    """
+
+    def __init__(self, costs: np.ndarray, knowledge_base: KnowledgeBase):
+        self.costs = costs
+        self.labels, self.cost = _solve(costs, knowledge_base) if costs.shape[0] else ([], 0.0)
+        count = costs.shape[1]
+        self._counts = np.bincount(np.array(self.labels, dtype=int), minlength=count)
+        self._cumulative = np.zeros((count, costs.shape[0] + 3))
+        priors = knowledge_base.room_priors
+        for label, section in enumerate(knowledge_base.section_names):
+            prior = priors.sections.get(section)
+            if prior is not None and prior.count:
+                steps = count_costs(prior, costs.shape[0] + 2)
+                self._cumulative[label, 1:] = np.cumsum(np.clip(steps, -_FORBIDDEN, _FORBIDDEN))
+
+    def changed(self, removed: Sequence[int], added: np.ndarray) -> float:
+        """
+        Return the cost after rooms ``removed`` (row indices) give way to ``added`` rows.
+
+        :param added: ``room_costs`` rows of one or two new rooms.
+        """
+        counts = self._counts.copy()
+        kept = self.cost
+        for row in removed:
+            label = self.labels[row]
+            kept -= self.costs[row, label]
+            counts[label] -= 1
+        kept -= self._count_cost(self._counts) - self._count_cost(counts)
+        labels = np.arange(self.costs.shape[1])
+        cumulative = self._cumulative
+        if len(added) == 1:
+            step = cumulative[labels, counts + 1] - cumulative[labels, counts]
+            return kept + float(np.min(added[0] + step))
+        one = cumulative[labels, counts + 1] - cumulative[labels, counts]
+        pair = one[:, None] + one[None, :]
+        np.fill_diagonal(pair, cumulative[labels, counts + 2] - cumulative[labels, counts])
+        return kept + float(np.min(added[0][:, None] + added[1][None, :] + pair))
+
+    def _count_cost(self, counts: np.ndarray) -> float:
+        return float(self._cumulative[np.arange(counts.size), counts].sum())
+
+
+@lru_cache(maxsize=64)
+def _slots(rooms: int, knowledge_base: KnowledgeBase) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Return the columns of the assignment for ``rooms`` rooms: (label, count cost) arrays.
+
+    One column per possible room of each section, with the count cost of being that many-th
+    room of the kind, and ``rooms`` columns for none.
+    """
     priors = knowledge_base.room_priors
-    count = costs.shape[0]
-    slots = []
+    labels: list[int] = []
+    extra: list[float] = []
     for label, section in enumerate(knowledge_base.section_names):
         prior = priors.sections.get(section)
-        marginal = count_costs(prior, count) if prior is not None else [0.0] * count
-        slots.extend((label, cost) for cost in marginal)
-    slots.extend((costs.shape[1] - 1, 0.0) for _ in range(count))
-    return slots
+        if prior is None or not prior.count:
+            marginal = [0.0] * rooms
+        else:
+            # Past the count list each room costs _PAST_COUNT more: a few such slots are
+            # enough, more would cost more than calling the rooms none.
+            marginal = count_costs(prior, min(rooms, len(prior.count) + _PAST_SLOTS))
+        labels.extend([label] * len(marginal))
+        extra.extend(marginal)
+    labels.extend([len(knowledge_base.section_names)] * rooms)
+    extra.extend([0.0] * rooms)
+    return np.array(labels), np.array(extra)
 
 
-def _solve(costs: np.ndarray, slots: list[tuple[int, float]]) -> tuple[list[int], float]:
-    labels = np.array([label for label, _ in slots])
-    extra = np.array([cost for _, cost in slots])
+def _solve(costs: np.ndarray, knowledge_base: KnowledgeBase) -> tuple[list[int], float]:
+    labels, extra = _slots(costs.shape[0], knowledge_base)
     matrix = np.clip(costs[:, labels] + extra[None, :], -_FORBIDDEN, _FORBIDDEN)
     rows, columns = linear_sum_assignment(matrix)
     chosen = [0] * costs.shape[0]

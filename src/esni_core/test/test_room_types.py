@@ -19,7 +19,7 @@ def names(naming) -> list[str]:
 
 
 def by_objects_alone(room: Room) -> str:
-    """What the room would be called by its objects alone, one room at a time."""
+    """Return what the room would be called by its objects alone, one room at a time."""
     return SECTIONS[int(np.argmax(object_evidence(room.objects, KB)[:-1]))]
 
 
