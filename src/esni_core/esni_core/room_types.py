@@ -61,14 +61,18 @@ class Naming:
     cost: float               # -log P of the whole naming (up to a constant)
 
 
-def corridor_shaped(area_m2: float, radius_m: float, knowledge_base: KnowledgeBase) -> bool:
+def corridor_shaped(area_m2, radius_m, knowledge_base: KnowledgeBase):
     """
     Return whether a room is shaped like a corridor: too narrow, or long for its width.
 
-    :param radius_m: the radius of the largest circle that fits in the room.
+    Element-wise for arrays of rooms.
+
+    :param radius_m: the radius of the largest circle that fits in the room [m].
     """
     priors = knowledge_base.room_priors
-    return radius_m < priors.narrow_m or area_m2 > priors.corridor_ratio * (2 * radius_m) ** 2
+    radius_m = np.asarray(radius_m, dtype=float)
+    return np.logical_or(radius_m < priors.narrow_m,
+                         np.asarray(area_m2) > priors.corridor_ratio * (2 * radius_m) ** 2)
 
 
 def object_evidence(objects: Iterable[str], knowledge_base: KnowledgeBase) -> np.ndarray:
@@ -111,25 +115,53 @@ def room_costs(rooms: Sequence[Room], knowledge_base: KnowledgeBase, *,
     :param objects_seen: False for rooms whose objects nobody has looked for (a floor plan):
         then an empty room is not evidence against a section.
     """
-    priors = knowledge_base.room_priors
-    sections = knowledge_base.section_names
-    label_priors = [priors.sections.get(name) for name in sections] + [priors.no_section]
-    costs = np.zeros((len(rooms), len(sections) + 1))
-    for row, room in enumerate(rooms):
-        costs[row] -= object_evidence(room.objects, knowledge_base)
-        for column, prior in enumerate(label_priors):
-            if prior is not None:
-                costs[row, column] -= _place_log_likelihood(room, prior)
-        if objects_seen and not room.objects:
-            costs[row, :-1] += priors.empty_room
+    evidence = np.array([object_evidence(room.objects, knowledge_base) for room in rooms]) \
+        if rooms else np.zeros((0, len(knowledge_base.section_names) + 1))
+    return cost_rows(np.array([room.area_m2 for room in rooms]), evidence,
+                     np.array([bool(room.objects) for room in rooms]),
+                     np.array([room.hub for room in rooms]),
+                     np.array([room.narrow for room in rooms]), knowledge_base,
+                     objects_seen=objects_seen)
+
+
+def cost_rows(area_m2: np.ndarray, evidence: np.ndarray, has_objects: np.ndarray,
+              hub: np.ndarray, narrow: np.ndarray, knowledge_base: KnowledgeBase, *,
+              objects_seen: bool = True) -> np.ndarray:
+    """
+    Return ``room_costs`` for many rooms given as arrays (one entry per room).
+
+    :param evidence: ``object_evidence`` of each room's objects, one row per room.
+    """
+    known, median, spread, hub_odds, narrow_odds = _place_priors(knowledge_base)
+    area = np.log(np.maximum(np.asarray(area_m2, dtype=float), 1e-3))[:, None]
+    z = (area - median[None, :]) / spread[None, :]
+    place = (-np.log(spread)[None, :] - 0.5 * z * z
+             + np.outer(np.asarray(hub, dtype=float), hub_odds)
+             + np.outer(np.asarray(narrow, dtype=float), narrow_odds))
+    costs = -np.where(known[None, :], place, 0.0) - evidence
+    if objects_seen:
+        costs[:, :-1] += np.where(np.asarray(has_objects), 0.0,
+                                  knowledge_base.room_priors.empty_room)[:, None]
     return costs
 
 
-def _place_log_likelihood(room: Room, prior: RoomPrior) -> float:
-    """Return log p(area) (log-normal) plus the hub and narrow log-odds of ``prior``."""
-    z = (math.log(max(room.area_m2, 1e-3)) - math.log(prior.area_m2)) / prior.area_spread
-    return (-math.log(prior.area_spread) - 0.5 * z * z + (prior.hub if room.hub else 0.0)
-            + (prior.narrow if room.narrow else 0.0))
+@lru_cache(maxsize=8)
+def _place_priors(knowledge_base: KnowledgeBase) -> tuple[np.ndarray, ...]:
+    """
+    Return per label: whether it has a prior, ln(median area), spread, hub and narrow.
+
+    The area is log-normal, so log p(area) = -ln(spread) - z^2 / 2 (+ a constant), with
+    z = (ln(area) - ln(median)) / spread; hub and narrow are log-odds.
+    """
+    priors = knowledge_base.room_priors
+    labels = [priors.sections.get(name) for name in knowledge_base.section_names]
+    labels.append(priors.no_section)
+    known = np.array([prior is not None for prior in labels])
+    filled = [prior or RoomPrior(1.0, 1.0) for prior in labels]
+    return (known, np.log([prior.area_m2 for prior in filled]),
+            np.array([prior.area_spread for prior in filled]),
+            np.array([prior.hub for prior in filled]),
+            np.array([prior.narrow for prior in filled]))
 
 
 def count_costs(prior: RoomPrior, rooms: int) -> list[float]:
@@ -232,6 +264,27 @@ class HomeNaming:
         pair = one[:, None] + one[None, :]
         np.fill_diagonal(pair, cumulative[labels, counts + 2] - cumulative[labels, counts])
         return kept + float(np.min(added[0][:, None] + added[1][None, :] + pair))
+
+    def changed_to_pairs(self, removed: int, first: np.ndarray, second: np.ndarray
+                         ) -> np.ndarray:
+        """
+        Return ``changed([removed], [first[i], second[i]])`` for every row i at once.
+
+        For costing every cut of one room: ``first`` and ``second`` are the cost rows of
+        its two parts at each cut.
+        """
+        counts = self._counts.copy()
+        label = self.labels[removed]
+        counts[label] -= 1
+        kept = (self.cost - self.costs[removed, label] - self._count_cost(self._counts)
+                + self._count_cost(counts))
+        labels = np.arange(self.costs.shape[1])
+        cumulative = self._cumulative
+        one = cumulative[labels, counts + 1] - cumulative[labels, counts]
+        pair = one[:, None] + one[None, :]
+        np.fill_diagonal(pair, cumulative[labels, counts + 2] - cumulative[labels, counts])
+        total = first[:, :, None] + second[:, None, :] + pair[None, :, :]
+        return kept + total.reshape(total.shape[0], -1).min(axis=1)
 
     def _count_cost(self, counts: np.ndarray) -> float:
         return float(self._cumulative[np.arange(counts.size), counts].sum())

@@ -22,22 +22,23 @@ from dataclasses import dataclass
 from functools import partial
 from typing import Callable, Iterable, Optional
 
-from esni_core.grid import flat_offset_bfs
 from esni_core.knowledge import KnowledgeBase
 from esni_core.room_geometry import (adjacency, DEFAULT_MIN_CORE, DEFAULT_MIN_ROOM_SIZE,
                                      distance_to_walls, room_regions)
-from esni_core.room_types import (corridor_shaped, HomeNaming, name_rooms, naming_cost,
-                                  NO_SECTION, Room, room_costs)
+from esni_core.room_types import (corridor_shaped, cost_rows, HomeNaming, name_rooms,
+                                  naming_cost, NO_SECTION, object_evidence, Room,
+                                  room_costs)
 from esni_segmentation.rooms import space_mask
 from esni_segmentation.segmentation import (check_occupancy, free_mask, is_movable,
                                             known_objects, numbered_name, Segmentation)
 import numpy as np
 from scipy import ndimage
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
 
 DEFAULT_RESOLUTION = 0.25   # [m/cell]: the built-in homes'
 DEFAULT_MIN_PART_M2 = 2.5   # [m²]: no open-plan part is smaller
 HUB_DEGREE = 3              # a hub opens onto at least this many rooms
-_CUT_LEVELS = 8             # cut levels costed per split candidate
 _FOUR = ndimage.generate_binary_structure(2, 1)
 
 
@@ -163,9 +164,12 @@ def _moves(home: _Home, naming: HomeNaming, edt: np.ndarray, objects: list,
         yield (naming.changed([a - 1, b - 1], room_costs([joined], knowledge_base)), {a, b},
                partial(_join, a=a, b=b))
     priors = knowledge_base.room_priors
+    boxes = ndimage.find_objects(home.regions)
     for region, anchors in _anchor_groups(home, objects, knowledge_base):
-        found = _best_cut(home.regions == region, region, home.rooms[region - 1], anchors,
-                          naming, edt, objects, knowledge_base, resolution, min_part, geometry)
+        box = boxes[region - 1]
+        found = _best_cut(home.regions[box] == region, box, region, home.rooms[region - 1],
+                          anchors, naming, edt, objects, knowledge_base, resolution, min_part,
+                          geometry)
         if found is not None:
             cost, part = found
             yield cost + priors.split, {region}, partial(_split, part=part)
@@ -237,74 +241,70 @@ def _anchor_groups(home: _Home, objects: list, knowledge_base: KnowledgeBase
     return groups
 
 
-def _best_cut(room_mask: np.ndarray, region: int, room: Room, anchors: list[tuple[int, int]],
-              naming: HomeNaming, edt: np.ndarray, objects: list,
-              knowledge_base: KnowledgeBase, resolution: float, min_part: int,
+def _best_cut(room_mask: np.ndarray, box: tuple[slice, slice], region: int, room: Room,
+              anchors: list[tuple[int, int]], naming: HomeNaming, edt: np.ndarray,
+              objects: list, knowledge_base: KnowledgeBase, resolution: float, min_part: int,
               geometry: dict) -> Optional[tuple[float, np.ndarray]]:
     """
     Return (cost, part) of the best cut of one room at a walking distance t from anchors.
 
-    The part is the room's cells within t of the anchors; the levels t that leave two parts
-    of at least ``min_part`` cells are costed (``_best_level``) as the naming of the home
-    with the two parts for the room plus the open boundary between them. Pieces of the
-    rest smaller than ``min_part`` join the part.
+    The part is the room's cells within t of the anchors. Every t that leaves two parts of
+    at least ``min_part`` cells is costed at once: the naming of the home with the two
+    parts for the room (``HomeNaming.changed_to_pairs``) plus the open boundary between
+    them. Pieces of the rest smaller than ``min_part`` join the part.
+
+    :param box: the room's bounding box in the map; ``room_mask`` is the room within it.
     """
-    ys, xs = np.nonzero(room_mask)
-    y0, x0 = int(ys.min()), int(xs.min())
-    box = room_mask[y0:ys.max() + 1, x0:xs.max() + 1]
-    key = (tuple(anchors), y0, x0, box.shape, box.tobytes())
+    key = (tuple(anchors), box[0].start, box[1].start, room_mask.shape, room_mask.tobytes())
     if key not in geometry:
-        geometry[key] = _cut_geometry(box, y0, x0, anchors, edt, objects, min_part)
-    cut_geometry = geometry[key]
-    if cut_geometry is None:
+        graphs = geometry.setdefault('graphs', {})
+        geometry[key] = _cut_geometry(room_mask, box, anchors, edt, objects, knowledge_base,
+                                      min_part, graphs)
+    if geometry[key] is None:
         return None
-    distance, reached, total, levels, sizes, cut, inner, outer, placed = cut_geometry
-    height, width = box.shape
+    distance, total, sizes, cut, inner, outer, evidence, found = geometry[key]
+    feasible = np.flatnonzero((sizes[:-1] >= min_part) & (total - sizes[:-1] >= min_part))
+    if not feasible.size:
+        return None
     cell_m2 = resolution ** 2
-
-    def cost(level: int) -> float:
-        inside = int(sizes[level])
-        near = tuple(name for d, name in placed if d <= level)
-        far = tuple(name for d, name in placed if d > level)
-        larger_is_part = inside >= total - inside
-        part = Room(inside * cell_m2, near, hub=room.hub and larger_is_part,
-                    narrow=corridor_shaped(inside * cell_m2, inner[level] * resolution,
-                                           knowledge_base))
-        rest = Room((total - inside) * cell_m2, far, hub=room.hub and not larger_is_part,
-                    narrow=corridor_shaped((total - inside) * cell_m2,
-                                           outer[level + 1] * resolution, knowledge_base))
-        return naming.changed([region - 1], room_costs([part, rest], knowledge_base)) + \
-            knowledge_base.room_priors.open_boundary * float(cut[level]) * resolution
-
-    feasible = [t for t in range(levels - 1)
-                if sizes[t] >= min_part and total - sizes[t] >= min_part]
-    if not feasible:
-        return None
-    best = _best_level(feasible, cut, cost)
-    part = reached & (distance <= best[1])
-    rest, count = ndimage.label(reached & ~part, structure=_FOUR)
-    pieces = np.bincount(rest.ravel(), minlength=count + 1)
-    part |= np.isin(rest, [i for i in range(1, count + 1) if pieces[i] < min_part])
-    whole = np.zeros(room_mask.shape, dtype=bool)
-    whole[y0:y0 + height, x0:x0 + width] = part
-    return best[0], whole
+    inside, outside = sizes[feasible] * cell_m2, (total - sizes[feasible]) * cell_m2
+    larger = inside >= outside
+    near, far = evidence[feasible], evidence[-1][None, :] - evidence[feasible]
+    part = cost_rows(inside, near, found[feasible] > 0, room.hub & larger,
+                     corridor_shaped(inside, inner[feasible] * resolution, knowledge_base),
+                     knowledge_base)
+    rest = cost_rows(outside, far, found[-1] - found[feasible] > 0, room.hub & ~larger,
+                     corridor_shaped(outside, outer[feasible + 1] * resolution,
+                                     knowledge_base), knowledge_base)
+    costs = naming.changed_to_pairs(region - 1, part, rest) + \
+        knowledge_base.room_priors.open_boundary * cut[feasible] * resolution
+    best = int(np.argmin(costs))
+    reached = distance >= 0
+    cells = reached & (distance <= feasible[best])
+    pieces, count = ndimage.label(reached & ~cells, structure=_FOUR)
+    sizes_of = np.bincount(pieces.ravel(), minlength=count + 1)
+    cells |= np.isin(pieces, [i for i in range(1, count + 1) if sizes_of[i] < min_part])
+    whole = np.zeros(edt.shape, dtype=bool)
+    whole[box] = cells
+    return float(costs[best]), whole
 
 
-def _cut_geometry(box: np.ndarray, y0: int, x0: int, anchors: list[tuple[int, int]],
-                  edt: np.ndarray, objects: list, min_part: int) -> Optional[tuple]:
+def _cut_geometry(room_mask: np.ndarray, box: tuple[slice, slice],
+                  anchors: list[tuple[int, int]], edt: np.ndarray, objects: list,
+                  knowledge_base: KnowledgeBase, min_part: int,
+                  graphs: dict) -> Optional[tuple]:
     """
     Return what the cuts of one room at each walking distance from ``anchors`` leave.
 
-    ``(distance, reached, total, levels, sizes, cut, inner, outer, placed)``: the distances
-    in the room's box, the cells reached, their number, the number of levels, the cells
-    within each level, the cut length at each, the largest distance to a wall within and
-    beyond each, and ``(distance, name)`` of the objects inside; None if the room is too
-    small for two parts.
+    ``(distance, total, sizes, cut, inner, outer, evidence, found)``, per level t: the cells
+    within t (cumulative), the cut length, the largest distance to a wall within t and
+    beyond it, and the summed ``object_evidence`` and number of the objects within t (last
+    row: all of them); None if the room is too small for two parts.
     """
-    height, width = box.shape
-    sources = [(0, (y - y0) * width + (x - x0)) for x, y in anchors]
-    distance = np.array(flat_offset_bfs(box.ravel().tolist(), width, height, sources),
-                        dtype=np.int64).reshape(box.shape)
+    y0, x0 = box[0].start, box[1].start
+    height, width = room_mask.shape
+    distance = walking_distance(room_mask, [(y - y0) * width + (x - x0) for x, y in anchors],
+                                graphs)
     reached = distance >= 0
     total = int(reached.sum())
     if total < 2 * min_part:
@@ -315,38 +315,52 @@ def _cut_geometry(box: np.ndarray, y0: int, x0: int, anchors: list[tuple[int, in
     for here, there in ((distance[:-1, :], distance[1:, :]), (distance[:, :-1], distance[:, 1:])):
         step = (here >= 0) & (there >= 0) & (np.abs(here - there) == 1)
         cut += np.bincount(np.minimum(here, there)[step], minlength=levels)[:levels]
-    radius = np.nan_to_num(ndimage.maximum(edt[y0:y0 + height, x0:x0 + width], distance,
-                                           index=np.arange(levels)), nan=0.0)
+    radius = np.nan_to_num(ndimage.maximum(edt[box], distance, index=np.arange(levels)),
+                           nan=0.0)
     inner = np.maximum.accumulate(radius)
     outer = np.maximum.accumulate(radius[::-1])[::-1]
-    placed = []
+    evidence = np.zeros((levels, len(knowledge_base.section_names) + 1))
+    found = np.zeros(levels)
     for obj in objects:
         x, y = int(obj.cell[0]) - x0, int(obj.cell[1]) - y0
         if 0 <= x < width and 0 <= y < height and distance[y, x] >= 0:
-            placed.append((int(distance[y, x]), obj.name))
-    return distance, reached, total, levels, sizes, cut, inner, outer, placed
+            evidence[distance[y, x]] += object_evidence([obj.name], knowledge_base)
+            found[distance[y, x]] += 1
+    return (distance, total, sizes, cut, inner, outer, np.cumsum(evidence, axis=0),
+            np.cumsum(found))
 
 
-def _best_level(feasible: list[int], cut: np.ndarray,
-                cost: Callable[[int], float]) -> tuple[float, int]:
+def walking_distance(mask: np.ndarray, sources: list[int],
+                     graphs: Optional[dict] = None) -> np.ndarray:
     """
-    Return (cost, level) of the cheapest cut among the ``feasible`` levels.
+    Return the 4-connected step distance of each ``mask`` cell to the nearest source.
 
-    A large room has hundreds: the local minima of the cut length (narrowings, at most
-    ``_CUT_LEVELS`` of the shortest) and ``_CUT_LEVELS`` levels spread evenly are costed,
-    then every level between the neighbours of the best of those.
+    :param sources: flat indices (``y * width + x``) of cells of ``mask``.
+    :param graphs: a cache of the masks' cell graphs (one room is cut around several
+        anchors).
+    :returns: int64 distances shaped like ``mask``, -1 where no source is reached.
     """
-    minima = [t for t in feasible
-              if (t == 0 or cut[t] <= cut[t - 1]) and (t + 1 >= cut.size or cut[t] <= cut[t + 1])]
-    step = max(1, len(feasible) // _CUT_LEVELS)
-    coarse = set(sorted(minima, key=lambda t: (cut[t], t))[:_CUT_LEVELS]) | set(feasible[::step])
-    costs = {t: cost(t) for t in sorted(coarse)}
-    centre = min(costs, key=lambda t: (costs[t], t))
-    for t in feasible:
-        if abs(t - centre) <= step and t not in costs:
-            costs[t] = cost(t)
-    level = min(costs, key=lambda t: (costs[t], t))
-    return costs[level], level
+    key = (mask.shape, mask.tobytes())
+    if graphs is None or key not in graphs:
+        flat = mask.ravel()
+        index = np.full(flat.size, -1)
+        index[flat] = np.arange(int(flat.sum()))
+        grid = index.reshape(mask.shape)
+        edges = np.concatenate([np.stack([grid[:, :-1].ravel(), grid[:, 1:].ravel()]),
+                                np.stack([grid[:-1, :].ravel(), grid[1:, :].ravel()])], axis=1)
+        edges = edges[:, (edges >= 0).all(axis=0)]
+        count = int(flat.sum())
+        graph = csr_matrix((np.ones(edges.shape[1]), (edges[0], edges[1])),
+                           shape=(count, count))
+        if graphs is not None:
+            graphs[key] = (flat, index, graph)
+    else:
+        flat, index, graph = graphs[key]
+    steps = dijkstra(graph, directed=False, indices=index[sources], min_only=True,
+                     unweighted=True)
+    distance = np.full(flat.size, -1, dtype=np.int64)
+    distance[flat] = np.where(np.isfinite(steps), steps, -1).astype(np.int64)
+    return distance.reshape(mask.shape)
 
 
 def _labelled(home: _Home, sections: list[int], confidence: list[float], free: np.ndarray,
