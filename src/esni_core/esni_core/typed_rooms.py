@@ -11,6 +11,8 @@ large room with two medium rooms and a small one becomes a living room, a kitche
 bedroom and a bathroom; a corridor gets no section.
 """
 
+from typing import Iterable, Optional
+
 from esni_core.knowledge import KnowledgeBase
 from esni_core.room_geometry import adjacency, DEFAULT_MIN_CORE, distance_to_walls, room_regions
 from esni_core.room_types import corridor_shaped, name_rooms, NO_SECTION, Room
@@ -22,29 +24,38 @@ MIN_ROOM_M2 = 1.0       # [m²]: smaller geometric rooms merge into a neighbour
 
 
 def describe_rooms(regions: np.ndarray, space: np.ndarray, resolution: float,
-                   knowledge_base: KnowledgeBase) -> list[Room]:
+                   knowledge_base: KnowledgeBase, objects: Iterable = (),
+                   edt: Optional[np.ndarray] = None) -> list[Room]:
     """
-    Return each region as a Room without objects: its area, whether it is the hub or narrow.
+    Return each region as a Room: its area, objects, whether it is the hub or narrow.
 
     The hub is the room with the most neighbours, if it has at least ``HUB_DEGREE``;
-    narrow is ``room_types.corridor_shaped`` of its area and inscribed radius.
+    narrow is ``room_types.corridor_shaped`` of its area and inscribed radius. Segmentation
+    describes its rooms the same way, with the objects it knows.
 
     :param regions: int32 labels 1..K (0 outside space), as ``room_regions`` returns them.
     :param resolution: the cell size [m].
+    :param objects: known objects (``.name``, ``.cell`` as (x, y)) to put in their rooms.
+    :param edt: ``room_geometry.distance_to_walls(space)``, if already computed.
     :returns: K rooms; room k is ``regions == k + 1``.
     """
     count = int(regions.max()) if regions.size else 0
     area = np.bincount(regions[space], minlength=count + 1) * resolution ** 2
-    radius = ndimage.maximum(distance_to_walls(space), regions, index=np.arange(1, count + 1)) \
+    edt = distance_to_walls(space) if edt is None else edt
+    radius = ndimage.maximum(edt, regions, index=np.arange(1, count + 1)) \
         if count else np.zeros(0)
+    inside: list[list[str]] = [[] for _ in range(count + 1)]
+    for obj in objects:
+        inside[int(regions[int(obj.cell[1]), int(obj.cell[0])])].append(obj.name)
     degree = np.zeros(count + 1, dtype=int)
     for a, b in adjacency(regions):
         degree[a] += 1
         degree[b] += 1
     top = int(degree.max()) if count else 0
-    return [Room(float(area[k]), hub=top >= HUB_DEGREE and int(degree[k]) == top,
-                 narrow=corridor_shaped(float(area[k]), float(radius[k - 1]) * resolution,
-                                        knowledge_base))
+    return [Room(float(area[k]), tuple(inside[k]),
+                 hub=top >= HUB_DEGREE and int(degree[k]) == top,
+                 narrow=bool(corridor_shaped(float(area[k]), float(radius[k - 1]) * resolution,
+                                             knowledge_base)))
             for k in range(1, count + 1)]
 
 

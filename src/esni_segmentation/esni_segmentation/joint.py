@@ -28,6 +28,7 @@ from esni_core.room_geometry import (adjacency, DEFAULT_MIN_CORE, DEFAULT_MIN_RO
 from esni_core.room_types import (corridor_shaped, cost_rows, HomeNaming, name_rooms,
                                   naming_cost, NO_SECTION, object_evidence, Room,
                                   room_costs)
+from esni_core.typed_rooms import describe_rooms
 from esni_segmentation.rooms import space_mask
 from esni_segmentation.segmentation import (check_occupancy, free_mask, is_movable,
                                             known_objects, numbered_name, Segmentation)
@@ -38,7 +39,6 @@ from scipy.sparse.csgraph import dijkstra
 
 DEFAULT_RESOLUTION = 0.25   # [m/cell]: the built-in homes'
 DEFAULT_MIN_PART_M2 = 2.5   # [m²]: no open-plan part is smaller
-HUB_DEGREE = 3              # a hub opens onto at least this many rooms
 _FOUR = ndimage.generate_binary_structure(2, 1)
 
 
@@ -87,25 +87,9 @@ def segment_joint(occupancy: np.ndarray, objects: Iterable, knowledge_base: Know
 
 def describe(regions: np.ndarray, space: np.ndarray, edt: np.ndarray, objects: list,
              knowledge_base: KnowledgeBase, resolution: float) -> _Home:
-    """Return each region as a Room: its area, objects, whether it is narrow or the hub."""
-    count = int(regions.max())
-    area = np.bincount(regions[space], minlength=count + 1) * resolution ** 2
-    radius = ndimage.maximum(edt, regions, index=np.arange(1, count + 1)) \
-        if count else np.zeros(0)
-    inside: list[list[str]] = [[] for _ in range(count + 1)]
-    for obj in objects:
-        inside[int(regions[int(obj.cell[1]), int(obj.cell[0])])].append(obj.name)
-    degree = np.zeros(count + 1, dtype=int)
-    for a, b in adjacency(regions):
-        degree[a] += 1
-        degree[b] += 1
-    top = int(degree.max()) if count else 0
-    rooms = [Room(float(area[k]), tuple(inside[k]),
-                  hub=top >= HUB_DEGREE and int(degree[k]) == top,
-                  narrow=corridor_shaped(float(area[k]), float(radius[k - 1]) * resolution,
-                                         knowledge_base))
-             for k in range(1, count + 1)]
-    return _Home(regions, rooms)
+    """Return the home's rooms as the naming sees them (``typed_rooms.describe_rooms``)."""
+    return _Home(regions, describe_rooms(regions, space, resolution, knowledge_base, objects,
+                                         edt))
 
 
 def split_open_plan(home: _Home, space: np.ndarray, edt: np.ndarray, objects: list,
