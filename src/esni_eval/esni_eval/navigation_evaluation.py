@@ -54,7 +54,7 @@ import numpy as np
 from scipy import ndimage
 
 PROG = 'esni evaluate navigation'
-SECTION_SOURCES = ('ground_truth', 'rooms', 'voting')
+SECTION_SOURCES = ('ground_truth', 'joint', 'rooms', 'voting')
 EVALUATED = PLANNERS + ('esni_first',)
 DEFAULT_PAIRS = 500
 
@@ -70,7 +70,7 @@ class KnownHome:
     names: list[str]
     graph: nx.Graph
     objects: list              # remembered objects (.id, .name, .cell, .movable)
-    sections: str              # ground_truth, rooms or voting
+    sections: str              # ground_truth, joint, rooms or voting
     layout: SectionLayout
 
 
@@ -80,7 +80,8 @@ def known_home(home: Any, knowledge_base: KnowledgeBase, sections: str = 'ground
     """
     Return what the agent knows of ``home`` (module docstring), ready for planning.
 
-    :param sections: ``ground_truth`` or a segmentation method (``rooms``, ``voting``).
+    :param sections: ``ground_truth`` or a segmentation method (``joint``, ``rooms``,
+        ``voting``).
     :param explore: an exploration strategy, or None for the fully known home.
     :raises ValueError: for an unknown section source or strategy, or a home without
         ground-truth sections when they are asked for.
@@ -103,7 +104,7 @@ def known_home(home: Any, knowledge_base: KnowledgeBase, sections: str = 'ground
     if sections == 'ground_truth':
         if not (home.sections >= 0).any():
             raise ValueError(f'home {home.name} has no ground-truth sections: use --sections '
-                             'rooms or voting')
+                             'joint, rooms or voting')
         # Free cells the ground truth leaves out (the house's corridor) go to the nearest
         # section, as the navigator does with any unlabelled cell; else the graph would not
         # connect the rooms they join.
@@ -111,7 +112,8 @@ def known_home(home: Any, knowledge_base: KnowledgeBase, sections: str = 'ground
         labels = np.where(walkable, spread_labels(labels, walkable), -1).astype(np.int16)
         labels, names = split_rooms(labels, list(home.section_names))
     else:
-        segmentation = segment(sections, occupancy, objects, knowledge_base)
+        params = {'resolution': home.resolution} if sections == 'joint' else {}
+        segmentation = segment(sections, occupancy, objects, knowledge_base, **params)
         labels, names = segmentation.labels.astype(np.int16), list(segmentation.names)
     graph = section_graph(labels, names)
     return KnownHome(home.name, occupancy, walkable, labels, names, graph, list(objects),

@@ -119,8 +119,14 @@ class LabelStability:
                 'flip_rate': self.flips / self.compared if self.compared else 0.0}
 
 
-def method_params(args: argparse.Namespace, method: str) -> dict[str, Any]:
-    """Return the keyword parameters of ``method`` given on the command line."""
+def method_params(args: argparse.Namespace, method: str, resolution: float) -> dict[str, Any]:
+    """
+    Return the keyword parameters of ``method`` given on the command line.
+
+    :param resolution: the home's cell size [m] (joint judges room sizes in m²).
+    """
+    if method == 'joint':
+        return {'min_room_size': args.min_room_size, 'resolution': resolution}
     params: dict[str, Any] = {'discount': args.discount, 'sight_range': args.sight_range}
     if method == 'rooms':
         params['min_room_size'] = args.min_room_size
@@ -135,8 +141,8 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
                         help='longest line of sight of the voting [cells]; 0 = unlimited '
                              '(default 64)')
     parser.add_argument('--min-room-size', type=int, default=16,
-                        help='rooms method: smaller rooms merge into a neighbour [cells] '
-                             '(default 16)')
+                        help='rooms and joint: smaller geometric rooms merge into a neighbour '
+                             '[cells] (default 16)')
     parser.add_argument('--iou-threshold', type=float, default=IOU_THRESHOLD,
                         help='a section is recognised when its IoU reaches this (default 0.5)')
 
@@ -145,8 +151,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the arguments of ``esni evaluate segmentation``."""
     add_home_arguments(parser, 'shipped home (paper, flat, house, real/he_0b9a23c7, …) or a '
                                'home file with ground-truth section letters (default paper)')
-    parser.add_argument('--method', choices=METHODS, default='rooms',
-                        help="segmentation method (default rooms; voting is the paper's)")
+    parser.add_argument('--method', choices=METHODS, default='joint',
+                        help='segmentation method (default joint; rooms names each room on '
+                             "its own; voting is the paper's)")
     parser.add_argument('--explore', metavar='STRATEGY', default=None,
                         help='explore first with this strategy (e.g. walking_value); '
                              'default: the agent knows the whole home')
@@ -178,7 +185,7 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
     home = load_home(args.home, knowledge_base, seed=args.seed, objects=args.objects)
     if not (home.sections >= 0).any():
         raise ValueError(f'home {args.home} has no ground-truth sections to evaluate against')
-    params = method_params(args, args.method)
+    params = method_params(args, args.method, home.resolution)
     explored: Optional[dict[str, Any]] = None
     stability = None
     if args.explore:

@@ -259,7 +259,7 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
     rows = run_experiment(world, home, knowledge_base, strategies, methods, args.trials,
-                          mas_values, lambda method: method_params(args, method),
+                          mas_values, lambda method: method_params(args, method, home.resolution),
                           args.iou_threshold,
                           lambda done, total: _progress(done, total, started))
     elapsed = time.monotonic() - started

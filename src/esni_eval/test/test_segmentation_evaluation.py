@@ -18,6 +18,7 @@ import pytest
 KB = load_knowledge_base()
 
 TWO_ROOMS = """name: two_rooms
+resolution: 1.0
 spawn: [1, 1]
 layout: |
   ############
@@ -29,7 +30,7 @@ layout: |
 objects:
   - {name: bed, cell: [3, 2]}
   - {name: sofa, cell: [9, 2]}
-"""   # bedroom: 20 cells (19 free + the bed), living room: 16 + the door cell (one sofa)
+"""   # bedroom: 20 cells (19 free + the bed, 20 m²), living room: 16 + the door cell (one sofa)
 
 
 def parse_args(module, argv):
