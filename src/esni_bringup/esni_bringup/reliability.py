@@ -401,13 +401,24 @@ class User:
                     raise
 
     def truth(self, timeout: float = 20.0) -> dict:
-        """Return the sim's truth: robot cell, held id, objects {id: (name, cell, movable)}."""
+        """
+        Return the sim's truth: robot cell, held id, objects {id: (name, cell, movable)}.
+
+        Also the true section map: ``labels`` (int16 ``[y, x]``, -1 for none) indexing
+        ``section_names``, and ``sections``, the names that have cells (``true_section``
+        reads a cell's).
+        """
         from esni_interfaces.srv import GetGroundTruth
+        from esni_ros.conversions import section_map_to_labels
+        import numpy as np
         response = self.call('ground_truth', GetGroundTruth.Request(), timeout)
         if not response.success:
             raise RuntimeError(f'esni/sim/ground_truth failed: {response.message}')
+        labels = section_map_to_labels(response.sections)
+        names = list(response.sections.names)
         return {'robot': (response.robot.x, response.robot.y), 'held': int(response.held_id),
-                'step': int(response.step), 'sections': _present_sections(response.sections),
+                'step': int(response.step), 'labels': labels, 'section_names': names,
+                'sections': {names[label] for label in np.unique(labels) if label >= 0},
                 'objects': {int(o.id): (o.name, (o.cell.x, o.cell.y), bool(o.movable))
                             for o in response.objects.objects}}
 
@@ -457,12 +468,13 @@ def wait(predicate: Callable[[], bool], timeout: float, what: str) -> None:
         time.sleep(0.02)
 
 
-def _present_sections(section_map) -> set:
-    """Return the names of the sections that have cells on a SectionMap."""
-    from esni_ros.conversions import section_map_to_labels
-    import numpy as np
-    labels = section_map_to_labels(section_map)
-    return {section_map.names[label] for label in np.unique(labels) if label >= 0}
+def true_section(truth: dict, cell: tuple[int, int]) -> str:
+    """Return the true section name of ``cell`` in a ``User.truth()``, '' for none or outside."""
+    labels = truth['labels']
+    x, y = cell
+    if not (0 <= y < labels.shape[0] and 0 <= x < labels.shape[1]) or labels[y, x] < 0:
+        return ''
+    return truth['section_names'][int(labels[y, x])]
 
 
 def wait_for_every_section(user: User, timeout: float = 60.0) -> None:
@@ -470,6 +482,20 @@ def wait_for_every_section(user: User, timeout: float = 60.0) -> None:
     true_names = user.truth()['sections']
     wait(lambda: user.section_names >= true_names, timeout,
          f'a section map with {", ".join(sorted(true_names))}')
+
+
+def wait_sections_settled(user: User, quiet: float = 2.0, timeout: float = 60.0) -> None:
+    """
+    Wait until a section map arrived and none for ``quiet`` s: the segmentation caught up.
+
+    The segmentation recomputes at most ``max_rate`` times a second after each map change,
+    so the last map of an exploration is segmented a moment after the exploration ends.
+    """
+    def settled() -> bool:
+        with user.lock:
+            last = user.sections[-1] if user.sections else None
+        return last is not None and time.monotonic() - last >= quiet
+    wait(settled, timeout, f'no new section map for {quiet:g} s')
 
 
 def explore_fully(user: User, max_steps: int = 2 ** 32 - 1, timeout: float = 240.0):
