@@ -69,6 +69,7 @@ class RoomPriors:
     object_in_no_section: float = 0.05  # P(an object stands in a corridor or hall)
     split: float = 2.0              # log-odds against an open-plan room (two sections, no wall)
     open_boundary: float = 0.5      # and per metre of the line between its two parts
+    keep: float = 1.5               # log-odds for the name a room had in the last map
 
 
 class KnowledgeBase:

@@ -30,7 +30,7 @@ a picture, with no objects yet).
 from dataclasses import dataclass
 from functools import lru_cache
 import math
-from typing import Iterable, Sequence
+from typing import Iterable, Optional, Sequence
 
 from esni_core.knowledge import KnowledgeBase, RoomPrior
 import numpy as np
@@ -187,15 +187,19 @@ def count_costs(prior: RoomPrior, rooms: int) -> list[float]:
 
 
 def name_rooms(rooms: Sequence[Room], knowledge_base: KnowledgeBase, *,
-               objects_seen: bool = True) -> Naming:
+               objects_seen: bool = True, bias: Optional[np.ndarray] = None) -> Naming:
     """
     Return the most probable section (or none) of every room, decided for the home at once.
 
     :param objects_seen: see ``room_costs``.
+    :param bias: costs added to ``room_costs`` (``[room, label]``), e.g. to keep the names
+        rooms had before.
     """
     if not rooms:
         return Naming([], [], 0.0)
     costs = room_costs(rooms, knowledge_base, objects_seen=objects_seen)
+    if bias is not None:
+        costs = costs + bias
     labels, total = _solve(costs, knowledge_base)
     confidence = []
     for row, label in enumerate(labels):

@@ -87,12 +87,14 @@ def label_flips(earlier: np.ndarray, later: np.ndarray) -> tuple[int, int]:
 class LabelStability:
     """Label flips between successive segmentations of the agent's map while it explores."""
 
-    segment_map: Callable[[np.ndarray, list], Any]   # (occupancy, objects) -> Segmentation
+    # (occupancy, objects, the last segmentation or None) -> Segmentation
+    segment_map: Callable[[np.ndarray, list, Any], Any]
     every: int                                       # [steps] between segmentations
     flips: int = 0
     compared: int = 0
     maps: int = 0
     last: Optional[np.ndarray] = None                # the last kind map
+    last_segmentation: Any = None                    # what the node would remember
     last_step: int = -1
     codes: dict[str, int] = field(default_factory=dict)   # kind -> code, for every map
 
@@ -104,12 +106,14 @@ class LabelStability:
             self.flips += flips
             self.compared += compared
         self.last, self.last_step, self.maps = kinds, step, self.maps + 1
+        self.last_segmentation = segmentation
 
     def on_step(self, step: int, memory: Any, _result: Any) -> bool:
         """Segment the map every ``every`` steps (``explore``'s on_step); never stop."""
         if step % self.every == 0:
             objects = list(memory.objects.values())
-            self.add(step, self.segment_map(memory.occupancy, objects), memory.occupancy)
+            self.add(step, self.segment_map(memory.occupancy, objects, self.last_segmentation),
+                     memory.occupancy)
         return False
 
     def figures(self) -> dict[str, Any]:
@@ -194,9 +198,11 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
         if args.stability_every < 0:
             raise ValueError(f'--stability-every must be >= 0, got {args.stability_every}')
         if args.stability_every:
+            # As the segmentation node does: joint is given its last result.
             stability = LabelStability(
-                lambda occupancy, objects: segment(args.method, occupancy, objects,
-                                                   knowledge_base, **params),
+                lambda occupancy, objects, last: segment(
+                    args.method, occupancy, objects, knowledge_base,
+                    **(dict(params, previous=last) if args.method == 'joint' else params)),
                 args.stability_every)
         occupancy, objects, result = explored_home(
             home, knowledge_base, args.explore, args.max_steps, args.seed, args.sensor_radius,

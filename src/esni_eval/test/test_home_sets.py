@@ -132,7 +132,7 @@ def test_kind_map_codes_kinds_not_names():
 def test_stability_sums_over_successive_maps():
     maps = iter(SimpleNamespace(labels=np.array([labels]), names=['kitchen', 'bedroom'])
                 for labels in ([0, 0, 1], [0, 1, 1], [1, 1, 1]))
-    stability = LabelStability(lambda occupancy, objects: next(maps), every=10)
+    stability = LabelStability(lambda occupancy, objects, last: next(maps), every=10)
     memory = SimpleNamespace(occupancy=np.zeros((1, 3), dtype=np.int8), objects={})
     for step in range(25):
         assert stability.on_step(step, memory, None) is False

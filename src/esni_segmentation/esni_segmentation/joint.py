@@ -14,6 +14,7 @@ The ``joint`` method: geometric rooms, open-plan rooms split, all rooms named at
 3. **Names**: ``esni_core.room_types.name_rooms`` names every room at once from its
    objects, size, place (the hub, a corridor) and how many rooms of a kind a home has; a
    corridor, hall or storage room gets no section. Each name carries its confidence.
+   While exploring, a room leans to the name it had in the last map (``previous``).
 4. Rooms of one kind are ``bedroom``, ``bedroom_2``, … (largest first). Only free cells are
    labelled (furniture cells are -1, as in the other methods).
 """
@@ -30,7 +31,7 @@ from esni_core.room_types import (corridor_shaped, cost_rows, HomeNaming, name_r
                                   room_costs)
 from esni_core.typed_rooms import describe_rooms
 from esni_segmentation.rooms import space_mask
-from esni_segmentation.segmentation import (check_occupancy, free_mask, is_movable,
+from esni_segmentation.segmentation import (check_occupancy, free_mask, is_movable, kind,
                                             known_objects, numbered_name, Segmentation)
 import numpy as np
 from scipy import ndimage
@@ -55,7 +56,8 @@ def segment_joint(occupancy: np.ndarray, objects: Iterable, knowledge_base: Know
                   min_room_size: int = DEFAULT_MIN_ROOM_SIZE,
                   min_core: int = DEFAULT_MIN_CORE,
                   min_part_m2: float = DEFAULT_MIN_PART_M2,
-                  split: bool = True) -> Segmentation:
+                  split: bool = True,
+                  previous: Optional[Segmentation] = None) -> Segmentation:
     """
     Label every known free cell with the section of its room (see the module docstring).
 
@@ -64,6 +66,8 @@ def segment_joint(occupancy: np.ndarray, objects: Iterable, knowledge_base: Know
     :param min_core: a distance-transform part smaller than this is not a room [cells].
     :param min_part_m2: the smallest part an open-plan room is split into [m²].
     :param split: split open-plan rooms (False: one section per geometric room).
+    :param previous: the segmentation of the last map, while exploring: rooms lean to the
+        names they had (``rooms.keep``), so that names do not flip back and forth.
     :returns: a Segmentation with method ``joint`` and a confidence per name.
     :raises ValueError: for a bad parameter or input.
     """
@@ -80,9 +84,32 @@ def segment_joint(occupancy: np.ndarray, objects: Iterable, knowledge_base: Know
     if split:
         home = split_open_plan(home, space, edt, objs, knowledge_base, resolution,
                                max(1, int(round(min_part_m2 / resolution ** 2))))
-    naming = name_rooms(home.rooms, knowledge_base)
+    bias = None if previous is None else _kept_names(home, previous, knowledge_base)
+    naming = name_rooms(home.rooms, knowledge_base, bias=bias)
     return _labelled(home, naming.sections, naming.confidence, free_mask(occupancy),
                      knowledge_base.section_names)
+
+
+def _kept_names(home: _Home, previous: Segmentation,
+                knowledge_base: KnowledgeBase) -> Optional[np.ndarray]:
+    """
+    Return the naming bias toward the names the rooms had in ``previous``.
+
+    A room gets ``-rooms.keep`` times the share of its cells that ``previous`` gave each
+    section kind; nothing if the map changed size.
+    """
+    if previous.labels.shape != home.regions.shape:
+        return None
+    sections = knowledge_base.section_names
+    codes = np.array([sections.index(kind(name)) if kind(name) in sections else -1
+                      for name in previous.names] + [-1])
+    before = codes[previous.labels]                 # label -1 takes the last code: -1
+    rooms = len(home.rooms)
+    shares = np.zeros((rooms + 1, len(sections) + 1))
+    had = (home.regions > 0) & (before >= 0)
+    np.add.at(shares, (home.regions[had], before[had]), 1.0)
+    cells = np.bincount(home.regions.ravel(), minlength=rooms + 1)[:, None]
+    return -knowledge_base.room_priors.keep * (shares / np.maximum(cells, 1))[1:]
 
 
 def describe(regions: np.ndarray, space: np.ndarray, edt: np.ndarray, objects: list,
@@ -177,17 +204,32 @@ def _renumbered(regions: np.ndarray) -> np.ndarray:
 def _one_room(first: Room, second: Room, first_costs: np.ndarray, second_costs: np.ndarray,
               knowledge_base: KnowledgeBase) -> bool:
     """
-    Return whether two adjacent rooms may be one: their own objects name the same section.
+    Return whether two adjacent rooms may be one: their furniture names the same section.
 
-    Both must hold objects (an empty room next to a room is as likely a hall), and the two
-    must not hold the same key object twice (two toilets: two bathrooms).
+    Each must hold furniture most typical of that section, and be best named it on its
+    own (an empty room, or one with only things people carry about, next to a room is as
+    likely a hall or a room of its own), and the two must not hold the same key object
+    twice (two toilets: two bathrooms).
     """
-    if not first.objects or not second.objects:
+    best = int(np.argmin(first_costs[:-1]))
+    if best != int(np.argmin(second_costs[:-1])):
         return False
-    if int(np.argmin(first_costs[:-1])) != int(np.argmin(second_costs[:-1])):
+    section = knowledge_base.section_names[best]
+    if not (section in _anchored(first, knowledge_base) and
+            section in _anchored(second, knowledge_base)):
         return False
     keys = knowledge_base.key_objects()
     return not (set(first.objects) & set(second.objects) & set(keys))
+
+
+def _anchored(room: Room, knowledge_base: KnowledgeBase) -> set[str]:
+    """Return the sections the room's furniture is most typical of (see _anchor_groups)."""
+    sections = set()
+    for name in room.objects:
+        info = knowledge_base.objects[name]
+        if not info.movable:
+            sections.add(max(info.sections, key=lambda s: (info.sections[s], s)))
+    return sections
 
 
 def _anchor_groups(home: _Home, objects: list, knowledge_base: KnowledgeBase

@@ -26,7 +26,7 @@ from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import LATCHED
 from esni_segmentation.graph import section_graph
 from esni_segmentation.rooms import EMPTY_ROOMS
-from esni_segmentation.segmentation import METHODS, segment
+from esni_segmentation.segmentation import METHODS, segment, Segmentation
 from nav_msgs.msg import OccupancyGrid
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
@@ -67,6 +67,8 @@ class SegmentationNode(Node):
         self._objects: list[KnownObject] = []
         self._dirty = False
         self.recomputes = 0       # number of segmentations published (tests, diagnostics)
+        # The last result: joint keeps the rooms' names unless the evidence changes them.
+        self._last: Optional[Segmentation] = None
         self.last_error = ''
         inputs = MutuallyExclusiveCallbackGroup()
         self._compute_group = MutuallyExclusiveCallbackGroup()
@@ -103,7 +105,7 @@ class SegmentationNode(Node):
                     'min_core': values['rooms.min_core']}
         if values['method'] == 'joint':
             return {**geometry, 'resolution': resolution, 'split': values['joint.split'],
-                    'min_part_m2': values['joint.min_part_m2']}
+                    'min_part_m2': values['joint.min_part_m2'], 'previous': self._last}
         params = {'discount': values['voting.discount'],
                   'sight_range': values['voting.sight_range']}
         if values['method'] == 'rooms':
@@ -143,6 +145,7 @@ class SegmentationNode(Node):
             self.last_error = str(error)
             self.get_logger().error(f'cannot segment: {error}', throttle_duration_sec=5.0)
             return
+        self._last = result if result.method == 'joint' else None
         stamp = map_msg.header.stamp
         self._sections_pub.publish(labels_to_section_map(result.labels, result.names,
                                                          map_msg.info, method, stamp,

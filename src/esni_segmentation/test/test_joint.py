@@ -9,7 +9,7 @@ from esni_core.agent_view import full_view
 from esni_core.home_io import load_home
 from esni_core.homes import HOME_SETS
 from esni_segmentation.scoring import score
-from esni_segmentation.segmentation import kind, NO_SECTION, segment
+from esni_segmentation.segmentation import kind, NO_SECTION, segment, Segmentation
 from handmade import KB, parse
 import numpy as np
 import pytest
@@ -163,3 +163,35 @@ def test_the_real_homes_stay_segmented():
     assert np.mean(accuracies) >= 0.93
     complete = sum(s.sections_recognised == s.sections_truth for s in scores.values())
     assert complete >= 7
+
+
+def test_while_exploring_a_room_keeps_its_name_unless_the_evidence_says_otherwise():
+    grid = parse(LOUNGE, {'A': ('armchair',), 'B': ('book',), 'C': ('computer',),
+                          'D': ('desk',), 'O': ('office_chair',), 'G': ('gas_cooker',),
+                          'F': ('fridge',)})
+    fresh = segment('joint', grid.occupancy, grid.objects, KB, resolution=RESOLUTION)
+    lounge = fresh.section_at((5, 5))
+    assert kind(lounge) == 'living_room'
+    # The last map called the lounge a bedroom: an armchair, a book and a computer do not
+    # say otherwise clearly enough, so it stays one.
+    before = fresh.labels.copy()
+    names = list(fresh.names) + ['bedroom']
+    before[fresh.mask(lounge)] = len(names) - 1
+    previous = Segmentation(before, names, 'joint', [0.6] * len(names))
+    kept = segment('joint', grid.occupancy, grid.objects, KB, resolution=RESOLUTION,
+                   previous=previous)
+    assert kind(kept.section_at((5, 5))) == 'bedroom'
+    # ... but a kitchen called a bathroom last time is a kitchen now: it has a gas cooker.
+    before = fresh.labels.copy()
+    kitchen = fresh.section_at((30, 3))
+    assert kind(kitchen) == 'kitchen'
+    before[fresh.mask(kitchen)] = fresh.names.index(lounge)
+    wrong = Segmentation(before, list(fresh.names), 'joint', [0.6] * len(fresh.names))
+    corrected = segment('joint', grid.occupancy, grid.objects, KB, resolution=RESOLUTION,
+                        previous=wrong)
+    assert kind(corrected.section_at((30, 3))) == 'kitchen'
+    # a previous map of another size is ignored
+    other = Segmentation(np.zeros((3, 3), dtype=np.int16), ['studio'], 'joint', [1.0])
+    again = segment('joint', grid.occupancy, grid.objects, KB, resolution=RESOLUTION,
+                    previous=other)
+    assert np.array_equal(again.labels, fresh.labels)

@@ -156,9 +156,12 @@ def test_joint_publishes_how_sure_it_is_and_follows_its_parameters(in_process, p
     count = len(peer.sections)
     assert node.set_parameters([Parameter('joint.split', value=False)])[0].successful
     settled(spin_until, node, peer, count + 1)
+    # the node hands its last result to joint, which keeps the rooms' names unless the
+    # evidence changes them
+    first = segment('joint', occupancy, objects, KB, resolution=home.resolution)
     check_outputs(peer.sections[-1], peer.graphs[-1],
                   segment('joint', occupancy, objects, KB, resolution=home.resolution,
-                          split=False), 'joint')
+                          split=False, previous=first), 'joint')
     # the voting method does not say: no confidence
     assert node.set_parameters([Parameter('method', value='voting')])[0].successful
     settled(spin_until, node, peer, count + 2)

@@ -296,6 +296,9 @@ objects:
 #       open-plan kitchen and living room), paid once per split;
 #   open_boundary: and per metre of the line between the two, so that a split follows
 #       the narrowing between the parts rather than cutting across open floor.
+#   keep: while the robot explores, the log-odds for the name a room had in the last map
+#       (in proportion to the share of its cells that had it): a room does not change its
+#       name back and forth on thin evidence, yet does when the evidence says so.
 rooms:
   sections:
     kitchen: {area_m2: 10.0, area_spread: 0.6, count: [0.1, 0.85, 0.05]}
@@ -314,3 +317,4 @@ rooms:
   object_in_no_section: 0.05
   split: 2.0
   open_boundary: 0.5
+  keep: 1.5
