@@ -1,5 +1,5 @@
 """
-Measure segmentation time: voting and rooms on the paper home and on a 400x400 grid.
+Measure segmentation time and accuracy: every method, built-in, generated and real homes.
 
 Usage: source env.sh && python3 bench/segmentation_bench.py [--repeat N] [--seed S]
 Runs from the sources (every src/* package goes first on the path). For each case it prints
@@ -11,15 +11,16 @@ boundary points and section graph time. Cases:
   1-cell walls and a 2-cell door in every split wall, and 200 objects of the knowledge base
   on random free cells (furniture occupies its cell). Target: under 1 s per method.
 
-Then the accuracy of both methods on every built-in home, fully known (as ``./esni evaluate
+Then joint's and rooms' warm time on each real home and their ratio (target: joint at most
+2x rooms), the accuracy of every method on every built-in home, fully known (as ``./esni evaluate
 segmentation --home H --method M`` scores it), and the paper's segmentation experiment on
 the ``paper`` home (``esni_eval.segmentation_experiment``: ``--experiment-trials`` trials,
-seed = trial, MAS 50..2000 every 50, strategies ``--experiment-strategies``, both methods;
-about 80 s for the default two strategies; 0 trials skips it).
+seed = trial, MAS 50..2000 every 50, strategies ``--experiment-strategies``, every method;
+about 2 min for the default two strategies; 0 trials skips it).
 
 Then the real homes (``esni_core/data/homes/real``, HouseExpo): per method of
-``--real-methods`` (default voting,rooms), with the whole home known and after exploring with
-``nearest_unvisited`` for ``--real-max-steps`` steps, the mean and worst accuracy and the
+``--real-methods`` (default all), with the whole home known and after exploring with
+``nearest_unvisited`` for ``--real-max-steps`` steps (default: until explored), the mean and worst accuracy and the
 homes fully recognised (every true section with IoU >= 0.5) on the sets ``real``,
 ``real_dev``, ``real_heldout`` and ``builtin``, as ``./esni evaluate segmentation --homes SET
 --method M [--explore nearest_unvisited]`` scores them (each home evaluated once: ``real`` is
@@ -117,7 +118,7 @@ def timed(function, repeat: int) -> tuple[float, float, float, object]:
 
 
 def main() -> int:
-    """Time both methods on both cases and print the figures."""
+    """Time, score and print every method on every case (see the module docstring)."""
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--repeat', type=int, default=5, help='warm calls per case (default 5)')
     parser.add_argument('--seed', type=int, default=0, help='seed of the generated home')
@@ -127,11 +128,12 @@ def main() -> int:
                         help="trials of the paper's experiment (default 20; 0 skips it)")
     parser.add_argument('--experiment-strategies', default='walking_value,nearest_unvisited',
                         help='exploration strategies of the experiment (comma list)')
-    parser.add_argument('--real-methods', default='voting,rooms',
+    parser.add_argument('--real-methods', default='all',
                         help='methods scored on the real and built-in sets (comma list of '
-                             f'{",".join(METHODS)}, all or none; default voting,rooms)')
-    parser.add_argument('--real-max-steps', type=int, default=2000,
-                        help='exploration steps of the explored real-home figures (default 2000)')
+                             f'{",".join(METHODS)}, all or none; default all)')
+    parser.add_argument('--real-max-steps', type=int, default=20000,
+                        help='exploration steps of the explored real-home figures (default '
+                             '20000: until the home is explored)')
     add_write_argument(parser, 'segmentation')
     args = parser.parse_args()
     try:
@@ -150,9 +152,10 @@ def main() -> int:
     print(f'{"case":<42}{"method":<8}{"cold":>9}{"warm":>9}{"cpu":>9}{"graph":>9}  sections')
     worst = 0.0
     for label, occupancy, objects in cases:
-        for method in ('voting', 'rooms'):
+        for method in METHODS:
             cold, warm, cpu, result = timed(
-                lambda: segment(method, occupancy, objects, knowledge_base), args.repeat)
+                lambda: segment(method, occupancy, objects, knowledge_base,
+                                **resolution_of(method, home.resolution)), args.repeat)
             _, graph_time, _, graph = timed(
                 lambda: section_graph(result.labels, result.names), args.repeat)
             if label.startswith('generated'):
@@ -168,6 +171,7 @@ def main() -> int:
     print(f'slowest warm method on the generated grid: {1000 * worst:.0f} ms wall ({verdict} '
           f'the 1 s target); load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs')
     load = os.getloadavg()[0]   # the timings' load: the experiment below adds to it
+    real_timing = real_home_timing(knowledge_base, args.repeat)
     accuracy = builtin_accuracy(knowledge_base)
     experiment = None
     if args.experiment_trials > 0:
@@ -188,20 +192,48 @@ def main() -> int:
             (['real', 'real_dev', 'real_heldout'] if real_homes else [])
         write_result(args.write, 'bench/segmentation_bench.py', command, arguments,
                      time.perf_counter() - started, data_sets,
-                     {'timing': timing, 'accuracy': accuracy, 'experiment': experiment,
-                      'real_homes': real_homes}, load)
+                     {'timing': timing, 'real_timing': real_timing, 'accuracy': accuracy,
+                      'experiment': experiment, 'real_homes': real_homes}, load)
     return 0
 
 
+def resolution_of(method: str, resolution: float) -> dict:
+    """Return the keyword that gives ``method`` the map's cell size (only joint takes it)."""
+    return {'resolution': resolution} if method == 'joint' else {}
+
+
+def real_home_timing(knowledge_base, repeat: int) -> list[dict]:
+    """Print and return joint's and rooms' warm time on each real home, and their ratio."""
+    rows = []
+    print(f'{"real home":<14}{"rooms":>9}{"joint":>9}{"ratio":>7}   (warm median, whole home)')
+    for name in home_set('real'):
+        home = load_home(name, knowledge_base)
+        occupancy, objects = full_view(home, knowledge_base)
+        warm = {}
+        for method in ('rooms', 'joint'):
+            warm[method] = timed(lambda: segment(method, occupancy, objects, knowledge_base,
+                                                 **resolution_of(method, home.resolution)),
+                                 repeat)[1]
+        ratio = warm['joint'] / warm['rooms']
+        rows.append({'home': name, 'data_set': 'real', 'rooms_ms': 1000 * warm['rooms'],
+                     'joint_ms': 1000 * warm['joint'], 'ratio': ratio})
+        print(f'{name[5:]:<14}{1000 * warm["rooms"]:7.1f}ms{1000 * warm["joint"]:7.1f}ms'
+              f'{ratio:6.2f}x')
+    total = sum(row['joint_ms'] for row in rows) / sum(row['rooms_ms'] for row in rows)
+    print(f'joint / rooms over the real homes: {total:.2f}x (target: at most 2x)')
+    return rows
+
+
 def builtin_accuracy(knowledge_base) -> list[dict]:
-    """Print and return the accuracy of both methods on every built-in home, fully known."""
+    """Print and return the accuracy of every method on every built-in home, fully known."""
     rows = []
     print(f'{"home":<8}{"method":<8}{"cells":>7}{"accuracy":>10}  sections recognised')
     for name in BUILTIN_HOMES:
         home = load_home(name, knowledge_base)
         occupancy, objects = full_view(home, knowledge_base)
-        for method in ('voting', 'rooms'):
-            result = score(segment(method, occupancy, objects, knowledge_base), home,
+        for method in METHODS:
+            result = score(segment(method, occupancy, objects, knowledge_base,
+                                   **resolution_of(method, home.resolution)), home,
                            knowledge_base)
             height, width = home.shape
             rows.append({'home': name, 'data_set': 'development', 'method': method,
@@ -275,10 +307,10 @@ def paper_experiment(knowledge_base, trials: int, strategies: list[str]) -> dict
     home = load_home('paper', knowledge_base)
     world = World(home, knowledge_base)
     mas_values = parse_mas('50:2000:50')
-    methods = ['voting', 'rooms']
+    methods = list(METHODS)
     start = time.perf_counter()
     rows = run_experiment(world, home, knowledge_base, strategies, methods, trials,
-                          mas_values, lambda method: {})
+                          mas_values, lambda method: resolution_of(method, home.resolution))
     seconds = time.perf_counter() - start
     summary = summary_rows(rows)
     print(f'experiment on paper: {trials} trials x {len(mas_values)} MAS, {seconds:.1f} s')

@@ -133,9 +133,12 @@ def test_the_paper_table_cites_the_result_files():
     table = report.render_paper_table(results)
     planners = results['navigation']['paper']['report']['planners']
     assert f'{planners["esni_first"]["length_ratio_mean"]:.3f} (first-found' in table
-    rooms = next(row for row in results['segmentation']['accuracy']
-                 if (row['home'], row['method']) == ('paper', 'rooms'))
-    assert f'{100 * rooms["accuracy"]:.1f} % (`rooms`' in table
+    joint = next(row for row in results['segmentation']['accuracy']
+                 if (row['home'], row['method']) == ('paper', 'joint'))
+    assert f'{100 * joint["accuracy"]:.1f} % (`joint`' in table
+    real = next(case for case in results['segmentation']['real_homes']
+                if (case['set'], case['method'], case['explore']) == ('real', 'joint', None))
+    assert f'{100 * real["mean"]:.2f} % mean, {100 * real["worst"]:.2f} % worst' in table
     assert '**development**' in table
     assert all(len(line) <= 100 for line in table.splitlines() if not line.startswith('|'))
 
