@@ -529,8 +529,11 @@ class Executor:
         if reference in run.rooms:
             return run.rooms[reference]
         rooms = self.robot.rooms()
-        if rooms is None:
-            return reference  # no section map yet: the navigator waits for one
+        if rooms is None or not rooms.names:
+            # Nothing segmented yet (a new world): no evidence either way. The step checks
+            # again when it runs, after a find may have explored; the navigator waits for a
+            # section map.
+            return reference
         ids = room_names.resolve(reference, rooms)
         names = room_names.person_names(rooms)
         if len(ids) > 1:

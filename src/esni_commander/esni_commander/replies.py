@@ -84,8 +84,6 @@ def unknown_room(asked: str, guess: Optional[tuple[str, str, str]],
         looks, telling, name = guess
         return f"I don't know {_a(asked)} here. {looks[:1].upper()}{looks[1:]} has " \
             f'{telling}; is that it? If so, say "{name}".'
-    if not known:
-        return f"I don't know {_a(asked)} here: I do not know any room yet."
     return f"I don't know {_a(asked)} here, and nothing I have seen looks like one. I know " \
         f'{_joined(known, "and")}.'
 

@@ -469,6 +469,17 @@ def with_living_room_furniture(kb, **config):
     return robot, Executor(robot, kb, ExecutorConfig(**config))
 
 
+def test_before_anything_is_segmented_a_room_is_not_refused_but_tried(kb):
+    # A new world: the section map names no room yet. Nothing says the kitchen is not
+    # there, so the task is not refused up front; the robot fetches the banana and the
+    # navigate step meets the map as it is then.
+    robot = FakeRobot(PLAN, {}, objects(), START)
+    result = Executor(robot, kb).execute(plan_of(kb, 'Bring', 'banana', 'kitchen'))
+    assert result.reason != 'unknown room', result.message
+    assert 'any room yet' not in result.message
+    assert robot.steps > 0
+
+
 def test_a_room_the_map_lacks_is_refused_with_the_likeliest_room_and_nothing_moves(kb):
     robot, executor = with_living_room_furniture(kb)
     result = executor.execute(plan_of(kb, 'Bring', 'banana', 'living_room'))

@@ -92,8 +92,6 @@ def test_a_room_in_doubt_is_a_question_never_an_id():
                                                 'the second bedroom']) == (
         "I don't know an attic here, and nothing I have seen looks like one. I know the "
         'kitchen, the largest bedroom and the second bedroom.')
-    assert replies.unknown_room('attic', None, []) == \
-        "I don't know an attic here: I do not know any room yet."
     assert replies.unsure_room('the living room', 'the large room next to the kitchen',
                                0.3) == (
         'I am not sure which room is the living room; I think it is the large room next to '
