@@ -1,7 +1,7 @@
 """
 Commands generated from a home's truth and judged by the simulator's truth, not by replies.
 
-The pure parts of ``bench/real_homes_e2e.py`` (no rclpy): the bench starts the graph on a
+The pure parts of ``bench/real_homes_bench.py`` (no rclpy): the bench starts the graph on a
 home, explores it, says these commands and calls :func:`judge` with the ``User.truth()``
 (``esni_bringup.reliability``) from before and after each one.
 

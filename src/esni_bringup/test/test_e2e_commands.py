@@ -1,5 +1,5 @@
 """
-The pure parts of ``bench/real_homes_e2e.py``: commands from a true home, judged by a truth.
+The pure parts of ``bench/real_homes_bench.py``: commands from a true home, judged by a truth.
 
 No node is started here: the bench itself is the end-to-end run.
 """

@@ -33,7 +33,8 @@ def test_every_result_file_names_its_data_sets():
         cases = {'explorer': lambda d: d['results'],
                  'segmentation': lambda d: d['accuracy'] + d['timing'] + [d['experiment']],
                  'navigation': lambda d: [d['paper'], d['grid']],
-                 'language': lambda d: [d['parser']['heldout'], *d['speech']]}[name](document)
+                 'language': lambda d: [d['parser']['heldout'], *d['speech']],
+                 'real_homes': lambda d: d['homes']}[name](document)
         for case in cases:
             assert case['data_set'] in document['data_sets'], (name, case)
 

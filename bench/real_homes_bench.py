@@ -2,7 +2,7 @@
 """
 ESNI end to end on real homes: commands in plain words, judged by the simulator's truth.
 
-Usage: source env.sh && python3 bench/real_homes_e2e.py [--homes SET|DIR|HOME ...]
+Usage: source env.sh && python3 bench/real_homes_bench.py [--homes SET|DIR|HOME ...]
        [--commands N] [--seed S] [--explore-steps MAS] [--command-timeout S] [--write [FILE]]
 
 For each home (default ``real``: the eight HouseExpo apartments; also ``real_dev``,
@@ -34,7 +34,7 @@ whose reply names a wrong room. About half a minute a home (the eight real homes
 commands each: 4 minutes on 2 cores); node logs go to a temporary directory.
 
 ``--write [FILE]`` also writes the figures and every command to a JSON result file (default
-``bench/results/real_homes_e2e.json``, format of ``esni_bringup.report``; data sets
+``bench/results/real_homes.json``, format of ``esni_bringup.report``; data sets
 ``real_dev``, ``real_heldout``, ``real`` when all eight ran, ``development`` for built-in
 homes; other homes cannot be written).
 """
@@ -92,7 +92,7 @@ def run_home(home: str, commands: list, args: argparse.Namespace, log_dir: pathl
     user = None
     try:
         graph.start()
-        user = User('real_homes_e2e')
+        user = User('real_homes')
         user.wait_commander()
         _, result = explore_fully(user, args.explore_steps, args.explore_timeout)
         wait_sections_settled(user)
@@ -175,7 +175,7 @@ def main(argv: Optional[list[str]] = None) -> int:
                         help='longest exploration [s]')
     parser.add_argument('--command-timeout', type=float, default=240.0,
                         help='longest command before it is stopped [s]')
-    add_write_argument(parser, 'real_homes_e2e')
+    add_write_argument(parser, 'real_homes')
     args = parser.parse_args(argv)
     try:
         homes = resolve_homes(args.homes)
@@ -225,10 +225,10 @@ def main(argv: Optional[list[str]] = None) -> int:
             sets.append('real')
         payload = {'target': TARGET, 'share_right': share, 'total': vars(total),
                    'homes': [{**row, 'tally': vars(row['tally'])} for row in rows]}
-        command = (f'python3 bench/real_homes_e2e.py --homes {" ".join(args.homes)} '
+        command = (f'python3 bench/real_homes_bench.py --homes {" ".join(args.homes)} '
                    f'--commands {args.commands} --seed {args.seed} --explore-steps '
                    f'{args.explore_steps} --write')
-        write_result(args.write, 'bench/real_homes_e2e.py', command,
+        write_result(args.write, 'bench/real_homes_bench.py', command,
                      {'homes': args.homes, 'commands': args.commands, 'seed': args.seed,
                       'explore_steps': args.explore_steps,
                       'command_timeout': args.command_timeout},
