@@ -190,9 +190,9 @@ def render_paper_table(results: Mapping[str, Mapping]) -> str:
     house_nu = _explorer_row(explorer, 'house', 'nearest_unvisited')
     n = paper_nu['walkable_cells']
     voting = _accuracy_row(segmentation, 'paper', 'voting')
-    rooms = _accuracy_row(segmentation, 'paper', 'joint')
-    rooms_flat = _accuracy_row(segmentation, 'flat', 'joint')
-    rooms_house = _accuracy_row(segmentation, 'house', 'joint')
+    joint = _accuracy_row(segmentation, 'paper', 'joint')
+    joint_flat = _accuracy_row(segmentation, 'flat', 'joint')
+    joint_house = _accuracy_row(segmentation, 'house', 'joint')
     real_voting = _real_case(segmentation, 'real', 'voting')
     real_joint = _real_case(segmentation, 'real', 'joint')
     real_dev = _real_case(segmentation, 'real_dev', 'joint')
@@ -208,7 +208,7 @@ def render_paper_table(results: Mapping[str, Mapping]) -> str:
     planners = navigation['paper']['report']['planners']
     mas = 750
     trials = explorer['arguments']['seeds']
-    width, height = rooms['shape']
+    width, height = joint['shape']
     heldout = language['parser']['heldout']
     rows = [
         ('measure', 'paper', "ESNI, the paper's method", 'ESNI, best method'),
@@ -226,8 +226,8 @@ def render_paper_table(results: Mapping[str, Mapping]) -> str:
          f'{paper_series[-1]["recognised_mean"]:.2f} of {sections}', best_sections),
         ('segmentation accuracy, fully explored', PAPER['accuracy'],
          f'{percent(voting["accuracy"])} % (`voting`)',
-         f'{percent(rooms["accuracy"])} % (`joint`; flat {short_percent(rooms_flat["accuracy"])}'
-         f' %, house {short_percent(rooms_house["accuracy"])} %)'),
+         f'{percent(joint["accuracy"])} % (`joint`; flat {short_percent(joint_flat["accuracy"])}'
+         f' %, house {short_percent(joint_house["accuracy"])} %)'),
         ('segmentation accuracy, 8 real homes (HouseExpo)', '—',
          f'{percent(real_voting["mean"], 2)} % mean, {percent(real_voting["worst"], 2)} % worst '
          f'(`voting`)',
@@ -251,7 +251,7 @@ def render_paper_table(results: Mapping[str, Mapping]) -> str:
     ]
     intro = (
         f'Measured on the built-in `paper` home ({width} × {height}, N = {n} walkable cells, '
-        f'{rooms["objects"]} objects), {trials} seeds where there is randomness, '
+        f'{joint["objects"]} objects), {trials} seeds where there is randomness, '
         f'{navigation["paper"]["pairs"]} seeded start-target pairs for the routes. Data '
         f'sets: the homes are **development** data (the methods were developed and tuned on '
         f'the built-in homes, so these are not held-out measures); the commands are the '

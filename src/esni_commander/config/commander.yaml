@@ -8,7 +8,7 @@ commander:
       max_steps: 2000               # step budget of a find's exploration [steps]
       strategy: frontier            # explore goals' strategy (frontier sees most per step); '': the explorer's default
       memory_wait: 2.0              # wait for an object the exploration saw to reach esni/objects [s]
-    min_confidence: 0.5             # least segmentation confidence in a room to go there; below: refused [1]
+    min_confidence: 0.75            # least segmentation confidence in a room to go there; below: refused [1]
     hands_wait: 1.0                 # longest lag of the gripper's report (esni/held); longer disagreement: believed [s]
     timeouts:
       server: 5.0                   # wait for an action server or service to appear [s]

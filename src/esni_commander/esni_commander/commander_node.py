@@ -62,9 +62,10 @@ PARAMETERS = [
     Param('explore.memory_wait', 2.0, 'longest wait for an object an exploration saw to '
           "reach esni/objects (navigate goals are sent once: the navigator's input_wait "
           'waits for their targets) [s]', bounds=(0.0, 60.0)),
-    Param('min_confidence', 0.5, 'least confidence of the segmentation in a room (SectionMap '
+    Param('min_confidence', 0.75, 'least confidence of the segmentation in a room (SectionMap '
           'confidence) for the robot to go there; below it the task is refused, saying which '
-          'room it thinks is meant [1]', bounds=(0.0, 1.0)),
+          "room it thinks is meant [1]; joint's confidence is P(its name) against the next "
+          'best, 0.5 to 1: 0.75 = three times likelier', bounds=(0.0, 1.0)),
     Param('hands_wait', 1.0, "longest lag of the gripper's report (esni/held) behind a "
           'pickup or drop; a report that disagrees for longer is believed [s]',
           bounds=(0.0, 60.0)),

@@ -154,7 +154,7 @@ class ExecutorConfig:
     explore_max_steps: int = 2000             # step budget of one find's exploration [steps]
     memory_wait: float = 2.0                  # wait for a seen object to reach objects() [s]
     hands_wait: float = 1.0                   # longest lag of the gripper's report [s]
-    min_confidence: float = 0.5  # least segmentation confidence to go to a room on [1]
+    min_confidence: float = 0.75  # least segmentation confidence to go to a room on [1]
 
 
 @dataclass(frozen=True)

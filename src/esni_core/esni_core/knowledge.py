@@ -65,7 +65,7 @@ class RoomPriors:
     object_floor: float = 0.05      # P(an object in a room its weights do not name)
     key_floor: float = 0.002        # the same for a key object (it decides its room)
     movable: float = 0.5            # a movable object's evidence counts this much
-    empty_room: float = 2.5         # log-odds against a section for a room with no object
+    empty_room: float = 4.0         # log-odds against a section for a room with no object
     object_in_no_section: float = 0.05  # P(an object stands in a corridor or hall)
     split: float = 2.0              # log-odds against an open-plan room (two sections, no wall)
     open_boundary: float = 0.5      # and per metre of the line between its two parts
@@ -238,15 +238,16 @@ def _room_priors(data: object, section_names: set[str], fail) -> Optional[RoomPr
         sections[str(name)] = _room_prior(entry, f'rooms.sections.{name}', fail)
     no_section = _room_prior(data['no_section'], 'rooms.no_section', fail)
     scalars = {}
-    for field in set(RoomPriors.__dataclass_fields__) - {'sections', 'no_section'}:
-        if field in data:
+    for field in RoomPriors.__dataclass_fields__:   # in declaration order: one first error
+        if field in data and field not in ('sections', 'no_section'):
             scalars[field] = _number(data[field], f'rooms.{field}', fail, minimum=0.0)
     for field in ('object_floor', 'key_floor', 'movable', 'object_in_no_section'):
         if field in scalars and not 0 < scalars[field] <= 1:
             fail(f'rooms.{field}: {scalars[field]:g} must be in (0, 1]')
-    unknown = sorted(set(data) - {'sections', 'no_section', *RoomPriors.__dataclass_fields__})
+    unknown = sorted(set(data) - set(RoomPriors.__dataclass_fields__))
     if unknown:
-        fail(f'rooms: unknown key {", ".join(unknown)}')
+        fail(f'rooms: unknown key {", ".join(unknown)} (known: '
+             f'{", ".join(RoomPriors.__dataclass_fields__)})')
     return RoomPriors(sections, no_section, **scalars)
 
 
@@ -255,7 +256,8 @@ def _room_prior(entry: object, owner: str, fail) -> RoomPrior:
         fail(f'{owner}: expected a mapping with `area_m2` and `area_spread`')
     unknown = sorted(set(entry) - set(RoomPrior.__dataclass_fields__))
     if unknown:
-        fail(f'{owner}: unknown key {", ".join(unknown)}')
+        fail(f'{owner}: unknown key {", ".join(unknown)} (known: '
+             f'{", ".join(RoomPrior.__dataclass_fields__)})')
     count = entry.get('count', [])
     if not isinstance(count, list) or not all(
             isinstance(p, (int, float)) and not isinstance(p, bool) and 0 <= p <= 1

@@ -110,7 +110,8 @@ def shipped_data() -> dict:
     (lambda rooms: rooms['sections']['kitchen'].update(area_m2='big'),
      "rooms.sections.kitchen.area_m2: expected a number, got 'big'"),
     (lambda rooms: rooms['sections']['kitchen'].update(colour='red'),
-     'rooms.sections.kitchen: unknown key colour'),
+     'rooms.sections.kitchen: unknown key colour (known: area_m2, area_spread, count, hub, '
+     'narrow)'),
     (lambda rooms: rooms.update(movable=1.5), 'rooms.movable: 1.5 must be in (0, 1]'),
     (lambda rooms: rooms.pop('no_section'), 'rooms: expected a mapping with `sections`'),
 ])

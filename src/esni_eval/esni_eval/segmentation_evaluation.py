@@ -214,6 +214,9 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
     else:
         occupancy, objects = full_view(home, knowledge_base)
     importlib.import_module(f'esni_segmentation.{args.method}')   # imports are not timed
+    if stability and args.method == 'joint':
+        # the final map as the node segments it: given the last result
+        params = dict(params, previous=stability.last_segmentation)
     start = time.perf_counter()
     segmentation = segment(args.method, occupancy, objects, knowledge_base, **params)
     seconds = time.perf_counter() - start

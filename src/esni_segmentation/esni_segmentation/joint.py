@@ -31,7 +31,7 @@ from esni_core.room_types import (corridor_shaped, cost_rows, HomeNaming, name_r
                                   room_costs)
 from esni_core.typed_rooms import describe_rooms
 from esni_segmentation.rooms import space_mask
-from esni_segmentation.segmentation import (check_occupancy, free_mask, is_movable, kind,
+from esni_segmentation.segmentation import (check_occupancy, free_mask, kind,
                                             known_objects, numbered_name, Segmentation)
 import numpy as np
 from scipy import ndimage
@@ -215,21 +215,23 @@ def _one_room(first: Room, second: Room, first_costs: np.ndarray, second_costs: 
     if best != int(np.argmin(second_costs[:-1])):
         return False
     section = knowledge_base.section_names[best]
-    if not (section in _anchored(first, knowledge_base) and
-            section in _anchored(second, knowledge_base)):
+    if not all(section in {_anchor_section(name, knowledge_base) for name in room.objects}
+               for room in (first, second)):
         return False
     keys = knowledge_base.key_objects()
     return not (set(first.objects) & set(second.objects) & set(keys))
 
 
-def _anchored(room: Room, knowledge_base: KnowledgeBase) -> set[str]:
-    """Return the sections the room's furniture is most typical of (see _anchor_groups)."""
-    sections = set()
-    for name in room.objects:
-        info = knowledge_base.objects[name]
-        if not info.movable:
-            sections.add(max(info.sections, key=lambda s: (info.sections[s], s)))
-    return sections
+def _anchor_section(name: str, knowledge_base: KnowledgeBase) -> Optional[str]:
+    """
+    Return the section a piece of furniture anchors: the one it is most typical of.
+
+    None for a movable object: people carry it about, so it anchors nothing.
+    """
+    info = knowledge_base.objects[name]
+    if info.movable:
+        return None
+    return max(info.sections, key=lambda section: (info.sections[section], section))
 
 
 def _anchor_groups(home: _Home, objects: list, knowledge_base: KnowledgeBase
@@ -246,9 +248,8 @@ def _anchor_groups(home: _Home, objects: list, knowledge_base: KnowledgeBase
     for obj in objects:
         x, y = int(obj.cell[0]), int(obj.cell[1])
         region = int(home.regions[y, x])
-        if region and not is_movable(obj, knowledge_base):
-            info = knowledge_base.objects[obj.name]
-            section = max(info.sections, key=lambda name: (info.sections[name], name))
+        section = _anchor_section(obj.name, knowledge_base)
+        if region and section is not None:
             by_section.setdefault((region, section), []).append((x, y))
     kinds: dict[int, set[str]] = {}
     for region, section in by_section:

@@ -167,13 +167,13 @@ def compact(labels: np.ndarray, names: list[str], method: str) -> Segmentation:
 def segment(method: str, occupancy: np.ndarray, objects: Iterable,
             knowledge_base: KnowledgeBase, **params: Any) -> Segmentation:
     """
-    Segment the agent's map into sections with ``method`` (``voting`` or ``rooms``).
+    Segment the agent's map into sections with ``method`` (``joint``, ``rooms`` or ``voting``).
 
     :param occupancy: int8 ``[y, x]`` array, -1 unknown / 0 free / 100 occupied.
     :param objects: remembered objects (``.name``, ``.cell``, optional ``.movable``), or a
         mapping whose values are such objects.
-    :param params: the method's parameters (``voting.segment_voting``,
-        ``rooms.segment_rooms``); unknown names raise.
+    :param params: the method's parameters (``joint.segment_joint``, ``rooms.segment_rooms``,
+        ``voting.segment_voting``); unknown names raise.
     :raises ValueError: for an unknown method or parameter, or a malformed input.
     """
     if method not in METHODS:

@@ -116,6 +116,8 @@ class SegmentationNode(Node):
 
     def _on_map(self, msg: OccupancyGrid) -> None:
         with self._lock:
+            if self._map is not None and not _same_grid(self._map.info, msg.info):
+                self._last = None   # another map (a reset, a new home): nothing to keep
             self._map = msg
             self._dirty = True
 
@@ -145,7 +147,9 @@ class SegmentationNode(Node):
             self.last_error = str(error)
             self.get_logger().error(f'cannot segment: {error}', throttle_duration_sec=5.0)
             return
-        self._last = result if result.method == 'joint' else None
+        with self._lock:
+            if self._map is not None and _same_grid(self._map.info, map_msg.info):
+                self._last = result if result.method == 'joint' else None
         stamp = map_msg.header.stamp
         self._sections_pub.publish(labels_to_section_map(result.labels, result.names,
                                                          map_msg.info, method, stamp,
@@ -158,6 +162,12 @@ class SegmentationNode(Node):
             f'{method}: {len(result.names)} sections ({", ".join(result.names) or "none"}) '
             f'from {len(kept)} objects on {width}x{height} in {1000 * seconds:.1f} ms',
             throttle_duration_sec=2.0)
+
+
+def _same_grid(a, b) -> bool:
+    """Return whether two nav_msgs/MapMetaData describe the same grid (size, cell, origin)."""
+    return (a.width, a.height, a.resolution, a.origin.position.x, a.origin.position.y) == \
+        (b.width, b.height, b.resolution, b.origin.position.x, b.origin.position.y)
 
 
 def main(args: Optional[list[str]] = None) -> int:

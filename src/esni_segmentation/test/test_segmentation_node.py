@@ -111,6 +111,8 @@ def first_result(in_process, paper, segmentation):
     make, spin_until = in_process
     node, peer = make(max_rate=20.0)
     peer.objects_pub.publish(objects_msg(objects))
+    # the map only once the objects are in: else the first result may be of the bare map
+    spin_until(lambda: len(node._objects) == len(objects), 'the objects at the node')
     peer.map_pub.publish(map_msg(occupancy, home))
     settled(spin_until, node, peer, 1)
     check_outputs(peer.sections[-1], peer.graphs[-1],
