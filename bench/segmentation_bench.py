@@ -20,8 +20,8 @@ about 2 min for the default two strategies; 0 trials skips it).
 
 Then the real homes (``esni_core/data/homes/real``, HouseExpo): per method of
 ``--real-methods`` (default all), with the whole home known and after exploring with
-``nearest_unvisited`` for ``--real-max-steps`` steps (default: until explored), the mean and worst accuracy and the
-homes fully recognised (every true section with IoU >= 0.5) on the sets ``real``,
+``nearest_unvisited`` for ``--real-max-steps`` steps (default: until explored), the mean
+and worst accuracy and the homes fully recognised (every true section with IoU >= 0.5) on the sets ``real``,
 ``real_dev``, ``real_heldout`` and ``builtin``, as ``./esni evaluate segmentation --homes SET
 --method M [--explore nearest_unvisited]`` scores them (each home evaluated once: ``real`` is
 ``real_dev`` and ``real_heldout`` together); explored, also the mean label flip rate.
@@ -155,7 +155,7 @@ def main() -> int:
         for method in METHODS:
             cold, warm, cpu, result = timed(
                 lambda: segment(method, occupancy, objects, knowledge_base,
-                                **resolution_of(method, home.resolution)), args.repeat)
+                                resolution=home.resolution), args.repeat)
             _, graph_time, _, graph = timed(
                 lambda: section_graph(result.labels, result.names), args.repeat)
             if label.startswith('generated'):
@@ -197,11 +197,6 @@ def main() -> int:
     return 0
 
 
-def resolution_of(method: str, resolution: float) -> dict:
-    """Return the keyword that gives ``method`` the map's cell size (only joint takes it)."""
-    return {'resolution': resolution} if method == 'joint' else {}
-
-
 def real_home_timing(knowledge_base, repeat: int) -> list[dict]:
     """Print and return joint's and rooms' warm time on each real home, and their ratio."""
     rows = []
@@ -212,8 +207,7 @@ def real_home_timing(knowledge_base, repeat: int) -> list[dict]:
         warm = {}
         for method in ('rooms', 'joint'):
             warm[method] = timed(lambda: segment(method, occupancy, objects, knowledge_base,
-                                                 **resolution_of(method, home.resolution)),
-                                 repeat)[1]
+                                                 resolution=home.resolution), repeat)[1]
         ratio = warm['joint'] / warm['rooms']
         rows.append({'home': name, 'data_set': 'real', 'rooms_ms': 1000 * warm['rooms'],
                      'joint_ms': 1000 * warm['joint'], 'ratio': ratio})
@@ -233,8 +227,7 @@ def builtin_accuracy(knowledge_base) -> list[dict]:
         occupancy, objects = full_view(home, knowledge_base)
         for method in METHODS:
             result = score(segment(method, occupancy, objects, knowledge_base,
-                                   **resolution_of(method, home.resolution)), home,
-                           knowledge_base)
+                                   resolution=home.resolution), home, knowledge_base)
             height, width = home.shape
             rows.append({'home': name, 'data_set': 'development', 'method': method,
                          'shape': [width, height], 'objects': len(objects),
@@ -310,7 +303,7 @@ def paper_experiment(knowledge_base, trials: int, strategies: list[str]) -> dict
     methods = list(METHODS)
     start = time.perf_counter()
     rows = run_experiment(world, home, knowledge_base, strategies, methods, trials,
-                          mas_values, lambda method: resolution_of(method, home.resolution))
+                          mas_values, lambda method: {})
     seconds = time.perf_counter() - start
     summary = summary_rows(rows)
     print(f'experiment on paper: {trials} trials x {len(mas_values)} MAS, {seconds:.1f} s')

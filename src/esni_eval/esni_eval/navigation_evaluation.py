@@ -112,8 +112,8 @@ def known_home(home: Any, knowledge_base: KnowledgeBase, sections: str = 'ground
         labels = np.where(walkable, spread_labels(labels, walkable), -1).astype(np.int16)
         labels, names = split_rooms(labels, list(home.section_names))
     else:
-        params = {'resolution': home.resolution} if sections == 'joint' else {}
-        segmentation = segment(sections, occupancy, objects, knowledge_base, **params)
+        segmentation = segment(sections, occupancy, objects, knowledge_base,
+                               resolution=home.resolution)
         labels, names = segmentation.labels.astype(np.int16), list(segmentation.names)
     graph = section_graph(labels, names)
     return KnownHome(home.name, occupancy, walkable, labels, names, graph, list(objects),

@@ -123,14 +123,10 @@ class LabelStability:
                 'flip_rate': self.flips / self.compared if self.compared else 0.0}
 
 
-def method_params(args: argparse.Namespace, method: str, resolution: float) -> dict[str, Any]:
-    """
-    Return the keyword parameters of ``method`` given on the command line.
-
-    :param resolution: the home's cell size [m] (joint judges room sizes in m²).
-    """
+def method_params(args: argparse.Namespace, method: str) -> dict[str, Any]:
+    """Return the keyword parameters of ``method`` given on the command line."""
     if method == 'joint':
-        return {'min_room_size': args.min_room_size, 'resolution': resolution}
+        return {'min_room_size': args.min_room_size}
     params: dict[str, Any] = {'discount': args.discount, 'sight_range': args.sight_range}
     if method == 'rooms':
         params['min_room_size'] = args.min_room_size
@@ -189,7 +185,7 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
     home = load_home(args.home, knowledge_base, seed=args.seed, objects=args.objects)
     if not (home.sections >= 0).any():
         raise ValueError(f'home {args.home} has no ground-truth sections to evaluate against')
-    params = method_params(args, args.method, home.resolution)
+    params = dict(method_params(args, args.method), resolution=home.resolution)
     explored: Optional[dict[str, Any]] = None
     stability = None
     if args.explore:

@@ -81,7 +81,8 @@ def trial_rows(home: Any, knowledge_base: KnowledgeBase, snapshots: dict[int, Sn
             key = (id(snapshot), method)
             if key not in cache:
                 segmentation = segment(method, snapshot.occupancy, snapshot.objects,
-                                       knowledge_base, **params(method))
+                                       knowledge_base, resolution=home.resolution,
+                                       **params(method))
                 result = score(segmentation, home, knowledge_base, iou_threshold)
                 cache[key] = {
                     'steps': snapshot.steps,
@@ -259,7 +260,7 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
     rows = run_experiment(world, home, knowledge_base, strategies, methods, args.trials,
-                          mas_values, lambda method: method_params(args, method, home.resolution),
+                          mas_values, lambda method: method_params(args, method),
                           args.iou_threshold,
                           lambda done, total: _progress(done, total, started))
     elapsed = time.monotonic() - started

@@ -165,13 +165,16 @@ def compact(labels: np.ndarray, names: list[str], method: str) -> Segmentation:
 
 
 def segment(method: str, occupancy: np.ndarray, objects: Iterable,
-            knowledge_base: KnowledgeBase, **params: Any) -> Segmentation:
+            knowledge_base: KnowledgeBase, *, resolution: Optional[float] = None,
+            **params: Any) -> Segmentation:
     """
     Segment the agent's map into sections with ``method`` (``joint``, ``rooms`` or ``voting``).
 
     :param occupancy: int8 ``[y, x]`` array, -1 unknown / 0 free / 100 occupied.
     :param objects: remembered objects (``.name``, ``.cell``, optional ``.movable``), or a
         mapping whose values are such objects.
+    :param resolution: the map's cell size [m], a fact of the map rather than a parameter:
+        given to the methods that judge sizes in metres (joint); the others work in cells.
     :param params: the method's parameters (``joint.segment_joint``, ``rooms.segment_rooms``,
         ``voting.segment_voting``); unknown names raise.
     :raises ValueError: for an unknown method or parameter, or a malformed input.
@@ -187,6 +190,8 @@ def segment(method: str, occupancy: np.ndarray, objects: Iterable,
     if unknown:
         raise ValueError(f'method {method} has no parameter {", ".join(unknown)} (accepted: '
                          f'{", ".join(sorted(accepted))})')
+    if resolution is not None and 'resolution' in accepted:
+        params['resolution'] = resolution
     return function(occupancy, objects, knowledge_base, **params)
 
 

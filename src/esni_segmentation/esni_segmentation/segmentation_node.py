@@ -18,6 +18,7 @@ from typing import Any, Optional
 
 from esni_core.agent_view import KnownObject
 from esni_core.knowledge import load_knowledge_base
+from esni_core.room_geometry import DEFAULT_MIN_CORE, DEFAULT_MIN_ROOM_SIZE
 from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_ros.conversions import (graph_to_msg, labels_to_section_map, object_from_msg,
                                   occupancy_to_grid)
@@ -25,6 +26,7 @@ from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import LATCHED
 from esni_segmentation.graph import section_graph
+from esni_segmentation.joint import DEFAULT_MIN_PART_M2
 from esni_segmentation.rooms import EMPTY_ROOMS
 from esni_segmentation.segmentation import METHODS, segment, Segmentation
 from nav_msgs.msg import OccupancyGrid
@@ -39,16 +41,16 @@ PARAMETERS = [
           'votes weight / (N d^2) instead of weight / d^2 [1]', bounds=(1.0, 1.0e6)),
     Param('voting.sight_range', 64.0, 'longest line of sight for the discount and key objects '
           '[cells]; 0 = unlimited', bounds=(0.0, 1.0e5)),
-    Param('rooms.min_room_size', 16, 'rooms smaller than this merge into the neighbour they '
-          'share the longest border with [cells]', bounds=(1, 10 ** 7)),
-    Param('rooms.min_core', 4, 'a distance-transform part smaller than this is not a room of '
-          'its own [cells]', bounds=(1, 10 ** 7)),
+    Param('rooms.min_room_size', DEFAULT_MIN_ROOM_SIZE, 'rooms smaller than this merge into '
+          'the neighbour they share the longest border with [cells]', bounds=(1, 10 ** 7)),
+    Param('rooms.min_core', DEFAULT_MIN_CORE, 'a distance-transform part smaller than this '
+          'is not a room of its own [cells]', bounds=(1, 10 ** 7)),
     Param('rooms.empty_rooms', 'vote', 'rooms method: a room without objects: vote (the '
           'voting majority inside it) or none (unlabelled)', choices=EMPTY_ROOMS),
     Param('joint.split', True, 'joint method: split a room that holds two sections with no '
           'wall between them (an open-plan kitchen and living room)'),
-    Param('joint.min_part_m2', 2.5, 'joint method: the smallest part a room is split into '
-          '[m^2]', bounds=(0.01, 1.0e4)),
+    Param('joint.min_part_m2', DEFAULT_MIN_PART_M2, 'joint method: the smallest part a room '
+          'is split into [m^2]', bounds=(0.01, 1.0e4)),
     Param('max_rate', 2.0, 'most recomputations per second [Hz]', bounds=(0.01, 100.0)),
 ]
 
@@ -98,13 +100,13 @@ class SegmentationNode(Node):
         return self.create_timer(1.0 / self._values['max_rate'], self._on_timer,
                                  callback_group=self._compute_group)
 
-    def params(self, resolution: float) -> dict[str, Any]:
+    def params(self) -> dict[str, Any]:
         """Return the keyword parameters of the current method for ``segment``."""
         values = self._values
         geometry = {'min_room_size': values['rooms.min_room_size'],
                     'min_core': values['rooms.min_core']}
         if values['method'] == 'joint':
-            return {**geometry, 'resolution': resolution, 'split': values['joint.split'],
+            return {**geometry, 'split': values['joint.split'],
                     'min_part_m2': values['joint.min_part_m2'], 'previous': self._last}
         params = {'discount': values['voting.discount'],
                   'sight_range': values['voting.sight_range']}
@@ -135,14 +137,15 @@ class SegmentationNode(Node):
                 return
             self._dirty = False
             map_msg, objects = self._map, list(self._objects)
-            method, params = self._values['method'], self.params(map_msg.info.resolution)
+            method, params = self._values['method'], self.params()
         start = time.perf_counter()
         try:
             occupancy = occupancy_to_grid(map_msg)
             # Objects off this map belong to another one (a reset in flight): left out.
             height, width = occupancy.shape
             kept = [o for o in objects if 0 <= o.cell[0] < width and 0 <= o.cell[1] < height]
-            result = segment(method, occupancy, kept, self._knowledge_base, **params)
+            result = segment(method, occupancy, kept, self._knowledge_base,
+                             resolution=map_msg.info.resolution, **params)
         except ValueError as error:
             self.last_error = str(error)
             self.get_logger().error(f'cannot segment: {error}', throttle_duration_sec=5.0)

@@ -138,6 +138,22 @@ def test_every_name_has_a_confidence_and_a_guess_is_less_sure():
         assert confidence <= sure.get(name, 1.0)
 
 
+def test_segment_hands_the_maps_cell_size_to_the_methods_that_judge_metres():
+    grid = parse(LOUNGE, {'A': ('armchair',), 'B': ('book',), 'C': ('computer',),
+                          'D': ('desk',), 'O': ('office_chair',), 'G': ('gas_cooker',),
+                          'F': ('fridge',)})
+    # joint takes it: the same grid in 1 m cells is a home of 16 times the floor area
+    quarter = segment('joint', grid.occupancy, grid.objects, KB, resolution=RESOLUTION)
+    metre = segment('joint', grid.occupancy, grid.objects, KB, resolution=1.0)
+    assert quarter.names != metre.names or quarter.confidence != metre.confidence
+    assert segment('joint', grid.occupancy, grid.objects, KB).names == quarter.names  # 0.25
+    # rooms and voting work in cells: the cell size changes nothing
+    for method in ('rooms', 'voting'):
+        cells = segment(method, grid.occupancy, grid.objects, KB)
+        given = segment(method, grid.occupancy, grid.objects, KB, resolution=1.0)
+        assert np.array_equal(cells.labels, given.labels) and cells.names == given.names
+
+
 @pytest.mark.parametrize('value', [0.0, -1.0])
 def test_a_bad_resolution_is_refused(value):
     grid = parse(OPEN_PLAN, OPEN_PLAN_OBJECTS, OPEN_PLAN_TRUTH)
