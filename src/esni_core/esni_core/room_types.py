@@ -212,25 +212,13 @@ def name_rooms(rooms: Sequence[Room], knowledge_base: KnowledgeBase, *,
                   confidence, total)
 
 
-def naming_cost(costs: np.ndarray, knowledge_base: KnowledgeBase) -> float:
-    """
-    Return the cost of the best naming of rooms with these ``room_costs`` rows.
-
-    The same as ``name_rooms(...).cost`` without the confidences: for comparing ways to
-    cut a home into rooms.
-    """
-    if not costs.shape[0]:
-        return 0.0
-    return _solve(costs, knowledge_base)[1]
-
-
 class HomeNaming:
     """
     The best naming of a home's rooms, for costing a change to a few of its rooms quickly.
 
-    ``changed`` keeps the other rooms' labels and gives the new rooms their best labels
-    given those: an upper bound of the best naming after the change (the others might
-    relabel too), exact enough to rank moves, which are then costed in full.
+    ``changed`` and ``changed_to_pairs`` keep the other rooms' labels and give the new rooms
+    their best labels given those: an upper bound of the best naming after the change (the
+    others might relabel too), exact enough to rank moves, which are then costed in full.
     """
 
     def __init__(self, costs: np.ndarray, knowledge_base: KnowledgeBase):
@@ -246,49 +234,52 @@ class HomeNaming:
                 steps = count_costs(prior, costs.shape[0] + 2)
                 self._cumulative[label, 1:] = np.cumsum(np.clip(steps, -_FORBIDDEN, _FORBIDDEN))
 
-    def changed(self, removed: Sequence[int], added: np.ndarray) -> float:
+    def changed(self, removed: Sequence[int], room: np.ndarray) -> float:
         """
-        Return the cost after rooms ``removed`` (row indices) give way to ``added`` rows.
+        Return the cost after rooms ``removed`` (row indices) give way to one new room.
 
-        :param added: ``room_costs`` rows of one or two new rooms.
+        :param room: the new room's ``room_costs`` row (a join of the removed rooms).
         """
-        counts = self._counts.copy()
-        kept = self.cost
-        for row in removed:
-            label = self.labels[row]
-            kept -= self.costs[row, label]
-            counts[label] -= 1
-        kept -= self._count_cost(self._counts) - self._count_cost(counts)
-        labels = np.arange(self.costs.shape[1])
-        cumulative = self._cumulative
-        if len(added) == 1:
-            step = cumulative[labels, counts + 1] - cumulative[labels, counts]
-            return kept + float(np.min(added[0] + step))
-        one = cumulative[labels, counts + 1] - cumulative[labels, counts]
-        pair = one[:, None] + one[None, :]
-        np.fill_diagonal(pair, cumulative[labels, counts + 2] - cumulative[labels, counts])
-        return kept + float(np.min(added[0][:, None] + added[1][None, :] + pair))
+        kept, counts = self._without(removed)
+        one, _ = self._next_rooms(counts)
+        return kept + float(np.min(np.ravel(room) + one))
 
     def changed_to_pairs(self, removed: int, first: np.ndarray, second: np.ndarray
                          ) -> np.ndarray:
         """
-        Return ``changed([removed], [first[i], second[i]])`` for every row i at once.
+        Return the cost after room ``removed`` gives way to two, for many pairs at once.
 
-        For costing every cut of one room: ``first`` and ``second`` are the cost rows of
-        its two parts at each cut.
+        For costing every cut of one room: ``first[i]`` and ``second[i]`` are the cost rows
+        of its two parts at cut i.
         """
+        kept, counts = self._without([removed])
+        _, pair = self._next_rooms(counts)
+        total = first[:, :, None] + second[:, None, :] + pair[None, :, :]
+        return kept + total.reshape(total.shape[0], -1).min(axis=1)
+
+    def _without(self, removed: Sequence[int]) -> tuple[float, np.ndarray]:
+        """Return the cost of the naming without rooms ``removed``, and its label counts."""
         counts = self._counts.copy()
-        label = self.labels[removed]
-        counts[label] -= 1
-        kept = (self.cost - self.costs[removed, label] - self._count_cost(self._counts)
-                + self._count_cost(counts))
+        kept = self.cost - self._count_cost(self._counts)
+        for row in removed:
+            label = self.labels[row]
+            kept -= self.costs[row, label]
+            counts[label] -= 1
+        return kept + self._count_cost(counts), counts
+
+    def _next_rooms(self, counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """
+        Return the count cost of one more room per label, and of two more per label pair.
+
+        ``pair[a, b]`` for a room of label a and one of label b; on the diagonal, two rooms
+        of one label.
+        """
         labels = np.arange(self.costs.shape[1])
         cumulative = self._cumulative
         one = cumulative[labels, counts + 1] - cumulative[labels, counts]
         pair = one[:, None] + one[None, :]
         np.fill_diagonal(pair, cumulative[labels, counts + 2] - cumulative[labels, counts])
-        total = first[:, :, None] + second[:, None, :] + pair[None, :, :]
-        return kept + total.reshape(total.shape[0], -1).min(axis=1)
+        return one, pair
 
     def _count_cost(self, counts: np.ndarray) -> float:
         return float(self._cumulative[np.arange(counts.size), counts].sum())

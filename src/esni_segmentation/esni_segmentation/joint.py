@@ -27,8 +27,7 @@ from esni_core.knowledge import KnowledgeBase
 from esni_core.room_geometry import (adjacency, DEFAULT_MIN_CORE, DEFAULT_MIN_ROOM_SIZE,
                                      distance_to_walls, room_regions)
 from esni_core.room_types import (corridor_shaped, cost_rows, HomeNaming, name_rooms,
-                                  naming_cost, NO_SECTION, object_evidence, Room,
-                                  room_costs)
+                                  NO_SECTION, object_evidence, Room, room_costs)
 from esni_core.typed_rooms import describe_rooms
 from esni_segmentation.rooms import space_mask
 from esni_segmentation.segmentation import (check_occupancy, free_mask, kind,
@@ -131,13 +130,13 @@ def split_open_plan(home: _Home, space: np.ndarray, edt: np.ndarray, objects: li
     is costed again. If the round's moves together do not lower the cost, only its best
     move is kept. A split pays ``rooms.split`` plus ``rooms.open_boundary`` per metre of cut.
     """
-    geometry: dict = {}
+    cuts: dict = {}     # a room's cut geometry, for the rooms a round did not change
+    graphs: dict = {}   # a room's cell graph, shared by its anchors
+    naming = HomeNaming(room_costs(home.rooms, knowledge_base), knowledge_base)
     for _ in range(2 * len(home.rooms)):
-        naming = HomeNaming(room_costs(home.rooms, knowledge_base), knowledge_base)
         moves = sorted((move for move in _moves(home, naming, edt, objects, knowledge_base,
-                                                resolution, min_part, geometry)
+                                                resolution, min_part, cuts, graphs)
                         if move[0] < naming.cost - 1e-9), key=lambda move: move[0])
-        after = None
         for batch in (moves, moves[:1]) if moves else ():
             regions, touched = home.regions.copy(), set()
             for _, rooms, apply in batch:
@@ -146,24 +145,25 @@ def split_open_plan(home: _Home, space: np.ndarray, edt: np.ndarray, objects: li
                     touched |= rooms
             candidate = describe(_renumbered(regions), space, edt, objects, knowledge_base,
                                  resolution)
-            if naming_cost(room_costs(candidate.rooms, knowledge_base),
-                           knowledge_base) < naming.cost - 1e-9:
-                after = candidate
+            candidate_naming = HomeNaming(room_costs(candidate.rooms, knowledge_base),
+                                          knowledge_base)
+            if candidate_naming.cost < naming.cost - 1e-9:
+                home, naming = candidate, candidate_naming
                 break
-        if after is None:
+        else:
             return home
-        home = after
     return home
 
 
 def _moves(home: _Home, naming: HomeNaming, edt: np.ndarray, objects: list,
            knowledge_base: KnowledgeBase, resolution: float, min_part: int,
-           geometry: dict) -> Iterable[tuple[float, set, Callable[[np.ndarray], None]]]:
+           cuts: dict, graphs: dict
+           ) -> Iterable[tuple[float, set, Callable[[np.ndarray], None]]]:
     """
     Yield (cost of the home after the move, the rooms it changes, the move in place).
 
-    The cost keeps the other rooms' names (``HomeNaming.changed``); ``geometry`` caches
-    the cuts of rooms that did not change since the last round.
+    The cost keeps the other rooms' names (``HomeNaming.changed``); ``cuts`` and ``graphs``
+    cache the cut geometry and cell graph of rooms that did not change since the last round.
     """
     costs = naming.costs
     for (a, b) in sorted(adjacency(home.regions)):
@@ -180,7 +180,7 @@ def _moves(home: _Home, naming: HomeNaming, edt: np.ndarray, objects: list,
         box = boxes[region - 1]
         found = _best_cut(home.regions[box] == region, box, region, home.rooms[region - 1],
                           anchors, naming, edt, objects, knowledge_base, resolution, min_part,
-                          geometry)
+                          cuts, graphs)
         if found is not None:
             cost, part = found
             yield cost + priors.split, {region}, partial(_split, part=part)
@@ -271,7 +271,7 @@ def _anchor_groups(home: _Home, objects: list, knowledge_base: KnowledgeBase
 def _best_cut(room_mask: np.ndarray, box: tuple[slice, slice], region: int, room: Room,
               anchors: list[tuple[int, int]], naming: HomeNaming, edt: np.ndarray,
               objects: list, knowledge_base: KnowledgeBase, resolution: float, min_part: int,
-              geometry: dict) -> Optional[tuple[float, np.ndarray]]:
+              cuts: dict, graphs: dict) -> Optional[tuple[float, np.ndarray]]:
     """
     Return (cost, part) of the best cut of one room at a walking distance t from anchors.
 
@@ -283,13 +283,12 @@ def _best_cut(room_mask: np.ndarray, box: tuple[slice, slice], region: int, room
     :param box: the room's bounding box in the map; ``room_mask`` is the room within it.
     """
     key = (tuple(anchors), box[0].start, box[1].start, room_mask.shape, room_mask.tobytes())
-    if key not in geometry:
-        graphs = geometry.setdefault('graphs', {})
-        geometry[key] = _cut_geometry(room_mask, box, anchors, edt, objects, knowledge_base,
-                                      min_part, graphs)
-    if geometry[key] is None:
+    if key not in cuts:
+        cuts[key] = _cut_geometry(room_mask, box, anchors, edt, objects, knowledge_base,
+                                  min_part, graphs)
+    if cuts[key] is None:
         return None
-    distance, total, sizes, cut, inner, outer, evidence, found = geometry[key]
+    distance, total, sizes, cut, inner, outer, evidence, found = cuts[key]
     feasible = np.flatnonzero((sizes[:-1] >= min_part) & (total - sizes[:-1] >= min_part))
     if not feasible.size:
         return None
