@@ -20,11 +20,12 @@ about 2 min for the default two strategies; 0 trials skips it).
 
 Then the real homes (``esni_core/data/homes/real``, HouseExpo): per method of
 ``--real-methods`` (default all), with the whole home known and after exploring with
-``nearest_unvisited`` for ``--real-max-steps`` steps (default: until explored), the mean
-and worst accuracy and the homes fully recognised (every true section with IoU >= 0.5) on the sets ``real``,
-``real_dev``, ``real_heldout`` and ``builtin``, as ``./esni evaluate segmentation --homes SET
---method M [--explore nearest_unvisited]`` scores them (each home evaluated once: ``real`` is
-``real_dev`` and ``real_heldout`` together); explored, also the mean label flip rate.
+``nearest_unvisited`` for ``--real-max-steps`` steps (default: until explored), the mean and
+worst accuracy and the homes fully recognised (every true section with IoU >= 0.5) on the
+sets ``real``, ``real_dev``, ``real_heldout`` and ``builtin``, as ``./esni evaluate
+segmentation --homes SET --method M [--explore nearest_unvisited]`` scores them (each home
+evaluated once: ``real`` is ``real_dev`` and ``real_heldout`` together); explored, also the
+mean label flip rate.
 ``--real-methods none`` skips them.
 
 ``--write [FILE]`` also writes every figure to a JSON result file (default
