@@ -53,6 +53,32 @@ def numbered_name(section: str, index: int) -> str:
     return section if index == 0 else f'{section}_{index + 1}'
 
 
+def number_rooms(kinds: Sequence[int], sizes: Sequence[float],
+                 sections: Sequence[str]) -> tuple[list[str], list[int]]:
+    """
+    Return the section ids of rooms, numbered largest first within a kind, and each room's.
+
+    The one numbering rule of the segmentation methods (``bedroom``, ``bedroom_2``, …), which
+    ``person_names`` reads back as "the largest bedroom", "the second bedroom".
+
+    :param kinds: per room, an index into ``sections``, or negative for no section.
+    :param sizes: per room, its size; ties go to the room that comes first.
+    :returns: the ids, by section then number, and per room the index of its id (-1 for a
+        room without a section).
+    """
+    by_kind: dict[int, list[tuple[float, int]]] = {}
+    for room, (section, size) in enumerate(zip(kinds, sizes)):
+        if section >= 0:
+            by_kind.setdefault(int(section), []).append((-size, room))
+    names: list[str] = []
+    name_of = [-1] * len(kinds)
+    for section in sorted(by_kind):
+        for rank, (_, room) in enumerate(sorted(by_kind[section])):
+            name_of[room] = len(names)
+            names.append(numbered_name(sections[section], rank))
+    return names, name_of
+
+
 def section_sizes(labels: np.ndarray, count: int) -> list[int]:
     """Return the cells labelled 0 .. ``count - 1`` in a label array [cells]."""
     labels = np.asarray(labels)

@@ -104,3 +104,11 @@ def test_likeliest_room_weighs_objects_by_the_kind_and_the_doubt():
     guess = room_names.likeliest_room('living_room', home, contents, kb)
     assert guess.name == 'bedroom' and guess.telling == 'sofa'  # the studio is sure
     assert room_names.likeliest_room('living_room', home, {}, kb) is None
+
+
+def test_rooms_of_a_kind_are_numbered_largest_first_ties_to_the_first_room():
+    sections = ['kitchen', 'bedroom', 'bathroom']
+    names, name_of = room_names.number_rooms([1, 2, 1, -1, 1, 0], [12, 4, 15, 30, 12, 9],
+                                             sections)
+    assert names == ['kitchen', 'bedroom', 'bedroom_2', 'bedroom_3', 'bathroom']
+    assert name_of == [2, 4, 1, -1, 3, 0]

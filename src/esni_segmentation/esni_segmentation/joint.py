@@ -26,12 +26,13 @@ from typing import Callable, Iterable, Optional
 from esni_core.knowledge import KnowledgeBase
 from esni_core.room_geometry import (adjacency, DEFAULT_MIN_CORE, DEFAULT_MIN_ROOM_SIZE,
                                      distance_to_walls, room_regions)
+from esni_core.room_names import number_rooms
 from esni_core.room_types import (corridor_shaped, cost_rows, HomeNaming, name_rooms,
                                   NO_SECTION, object_evidence, Room, room_costs)
 from esni_core.typed_rooms import describe_rooms
 from esni_segmentation.rooms import space_mask
 from esni_segmentation.segmentation import (check_occupancy, free_mask, kind,
-                                            known_objects, numbered_name, Segmentation)
+                                            known_objects, Segmentation)
 import numpy as np
 from scipy import ndimage
 from scipy.sparse import csr_matrix
@@ -392,16 +393,12 @@ def walking_distance(mask: np.ndarray, sources: list[int],
 def _labelled(home: _Home, sections: list[int], confidence: list[float], free: np.ndarray,
               section_names: list[str]) -> Segmentation:
     """Name the rooms (``bedroom``, ``bedroom_2``, … largest first) and label free cells."""
-    by_section: dict[int, list[tuple[float, int]]] = {}
-    for index, (room, section) in enumerate(zip(home.rooms, sections)):
-        if section != NO_SECTION:
-            by_section.setdefault(section, []).append((-room.area_m2, index))
-    names, sureness = [], []
-    label_of = np.full(len(home.rooms) + 1, NO_SECTION, dtype=np.int16)
-    for section in sorted(by_section):
-        for number, (_, index) in enumerate(sorted(by_section[section])):
-            label_of[index + 1] = len(names)
-            names.append(numbered_name(section_names[section], number))
-            sureness.append(round(float(confidence[index]), 3))
+    names, name_of = number_rooms(sections, [room.area_m2 for room in home.rooms],
+                                  section_names)
+    sureness = [0.0] * len(names)
+    for room, name in enumerate(name_of):
+        if name >= 0:
+            sureness[name] = round(float(confidence[room]), 3)
+    label_of = np.array([NO_SECTION] + name_of, dtype=np.int16)
     labels = np.where(free, label_of[home.regions], NO_SECTION).astype(np.int16)
     return Segmentation(labels, names, 'joint', sureness)

@@ -43,9 +43,10 @@ from typing import Iterable, Optional
 from esni_core.knowledge import KnowledgeBase
 from esni_core.room_geometry import (adjacency, DEFAULT_MIN_CORE, DEFAULT_MIN_ROOM_SIZE,
                                      room_regions)
+from esni_core.room_names import number_rooms
 from esni_segmentation.segmentation import (check_occupancy, compact, free_mask,
                                             furniture_mask, known_objects, NO_SECTION,
-                                            numbered_name, Segmentation)
+                                            Segmentation)
 from esni_segmentation.voting import DEFAULT_DISCOUNT, DEFAULT_SIGHT_RANGE, histograms
 import numpy as np
 
@@ -239,16 +240,11 @@ def name_rooms(regions: np.ndarray, free: np.ndarray, kinds: np.ndarray,
     """
     count = int(regions.max())
     area = np.bincount(regions[free], minlength=count + 1)
-    by_kind: dict[int, list[tuple[int, int, int]]] = {}
-    for top, members in rooms.items():
-        if kinds[top] != NO_SECTION:
-            by_kind.setdefault(int(kinds[top]), []).append(
-                (-int(area[members].sum()), min(members), top))
-    names, section_of = [], np.full(count + 1, NO_SECTION, dtype=np.int16)
-    for section in sorted(by_kind):
-        for number, (_, _, top) in enumerate(sorted(by_kind[section])):
-            index = len(names)
-            names.append(numbered_name(sections[section], number))
-            for region in rooms[top]:
-                section_of[region] = index
+    merged = sorted(rooms.items(), key=lambda item: min(item[1]))   # ties: the first room
+    names, name_of = number_rooms([int(kinds[top]) for top, _ in merged],
+                                  [int(area[members].sum()) for _, members in merged],
+                                  sections)
+    section_of = np.full(count + 1, NO_SECTION, dtype=np.int16)
+    for (_, members), name in zip(merged, name_of):
+        section_of[members] = name
     return names, section_of
