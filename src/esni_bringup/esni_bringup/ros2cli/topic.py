@@ -7,8 +7,10 @@ from typing import Optional, Union
 
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
-from esni_bringup.ros2cli.node import add_qos_arguments, add_spin_time_argument
-from esni_bringup.ros2cli.node import apply_qos_arguments, DirectNode, subscription_qos
+from esni_bringup.ros2cli.node import add_graph_arguments, add_qos_arguments
+from esni_bringup.ros2cli.node import add_spin_time_argument, apply_qos_arguments, DirectNode
+from esni_bringup.ros2cli.node import subscription_qos
+from esni_bringup.ros2cli.strategy import NodeStrategy
 from rclpy.exceptions import InvalidTopicNameException
 from rclpy.expand_topic_name import expand_topic_name
 from rclpy.qos import QoSProfile
@@ -43,7 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                      help='Only display the number of topics discovered')
     sub.add_argument('--include-hidden-topics', action='store_true',
                      help='Consider hidden topics as well')
-    add_spin_time_argument(sub)
+    add_graph_arguments(sub)
     sub.set_defaults(verb_main=list_main)
 
     sub = verbs.add_parser('echo', help='Output messages from a topic',
@@ -71,7 +73,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sub.add_argument('--flow-style', action='store_true',
                      help='Print collections in the block style (not available with csv format)')
     add_qos_arguments(sub, 'subscribe')
-    add_spin_time_argument(sub)
+    add_graph_arguments(sub)
     sub.set_defaults(verb_main=echo_main)
 
     sub = verbs.add_parser('pub', help='Publish a message to a topic',
@@ -125,9 +127,9 @@ def _expand(node: DirectNode, topic_name: str) -> str:
 
 def list_main(args: argparse.Namespace) -> int:
     """Print the topics of the graph, sorted, one a line."""
-    with DirectNode(spin_time=args.spin_time) as node:
-        names_and_types = node.node.get_topic_names_and_types()
-    lines = api.topic_list_lines(names_and_types, args.show_types, args.include_hidden_topics)
+    with NodeStrategy(args) as strategy:
+        topics = strategy.graph().topics
+    lines = api.topic_list_lines(topics, args.show_types, args.include_hidden_topics)
     if args.count_topics:
         print(len(lines))
     else:
@@ -138,22 +140,68 @@ def list_main(args: argparse.Namespace) -> int:
 
 # --- echo -----------------------------------------------------------------------------------
 
-def _graph_type(node: DirectNode, topic: str, include_hidden: bool = True) -> Optional[str]:
-    for name, types in node.node.get_topic_names_and_types():
-        if name == topic:
-            if len(types) > 1:
-                raise RuntimeError(f"Cannot echo topic '{topic}', as it contains more than one "
-                                   f"type: [{', '.join(types)}]")
-            return types[0]
-    return None
+# How often echo looks again at the publishers it matched, to follow their QoS [s].
+QOS_FOLLOW_PERIOD = 0.2
 
 
-def _subscription_qos(node: DirectNode, topic: str, args: argparse.Namespace) -> QoSProfile:
-    profile, notes = subscription_qos(
-        [info.qos_profile for info in node.node.get_publishers_info_by_topic(topic)])
-    for note in notes:
-        print(note)
-    return apply_qos_arguments(profile, args)
+def _single_type(topic: str, types: Optional[list]) -> Optional[str]:
+    if types and len(types) > 1:
+        raise RuntimeError(f"Cannot echo topic '{topic}', as it contains more than one "
+                           f"type: [{', '.join(types)}]")
+    return types[0] if types else None
+
+
+def _publisher_types(node: DirectNode, topic: str) -> Optional[list]:
+    types = sorted({info.topic_type for info in node.node.get_publishers_info_by_topic(topic)})
+    return types or None
+
+
+class _Subscriber:
+    """
+    The echo's subscription, made again when the publishers' QoS asks for another.
+
+    A late subscriber gets a latched message only with transient-local durability, and that
+    is chosen from the publishers' offers. A publisher that appears after the subscription
+    was made (or that this node discovers later than the daemon did) can change the choice:
+    the subscription is then made again with it, so that ``--once /map`` always gets the map.
+    QoS options given on the command line are kept as they are.
+    """
+
+    def __init__(self, node: DirectNode, msg_class: type, topic: str, callback,
+                 args: argparse.Namespace, offered: list):
+        self._node, self._msg_class, self._topic = node, msg_class, topic
+        self._callback, self._args = callback, args
+        self._follow = args.qos_reliability is None and args.qos_durability is None
+        self._subscription = None
+        self._policies = None
+        self._checked = time.monotonic()
+        self._subscribe(offered, print_notes=True)
+
+    def _subscribe(self, offered: list, print_notes: bool = False) -> None:
+        profile, notes = subscription_qos(offered)
+        if print_notes:
+            for note in notes:
+                print(note)
+        profile = apply_qos_arguments(profile, self._args)
+        policies = (profile.reliability, profile.durability)
+        if policies == self._policies:
+            return
+        if self._subscription is not None:
+            self._node.node.destroy_subscription(self._subscription)
+        self._subscription = self._node.node.create_subscription(
+            self._msg_class, self._topic, self._callback, profile)
+        self._policies = policies
+
+    def follow(self) -> None:
+        """Subscribe again if the publishers this node now sees ask for other policies."""
+        now = time.monotonic()
+        if not self._follow or now - self._checked < QOS_FOLLOW_PERIOD:
+            return
+        self._checked = now
+        offered = [info.qos_profile
+                   for info in self._node.node.get_publishers_info_by_topic(self._topic)]
+        if offered:
+            self._subscribe(offered)
 
 
 def echo_main(args: argparse.Namespace) -> Union[int, str]:
@@ -166,10 +214,13 @@ def echo_main(args: argparse.Namespace) -> Union[int, str]:
             return 'The passed message type is invalid'
     deadline = None if args.timeout is None else time.monotonic() + args.timeout
     truncate_length = None if args.full_length else args.truncate_length
-    with DirectNode(spin_time=args.spin_time) as node:
+    with NodeStrategy(args) as strategy:
+        graph = strategy.graph()
+        node = strategy.direct_node()
         topic = _expand(node, args.topic_name)
+        offered = [endpoint.qos for endpoint in graph.publishers(topic)]
         if msg_class is None:
-            type_text = _graph_type(node, topic)
+            type_text = _single_type(topic, graph.topic_types(topic))
             if type_text is None:
                 print(f'WARNING: topic [{args.topic_name}] does not appear to be published yet',
                       flush=True)
@@ -177,7 +228,9 @@ def echo_main(args: argparse.Namespace) -> Union[int, str]:
                     if deadline is not None and time.monotonic() >= deadline:
                         return f'No publisher of {topic} appeared within {args.timeout:g} s'
                     node.spin_once(0.1)
-                    type_text = _graph_type(node, topic)
+                    type_text = _single_type(topic, _publisher_types(node, topic))
+                offered = [info.qos_profile
+                           for info in node.node.get_publishers_info_by_topic(topic)]
             try:
                 msg_class = api.import_interface(type_text, 'msg')
             except ValueError:
@@ -192,11 +245,14 @@ def echo_main(args: argparse.Namespace) -> Union[int, str]:
             print(api.format_echo(msg, truncate_length, args.no_arr, args.no_str,
                                   args.flow_style), flush=True)
 
-        node.node.create_subscription(msg_class, topic, on_message,
-                                      _subscription_qos(node, topic, args))
+        subscriber = _Subscriber(node, msg_class, topic, on_message, args, offered)
+
+        def done() -> bool:
+            subscriber.follow()
+            return args.once and received > 0
+
         left = None if deadline is None else max(0.0, deadline - time.monotonic())
-        done = node.spin_until(lambda: args.once and received > 0, left)
-        if not done:
+        if not node.spin_until(done, left):
             return f'No message on {topic} within {args.timeout:g} s'
     return 0
 
