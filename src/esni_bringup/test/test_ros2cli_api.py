@@ -8,6 +8,7 @@ import sys
 
 from builtin_interfaces.msg import Time
 from esni_bringup.ros2cli import api
+from esni_bringup.ros2cli.api.graph import Endpoint, Graph, graph_settled, NodeInfo, QosInfo
 from geometry_msgs.msg import PoseStamped, PoseWithCovariance
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy
@@ -382,5 +383,62 @@ def test_goal_status_names():
 
 def test_api_module_does_not_import_rclpy():
     code = ('import sys; import esni_bringup.ros2cli.api; '
+            "sys.exit(1 if 'rclpy' in sys.modules else 0)")
+    assert subprocess.run([sys.executable, '-c', code], timeout=30).returncode == 0
+
+
+# --- the graph as data ----------------------------------------------------------------------
+
+def _graph():
+    latched = QosInfo(durability='TRANSIENT_LOCAL', history='KEEP_LAST', depth=1,
+                      lifespan_ns=None, deadline_ns=5_000_000_000)
+    return Graph(
+        nodes=[NodeInfo('navigator', '/', publishers=[('/esni/plan', ['nav_msgs/msg/Path'])],
+                        action_servers=[('/esni/navigate', ['esni_interfaces/action/Navigate'])]),
+               NodeInfo('sim', '/robots/one')],
+        topics=[('/esni/plan', ['nav_msgs/msg/Path'])],
+        services=[('/navigator/list_parameters', ['rcl_interfaces/srv/ListParameters'])],
+        actions=[('/esni/navigate', ['esni_interfaces/action/Navigate'])],
+        endpoints={'/esni/plan': [
+            Endpoint('navigator', '/', 'nav_msgs/msg/Path', 'PUBLISHER', (1, 15, 255),
+                     'RIHS01_ab', latched),
+            Endpoint('viewer', '/', 'nav_msgs/msg/Path', 'SUBSCRIPTION')]})
+
+
+def test_graph_round_trips_through_json():
+    graph = _graph()
+    text = graph.to_json()
+    assert isinstance(text, str)
+    assert Graph.from_json(text) == graph
+
+
+def test_graph_lookups():
+    graph = _graph()
+    assert graph.node('/navigator').action_servers == [
+        ('/esni/navigate', ['esni_interfaces/action/Navigate'])]
+    assert graph.node('/robots/one/sim').name == 'sim'
+    assert graph.node('/sim') is None
+    assert graph.topic_types('/esni/plan') == ['nav_msgs/msg/Path']
+    assert graph.topic_types('/nothing') is None
+    assert [e.node_name for e in graph.publishers('/esni/plan')] == ['navigator']
+    assert [e.node_name for e in graph.subscriptions('/esni/plan')] == ['viewer']
+    assert graph.publishers('/nothing') == []
+
+
+@pytest.mark.parametrize('changes, now, settled', [
+    ([], 0.5, False),          # too early: nothing is known yet
+    ([], 1.0, True),           # nothing changed since the start, minimum reached
+    ([0.8], 1.2, False),       # a node just appeared: wait for the quiet period
+    ([0.8], 1.3, True),
+    ([0.8, 1.6, 2.4], 2.8, False),
+    ([0.8, 1.6, 2.4, 4.9], 5.0, True),  # the cap: a graph that never stops changing
+])
+def test_graph_settles_after_a_quiet_period_with_a_cap(changes, now, settled):
+    assert graph_settled(changes, now, started=0.0, minimum=1.0, quiet=0.5,
+                         cap=5.0) is settled
+
+
+def test_graph_module_does_not_import_rclpy():
+    code = ('import sys; import esni_bringup.ros2cli.api.graph; '
             "sys.exit(1 if 'rclpy' in sys.modules else 0)")
     assert subprocess.run([sys.executable, '-c', code], timeout=30).returncode == 0

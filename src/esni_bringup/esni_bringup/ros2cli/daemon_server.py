@@ -7,7 +7,8 @@ Started by ``ros2 daemon start`` or by the first verb that needs the graph
 ``strategy.daemon_port()`` and ``strategy.daemon_path()``:
 
 - ``graph()``: the graph as ``api.graph.Graph`` JSON;
-- ``system.shutdown()``: stop (``ros2 daemon stop``).
+- ``system.shutdown()``: stop (``ros2 daemon stop``); also served at ``/``, so that a daemon
+  of other discovery settings in this domain can be stopped too (it holds the port).
 
 It binds its port first (so that a second verb does not start a second daemon), then lets
 discovery settle before it answers its first query, and stops after ``--timeout`` s without a
@@ -20,7 +21,8 @@ import sys
 import threading
 import time
 from typing import Optional, Sequence
-from xmlrpc.server import SimpleXMLRPCRequestHandler, SimpleXMLRPCServer
+from xmlrpc.server import MultiPathXMLRPCServer, SimpleXMLRPCDispatcher
+from xmlrpc.server import SimpleXMLRPCRequestHandler
 
 from esni_bringup.ros2cli.node import DirectNode, graph_of
 from esni_bringup.ros2cli.strategy import daemon_path, daemon_port
@@ -29,7 +31,7 @@ import rclpy
 DEFAULT_TIMEOUT = 2 * 60 * 60
 
 
-class _LocalServer(SimpleXMLRPCServer):
+class _LocalServer(MultiPathXMLRPCServer):
     """An XML-RPC server that refuses every client but this machine's."""
 
     allow_reuse_address = True
@@ -57,7 +59,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return f'--ros-domain-id {args.ros_domain_id} does not match ROS_DOMAIN_ID'
 
     class Handler(SimpleXMLRPCRequestHandler):
-        rpc_paths = (daemon_path() + '/',)
+        rpc_paths = (daemon_path() + '/', '/')
 
     try:
         server = _LocalServer(('localhost', daemon_port()), requestHandler=Handler,
@@ -81,9 +83,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             stop.set()
             return True
 
-        server.register_function(graph, 'graph')
-        server.register_function(shutdown, 'system.shutdown')
-        server.register_introspection_functions()
+        queries = SimpleXMLRPCDispatcher(allow_none=True)
+        queries.register_function(graph, 'graph')
+        queries.register_function(shutdown, 'system.shutdown')
+        queries.register_introspection_functions()
+        control = SimpleXMLRPCDispatcher(allow_none=True)
+        control.register_function(shutdown, 'system.shutdown')
+        server.add_dispatcher(daemon_path() + '/', queries)
+        server.add_dispatcher('/', control)
         server.timeout = 0.5
         print(f'Serving XML-RPC on localhost:{daemon_port()}{daemon_path()}/', flush=True)
         while not stop.is_set() and time.monotonic() - last_request < args.timeout:

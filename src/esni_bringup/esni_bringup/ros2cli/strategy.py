@@ -88,11 +88,16 @@ class _TimeoutTransport(xmlrpc.client.Transport):
         return connection
 
 
-def daemon_proxy(timeout: float = DAEMON_TIMEOUT) -> xmlrpc.client.ServerProxy:
-    """Return an XML-RPC proxy of this domain's daemon."""
-    return xmlrpc.client.ServerProxy(
-        f'http://localhost:{daemon_port()}{daemon_path()}/',
-        transport=_TimeoutTransport(timeout))
+def daemon_proxy(timeout: float = DAEMON_TIMEOUT,
+                 path: Optional[str] = None) -> xmlrpc.client.ServerProxy:
+    """
+    Return an XML-RPC proxy of this domain's daemon.
+
+    :param path: the path to ask; ``daemon_path()`` by default.
+    """
+    path = daemon_path() if path is None else path
+    return xmlrpc.client.ServerProxy(f'http://localhost:{daemon_port()}{path}/',
+                                     transport=_TimeoutTransport(timeout))
 
 
 def shutdown_daemon(timeout: float = 10.0) -> bool:
@@ -104,9 +109,9 @@ def shutdown_daemon(timeout: float = 10.0) -> bool:
     if not is_daemon_running():
         return False
     try:
-        daemon_proxy(timeout).system.shutdown()
+        daemon_proxy(timeout, path='').system.shutdown()  # any daemon serves it at /
     except (OSError, xmlrpc.client.Error):
-        pass  # gone already, or a daemon of other settings: the port check below decides
+        pass  # it went away meanwhile, or is not ours: the port check below decides
     deadline = time.monotonic() + timeout
     while is_daemon_running():
         if time.monotonic() >= deadline:
