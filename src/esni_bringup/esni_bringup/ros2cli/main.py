@@ -17,6 +17,7 @@ from esni_bringup.ros2cli import STANDIN_NOTE
 # Command name -> one-line help; each is the module esni_bringup.ros2cli.<name>.
 COMMANDS = {
     'action': 'Various action related sub-commands',
+    'bag': 'Various rosbag related sub-commands',
     'daemon': 'Various daemon related sub-commands',
     'run': 'Run a package specific executable',
     'topic': 'Various topic related sub-commands',

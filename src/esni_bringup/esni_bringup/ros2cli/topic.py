@@ -1,4 +1,13 @@
-"""``ros2 topic list|echo|pub``, with ros2topic's (Jazzy) options and output."""
+"""
+``ros2 topic list|echo|pub|info|type|find|hz|bw``, with ros2topic's (Jazzy) options and output.
+
+Mirrors ``ros2topic/ros2topic/verb/{list,echo,pub,info,type,find,hz,bw}.py`` and
+``ros2topic/ros2topic/api/__init__.py`` (``get_msg_class``: the type from the graph, waiting
+with a warning while nothing publishes). The text and the hz and bw statistics are
+``api.topic``; here is the argument parsing and the node. Unlike ros2topic's hz and bw, which
+subscribe with the sensor-data profile (best effort, volatile), they subscribe as echo does,
+with what the publishers offer, so that a latched topic's message counts too.
+"""
 
 import argparse
 import sys
@@ -7,10 +16,12 @@ from typing import Optional, Union
 
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
+from esni_bringup.ros2cli.api import topic as topic_api
 from esni_bringup.ros2cli.node import add_graph_arguments, add_qos_arguments
 from esni_bringup.ros2cli.node import add_spin_time_argument, apply_qos_arguments, DirectNode
 from esni_bringup.ros2cli.node import subscription_qos
 from esni_bringup.ros2cli.strategy import NodeStrategy
+from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import InvalidTopicNameException
 from rclpy.expand_topic_name import expand_topic_name
 from rclpy.qos import QoSProfile
@@ -31,8 +42,19 @@ def _nonnegative_int(text: str) -> int:
     return value
 
 
+def _positive_int(text: str) -> int:
+    # ros2topic's hz and bw positive_int, with its message.
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value <= 0:
+        raise argparse.ArgumentTypeError('value must be a positive integer')
+    return value
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the ``list``, ``echo`` and ``pub`` verbs."""
+    """Add the ``list``, ``echo``, ``pub``, ``info``, ``type``, ``find``, ``hz``, ``bw`` verbs."""
     verbs = parser.add_subparsers(dest='verb', metavar='Commands')
     common = {'epilog': STANDIN_NOTE,
               'formatter_class': argparse.RawDescriptionHelpFormatter}
@@ -107,6 +129,85 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_qos_arguments(sub, 'publish')
     add_spin_time_argument(sub)
     sub.set_defaults(verb_main=pub_main)
+    _add_graph_verbs(verbs, common)
+    _add_statistics_verbs(verbs, common)
+
+
+def _add_graph_verbs(verbs, common: dict) -> None:
+    sub = verbs.add_parser('info', help='Print information about a topic',
+                           description='Print information about a topic', **common)
+    sub.add_argument('topic_name', help="Name of the ROS topic to get info (e.g. '/chatter')")
+    sub.add_argument('--verbose', '-v', action='store_true',
+                     help='Prints detailed information like the node name, node namespace, '
+                          'topic type, GUID and QoS Profile of the publishers and subscribers '
+                          'to this topic')
+    add_graph_arguments(sub)
+    sub.set_defaults(verb_main=info_main)
+
+    sub = verbs.add_parser('type', help="Print a topic's type",
+                           description="Print a topic's type", **common)
+    sub.add_argument('topic_name', help="Name of the ROS topic to get type (e.g. '/chatter')")
+    sub.add_argument('--include-hidden-topics', action='store_true',
+                     help="Consider hidden topics as well (in ros2cli an option of 'ros2 "
+                          "topic' itself)")
+    add_graph_arguments(sub)
+    sub.set_defaults(verb_main=type_main)
+
+    text = 'Output a list of available topics of a given type'
+    sub = verbs.add_parser('find', help=text, description=text, **common)
+    sub.add_argument('topic_type',
+                     help="Name of the ROS topic type to filter for (e.g. 'std_msg/msg/String')")
+    sub.add_argument('-c', '--count-topics', action='store_true',
+                     help='Only display the number of topics discovered')
+    sub.add_argument('--include-hidden-topics', action='store_true',
+                     help='Consider hidden topics as well')
+    add_graph_arguments(sub)
+    sub.set_defaults(verb_main=find_main)
+
+
+def _add_stop_arguments(sub) -> None:
+    sub.add_argument('--reports', type=_positive_int, metavar='N',
+                     help='Exit after printing N reports (stand-in option)')
+    sub.add_argument('--timeout', type=_positive_float, metavar='SECONDS',
+                     help='Stop after this many seconds; exit code 1 if no report was printed '
+                          'by then (stand-in option)')
+    # The subscription follows the publishers' QoS as echo's does, with no --qos-* options.
+    sub.set_defaults(qos_depth=None, qos_history=None, qos_reliability=None,
+                     qos_durability=None)
+
+
+def _add_statistics_verbs(verbs, common: dict) -> None:
+    text = 'Print the average receiving rate to screen'
+    sub = verbs.add_parser(
+        'hz', help=text, description=(
+            'Print the average receiving rate to screen.\n\nnote:\n  This rate reflects the '
+            'receiving rate on subscription, which might be affected by platform resources '
+            "and QoS configuration, and may not exactly match the publisher's rate."),
+        **common)
+    sub.add_argument('topic_name', help="Name of the ROS topic to listen to (e.g. '/chatter')")
+    sub.add_argument('--window', '-w', dest='window_size', type=_positive_int,
+                     default=topic_api.HZ_DEFAULT_WINDOW, metavar='WINDOW',
+                     help='window size, in # of messages, for calculating rate '
+                          f'(default: {topic_api.HZ_DEFAULT_WINDOW})')
+    sub.add_argument('--filter', dest='filter_expr', default=None, metavar='EXPR',
+                     help='only measure messages matching the specified Python expression')
+    sub.add_argument('--wall-time', dest='use_wtime', default=False, action='store_true',
+                     help='calculates rate using wall time which can be helpful when clock is '
+                          'not published during simulation')
+    _add_stop_arguments(sub)
+    add_graph_arguments(sub)
+    sub.set_defaults(verb_main=hz_main)
+
+    text = 'Display bandwidth used by topic'
+    sub = verbs.add_parser('bw', help=text, description=text, **common)
+    sub.add_argument('topic', help='Topic name to monitor for bandwidth utilization')
+    sub.add_argument('--window', '-w', type=_positive_int, default=topic_api.BW_DEFAULT_WINDOW,
+                     metavar='WINDOW',
+                     help='maximum window size, in # of messages, for calculating rate '
+                          f'(default: {topic_api.BW_DEFAULT_WINDOW})')
+    _add_stop_arguments(sub)
+    add_graph_arguments(sub)
+    sub.set_defaults(verb_main=bw_main)
 
 
 def main(args: argparse.Namespace) -> Union[int, str, None]:
@@ -129,13 +230,18 @@ def list_main(args: argparse.Namespace) -> int:
     """Print the topics of the graph, sorted, one a line."""
     with NodeStrategy(args) as strategy:
         topics = strategy.graph().topics
-    lines = api.topic_list_lines(topics, args.show_types, args.include_hidden_topics)
-    if args.count_topics:
+    _print_lines(api.topic_list_lines(topics, args.show_types, args.include_hidden_topics),
+                 args.count_topics)
+    return 0
+
+
+def _print_lines(lines: list[str], count_only: bool) -> None:
+    """Print the lines, one a line, or only how many there are (list and find ``-c``)."""
+    if count_only:
         print(len(lines))
     else:
         for line in lines:
             print(line)
-    return 0
 
 
 # --- echo -----------------------------------------------------------------------------------
@@ -160,6 +266,9 @@ class _Subscriber:
     """
     The echo's subscription, made again when the publishers' QoS asks for another.
 
+    hz and bw subscribe through it too (bw and an unfiltered hz ``raw``: the serialized
+    bytes, as ros2topic's bw takes them for their size).
+
     A late subscriber gets a latched message only with transient-local durability, and that
     is chosen from the publishers' offers. A publisher that appears after the subscription
     was made (or that this node discovers later than the daemon did) can change the choice:
@@ -168,9 +277,9 @@ class _Subscriber:
     """
 
     def __init__(self, node: DirectNode, msg_class: type, topic: str, callback,
-                 args: argparse.Namespace, offered: list):
+                 args: argparse.Namespace, offered: list, raw: bool = False):
         self._node, self._msg_class, self._topic = node, msg_class, topic
-        self._callback, self._args = callback, args
+        self._callback, self._args, self._raw = callback, args, raw
         self._follow = args.qos_reliability is None and args.qos_durability is None
         self._subscription = None
         self._policies = None
@@ -189,7 +298,7 @@ class _Subscriber:
         if self._subscription is not None:
             self._node.node.destroy_subscription(self._subscription)
         self._subscription = self._node.node.create_subscription(
-            self._msg_class, self._topic, self._callback, profile)
+            self._msg_class, self._topic, self._callback, profile, raw=self._raw)
         self._policies = policies
 
     def follow(self) -> None:
@@ -312,3 +421,162 @@ def pub_main(args: argparse.Namespace) -> Union[int, str]:
         node.spin_for(args.keep_alive)
     sys.stdout.flush()
     return 0
+
+
+# --- info / type / find ---------------------------------------------------------------------
+
+def info_main(args: argparse.Namespace) -> Union[int, str]:
+    """Print the topic's type, publisher and subscription counts (and endpoints with -v)."""
+    with NodeStrategy(args) as strategy:
+        graph = strategy.graph()
+    try:
+        text = topic_api.topic_info_text(graph, args.topic_name, args.verbose)
+    except topic_api.UnknownTopic as error:
+        return str(error)
+    print(text, end='')
+    return 0
+
+
+def type_main(args: argparse.Namespace) -> int:
+    """Print the topic's types, one a line; exit code 1 for an unknown topic."""
+    with NodeStrategy(args) as strategy:
+        topics = strategy.graph().topics
+    types = topic_api.topic_types(topics, args.topic_name, args.include_hidden_topics)
+    if types is None:
+        return 1
+    for type_text in types:
+        print(type_text)
+    return 0
+
+
+def find_main(args: argparse.Namespace) -> int:
+    """Print the topics of a type, one a line (or their number)."""
+    with NodeStrategy(args) as strategy:
+        topics = strategy.graph().topics
+    _print_lines(topic_api.find_topics(topics, args.topic_type, args.include_hidden_topics),
+                 args.count_topics)
+    return 0
+
+
+# --- hz / bw --------------------------------------------------------------------------------
+
+class _Monitor:
+    """
+    What hz and bw share: the topic's type from the graph, the subscription, the stop rules.
+
+    As ros2topic's ``get_msg_class(blocking=True)``: while nothing publishes the topic, a
+    warning, then a wait (up to ``--timeout``). ``--reports`` and ``--timeout`` are the
+    stand-in's way to end; ros2topic runs until Ctrl-C.
+    """
+
+    def __init__(self, args: argparse.Namespace, topic_name: str):
+        self.args = args
+        self.topic_name = topic_name
+        self.reports = 0
+        self._deadline = None if args.timeout is None else time.monotonic() + args.timeout
+
+    def left(self) -> Optional[float]:
+        """Return the seconds left before ``--timeout`` (None: no limit)."""
+        return None if self._deadline is None else max(0.0, self._deadline - time.monotonic())
+
+    def subscribe(self, strategy: NodeStrategy, callback, raw: bool) -> Union[str, tuple]:
+        """Subscribe ``callback``; return ``(node, topic, subscriber)`` or an error text."""
+        graph = strategy.graph()
+        node = strategy.direct_node()
+        topic = _expand(node, self.topic_name)
+        type_text = _single_type(topic, graph.topic_types(topic))
+        offered = [endpoint.qos for endpoint in graph.publishers(topic)]
+        if type_text is None:
+            print(f'WARNING: topic [{self.topic_name}] does not appear to be published yet',
+                  flush=True)
+            if not node.spin_until(
+                    lambda: _single_type(topic, _publisher_types(node, topic)) is not None,
+                    self.left()):
+                return f'No publisher of {topic} appeared within {self.args.timeout:g} s'
+            type_text = _single_type(topic, _publisher_types(node, topic))
+            offered = [info.qos_profile for info in node.node.get_publishers_info_by_topic(topic)]
+        try:
+            msg_class = api.import_interface(type_text, 'msg')
+        except ValueError:
+            return 'The passed message type is invalid'
+        subscriber = _Subscriber(node, msg_class, topic, callback, self.args, offered,
+                                 raw=raw)
+        return node, topic, subscriber
+
+    def printed(self, text: str) -> None:
+        """Print one report."""
+        print(text, flush=True)
+        self.reports += 1
+
+    def run(self, node: DirectNode, topic: str, subscriber: _Subscriber,
+            step) -> Union[int, str]:
+        """Spin, calling ``step`` after each turn, until ``--reports`` or ``--timeout``."""
+        def done() -> bool:
+            subscriber.follow()
+            step()
+            return self.args.reports is not None and self.reports >= self.args.reports
+
+        if node.spin_until(done, self.left()) or self.reports:
+            return 0
+        return f'No report on {topic} within {self.args.timeout:g} s'
+
+
+def _message_filter(expression: str):
+    code = compile(expression, '<filter>', 'eval')
+
+    def evaluate(m) -> bool:  # ros2topic evaluates the expression with the message as m
+        return eval(code)
+    return evaluate
+
+
+def hz_main(args: argparse.Namespace) -> Union[int, str]:
+    """Print the receiving rate of a topic about once a second."""
+    filter_fn = _message_filter(args.filter_expr) if args.filter_expr else None
+    monitor = _Monitor(args, args.topic_name)
+    window = topic_api.HzWindow(args.window_size)
+    with NodeStrategy(args) as strategy:
+        clock = (Clock(clock_type=ClockType.SYSTEM_TIME) if args.use_wtime
+                 else strategy.direct_node().node.get_clock())
+
+        def on_message(msg) -> None:
+            if filter_fn is not None and not filter_fn(msg):
+                return
+            note = window.add(clock.now().nanoseconds)
+            if note is not None:
+                print(note, flush=True)
+
+        def step() -> None:
+            report = window.report()
+            if report is not None:
+                monitor.printed(report.text())
+
+        subscribed = monitor.subscribe(strategy, on_message, raw=filter_fn is None)
+        if isinstance(subscribed, str):
+            return subscribed
+        return monitor.run(*subscribed, step)
+
+
+def bw_main(args: argparse.Namespace) -> Union[int, str]:
+    """Print the bandwidth a topic uses, once a second."""
+    monitor = _Monitor(args, args.topic)
+    window = topic_api.BwWindow(args.window)
+    with NodeStrategy(args) as strategy:
+        subscribed = monitor.subscribe(
+            strategy, lambda data: window.add(time.monotonic(), len(data)), raw=True)
+        if isinstance(subscribed, str):
+            return subscribed
+        node, topic, subscriber = subscribed
+        print(f'Subscribed to [{topic}]', flush=True)
+        next_report = time.monotonic() + 1.0
+
+        def step() -> None:
+            nonlocal next_report
+            now = time.monotonic()
+            if now < next_report:
+                return
+            next_report = max(next_report + 1.0, now)  # a 1 s timer, as ros2topic's
+            report = window.report(now)
+            if report is not None:
+                monitor.printed(report.text())
+
+        return monitor.run(node, topic, subscriber, step)
