@@ -1,4 +1,9 @@
-"""``ros2 action send_goal [-f] NAME TYPE 'YAML'``, with ros2action's (Jazzy) output."""
+"""
+``ros2 action list|info|send_goal``, with ros2action's (Jazzy) options and output.
+
+Mirrors ros2cli's ``ros2action/verb/list.py``, ``info.py`` and ``send_goal.py``; the logic of
+``list`` and ``info`` is ``api.action``.
+"""
 
 import argparse
 from typing import Union
@@ -6,8 +11,13 @@ from typing import Union
 from action_msgs.msg import GoalStatus
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
-from esni_bringup.ros2cli.node import DirectNode
+from esni_bringup.ros2cli.api import action as action_api
+from esni_bringup.ros2cli.node import add_graph_arguments, DirectNode, NODE_NAME_PREFIX
+from esni_bringup.ros2cli.strategy import NodeStrategy
 from rclpy.action import ActionClient
+from rclpy.exceptions import InvalidTopicNameException
+from rclpy.expand_topic_name import expand_topic_name
+from rclpy.validate_full_topic_name import validate_full_topic_name
 import yaml
 
 
@@ -17,11 +27,33 @@ _ACTIVE = (GoalStatus.STATUS_UNKNOWN, GoalStatus.STATUS_ACCEPTED, GoalStatus.STA
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the ``send_goal`` verb."""
+    """Add the ``info``, ``list`` and ``send_goal`` verbs."""
     verbs = parser.add_subparsers(dest='verb', metavar='Commands')
+    common = {'epilog': STANDIN_NOTE,
+              'formatter_class': argparse.RawDescriptionHelpFormatter}
+
+    sub = verbs.add_parser('info', help='Print information about an action',
+                           description='Print information about an action', **common)
+    sub.add_argument('action_name',
+                     help="Name of the ROS action to get info (e.g. '/fibonacci')")
+    sub.add_argument('-t', '--show-types', action='store_true',
+                     help='Additionally show the action type')
+    sub.add_argument('-c', '--count', action='store_true',
+                     help='Only display the number of action clients and action servers')
+    add_graph_arguments(sub)
+    sub.set_defaults(verb_main=info_main)
+
+    sub = verbs.add_parser('list', help='Output a list of action names',
+                           description='Output a list of action names', **common)
+    sub.add_argument('-t', '--show-types', action='store_true',
+                     help='Additionally show the action type')
+    sub.add_argument('-c', '--count-actions', action='store_true',
+                     help='Only display the number of actions discovered')
+    add_graph_arguments(sub)
+    sub.set_defaults(verb_main=list_main)
+
     sub = verbs.add_parser('send_goal', help='Send an action goal',
-                           description='Send an action goal', epilog=STANDIN_NOTE,
-                           formatter_class=argparse.RawDescriptionHelpFormatter)
+                           description='Send an action goal', **common)
     sub.add_argument('action_name', help="Name of the ROS action (e.g. '/fibonacci')")
     sub.add_argument('action_type',
                      help="Type of the ROS action (e.g. 'example_interfaces/action/Fibonacci')")
@@ -35,6 +67,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def main(args: argparse.Namespace) -> Union[int, str, None]:
     """Run the chosen verb."""
     return args.verb_main(args)
+
+
+def list_main(args: argparse.Namespace) -> int:
+    """Print the actions of the graph, sorted, one a line."""
+    with NodeStrategy(args) as strategy:
+        actions = strategy.graph().actions
+    for line in action_api.list_lines(actions, args.show_types, args.count_actions):
+        print(line)
+    return 0
+
+
+def info_main(args: argparse.Namespace) -> int:
+    """Print an action's clients and servers (the nodes that have them)."""
+    try:
+        # Relative names are expanded as ros2action's direct node (in /) would.
+        expanded = expand_topic_name(args.action_name, NODE_NAME_PREFIX, '/')
+        validate_full_topic_name(expanded)
+    except (ValueError, InvalidTopicNameException) as error:
+        raise RuntimeError(str(error)) from error
+    with NodeStrategy(args) as strategy:
+        graph = strategy.graph()
+    for line in action_api.info_lines(graph, args.action_name, expanded, args.show_types,
+                                      args.count):
+        print(line)
+    return 0
 
 
 def _on_feedback(feedback) -> None:

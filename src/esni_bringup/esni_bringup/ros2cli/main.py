@@ -14,14 +14,21 @@ from typing import Optional, Sequence
 
 from esni_bringup.ros2cli import STANDIN_NOTE
 
-# Command name -> one-line help; each is the module esni_bringup.ros2cli.<name>.
+# Command name -> one-line help; each is the module esni_bringup.ros2cli.<name>, unless
+# MODULES names another.
 COMMANDS = {
     'action': 'Various action related sub-commands',
     'bag': 'Various rosbag related sub-commands',
     'daemon': 'Various daemon related sub-commands',
+    'interface': 'Show information about ROS interfaces',
+    'node': 'Various node related sub-commands',
     'run': 'Run a package specific executable',
+    'service': 'Various service related sub-commands',
     'topic': 'Various topic related sub-commands',
 }
+# Command name -> its module, where that is not the command's name (``node`` is the module of
+# the DirectNode the verbs run on).
+MODULES = {'node': 'node_command'}
 
 
 def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
@@ -41,7 +48,7 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
     for name, text in COMMANDS.items():
         sub = commands.add_parser(name, help=text, description=text, **common)
         if name == chosen:
-            module = importlib.import_module(f'esni_bringup.ros2cli.{name}')
+            module = importlib.import_module(f'esni_bringup.ros2cli.{MODULES.get(name, name)}')
             module.add_arguments(sub)
             sub.set_defaults(command_main=module.main, command_parser=sub)
     return parser
