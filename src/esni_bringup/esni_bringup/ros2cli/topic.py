@@ -262,7 +262,7 @@ def _publisher_types(node: DirectNode, topic: str) -> Optional[list]:
     return types or None
 
 
-class _Subscriber:
+class FollowingSubscription:
     """
     The echo's subscription, made again when the publishers' QoS asks for another.
 
@@ -282,7 +282,8 @@ class _Subscriber:
         self._callback, self._args, self._raw = callback, args, raw
         self._follow = args.qos_reliability is None and args.qos_durability is None
         self._subscription = None
-        self._policies = None
+        self.policies = None
+        """The subscription's (reliability, durability)."""
         self._checked = time.monotonic()
         self._subscribe(offered, print_notes=True)
 
@@ -293,13 +294,13 @@ class _Subscriber:
                 print(note)
         profile = apply_qos_arguments(profile, self._args)
         policies = (profile.reliability, profile.durability)
-        if policies == self._policies:
+        if policies == self.policies:
             return
         if self._subscription is not None:
             self._node.node.destroy_subscription(self._subscription)
         self._subscription = self._node.node.create_subscription(
             self._msg_class, self._topic, self._callback, profile, raw=self._raw)
-        self._policies = policies
+        self.policies = policies
 
     def follow(self) -> None:
         """Subscribe again if the publishers this node now sees ask for other policies."""
@@ -354,7 +355,7 @@ def echo_main(args: argparse.Namespace) -> Union[int, str]:
             print(api.format_echo(msg, truncate_length, args.no_arr, args.no_str,
                                   args.flow_style), flush=True)
 
-        subscriber = _Subscriber(node, msg_class, topic, on_message, args, offered)
+        subscriber = FollowingSubscription(node, msg_class, topic, on_message, args, offered)
 
         def done() -> bool:
             subscriber.follow()
@@ -499,8 +500,8 @@ class _Monitor:
             msg_class = api.import_interface(type_text, 'msg')
         except ValueError:
             return 'The passed message type is invalid'
-        subscriber = _Subscriber(node, msg_class, topic, callback, self.args, offered,
-                                 raw=raw)
+        subscriber = FollowingSubscription(node, msg_class, topic, callback, self.args, offered,
+                                           raw=raw)
         return node, topic, subscriber
 
     def printed(self, text: str) -> None:
@@ -508,7 +509,7 @@ class _Monitor:
         print(text, flush=True)
         self.reports += 1
 
-    def run(self, node: DirectNode, topic: str, subscriber: _Subscriber,
+    def run(self, node: DirectNode, topic: str, subscriber: FollowingSubscription,
             step) -> Union[int, str]:
         """Spin, calling ``step`` after each turn, until ``--reports`` or ``--timeout``."""
         def done() -> bool:

@@ -1,0 +1,146 @@
+"""
+The ros2 daemon and the graph verbs that rely on it, as users run them: separate processes.
+
+test/conftest.py gave this process its own ROS domain (so its own daemon port) and stops the
+daemon when the session ends; each test here starts from a stopped daemon.
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+import xmlrpc.client
+
+from esni_bringup.ros2cli.api.graph import Graph
+from esni_bringup.ros2cli.node import DirectNode
+from esni_bringup.ros2cli.strategy import daemon_path, daemon_proxy, is_daemon_running
+from esni_bringup.ros2cli.strategy import shutdown_daemon
+from esni_bringup.ros2cli.topic import FollowingSubscription
+from esni_ros.testing import ClientNode, NodeProcess
+import pytest
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+ROS2 = [sys.executable, '-m', 'esni_bringup.ros2cli.main']
+ENV = {**os.environ, 'PYTHONUNBUFFERED': '1'}
+
+
+def ros2(*args, timeout=30.0, env=None):
+    """Run the stand-in to completion; return the CompletedProcess (text output)."""
+    return subprocess.run([*ROS2, *args], capture_output=True, text=True, timeout=timeout,
+                          env={**ENV, **(env or {})})
+
+
+def wait_until(predicate, timeout, what):
+    """Poll ``predicate`` (each call is a real event: a process, a port) until it holds."""
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        assert time.monotonic() < deadline, f'{what} not within {timeout:g} s'
+        time.sleep(0.05)
+
+
+@pytest.fixture(autouse=True)
+def no_daemon_before_and_after():
+    shutdown_daemon()
+    yield
+    shutdown_daemon()
+
+
+def test_daemon_start_status_stop_as_ros2cli_prints_them():
+    assert ros2('daemon', 'status').stdout == 'The daemon is not running\n'
+    assert ros2('daemon', 'stop').stdout == 'The daemon is not running\n'
+    assert ros2('daemon', 'start').stdout == 'The daemon has been started\n'
+    wait_until(is_daemon_running, 20, 'the daemon listening')
+    assert ros2('daemon', 'status').stdout == 'The daemon is running\n'
+    assert ros2('daemon', 'start').stdout == 'The daemon is already running\n'
+    assert ros2('daemon', 'stop').stdout == 'The daemon has been stopped\n'
+    assert not is_daemon_running()
+    assert ros2('daemon', 'status').stdout == 'The daemon is not running\n'
+
+
+def test_first_graph_verb_starts_the_daemon_which_then_knows_new_nodes():
+    listed = ros2('topic', 'list')
+    assert listed.returncode == 0, listed.stderr
+    assert '/rosout' in listed.stdout.splitlines()
+    wait_until(is_daemon_running, 20, 'the daemon started by topic list')
+    with NodeProcess([*ROS2, 'topic', 'pub', '-r', '5', '/esni_test/late',
+                      'std_msgs/msg/String', 'data: late'], env={'PYTHONUNBUFFERED': '1'}):
+        # Asked directly, so that a fallback to a direct node cannot hide a broken daemon.
+        def daemon_sees_it() -> bool:
+            return Graph.from_json(daemon_proxy().graph()).topic_types('/esni_test/late') \
+                == ['std_msgs/msg/String']
+
+        wait_until(daemon_sees_it, 20, 'the daemon seeing /esni_test/late')
+        listed = ros2('topic', 'list', '-t')
+        assert '/esni_test/late [std_msgs/msg/String]' in listed.stdout.splitlines()
+
+
+def test_daemon_of_other_discovery_settings_is_not_asked():
+    other = {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET'}
+    assert daemon_path({**os.environ, **other}) != daemon_path()
+    assert ros2('daemon', 'start', env=other).stdout == 'The daemon has been started\n'
+    wait_until(is_daemon_running, 20, 'the daemon listening')
+    with pytest.raises(xmlrpc.client.ProtocolError) as refused:
+        daemon_proxy().graph()
+    assert refused.value.errcode == 404
+    # The verb falls back to a direct node, as ros2cli does for a daemon of another RMW.
+    listed = ros2('topic', 'list')
+    assert listed.returncode == 0, listed.stderr
+    assert '/rosout' in listed.stdout.splitlines()
+
+
+def test_idle_daemon_stops_after_its_timeout():
+    daemon = subprocess.Popen(
+        [sys.executable, '-m', 'esni_bringup.ros2cli.daemon_server', '--rmw-implementation',
+         os.environ.get('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp'), '--ros-domain-id',
+         os.environ['ROS_DOMAIN_ID'], '--timeout', '1'],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        assert daemon.wait(30) == 0
+    finally:
+        daemon.kill()
+    assert 'Serving XML-RPC on localhost:' in daemon.stdout.read()
+
+
+def _latched_publisher(client: ClientNode, text: str):
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    publisher = client.node.create_publisher(String, '/esni_test/latched', latched)
+    publisher.publish(String(data=text))
+    return publisher
+
+
+def test_late_echo_gets_the_latched_message_every_time():
+    with ClientNode('latched_publisher') as client:
+        _latched_publisher(client, 'kept for late joiners')
+        client.spin_in_background()
+        for _ in range(3):
+            echo = ros2('topic', 'echo', '--once', '/esni_test/latched', '--timeout', '30')
+            assert (echo.returncode, echo.stdout) == (0, 'data: kept for late joiners\n---\n'), \
+                echo.stderr
+
+
+def test_subscription_made_before_the_publisher_was_seen_follows_its_qos():
+    # The echo's subscriber is made as when no publisher was known yet: volatile. The latched
+    # message was published before it existed, so a volatile subscription never receives it
+    # (DDS sends history to transient-local readers only); made again with the publisher's
+    # transient-local offer, it does.
+    received = []
+    args = argparse.Namespace(qos_reliability=None, qos_durability=None, qos_depth=None,
+                              qos_history=None)
+    with ClientNode('latched_publisher') as client, DirectNode(spin_time=0.0) as node:
+        _latched_publisher(client, 'published before anyone listened')
+        client.spin_in_background()
+        subscriber = FollowingSubscription(node, String, '/esni_test/latched',
+                                           received.append, args, offered=[])
+        assert subscriber.policies == (ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE)
+
+        def followed() -> bool:
+            subscriber.follow()
+            return bool(received)
+
+        assert node.spin_until(followed, 30.0), 'the latched message never arrived'
+        assert subscriber.policies == (ReliabilityPolicy.RELIABLE,
+                                       DurabilityPolicy.TRANSIENT_LOCAL)
+    assert [msg.data for msg in received] == ['published before anyone listened']
