@@ -112,13 +112,25 @@ def _latched_publisher(client: ClientNode, text: str):
 
 
 def test_late_echo_gets_the_latched_message_every_time():
+    expected = 'data: kept for late joiners\n---\n'
     with ClientNode('latched_publisher') as client:
         _latched_publisher(client, 'kept for late joiners')
         client.spin_in_background()
+        # Without a daemon: the direct node may look before discovery found the publisher,
+        # and then says so, as ros2cli does; the message arrives all the same.
+        echo = ros2('topic', 'echo', '--once', '--no-daemon', '/esni_test/latched',
+                    '--timeout', '30')
+        assert echo.returncode == 0, echo.stderr
+        assert echo.stdout in (expected, 'WARNING: topic [/esni_test/latched] does not appear '
+                                         'to be published yet\n' + expected)
+        # The daemon knows the publisher: every echo gets the type and the QoS from it.
+        ros2('daemon', 'start')
+        wait_until(lambda: is_daemon_running() and Graph.from_json(
+            daemon_proxy().graph()).publishers('/esni_test/latched'), 30,
+            'the daemon seeing the publisher')
         for _ in range(3):
             echo = ros2('topic', 'echo', '--once', '/esni_test/latched', '--timeout', '30')
-            assert (echo.returncode, echo.stdout) == (0, 'data: kept for late joiners\n---\n'), \
-                echo.stderr
+            assert (echo.returncode, echo.stdout) == (0, expected), echo.stderr
 
 
 def test_subscription_made_before_the_publisher_was_seen_follows_its_qos():

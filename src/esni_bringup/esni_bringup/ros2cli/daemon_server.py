@@ -29,6 +29,11 @@ from esni_bringup.ros2cli.strategy import daemon_path, daemon_port
 import rclpy
 
 DEFAULT_TIMEOUT = 2 * 60 * 60
+# The daemon settles once, at start, and every later query trusts it: it waits longer than a
+# direct node does (node.SETTLE_*), for the first answer to be complete on a loaded machine.
+SETTLE_MINIMUM = 2.0
+SETTLE_QUIET = 1.0
+SETTLE_CAP = 10.0
 
 
 class _LocalServer(MultiPathXMLRPCServer):
@@ -69,7 +74,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     with server, DirectNode(node_name=f'_ros2cli_daemon_{args.ros_domain_id}',
                             spin_time=0.0) as node:
         lock = threading.Lock()  # the node is used by one request at a time
-        node.settle()
+        node.settle(SETTLE_MINIMUM, SETTLE_QUIET, SETTLE_CAP)
         stop = threading.Event()
         last_request = time.monotonic()
 
