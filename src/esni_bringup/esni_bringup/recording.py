@@ -38,6 +38,7 @@ SCHEMA_ENCODING = 'ros2msg'
 IDL_SCHEMA_ENCODING = 'ros2idl'
 LIBRARY = 'esni-recorder/0.1.0'
 DEFINITION_SEPARATOR = '=' * 80
+ROSBAG2_METADATA = 'rosbag2'
 DISCOVERY_PERIOD = 0.25  # [s] how often the graph is searched for new topics
 
 # "foo_msgs/Bar" or "foo_msgs/msg/Bar", as rosbag2's message definition cache accepts them.
@@ -179,6 +180,11 @@ def default_topic_filter(topic: str) -> bool:
 
 # The MCAP side ---------------------------------------------------------------------------
 
+def ros_distro() -> str:
+    """Return the ROS distribution: ``ROS_DISTRO``, else the one the wheels are (jazzy)."""
+    return os.environ.get('ROS_DISTRO') or 'jazzy'
+
+
 class McapTopicWriter:
     """
     Write raw CDR messages of ROS 2 topics into an MCAP file (``ros2`` profile).
@@ -198,6 +204,8 @@ class McapTopicWriter:
             compression = _best_compression()
         self._writer = Writer(self._stream, compression=compression)
         self._writer.start(profile=PROFILE, library=LIBRARY)
+        # As rosbag2's MCAP plugin writes it: `ros2 bag info` shows the distro from here.
+        self._writer.add_metadata(ROSBAG2_METADATA, {'ROS_DISTRO': ros_distro()})
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
         self.types: dict[str, str] = {}

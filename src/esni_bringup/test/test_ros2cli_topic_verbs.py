@@ -13,6 +13,7 @@ import subprocess
 import sys
 import time
 
+from esni_bringup.recording import ros_distro
 from esni_bringup.ros2cli.api import bag
 from esni_ros.client_node import ClientNode
 from esni_ros.qos import LATCHED
@@ -230,7 +231,8 @@ def test_bag_info_of_a_recording(chatter, tmp_path):
     # The exact text is checked in test_ros2cli_topic_api; here, the file as recorded.
     assert result.stdout == bag.format_bag_metadata(bag.read_mcap_metadata(str(path))) + '\n'
     assert result.stdout.startswith(f'\nFiles:             {path}\n')
-    assert '\nStorage id:        mcap\nROS Distro:        unknown\n' in result.stdout
+    # esni record writes rosbag2's metadata record, as rosbag2's MCAP plugin does.
+    assert f'\nStorage id:        mcap\nROS Distro:        {ros_distro()}\n' in result.stdout
     assert f'\nMessages:          {count}\n' in result.stdout
     assert (f'\nTopic information: Topic: {CHATTER} | Type: std_msgs/msg/String | '
             f'Count: {count} | Serialization Format: cdr\nService:           0\n'
