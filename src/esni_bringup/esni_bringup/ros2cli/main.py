@@ -22,6 +22,7 @@ COMMANDS = {
     'daemon': 'Various daemon related sub-commands',
     'interface': 'Show information about ROS interfaces',
     'node': 'Various node related sub-commands',
+    'param': 'Various param related sub-commands',
     'run': 'Run a package specific executable',
     'service': 'Various service related sub-commands',
     'topic': 'Various topic related sub-commands',
