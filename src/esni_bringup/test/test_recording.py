@@ -11,7 +11,7 @@ import sys
 import time
 
 from esni_bringup.recording import default_topic_filter, message_definition, qos_profiles_yaml
-from esni_bringup.ros2cli.node import subscription_qos
+from esni_bringup.ros2cli.direct import subscription_qos
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_ros.conversions import grid_to_occupancy, labels_to_section_map, map_info
 from esni_ros.qos import EVENTS, LATCHED

@@ -13,7 +13,7 @@ import time
 import xmlrpc.client
 
 from esni_bringup.ros2cli.api.graph import Graph
-from esni_bringup.ros2cli.node import DirectNode
+from esni_bringup.ros2cli.direct import DirectNode
 from esni_bringup.ros2cli.strategy import daemon_path, daemon_proxy, is_daemon_running
 from esni_bringup.ros2cli.strategy import shutdown_daemon
 from esni_bringup.ros2cli.topic import FollowingSubscription

@@ -9,7 +9,7 @@ import math
 import os
 import time
 
-from esni_bringup.recording import McapTopicWriter
+from esni_bringup.recording import McapTopicWriter, ros_distro
 from esni_bringup.ros2cli.api import bag, topic
 from esni_bringup.ros2cli.api.graph import Endpoint, Graph, QosInfo
 from hypothesis import given, settings, strategies as st
@@ -365,7 +365,7 @@ def test_read_a_recording(tmp_path, truncate):
     metadata = bag.read_mcap_metadata(path)
     assert metadata.relative_file_paths == [path]
     assert metadata.bag_size == os.path.getsize(path)
-    assert (metadata.storage_identifier, metadata.ros_distro) == ('mcap', '')
+    assert (metadata.storage_identifier, metadata.ros_distro) == ('mcap', ros_distro())
     assert metadata.starting_time_ns == 1717416309_000000123
     assert metadata.duration_ns == 1_249_999_877
     assert metadata.message_count == 4

@@ -12,7 +12,7 @@ from action_msgs.msg import GoalStatus
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
 from esni_bringup.ros2cli.api import action as action_api
-from esni_bringup.ros2cli.node import add_graph_arguments, DirectNode, NODE_NAME_PREFIX
+from esni_bringup.ros2cli.direct import add_graph_arguments, DirectNode, NODE_NAME_PREFIX
 from esni_bringup.ros2cli.strategy import NodeStrategy
 from rclpy.action import ActionClient
 from rclpy.exceptions import InvalidTopicNameException

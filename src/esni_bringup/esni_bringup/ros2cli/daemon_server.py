@@ -24,7 +24,7 @@ from typing import Optional, Sequence
 from xmlrpc.server import MultiPathXMLRPCServer, SimpleXMLRPCDispatcher
 from xmlrpc.server import SimpleXMLRPCRequestHandler
 
-from esni_bringup.ros2cli.node import DirectNode, graph_of
+from esni_bringup.ros2cli.direct import DirectNode, graph_of
 from esni_bringup.ros2cli.strategy import daemon_path, daemon_port
 import rclpy
 

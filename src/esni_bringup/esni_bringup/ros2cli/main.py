@@ -1,5 +1,5 @@
 """
-``ros2``: the command line of ESNI's ros2cli stand-in (``run``, ``topic``, ``action``).
+``ros2``: the command line of ESNI's ros2cli stand-in (one module per command, see COMMANDS).
 
 Installed as the ``ros2`` console script of esni_bringup; ``env.sh`` links it into PATH only
 where ``command -v ros2`` finds nothing. Run from sources as
@@ -14,8 +14,7 @@ from typing import Optional, Sequence
 
 from esni_bringup.ros2cli import STANDIN_NOTE
 
-# Command name -> one-line help; each is the module esni_bringup.ros2cli.<name>, unless
-# MODULES names another.
+# Command name -> one-line help; each is the module esni_bringup.ros2cli.<name>.
 COMMANDS = {
     'action': 'Various action related sub-commands',
     'bag': 'Various rosbag related sub-commands',
@@ -27,9 +26,6 @@ COMMANDS = {
     'service': 'Various service related sub-commands',
     'topic': 'Various topic related sub-commands',
 }
-# Command name -> its module, where that is not the command's name (``node`` is the module of
-# the DirectNode the verbs run on).
-MODULES = {'node': 'node_command'}
 
 
 def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
@@ -49,7 +45,7 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
     for name, text in COMMANDS.items():
         sub = commands.add_parser(name, help=text, description=text, **common)
         if name == chosen:
-            module = importlib.import_module(f'esni_bringup.ros2cli.{MODULES.get(name, name)}')
+            module = importlib.import_module(f'esni_bringup.ros2cli.{name}')
             module.add_arguments(sub)
             sub.set_defaults(command_main=module.main, command_parser=sub)
     return parser

@@ -22,7 +22,7 @@ from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
 from esni_bringup.ros2cli.api import param as param_api
 from esni_bringup.ros2cli.api.graph import NodeInfo
-from esni_bringup.ros2cli.node import add_graph_arguments, DirectNode
+from esni_bringup.ros2cli.direct import add_graph_arguments, DirectNode
 from esni_bringup.ros2cli.strategy import NodeStrategy
 from rcl_interfaces.msg import Parameter, ParameterValue
 from rclpy.parameter_client import AsyncParameterClient

@@ -14,7 +14,7 @@ from typing import Union
 
 from esni_bringup.ros2cli import STANDIN_NOTE
 from esni_bringup.ros2cli.api import service as service_api
-from esni_bringup.ros2cli.node import add_graph_arguments, DirectNode, NODE_NAME_PREFIX
+from esni_bringup.ros2cli.direct import add_graph_arguments, DirectNode, NODE_NAME_PREFIX
 from esni_bringup.ros2cli.strategy import NodeStrategy
 
 

@@ -19,7 +19,7 @@ from typing import Optional
 import xmlrpc.client
 
 from esni_bringup.ros2cli.api.graph import Graph
-from esni_bringup.ros2cli.node import DirectNode, graph_of, SETTLE_MINIMUM
+from esni_bringup.ros2cli.direct import DirectNode, graph_of, SETTLE_MINIMUM
 import rclpy
 
 DAEMON_BASE_PORT = 11511

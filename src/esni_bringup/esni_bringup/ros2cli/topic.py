@@ -17,9 +17,9 @@ from typing import Optional, Union
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
 from esni_bringup.ros2cli.api import topic as topic_api
-from esni_bringup.ros2cli.node import add_graph_arguments, add_qos_arguments
-from esni_bringup.ros2cli.node import add_spin_time_argument, apply_qos_arguments, DirectNode
-from esni_bringup.ros2cli.node import subscription_qos
+from esni_bringup.ros2cli.direct import add_graph_arguments, add_qos_arguments
+from esni_bringup.ros2cli.direct import add_spin_time_argument, apply_qos_arguments, DirectNode
+from esni_bringup.ros2cli.direct import subscription_qos
 from esni_bringup.ros2cli.strategy import NodeStrategy
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import InvalidTopicNameException
