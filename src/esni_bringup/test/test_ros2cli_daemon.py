@@ -59,21 +59,28 @@ def test_daemon_start_status_stop_as_ros2cli_prints_them():
     assert ros2('daemon', 'status').stdout == 'The daemon is not running\n'
 
 
-def test_first_graph_verb_starts_the_daemon_which_then_knows_new_nodes():
-    listed = ros2('topic', 'list')
-    assert listed.returncode == 0, listed.stderr
-    assert '/rosout' in listed.stdout.splitlines()
-    wait_until(is_daemon_running, 20, 'the daemon started by topic list')
-    with NodeProcess([*ROS2, 'topic', 'pub', '-r', '5', '/esni_test/late',
-                      'std_msgs/msg/String', 'data: late'], env={'PYTHONUNBUFFERED': '1'}):
-        # Asked directly, so that a fallback to a direct node cannot hide a broken daemon.
-        def daemon_sees_it() -> bool:
-            return Graph.from_json(daemon_proxy().graph()).topic_types('/esni_test/late') \
-                == ['std_msgs/msg/String']
+def test_first_graph_verb_starts_the_daemon_and_answers_from_it():
+    publisher = [*ROS2, 'topic', 'pub', '-r', '5', '/esni_test/early', 'std_msgs/msg/String',
+                 'data: early']
+    with NodeProcess(publisher, env={'PYTHONUNBUFFERED': '1'}) as pub, \
+            ClientNode('observer') as observer:
+        while not observer.node.count_publishers('/esni_test/early'):
+            assert pub.alive(), pub.output()
+            observer.spin()
+        listed = ros2('topic', 'list')
+        assert listed.returncode == 0, listed.stderr
+        assert '/esni_test/early' in listed.stdout.splitlines()
+        assert is_daemon_running()
+        # Started after the daemon: the daemon, asked directly, learns about it too.
+        with NodeProcess([*ROS2, 'topic', 'pub', '-r', '5', '/esni_test/late',
+                          'std_msgs/msg/String', 'data: late'], env={'PYTHONUNBUFFERED': '1'}):
+            def daemon_sees_it() -> bool:
+                return Graph.from_json(daemon_proxy().graph()).topic_types(
+                    '/esni_test/late') == ['std_msgs/msg/String']
 
-        wait_until(daemon_sees_it, 20, 'the daemon seeing /esni_test/late')
-        listed = ros2('topic', 'list', '-t')
-        assert '/esni_test/late [std_msgs/msg/String]' in listed.stdout.splitlines()
+            wait_until(daemon_sees_it, 20, 'the daemon seeing /esni_test/late')
+            listed = ros2('topic', 'list', '-t')
+            assert '/esni_test/late [std_msgs/msg/String]' in listed.stdout.splitlines()
 
 
 def test_daemon_of_other_discovery_settings_is_not_asked():

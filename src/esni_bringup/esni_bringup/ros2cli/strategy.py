@@ -4,9 +4,11 @@ Where a verb reads the graph: the ros2 daemon when it runs, else a direct node.
 This is ros2cli's ``NodeStrategy``. A direct node has to discover the whole graph before it can
 answer, and a fixed short spin misses endpoints (the issue that brought the daemon in). The
 daemon is a long-lived node that already knows the graph: ``ros2 topic list`` asks it over
-XML-RPC on localhost, port 11511 + ROS_DOMAIN_ID, as ros2cli's does. The first verb that finds no
-daemon starts one and answers from a direct node that waits for discovery to settle; the calls
-after it ask the daemon. ``--no-daemon`` neither starts nor uses one.
+XML-RPC on localhost, port 11511 + ROS_DOMAIN_ID, as ros2cli's does. The first verb that finds
+no daemon starts one and waits for its first answer, which the daemon gives once its discovery
+has settled (ros2cli answers that first call from a direct node); every later call asks the
+running daemon. When no daemon of ours answers, a direct node reads the graph once discovery
+settled. ``--no-daemon`` neither starts nor uses one.
 """
 
 import errno
@@ -25,6 +27,8 @@ import rclpy
 DAEMON_BASE_PORT = 11511
 # Longest wait for one answer of the daemon [s]: it answers a fresh start once settled.
 DAEMON_TIMEOUT = 15.0
+# Longest wait for a daemon this verb started to listen [s] (Python and rclpy start-up).
+DAEMON_START_WAIT = 10.0
 
 
 def daemon_port(environ: Optional[dict] = None) -> int:
@@ -134,17 +138,32 @@ class NodeStrategy:
         self._direct: Optional[DirectNode] = None
         self._settled = False
         self._proxy: Optional[xmlrpc.client.ServerProxy] = None
+        self._spawned_at: Optional[float] = None
         if not getattr(args, 'no_daemon', False):
-            if is_daemon_running():
-                self._proxy = daemon_proxy()
-            else:
+            if not is_daemon_running():
                 spawn_daemon()
+                self._spawned_at = time.monotonic()
+            self._proxy = daemon_proxy()
 
     def graph(self) -> Graph:
-        """Return the graph: the daemon's, or the direct node's once discovery settled."""
-        if self._proxy is not None:
+        """
+        Return the graph: the daemon's, or the direct node's once discovery settled.
+
+        A daemon this verb just started is waited for (``DAEMON_START_WAIT``): it answers
+        once its discovery has settled, which it gives more time than a direct node, so the
+        first answer on a fresh login is as complete as the later ones (ros2cli answers it
+        from a direct node, and then often misses nodes).
+        """
+        while self._proxy is not None:
             try:
                 return Graph.from_json(self._proxy.graph())
+            except ConnectionRefusedError:
+                # Not listening yet: a daemon just spawned is still importing rclpy.
+                if self._spawned_at is None or \
+                        time.monotonic() - self._spawned_at > DAEMON_START_WAIT:
+                    self._proxy = None
+                else:
+                    time.sleep(0.05)
             except (OSError, xmlrpc.client.Error):
                 self._proxy = None  # not a daemon of ours, or it stopped: ask directly
         node = self.direct_node()
