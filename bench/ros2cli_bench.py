@@ -234,7 +234,8 @@ def run(via: str, repeats: int, home: str) -> dict:
             shutdown_daemon()
             for process in processes:
                 stop(process)
-    return {'via': via, 'ready_s': round(ready, 2), 'checks': rows, 'params': params}
+    return {'via': via, 'data_set': 'development', 'ready_s': round(ready, 2), 'checks': rows,
+            'params': params}
 
 
 def print_result(result: dict) -> None:
@@ -273,9 +274,9 @@ def main() -> int:
     failed += sum(not row['passed'] for result in results for row in result['params'])
     print(f'\n{failed} failed check(s)')
     if args.write:
-        write_result(args.write, 'ros2cli', 'python3 bench/ros2cli_bench.py',
+        write_result(args.write, 'bench/ros2cli_bench.py', 'python3 bench/ros2cli_bench.py',
                      {'repeats': args.repeats, 'via': args.via, 'home': args.home},
-                     time.perf_counter() - started, ['built-in home ' + args.home],
+                     time.perf_counter() - started, ['development'],
                      {'results': results})
     return 1 if failed else 0
 

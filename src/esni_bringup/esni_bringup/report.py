@@ -417,6 +417,30 @@ def render_navigation_bench(results: Mapping[str, Mapping]) -> str:
     return '\n'.join(lines)
 
 
+def render_ros2cli_bench(results: Mapping[str, Mapping]) -> str:
+    """Return the README's block of ``bench/ros2cli_bench.py``: each check's passes and times."""
+    bench = results['ros2cli']
+    lines = ['| graph started with | check | passed | median | p95 | worst |',
+             '|---|---|---|---|---|---|']
+    for run in bench['results']:
+        how = 'one `ros2 run` per node' if run['via'] == 'run' else '`./esni up`'
+        for row in run['checks']:
+            lines.append(f"| {how} | `ros2 {row['check']}` | {row['passed']}/{row['runs']} | "
+                         f"{row['median_s']:.2f} s | {row['p95_s']:.2f} s | "
+                         f"{row['max_s']:.2f} s |")
+        params = run['params']
+        passed = sum(1 for row in params if row['passed'])
+        lines.append(f'| {how} | `ros2 param` get, set, set out of range, describe, dump, '
+                     f'dump reloaded | {passed}/{len(params)} | | | |')
+    host = bench['host']
+    lines.append('')
+    lines += _wrap(f"(`{RESULTS_DIR}/ros2cli.json`, {bench['arguments']['repeats']} repeats "
+                   f"each, the graph idle on the built-in home {bench['arguments']['home']}; "
+                   'each check a separate `ros2` process; times with load average '
+                   f"{host['load_average']:.1f} on {host['cpus']} shared CPUs.)")
+    return '\n'.join(lines)
+
+
 def _wrap(text: str, width: int = 92) -> list[str]:
     """Return ``text`` broken at spaces into lines of at most ``width`` characters."""
     return textwrap.wrap(text, width, break_long_words=False, break_on_hyphens=False)
@@ -434,10 +458,11 @@ BLOCKS: dict[str, tuple[str, Renderer]] = {
                                 render_segmentation_experiment),
     'segmentation_speed': ('src/esni_segmentation/README.md', render_segmentation_speed),
     'navigation_bench': ('src/esni_navigator/README.md', render_navigation_bench),
+    'ros2cli_bench': ('README.md', render_ros2cli_bench),
 }
 
 # The result files (``bench/results/NAME.json``) the renderers read.
-RESULT_FILES = ('explorer', 'segmentation', 'navigation', 'language', 'real_homes')
+RESULT_FILES = ('explorer', 'segmentation', 'navigation', 'language', 'real_homes', 'ros2cli')
 
 
 # --- markers --------------------------------------------------------------------------------

@@ -34,7 +34,8 @@ def test_every_result_file_names_its_data_sets():
                  'segmentation': lambda d: d['accuracy'] + d['timing'] + [d['experiment']],
                  'navigation': lambda d: [d['paper'], d['grid']],
                  'language': lambda d: [d['parser']['heldout'], *d['speech']],
-                 'real_homes': lambda d: d['homes']}[name](document)
+                 'real_homes': lambda d: d['homes'],
+                 'ros2cli': lambda d: d['results']}[name](document)
         for case in cases:
             assert case['data_set'] in document['data_sets'], (name, case)
 

@@ -29,9 +29,9 @@ from esni_bringup.ros2cli.strategy import daemon_path, daemon_port
 import rclpy
 
 DEFAULT_TIMEOUT = 2 * 60 * 60
-# The daemon settles once, at start, and every later query trusts it: it waits longer than a
-# direct node does (node.SETTLE_*), for the first answer to be complete on a loaded machine.
-SETTLE_MINIMUM = 2.0
+# The daemon settles once, at start, and every later query trusts it: past one announcement
+# period (direct.SETTLE_MINIMUM), it waits for a longer quiet time than a direct node does.
+SETTLE_MINIMUM = 3.5
 SETTLE_QUIET = 1.0
 SETTLE_CAP = 10.0
 

@@ -25,13 +25,15 @@ from rclpy.task import Future
 # ros2cli's DirectNode spins this long after start-up so that discovery fills the graph.
 DEFAULT_SPIN_TIME = 0.5
 NODE_NAME_PREFIX = '_ros2cli'
-# Discovery has settled once no endpoint appeared for this long [s]; read the graph at the
-# latest after SETTLE_CAP [s] (a graph that keeps changing is read as it is then).
+# A new node reads the graph no earlier than this after start [s]. Fast DDS announces each
+# participant every 3 s, and a running participant may wait for its next announcement before
+# a new one learns of it: measured with the five ESNI nodes up, a new node saw the first of
+# them after 0.1 s and the last (sim) after 3.0 s; after 1 s it missed whole nodes.
+SETTLE_MINIMUM = 3.5
+# Then discovery has settled once no endpoint appeared for this long [s]; the graph is read
+# at the latest after SETTLE_CAP [s] (a graph that keeps changing is read as it is then).
 SETTLE_QUIET = 0.5
-SETTLE_CAP = 5.0
-# A direct node reads the graph no earlier than this after start [s]: the first remote
-# participants of a loaded machine are seldom discovered sooner.
-SETTLE_MINIMUM = 1.0
+SETTLE_CAP = 8.0
 
 
 def add_spin_time_argument(parser) -> None:
