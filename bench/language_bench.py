@@ -72,6 +72,59 @@ def bench_parser(repeat: int) -> dict:
                         'total': len(heldout)}}
 
 
+def score_set(parser, examples, name: str, show_failures: bool) -> dict:
+    """
+    Print and return a set's exact score, typed and as a recogniser returns it.
+
+    Per expected kind only, for a blind set: its failing sentences are never printed, so that
+    nobody tunes to them (``esni_eval/data/language/README.md``).
+    """
+    from collections import Counter
+    from esni_language.normalise import as_transcript
+    figures = {}
+    for form, prepare in (('typed', str), ('transcript', as_transcript)):
+        right = Counter()
+        total = Counter()
+        confusions = Counter()
+        failures = []
+        for example in examples:
+            got = parser.parse(prepare(example.text))
+            total[example.kind] += 1
+            if got.expect == example.expect:
+                right[example.kind] += 1
+            else:
+                confusions[(example.kind, got.expect.split('[')[0])] += 1
+                failures.append((prepare(example.text), example.expect, got.expect))
+        exact = sum(right.values())
+        print(f'{name} {form}: {exact}/{len(examples)} exact ({exact / len(examples):.1%}); '
+              + ', '.join(f'{kind} {right[kind]}/{total[kind]}' for kind in total))
+        if confusions:
+            print('  expected -> got (kinds): ' + ', '.join(
+                f'{want}->{got} {count}' for (want, got), count in confusions.most_common()))
+        if show_failures:
+            for text, want, got in failures:
+                print(f'  {text!r}: want {want}, got {got}')
+        figures[form] = {'exact': exact, 'total': len(examples),
+                         'per_kind': {kind: [right[kind], total[kind]] for kind in total}}
+    return figures
+
+
+def bench_sets(parser_figures: dict, blind: bool, show_failures: bool) -> dict:
+    """Score the corpus's held-out split (development) and, with ``blind``, the blind set."""
+    from esni_language.parser import Parser
+    parser = Parser()
+    figures = {'heldout': {'data_set': 'heldout_corpus',
+                           **score_set(parser, parser.corpus.heldout, 'held-out corpus',
+                                       show_failures)}}
+    if blind:
+        from esni_eval.language_sets import load_language_set
+        blind_set = load_language_set('blind_text')
+        print(f'blind text set, frozen {blind_set.frozen}:')
+        figures['blind'] = {'data_set': 'blind_text', 'frozen': str(blind_set.frozen),
+                            **score_set(parser, blind_set.examples, 'blind', False)}
+    return figures
+
+
 def bench_speech(count: int, modes: list[str]) -> list[dict]:
     """Print and return the speech model build time, real-time factor, WER and intent."""
     from esni_core.knowledge import load_knowledge_base
@@ -118,10 +171,15 @@ def main() -> int:
     arguments.add_argument('--wavs', type=int, default=12, help='synthesised commands')
     arguments.add_argument('--modes', nargs='+', default=['ngram'],
                            choices=['ngram', 'jsgf', 'default'], help='speech models')
+    arguments.add_argument('--blind', action='store_true',
+                           help='also score the frozen blind text set (counts only)')
+    arguments.add_argument('--failures', action='store_true',
+                           help="print the held-out corpus's failures (never the blind ones)")
     add_write_argument(arguments, 'language')
     args = arguments.parse_args()
     started = time.perf_counter()
     parser = bench_parser(args.repeat)
+    parser['sets'] = bench_sets(parser, args.blind, args.failures)
     speech = bench_speech(args.wavs, args.modes) if args.wavs > 0 else []
     if args.write:
         command = (f'python3 bench/language_bench.py --repeat {args.repeat} --wavs '

@@ -2,7 +2,8 @@
 Text normalisation before tokenising: case, hyphens, spaces, control and non-ASCII text.
 
 Pure and total: every string comes out as lower-case printable ASCII with single spaces,
-so the tokeniser and the lexicon see one spelling of each word.
+so the tokeniser and the lexicon see one spelling of each word. ``as_transcript`` gives a
+typed text the form a speech recogniser returns it in, for tests and benches.
 """
 
 import re
@@ -19,6 +20,9 @@ _TRANSLATE = str.maketrans({
 _HYPHENS = re.compile(r'[-_/]+')
 _SPACES = re.compile(r'\s+')
 _NON_ASCII = re.compile(r'[^\x20-\x7e]')
+# Punctuation a recogniser never returns: everything but letters, digits and the apostrophe
+# inside a word ("i'm", "don't").
+_PUNCTUATION = re.compile(r"[^a-z0-9' ]+|(?<![a-z])'|'(?![a-z])")
 
 
 def normalise(text: str) -> str:
@@ -40,3 +44,14 @@ def normalise(text: str) -> str:
     text = _NON_ASCII.sub(' ', text.lower())
     text = _HYPHENS.sub(' ', text)
     return _SPACES.sub(' ', text).strip()
+
+
+def as_transcript(text: str) -> str:
+    """
+    Return ``text`` as a speech recogniser returns it: normalised, without punctuation.
+
+    ``"Hey, I want to take a shower. Can you swap my cloth?"`` becomes ``"hey i want to take a
+    shower can you swap my cloth"``; apostrophes inside words stay (``i'm``, ``don't``).
+    """
+    text = normalise(text).replace('-', ' ')
+    return _SPACES.sub(' ', _PUNCTUATION.sub(' ', text)).strip()
