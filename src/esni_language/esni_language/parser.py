@@ -4,14 +4,18 @@ From a typed or transcribed command to a contextual query, or a refusal saying w
 The pipeline (all pure Python, NLTK without downloaded data):
 
 1. :func:`esni_language.normalise.normalise` (case, accents, hyphens, spaces);
-2. sentences and words (``RegexpTokenizer``, ``TreebankWordTokenizer``), tags (a
+2. words (``TreebankWordTokenizer``) of the whole command, typed sentence ends kept as ``.``;
+   :mod:`esni_language.disfluency` takes out fillers and restarts ("um", "the, the apple");
+3. sentence and clause ends found from the words (:mod:`esni_language.clauses`: a
+   NaiveBayes classifier trained on the corpus with its punctuation removed), so that a
+   transcript without punctuation reads like the typed text; then tags (a
    ``UnigramTagger`` trained on the corpus, backed off to closed-class patterns);
-3. knowledge-base words (:class:`esni_language.lexicon.Lexicon`: phrases, plurals, typos);
+4. knowledge-base words (:class:`esni_language.lexicon.Lexicon`: phrases, plurals, typos);
    a room said by its rank or a neighbour ("the second bedroom", "the bedroom next to the
    bathroom") is one section mention, named by its reference (:func:`room_references`);
-4. location statements ("I am in the study") give the user's place;
-5. the query class per sentence (:class:`esni_language.intent.IntentClassifier`);
-6. negations and corrections take mentions back; the arguments are filled by the roles of
+5. location statements ("I am in the study") give the user's place;
+6. the query class per sentence (:class:`esni_language.intent.IntentClassifier`);
+7. negations and corrections take mentions back; the arguments are filled by the roles of
    the remaining mentions (``from the studio`` is a source, ``to the bedroom`` a
    destination) and checked against the knowledge base (movable objects only in Bring and
    Swap, two objects for Swap).
@@ -29,7 +33,8 @@ import unicodedata
 
 from esni_core import room_names
 from esni_core.knowledge import default_knowledge_base_path, KnowledgeBase, load_knowledge_base
-from esni_language import tokens
+from esni_language import disfluency, tokens
+from esni_language.clauses import BoundaryFinder
 from esni_language.corpus import Corpus, load_corpus
 from esni_language.intent import (corrected, features, IntentClassifier, negated, NONE,
                                   QUERY_KINDS)
@@ -222,6 +227,10 @@ class Parser:
                       if (foreign.singular(word) or word) in foreign.phrase_words - vocabulary}
         self.tagger = tokens.Tagger(sentences, unknown=typos)
         self.lexicon = Lexicon(self.knowledge_base, self.tagger.known_words)
+        names = self.lexicon.phrase_words
+        self.boundaries = BoundaryFinder(
+            (self._stream(normalise(example.text)) for example in self.corpus.train),
+            lambda word: word in names or self.lexicon.singular(word) in names)
         labelled = []
         for example in self.corpus.train:
             label = example.kind if example.kind in QUERY_KINDS else (
@@ -241,10 +250,16 @@ class Parser:
         self.classifier = IntentClassifier(labelled)
 
     # --- analysis -----------------------------------------------------------------------
+    def _stream(self, text: str) -> list[str]:
+        """Return the tokens of normalised text, ``.`` between typed sentences, cleaned."""
+        stream: list[str] = []
+        for raw in tokens.split_sentences(text):
+            stream.extend(self.lexicon.split_compounds(tokens.tokenize(raw)) + ['.'])
+        return disfluency.clean(stream)
+
     def _analyse(self, text: str) -> list[_Sentence]:
         result = []
-        for raw in tokens.split_sentences(text):
-            words = self.lexicon.split_compounds(tokens.tokenize(raw))
+        for words in self.boundaries.split(self._stream(text)):
             tagged, mentions = room_references(words, *self.lexicon.match(self.tagger.tag(words)))
             sentence = _Sentence(tagged, mentions, heard=words)
             self._find_statement(sentence)

@@ -7,6 +7,7 @@ from esni_core.knowledge import load_knowledge_base, parse_knowledge_base
 from esni_core.room_names import person_names, resolve, Rooms
 from esni_language import parser as language
 from esni_language.corpus import load_corpus
+from esni_language.normalise import as_transcript
 from esni_language.parser import (Cancel, ContextualQuery, parse, Parser, ParseResult,
                                   Refusal, Statement)
 from hypothesis import given, HealthCheck, settings
@@ -38,11 +39,23 @@ PAPER = [
 ]
 
 
+# Typed texts whose transcript (as_transcript: no punctuation, lower case) may parse
+# differently, because the punctuation is the only cue. Keep this list short.
+# None is needed at present: every typed text below parses the same as its transcript.
+PUNCTUATION_ONLY: set[str] = set()
+
+
+def _forms(text: str) -> list[str]:
+    """Return a typed text and, unless written down above, its transcript."""
+    return [text] if text in PUNCTUATION_ONLY else [text, as_transcript(text)]
+
+
 @pytest.mark.parametrize('text, expected', PAPER)
 def test_the_papers_examples(parser, text, expected):
-    result = parser.parse(text)
-    assert isinstance(result.query, ContextualQuery), result
-    assert str(result.query) == expected
+    for form in _forms(text):
+        result = parser.parse(form)
+        assert isinstance(result.query, ContextualQuery), (form, result)
+        assert str(result.query) == expected, form
 
 
 def test_the_paper_task_1_remembers_where_the_user_is(parser):
@@ -54,6 +67,10 @@ def test_the_heldout_corpus(parser):
     wrong = [(example.text, example.expect, parser.parse(example.text).expect)
              for example in heldout]
     wrong = [item for item in wrong if item[1] != item[2]]
+    heard = [(as_transcript(example.text), example.expect,
+              parser.parse(as_transcript(example.text)).expect) for example in heldout
+             if example.text not in PUNCTUATION_ONLY]
+    assert not [item for item in heard if item[1] != item[2]], 'transcripts differ'
     accuracy = 1 - len(wrong) / len(heldout)
     assert accuracy >= HELDOUT_FLOOR, f'{accuracy:.1%} exact; wrong: {wrong}'
     claimed = json.loads(BENCH_RESULTS.read_text())['parser']['heldout']
@@ -95,6 +112,9 @@ def test_refusals_say_why(parser, text, code, words):
     assert not result.ok
     for word in words:
         assert word in result.refusal.reason, result.refusal.reason
+    heard = as_transcript(text)
+    if text not in PUNCTUATION_ONLY and len(text) <= language.MAX_CHARACTERS:
+        assert parser.parse(heard).refusal.code == code, heard
 
 
 @pytest.mark.parametrize('text, expected', [
@@ -134,7 +154,29 @@ def test_refusals_say_why(parser, text, code, words):
     ('where is the bathroom', 'Navigate[bathroom]'),
 ])
 def test_what_people_really_say(parser, text, expected):
-    assert parser.parse(text).expect == expected
+    for form in _forms(text):
+        assert parser.parse(form).expect == expected, form
+
+
+@pytest.mark.parametrize('heard, expected', [
+    # the issue's two transcripts
+    ('hey i want to take a shower can you swap my cloth and toothbrush',
+     'Swap[cloth, toothbrush]'),
+    ("don't bring the apple bring the banana to the studio", 'Bring[banana, studio]'),
+    # fillers, restarts, politeness, chaining
+    ('um bring me uh the apple', 'Bring[apple, user]'),
+    ('er could you like get me my glasses', 'Bring[glasses, user]'),
+    ('bring me the the apple', 'Bring[apple, user]'),
+    ('go to the kit go to the kitchen', 'Navigate[kitchen]'),
+    ('can you bring can you bring me the book', 'Bring[book, user]'),
+    ('could you possibly bring me my laptop', 'Bring[computer, user]'),
+    ('go to the kitchen and then bring me a cup', 'Bring[cup, user]'),
+    ('i would like an orange', 'Bring[orange, user]'),
+    ('no not the bathroom the kitchen', 'Navigate[kitchen]'),
+    ('i am in the study could you bring me my computer', 'Bring[computer, studio]'),
+])
+def test_transcripts_as_they_come(parser, heard, expected):
+    assert parser.parse(heard).expect == expected
 
 
 @pytest.mark.parametrize('text, place', [

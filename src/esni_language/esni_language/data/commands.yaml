@@ -237,6 +237,25 @@ train:
   - {text: "bring it to the kitchen", expect: "Refusal[missing]"}
   - {text: "go there", expect: "Refusal[missing]"}
   - {text: "bring me the apple and the banana", expect: "Refusal[ambiguous]"}
+  # --- spoken forms: several sentences, fillers, restarts (their punctuation teaches the
+  # clause boundary finder, esni_language.clauses, where a transcript's sentences end) ----
+  - {text: "I'm cold. Can you bring me my blanket?", expect: "Bring[blanket, user]"}
+  - {text: "I want to brush my teeth. Can you bring the toothbrush to the bathroom?",
+     expect: "Bring[toothbrush, bathroom]"}
+  - {text: "We want to watch the news. Please bring the remote to the lounge.",
+     expect: "Bring[remote, living_room]"}
+  - {text: "I'd like to have a bath. Could you take my towel to the bathroom?",
+     expect: "Bring[towel, bathroom]"}
+  - {text: "Um, bring me, uh, the cup.", expect: "Bring[cup, user]"}
+  - {text: "Er, could you, like, get me the newspaper?", expect: "Bring[newspaper, user]"}
+  - {text: "Bring me the, the orange.", expect: "Bring[orange, user]"}
+  - {text: "Not the blanket, the towel. Bring it to me.", expect: "Bring[towel, user]"}
+  - {text: "Take the cup to the kitchen, no, the living room.",
+     expect: "Bring[cup, living_room]"}
+  - {text: "Don't fetch the keys, fetch my phone.", expect: "Bring[phone, user]"}
+  - {text: "I don't need the book. I need my glasses.", expect: "Bring[glasses, user]"}
+  - {text: "Go to the balcony. Then bring me the newspaper.",
+     expect: "Bring[newspaper, user]"}
 
 heldout:
   # --- Bring ---------------------------------------------------------------------------------

@@ -1,0 +1,173 @@
+"""
+Where sentences and clauses end, found from the words rather than from the punctuation.
+
+A speech recogniser returns no punctuation, yet the parser reads a command sentence by
+sentence ("I want to take a shower" asks for nothing; "can you swap my cloth and
+toothbrush" does) and takes back what a negation covers only up to the end of its clause
+("don't bring the apple, bring the banana"). So a ``NaiveBayesClassifier`` (NLTK, no
+downloaded data) decides, for each gap between two words, whether a sentence ends there, a
+clause ends there, or neither. It learns from the training commands of the corpus with
+their punctuation taken away: the punctuation that was there is the label. Its features
+are words around the gap (stems; knowledge-base names only as ``NAME``, so that it
+generalises over things and places) and their closed-class tags. ``and then`` always
+starts a new sentence, and a name followed by a determiner ("not the studio the
+balcony") ends a clause: rules the corpus is too small to learn.
+
+Punctuation typed by the user is kept as well (a typed full stop is a boundary), but no
+command needs it: the classifier finds the boundaries of the unpunctuated text.
+"""
+
+from typing import Callable, Iterable, Sequence
+
+from esni_language import tokens
+from nltk.classify import NaiveBayesClassifier
+
+NONE = ''          # the sentence goes on
+CLAUSE = ','       # a clause ends (a comma in typed text)
+SENTENCE = '.'     # a sentence ends
+_STRENGTH = {NONE: 0, CLAUSE: 1, SENTENCE: 2}
+_SENTENCE_MARKS = frozenset(('.', '!', '?', ';'))
+_CLAUSE_MARKS = frozenset((',', ':', '--', '...'))
+_GREETINGS = frozenset(('hey', 'hi', 'hello', 'robot', 'please', 'ok', 'okay', 'so', 'well',
+                        'oh', 'now'))
+MIN_PROBABILITY = 0.9  # least probability of a boundary for the classifier to place one
+
+
+def is_word(token: str) -> bool:
+    """Return whether a token is a word (not punctuation)."""
+    return any(char.isalnum() for char in token)
+
+
+def marks_of(stream: Sequence[str]) -> tuple[list[str], list[str]]:
+    """
+    Split a token stream into its words and, per word, the typed mark before it.
+
+    :param stream: tokens, with ``.`` between typed sentences and commas as typed.
+    :returns: the words and ``marks[i]``, the strongest boundary typed between word
+        ``i - 1`` and word ``i`` (``marks[0]`` is always NONE).
+    """
+    words: list[str] = []
+    marks: list[str] = []
+    pending = NONE
+    for token in stream:
+        if is_word(token):
+            words.append(token)
+            marks.append(pending if len(words) > 1 else NONE)
+            pending = NONE
+            continue
+        mark = SENTENCE if token in _SENTENCE_MARKS else \
+            CLAUSE if token in _CLAUSE_MARKS else NONE
+        if _STRENGTH[mark] > _STRENGTH[pending]:
+            pending = mark
+    return words, marks
+
+
+def sentences_of(words: Sequence[str], marks: Sequence[str]) -> list[list[str]]:
+    """Return the sentences the marks make of the words; a clause end becomes a comma."""
+    result: list[list[str]] = []
+    for word, mark in zip(words, marks):
+        if not result or mark == SENTENCE:
+            result.append([])
+        elif mark == CLAUSE:
+            result[-1].append(',')
+        result[-1].append(word)
+    return result
+
+
+def _opener(words: Sequence[str], start: int) -> str:
+    """Return the first word of a sentence, after a greeting ("hey", "robot", "please")."""
+    for word in words[start:start + 3]:
+        if word not in _GREETINGS:
+            return tokens.stem(word)
+    return '<edge>'
+
+
+class BoundaryFinder:
+    """A NaiveBayes classifier of the gaps between words: sentence end, clause end, none."""
+
+    def __init__(self, streams: Iterable[Sequence[str]],
+                 is_name: Callable[[str], bool] = lambda word: False):
+        """
+        Learn from typed token streams (their punctuation gives the labels).
+
+        :param streams: the token streams of the training commands.
+        :param is_name: whether a word is (part of) a knowledge-base name.
+        """
+        self._patterns = tokens.Tagger()
+        # "to" and "for" are in names ("next to", "something to read") but stay grammar here
+        self._is_name = lambda word: is_name(word) and \
+            self._patterns.closed_class(word) == tokens.UNKNOWN
+        labelled = []
+        for stream in streams:
+            words, marks = marks_of(stream)
+            opener = 0
+            for index in range(1, len(words)):
+                labelled.append((self.features(words, index, _opener(words, opener)),
+                                 marks[index] or 'none'))
+                if marks[index] == SENTENCE:
+                    opener = index
+        self._classifier = NaiveBayesClassifier.train(labelled) if labelled else None
+
+    def features(self, words: Sequence[str], index: int, opener: str = '<edge>'
+                 ) -> dict[str, object]:
+        """
+        Return the features of the gap before ``words[index]``.
+
+        :param opener: the first word of the sentence the gap is in: "I want to take a
+            shower | can you ..." ends a sentence, "there are guests in the balcony, can you
+            ..." a clause.
+        """
+        def at(position: int) -> tuple[str, str]:
+            if 0 <= position < len(words):
+                word = words[position]
+                if self._is_name(word):
+                    return 'NAME', 'NAME'
+                return tokens.stem(word), self._patterns.closed_class(word)
+            return '<edge>', '<edge>'
+
+        (before, before_tag), (after, after_tag) = at(index - 1), at(index)
+        (before2, before2_tag), (after2, after2_tag) = at(index - 2), at(index + 1)
+        return {'before': before, 'after': after, 'before2': before2, 'after2': after2,
+                'pair': f'{before}_{after}', 'tags': f'{before_tag}_{after_tag}',
+                'after_tags': f'{after_tag}_{after2_tag}', 'before_tag': before_tag,
+                'after_tag': after_tag, 'before2_tag': before2_tag, 'opener': opener,
+                'from_start': min(index, 3), 'to_end': min(len(words) - index, 3)}
+
+    def predict(self, words: Sequence[str]) -> list[str]:
+        """Return the boundary before each word, from the words alone, left to right."""
+        marks = [NONE] * len(words)
+        opener = at_start = 0
+        for index in range(1, len(words)):
+            if words[index].startswith("'") or words[index] == "n't":
+                continue  # "ca n't", "i 'm": one word to the speaker
+            if self._patterns.closed_class(words[index]) == tokens.PREP:
+                continue  # "the bedroom next to the bathroom": a preposition attaches
+            if words[index] == 'then' and words[index - 1] == 'and':
+                marks[index - 1] = SENTENCE  # "go to the kitchen and then bring me a cup"
+                opener = at_start = index - 1
+                continue
+            if self._is_name(words[index - 1]) and not self._is_name(words[index]) \
+                    and self._patterns.closed_class(words[index]) == tokens.DET:
+                marks[index] = CLAUSE  # "not the bathroom | the kitchen": no word between
+                continue
+            if self._classifier is None or index == at_start + 1 and index > 1:
+                continue
+            distribution = self._classifier.prob_classify(
+                self.features(words, index, _opener(words, opener)))
+            if distribution.prob('none') < 1 - MIN_PROBABILITY:
+                marks[index] = max((SENTENCE, CLAUSE), key=distribution.prob)
+                if marks[index] == SENTENCE:
+                    opener = index
+        return marks
+
+    def split(self, stream: Sequence[str]) -> list[list[str]]:
+        """
+        Return the sentences of a token stream, typed boundaries and found ones together.
+
+        :param stream: tokens, with ``.`` between typed sentences and commas as typed.
+        :returns: the sentences, each a list of words with ``,`` at clause ends.
+        """
+        words, typed = marks_of(stream)
+        found = self.predict(words)
+        marks = [mark or guess for mark, guess in zip(typed, found)]
+        return sentences_of(words, marks)
