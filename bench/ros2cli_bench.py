@@ -14,8 +14,9 @@ stops any daemon of that domain, then repeats, each as a separate ``ros2`` proce
 - ``ros2 topic echo --once /map`` and ``/esni/sections``: pass when the latched message is
   printed within 5 s (``--timeout 5``).
 
-The first call finds no daemon: it starts one and answers from a direct node. The same list
-is then repeated with ``--no-daemon`` (a direct node every time) for comparison. Last, the
+The first call finds no daemon: it starts one and waits for the daemon's settled answer.
+The same list is then repeated with ``--no-daemon`` (a direct node every time) for
+comparison. Last, the
 ``ros2 param`` checks of the issue on ``/navigator``: get, a valid set, an out-of-range set,
 describe, and dump to a params file that a second navigator accepts with ``--params-file``.
 Prints one row per check (passed, median, p95 and worst time [s]) and the outputs of the

@@ -1,7 +1,11 @@
+import os
+
 from esni_ros.testing import isolate_test_process
 import pytest
 
 isolate_test_process()
+# A daemon the stand-in's tests start stops by itself if this session dies before its end.
+os.environ.setdefault('ESNI_ROS2_DAEMON_TIMEOUT', '600')
 
 
 @pytest.fixture(autouse=True, scope='session')

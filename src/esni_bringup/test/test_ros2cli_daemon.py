@@ -6,16 +6,18 @@ daemon when the session ends; each test here starts from a stopped daemon.
 """
 
 import argparse
+import http.client
 import os
 import subprocess
 import sys
 import time
 import xmlrpc.client
 
+from esni_bringup.ros2cli import strategy
 from esni_bringup.ros2cli.api.graph import Graph
 from esni_bringup.ros2cli.direct import DirectNode
 from esni_bringup.ros2cli.strategy import daemon_path, daemon_proxy, is_daemon_running
-from esni_bringup.ros2cli.strategy import shutdown_daemon
+from esni_bringup.ros2cli.strategy import NodeStrategy, shutdown_daemon
 from esni_bringup.ros2cli.topic import FollowingSubscription
 from esni_ros.testing import ClientNode, NodeProcess
 import pytest
@@ -152,7 +154,7 @@ def test_subscription_made_before_the_publisher_was_seen_follows_its_qos():
         _latched_publisher(client, 'published before anyone listened')
         client.spin_in_background()
         subscriber = FollowingSubscription(node, String, '/esni_test/latched',
-                                           received.append, args, offered=[])
+                                           received.append, args, publishers=[])
         assert subscriber.policies == (ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE)
 
         def followed() -> bool:
@@ -163,3 +165,97 @@ def test_subscription_made_before_the_publisher_was_seen_follows_its_qos():
         assert subscriber.policies == (ReliabilityPolicy.RELIABLE,
                                        DurabilityPolicy.TRANSIENT_LOCAL)
     assert [msg.data for msg in received] == ['published before anyone listened']
+
+
+# --- where NodeStrategy takes the graph from (in-process, the daemon and node faked) --------
+
+class _FakeProxy:
+    """A daemon proxy that refuses ``refusals`` connections, then answers or fails."""
+
+    def __init__(self, refusals: int, answer: Graph = None, error: Exception = None):
+        self.refusals, self.answer, self.error, self.calls = refusals, answer, error, 0
+
+    def graph(self) -> str:
+        self.calls += 1
+        if self.calls <= self.refusals:
+            raise ConnectionRefusedError(111, 'Connection refused')
+        if self.error is not None:
+            raise self.error
+        return self.answer.to_json()
+
+
+class _FakeDirectNode:
+    """Stands for DirectNode; its settled graph names itself."""
+
+    made = 0
+
+    def __init__(self, spin_time: float = 0.0):
+        _FakeDirectNode.made += 1
+
+    def settle(self, minimum: float) -> Graph:
+        return Graph(topics=[('/from_direct_node', ['std_msgs/msg/String'])])
+
+    def close(self) -> None:
+        pass
+
+
+@pytest.fixture
+def fresh_machine(monkeypatch):
+    """No daemon runs; spawning one is recorded; DirectNode is the fake."""
+    spawned = []
+    monkeypatch.setattr(strategy, 'is_daemon_running', lambda: False)
+    monkeypatch.setattr(strategy, 'spawn_daemon', lambda: spawned.append(True))
+    monkeypatch.setattr(strategy, 'DirectNode', _FakeDirectNode)
+    _FakeDirectNode.made = 0
+    return spawned
+
+
+def _graph_args():
+    return argparse.Namespace(no_daemon=False, spin_time=3.5)
+
+
+def test_first_verb_waits_for_the_daemon_it_started_and_answers_from_it(
+        fresh_machine, monkeypatch):
+    proxy = _FakeProxy(refusals=3, answer=Graph(topics=[('/from_daemon', ['x/msg/Y'])]))
+    monkeypatch.setattr(strategy, 'daemon_proxy', lambda: proxy)
+    with NodeStrategy(_graph_args()) as graph_source:
+        graph = graph_source.graph()
+    assert fresh_machine == [True]
+    assert graph.topic_types('/from_daemon') == ['x/msg/Y']
+    assert proxy.calls == 4 and _FakeDirectNode.made == 0
+
+
+def test_a_daemon_that_never_listens_leaves_the_answer_to_a_direct_node(fresh_machine,
+                                                                        monkeypatch):
+    monkeypatch.setattr(strategy, 'DAEMON_START_WAIT', 0.2)
+    monkeypatch.setattr(strategy, 'daemon_proxy', lambda: _FakeProxy(refusals=10 ** 6))
+    with NodeStrategy(_graph_args()) as graph_source:
+        graph = graph_source.graph()
+    assert graph.topic_types('/from_direct_node') == ['std_msgs/msg/String']
+    assert _FakeDirectNode.made == 1
+
+
+@pytest.mark.parametrize('error', [
+    xmlrpc.client.ProtocolError('localhost', 404, 'Not Found', {}),  # other settings
+    http.client.InvalidURL('bad path'),
+])
+def test_a_daemon_that_is_not_ours_leaves_the_answer_to_a_direct_node(fresh_machine,
+                                                                      monkeypatch, error):
+    monkeypatch.setattr(strategy, 'daemon_proxy', lambda: _FakeProxy(0, error=error))
+    with NodeStrategy(_graph_args()) as graph_source:
+        graph = graph_source.graph()
+    assert graph.topic_types('/from_direct_node') == ['std_msgs/msg/String']
+
+
+def test_no_daemon_neither_starts_nor_asks_one(fresh_machine, monkeypatch):
+    monkeypatch.setattr(strategy, 'daemon_proxy', lambda: pytest.fail('asked a daemon'))
+    with NodeStrategy(argparse.Namespace(no_daemon=True, spin_time=3.5)) as graph_source:
+        graph = graph_source.graph()
+    assert fresh_machine == []
+    assert graph.topic_types('/from_direct_node') == ['std_msgs/msg/String']
+
+
+def test_static_peers_with_spaces_make_a_valid_daemon_path():
+    path = strategy.daemon_path({'ROS_STATIC_PEERS': '10.0.0.2; 10.0.0.3',
+                                 'ROS_AUTOMATIC_DISCOVERY_RANGE': 'subnet'})
+    assert path.endswith('/SUBNET/10.0.0.2%2C%2010.0.0.3')  # no space: a valid URL path

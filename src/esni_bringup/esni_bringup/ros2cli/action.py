@@ -12,17 +12,16 @@ from action_msgs.msg import GoalStatus
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
 from esni_bringup.ros2cli.api import action as action_api
-from esni_bringup.ros2cli.direct import add_graph_arguments, DirectNode, NODE_NAME_PREFIX
+from esni_bringup.ros2cli.direct import add_graph_arguments, DirectNode, full_topic_name
 from esni_bringup.ros2cli.strategy import NodeStrategy
 from rclpy.action import ActionClient
-from rclpy.exceptions import InvalidTopicNameException
-from rclpy.expand_topic_name import expand_topic_name
-from rclpy.validate_full_topic_name import validate_full_topic_name
 import yaml
 
 
 # A goal in these states is still running on the server: cancel it when interrupted.
 # UNKNOWN too: the status topic may not have told the client yet that it was accepted.
+# How long Ctrl-C waits for the server's answer to a goal sent just before [s], to cancel it.
+ANSWER_WAIT = 2.0
 _ACTIVE = (GoalStatus.STATUS_UNKNOWN, GoalStatus.STATUS_ACCEPTED, GoalStatus.STATUS_EXECUTING)
 
 
@@ -80,12 +79,8 @@ def list_main(args: argparse.Namespace) -> int:
 
 def info_main(args: argparse.Namespace) -> int:
     """Print an action's clients and servers (the nodes that have them)."""
-    try:
-        # Relative names are expanded as ros2action's direct node (in /) would.
-        expanded = expand_topic_name(args.action_name, NODE_NAME_PREFIX, '/')
-        validate_full_topic_name(expanded)
-    except (ValueError, InvalidTopicNameException) as error:
-        raise RuntimeError(str(error)) from error
+    # Relative names are expanded as ros2action's direct node (in /) would.
+    expanded = full_topic_name(args.action_name)
     with NodeStrategy(args) as strategy:
         graph = strategy.graph()
     for line in action_api.info_lines(graph, args.action_name, expanded, args.show_types,
@@ -117,6 +112,7 @@ def send_goal_main(args: argparse.Namespace) -> Union[int, str]:
     with DirectNode(spin_time=0.0) as node:
         client = ActionClient(node.node, action_class, args.action_name)
         goal_handle = None
+        goal_future = None
         try:
             print('Waiting for an action server to become available...', flush=True)
             node.spin_until(client.server_is_ready)
@@ -124,6 +120,7 @@ def send_goal_main(args: argparse.Namespace) -> Union[int, str]:
             goal_future = client.send_goal_async(
                 goal, feedback_callback=_on_feedback if args.feedback else None)
             goal_handle = node.spin_until_future_complete(goal_future)
+            goal_future = None  # answered: accepted (goal_handle) or not
             if goal_handle is None:
                 return 'Exception while sending goal: {!r}'.format(goal_future.exception())
             if not goal_handle.accepted:
@@ -141,6 +138,12 @@ def send_goal_main(args: argparse.Namespace) -> Union[int, str]:
             print('Goal finished with status: {}'.format(api.goal_status_name(result.status)))
             return 0
         finally:
+            if goal_future is not None:
+                # Interrupted before the server answered: the goal may still be accepted.
+                node.spin_until(goal_future.done, ANSWER_WAIT)
+                if goal_future.done() and goal_future.result() is not None and \
+                        goal_future.result().accepted:
+                    goal_handle = goal_future.result()
             if goal_handle is not None and goal_handle.status in _ACTIVE:
                 _cancel(node, goal_handle)
             client.destroy()

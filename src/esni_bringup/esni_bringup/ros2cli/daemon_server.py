@@ -29,6 +29,7 @@ from esni_bringup.ros2cli.strategy import daemon_path, daemon_port
 import rclpy
 
 DEFAULT_TIMEOUT = 2 * 60 * 60
+REQUEST_TIMEOUT = 10.0  # longest time one client may take to send its request [s]
 # The daemon settles once, at start, and every later query trusts it: past one announcement
 # period (direct.SETTLE_MINIMUM), it waits for a longer quiet time than a direct node does.
 SETTLE_MINIMUM = 3.5
@@ -40,6 +41,12 @@ class _LocalServer(MultiPathXMLRPCServer):
     """An XML-RPC server that refuses every client but this machine's."""
 
     allow_reuse_address = True
+
+    def get_request(self):
+        # One client that connects and stalls must not hold up every other query.
+        connection, address = super().get_request()
+        connection.settimeout(REQUEST_TIMEOUT)
+        return connection, address
 
     def verify_request(self, request, client_address) -> bool:
         local = client_address[0] == '127.0.0.1'

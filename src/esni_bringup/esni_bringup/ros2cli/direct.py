@@ -16,11 +16,14 @@ from rclpy.action import get_action_client_names_and_types_by_node
 from rclpy.action import get_action_names_and_types, get_action_server_names_and_types_by_node
 from rclpy.context import Context
 from rclpy.duration import Duration, Infinite
+from rclpy.exceptions import InvalidTopicNameException
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.expand_topic_name import expand_topic_name
 from rclpy.node import Node, NodeNameNonExistentError
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
+from rclpy.validate_full_topic_name import validate_full_topic_name
 
 # ros2cli's DirectNode spins this long after start-up so that discovery fills the graph.
 DEFAULT_SPIN_TIME = 0.5
@@ -116,7 +119,8 @@ def _duration_ns(duration: Duration) -> Optional[int]:
     return None if duration == Infinite else duration.nanoseconds
 
 
-def _endpoint(info: Any) -> Endpoint:
+def endpoint_of(info: Any) -> Endpoint:
+    """Return rclpy's ``TopicEndpointInfo`` as the graph's plain ``Endpoint``."""
     qos = info.qos_profile
     return Endpoint(
         node_name=info.node_name, node_namespace=info.node_namespace,
@@ -157,8 +161,9 @@ def graph_of(node: Node) -> Graph:
         except (NodeNameNonExistentError, RuntimeError):
             continue
     topics = sorted((name, list(types)) for name, types in node.get_topic_names_and_types())
-    endpoints = {name: [_endpoint(info) for info in [*node.get_publishers_info_by_topic(name),
-                                                     *node.get_subscriptions_info_by_topic(name)]]
+    endpoints = {name: [endpoint_of(info)
+                        for info in [*node.get_publishers_info_by_topic(name),
+                                     *node.get_subscriptions_info_by_topic(name)]]
                  for name, _ in topics}
     return Graph(
         nodes=nodes, topics=topics,
@@ -166,6 +171,20 @@ def graph_of(node: Node) -> Graph:
                         for name, types in node.get_service_names_and_types()),
         actions=sorted((name, list(types)) for name, types in get_action_names_and_types(node)),
         endpoints=endpoints)
+
+
+def full_topic_name(name: str, node_name: str = NODE_NAME_PREFIX, namespace: str = '/') -> str:
+    """
+    Return a topic or action name expanded as the verb's node (in ``namespace``) would.
+
+    :raises RuntimeError: with rclpy's reason for a name that is not valid.
+    """
+    try:
+        expanded = expand_topic_name(name, node_name, namespace)
+        validate_full_topic_name(expanded)
+    except (ValueError, InvalidTopicNameException) as error:
+        raise RuntimeError(str(error)) from error
+    return expanded
 
 
 class DirectNode:

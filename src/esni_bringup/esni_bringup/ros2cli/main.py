@@ -74,6 +74,13 @@ def main(argv: Optional[list[str]] = None) -> int:
         rc = int(signal.SIGINT)
     except (ValueError, RuntimeError) as error:
         rc = str(error)
+    except Exception as error:
+        # A topic, service or node name rclpy refuses: its text says what is wrong. Looked up
+        # in sys.modules, as ros2 run never imports rclpy (and then raises none of these).
+        names = sys.modules.get('rclpy.exceptions')
+        if names is None or not isinstance(error, names.NameValidationException):
+            raise
+        rc = str(error)
     if isinstance(rc, str):
         print(rc, file=sys.stderr)
         return 1

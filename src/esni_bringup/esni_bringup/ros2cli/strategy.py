@@ -12,12 +12,14 @@ settled. ``--no-daemon`` neither starts nor uses one.
 """
 
 import errno
+import http.client
 import os
 import socket
 import subprocess
 import sys
 import time
 from typing import Optional
+import urllib.parse
 import xmlrpc.client
 
 from esni_bringup.ros2cli.api.graph import Graph
@@ -27,6 +29,9 @@ import rclpy
 DAEMON_BASE_PORT = 11511
 # Longest wait for one answer of the daemon [s]: it answers a fresh start once settled.
 DAEMON_TIMEOUT = 15.0
+# A stand-in setting: the idle time [s] after which a daemon started by a verb stops (the
+# daemon's --timeout; ros2cli's 2 h by default). Test sessions set it short.
+DAEMON_IDLE_TIMEOUT_VARIABLE = 'ESNI_ROS2_DAEMON_TIMEOUT'
 # Longest wait for a daemon this verb started to listen [s] (Python and rclpy start-up).
 DAEMON_START_WAIT = 10.0
 
@@ -48,7 +53,7 @@ def daemon_path(environ: Optional[dict] = None) -> str:
     discovery = environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE', '') or 'SUBNET'
     peers = environ.get('ROS_STATIC_PEERS', '').replace(';', ',')
     return '/{}/{}/{}'.format(rclpy.get_rmw_implementation_identifier(), discovery.upper(),
-                              xmlrpc.client.escape(peers) or '-')
+                              urllib.parse.quote(peers, safe='') or '-')
 
 
 def is_daemon_running() -> bool:
@@ -69,12 +74,14 @@ def spawn_daemon() -> None:
     Start the daemon in the background, detached from this terminal and its Ctrl-C.
 
     It inherits this environment (domain, discovery range); its output goes nowhere, as
-    ros2cli's does.
+    ros2cli's does. ``ESNI_ROS2_DAEMON_TIMEOUT`` [s], when set, is its idle timeout.
     """
+    idle = os.environ.get(DAEMON_IDLE_TIMEOUT_VARIABLE)
     subprocess.Popen(
         [sys.executable, '-m', 'esni_bringup.ros2cli.daemon_server',
          '--rmw-implementation', rclpy.get_rmw_implementation_identifier(),
-         '--ros-domain-id', str(daemon_port() - DAEMON_BASE_PORT)],
+         '--ros-domain-id', str(daemon_port() - DAEMON_BASE_PORT),
+         *(['--timeout', idle] if idle else [])],
         stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
         start_new_session=True, close_fds=True)
 
@@ -164,7 +171,7 @@ class NodeStrategy:
                     self._proxy = None
                 else:
                     time.sleep(0.05)
-            except (OSError, xmlrpc.client.Error):
+            except (OSError, xmlrpc.client.Error, http.client.HTTPException):
                 self._proxy = None  # not a daemon of ours, or it stopped: ask directly
         node = self.direct_node()
         if self._settled:

@@ -12,20 +12,17 @@ with what the publishers offer, so that a latched topic's message counts too.
 import argparse
 import sys
 import time
-from typing import Optional, Union
+from typing import Callable, Optional, Union
 
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
 from esni_bringup.ros2cli.api import topic as topic_api
 from esni_bringup.ros2cli.direct import add_graph_arguments, add_qos_arguments
 from esni_bringup.ros2cli.direct import add_spin_time_argument, apply_qos_arguments, DirectNode
-from esni_bringup.ros2cli.direct import subscription_qos
+from esni_bringup.ros2cli.direct import endpoint_of, full_topic_name, subscription_qos
 from esni_bringup.ros2cli.strategy import NodeStrategy
 from rclpy.clock import Clock, ClockType
-from rclpy.exceptions import InvalidTopicNameException
-from rclpy.expand_topic_name import expand_topic_name
 from rclpy.qos import QoSProfile
-from rclpy.validate_full_topic_name import validate_full_topic_name
 
 
 def _positive_float(text: str) -> float:
@@ -215,15 +212,6 @@ def main(args: argparse.Namespace) -> Union[int, str, None]:
     return args.verb_main(args)
 
 
-def _expand(node: DirectNode, topic_name: str) -> str:
-    try:
-        expanded = expand_topic_name(topic_name, node.node.get_name(), node.node.get_namespace())
-        validate_full_topic_name(expanded)
-    except (ValueError, InvalidTopicNameException) as error:
-        raise RuntimeError(str(error)) from error
-    return expanded
-
-
 # --- list -----------------------------------------------------------------------------------
 
 def list_main(args: argparse.Namespace) -> int:
@@ -273,22 +261,35 @@ class FollowingSubscription:
     is chosen from the publishers' offers. A publisher that appears after the subscription
     was made (or that this node discovers later than the daemon did) can change the choice:
     the subscription is then made again with it, so that ``--once /map`` always gets the map.
-    QoS options given on the command line are kept as they are.
+    The offers are merged by publisher (GID), so that a node still discovering the graph never
+    narrows what the daemon knew; a policy given on the command line stays as given; and once
+    a message arrived the subscription is kept (made again, a transient-local one would
+    deliver the history a second time).
     """
 
     def __init__(self, node: DirectNode, msg_class: type, topic: str, callback,
-                 args: argparse.Namespace, offered: list, raw: bool = False):
+                 args: argparse.Namespace, publishers: list, raw: bool = False):
+        """
+        Subscribe with the QoS that ``publishers`` (``api.graph.Endpoint``s) offer.
+
+        :param args: the verb's ``--qos-*`` options, applied over the choice.
+        """
         self._node, self._msg_class, self._topic = node, msg_class, topic
         self._callback, self._args, self._raw = callback, args, raw
-        self._follow = args.qos_reliability is None and args.qos_durability is None
+        self._offers = {endpoint.gid: endpoint.qos for endpoint in publishers}
         self._subscription = None
+        self.received = 0
         self.policies = None
         """The subscription's (reliability, durability)."""
         self._checked = time.monotonic()
-        self._subscribe(offered, print_notes=True)
+        self._subscribe(print_notes=True)
 
-    def _subscribe(self, offered: list, print_notes: bool = False) -> None:
-        profile, notes = subscription_qos(offered)
+    def _on_message(self, msg) -> None:
+        self.received += 1
+        self._callback(msg)
+
+    def _subscribe(self, print_notes: bool = False) -> None:
+        profile, notes = subscription_qos(list(self._offers.values()))
         if print_notes:
             for note in notes:
                 print(note)
@@ -299,19 +300,52 @@ class FollowingSubscription:
         if self._subscription is not None:
             self._node.node.destroy_subscription(self._subscription)
         self._subscription = self._node.node.create_subscription(
-            self._msg_class, self._topic, self._callback, profile, raw=self._raw)
+            self._msg_class, self._topic, self._on_message, profile, raw=self._raw)
         self.policies = policies
 
     def follow(self) -> None:
         """Subscribe again if the publishers this node now sees ask for other policies."""
         now = time.monotonic()
-        if not self._follow or now - self._checked < QOS_FOLLOW_PERIOD:
+        if self.received or now - self._checked < QOS_FOLLOW_PERIOD:
             return
         self._checked = now
-        offered = [info.qos_profile
-                   for info in self._node.node.get_publishers_info_by_topic(self._topic)]
-        if offered:
-            self._subscribe(offered)
+        seen = [endpoint_of(info)
+                for info in self._node.node.get_publishers_info_by_topic(self._topic)]
+        new = {endpoint.gid: endpoint.qos for endpoint in seen
+               if endpoint.gid not in self._offers}
+        if new:
+            self._offers.update(new)
+            self._subscribe()
+
+
+def _subscription_inputs(strategy: NodeStrategy, topic_name: str, msg_class: Optional[type],
+                         left: Callable[[], Optional[float]],
+                         timeout: Optional[float]) -> Union[str, tuple]:
+    """
+    Return ``(node, topic, message class, publishers)`` for a verb that subscribes.
+
+    The type and the publishers come from the graph; while nothing publishes the topic, the
+    verb's own node waits for a publisher (at most ``left()`` s), saying so as ros2topic does.
+    Returns an error text instead when none appeared or the type cannot be imported.
+    """
+    graph = strategy.graph()
+    node = strategy.direct_node()
+    topic = full_topic_name(topic_name, node.node.get_name(), node.node.get_namespace())
+    publishers = graph.publishers(topic)
+    if msg_class is not None:
+        return node, topic, msg_class, publishers
+    type_text = _single_type(topic, graph.topic_types(topic))
+    if type_text is None:
+        print(f'WARNING: topic [{topic_name}] does not appear to be published yet', flush=True)
+        if not node.spin_until(
+                lambda: _single_type(topic, _publisher_types(node, topic)) is not None, left()):
+            return f'No publisher of {topic} appeared within {timeout:g} s'
+        type_text = _single_type(topic, _publisher_types(node, topic))
+        publishers = [endpoint_of(info) for info in node.node.get_publishers_info_by_topic(topic)]
+    try:
+        return node, topic, api.import_interface(type_text, 'msg'), publishers
+    except ValueError:
+        return f"The message type '{type_text}' is invalid"
 
 
 def echo_main(args: argparse.Namespace) -> Union[int, str]:
@@ -324,27 +358,15 @@ def echo_main(args: argparse.Namespace) -> Union[int, str]:
             return 'The passed message type is invalid'
     deadline = None if args.timeout is None else time.monotonic() + args.timeout
     truncate_length = None if args.full_length else args.truncate_length
+
+    def left() -> Optional[float]:
+        return None if deadline is None else max(0.0, deadline - time.monotonic())
+
     with NodeStrategy(args) as strategy:
-        graph = strategy.graph()
-        node = strategy.direct_node()
-        topic = _expand(node, args.topic_name)
-        offered = [endpoint.qos for endpoint in graph.publishers(topic)]
-        if msg_class is None:
-            type_text = _single_type(topic, graph.topic_types(topic))
-            if type_text is None:
-                print(f'WARNING: topic [{args.topic_name}] does not appear to be published yet',
-                      flush=True)
-                while type_text is None:
-                    if deadline is not None and time.monotonic() >= deadline:
-                        return f'No publisher of {topic} appeared within {args.timeout:g} s'
-                    node.spin_once(0.1)
-                    type_text = _single_type(topic, _publisher_types(node, topic))
-                offered = [info.qos_profile
-                           for info in node.node.get_publishers_info_by_topic(topic)]
-            try:
-                msg_class = api.import_interface(type_text, 'msg')
-            except ValueError:
-                return f"The message type '{type_text}' is invalid"
+        inputs = _subscription_inputs(strategy, args.topic_name, msg_class, left, args.timeout)
+        if isinstance(inputs, str):
+            return inputs
+        node, topic, msg_class, publishers = inputs
         received = 0
 
         def on_message(msg) -> None:
@@ -355,14 +377,13 @@ def echo_main(args: argparse.Namespace) -> Union[int, str]:
             print(api.format_echo(msg, truncate_length, args.no_arr, args.no_str,
                                   args.flow_style), flush=True)
 
-        subscriber = FollowingSubscription(node, msg_class, topic, on_message, args, offered)
+        subscriber = FollowingSubscription(node, msg_class, topic, on_message, args, publishers)
 
         def done() -> bool:
             subscriber.follow()
             return args.once and received > 0
 
-        left = None if deadline is None else max(0.0, deadline - time.monotonic())
-        if not node.spin_until(done, left):
+        if not node.spin_until(done, left()):
             return f'No message on {topic} within {args.timeout:g} s'
     return 0
 
@@ -482,26 +503,13 @@ class _Monitor:
 
     def subscribe(self, strategy: NodeStrategy, callback, raw: bool) -> Union[str, tuple]:
         """Subscribe ``callback``; return ``(node, topic, subscriber)`` or an error text."""
-        graph = strategy.graph()
-        node = strategy.direct_node()
-        topic = _expand(node, self.topic_name)
-        type_text = _single_type(topic, graph.topic_types(topic))
-        offered = [endpoint.qos for endpoint in graph.publishers(topic)]
-        if type_text is None:
-            print(f'WARNING: topic [{self.topic_name}] does not appear to be published yet',
-                  flush=True)
-            if not node.spin_until(
-                    lambda: _single_type(topic, _publisher_types(node, topic)) is not None,
-                    self.left()):
-                return f'No publisher of {topic} appeared within {self.args.timeout:g} s'
-            type_text = _single_type(topic, _publisher_types(node, topic))
-            offered = [info.qos_profile for info in node.node.get_publishers_info_by_topic(topic)]
-        try:
-            msg_class = api.import_interface(type_text, 'msg')
-        except ValueError:
-            return 'The passed message type is invalid'
-        subscriber = FollowingSubscription(node, msg_class, topic, callback, self.args, offered,
-                                           raw=raw)
+        inputs = _subscription_inputs(strategy, self.topic_name, None, self.left,
+                                      self.args.timeout)
+        if isinstance(inputs, str):
+            return inputs
+        node, topic, msg_class, publishers = inputs
+        subscriber = FollowingSubscription(node, msg_class, topic, callback, self.args,
+                                           publishers, raw=raw)
         return node, topic, subscriber
 
     def printed(self, text: str) -> None:
@@ -532,7 +540,10 @@ def _message_filter(expression: str):
 
 def hz_main(args: argparse.Namespace) -> Union[int, str]:
     """Print the receiving rate of a topic about once a second."""
-    filter_fn = _message_filter(args.filter_expr) if args.filter_expr else None
+    try:
+        filter_fn = _message_filter(args.filter_expr) if args.filter_expr else None
+    except SyntaxError as error:
+        return f"Invalid --filter expression '{args.filter_expr}': {error.msg}"
     monitor = _Monitor(args, args.topic_name)
     window = topic_api.HzWindow(args.window_size)
     with NodeStrategy(args) as strategy:
