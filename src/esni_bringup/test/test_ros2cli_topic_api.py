@@ -13,7 +13,7 @@ from esni_bringup.recording import McapTopicWriter, ros_distro
 from esni_bringup.ros2cli.api import bag, topic
 from esni_bringup.ros2cli.api.graph import Endpoint, Graph, QosInfo
 from hypothesis import given, settings, strategies as st
-from mcap.writer import CompressionType, Writer
+from mcap.writer import CompressionType, MCAP0_MAGIC, Writer
 import pytest
 from rclpy.duration import Duration, Infinite
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile
@@ -391,4 +391,16 @@ def test_not_an_mcap_file(tmp_path):
     path = tmp_path / 'x.mcap'
     path.write_text('hello\n')
     with pytest.raises(ValueError, match='is not a readable MCAP file'):
+        bag.read_mcap_metadata(str(path))
+
+
+@pytest.mark.parametrize('content', [
+    MCAP0_MAGIC,  # the seek to the footer fails: [Errno 22] Invalid argument
+    MCAP0_MAGIC + b'\x01\x05\x00',  # a record cut in its length
+    MCAP0_MAGIC * 8,  # long enough for a footer, but none there
+])
+def test_a_file_with_only_the_mcap_magic_names_the_file(tmp_path, content):
+    path = tmp_path / 'magic.mcap'
+    path.write_bytes(content)
+    with pytest.raises(ValueError, match=f"^'{path}' is not a readable MCAP file: .+"):
         bag.read_mcap_metadata(str(path))

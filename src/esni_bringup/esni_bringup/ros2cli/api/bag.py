@@ -77,8 +77,10 @@ def read_mcap_metadata(path: str) -> BagMetadata:
     """
     Return the rosbag2 metadata of the MCAP file ``path`` (see the module docstring).
 
-    :raises OSError: if the file cannot be read.
-    :raises ValueError: if it is not an MCAP file.
+    :raises OSError: if the file cannot be opened (the error names it).
+    :raises ValueError: ``'<path>' is not a readable MCAP file: <reason>``, for a file that
+        is not one or that reading fails in (the mcap library's errors, an OSError such as
+        the seek to the footer of a file too short to have one).
     """
     size = os.path.getsize(path)
     with open(path, 'rb') as stream:
@@ -98,7 +100,7 @@ def read_mcap_metadata(path: str) -> BagMetadata:
                     message_count=stats.message_count, topics=topics)
             stream.seek(0)
             return _scanned(stream, path, size)
-        except (McapError, struct.error) as error:
+        except (McapError, EOFError, OSError, struct.error) as error:
             raise ValueError(f"'{path}' is not a readable MCAP file: {error}") from error
 
 
