@@ -98,13 +98,33 @@ def test_value_of_unknown_type():
     (Value(ParameterType.BOOL, False), 'Boolean value is: False', 'False'),
     (Value(ParameterType.INTEGER, 10), 'Integer value is: 10', '10'),
     (Value(ParameterType.DOUBLE, 10.0), 'Double value is: 10.0', '10.0'),
-    (Value(ParameterType.INTEGER_ARRAY, [1, 2]), 'Integer values are: [1, 2]', '[1, 2]'),
+    (Value(ParameterType.INTEGER_ARRAY, [1, 2]), "Integer values are: array('q', [1, 2])",
+     "array('q', [1, 2])"),
+    (Value(ParameterType.DOUBLE_ARRAY, []), "Double values are: array('d')", "array('d')"),
     (Value(ParameterType.STRING_ARRAY, ['a']), "String values are: ['a']", "['a']"),
     (Value(ParameterType.NOT_SET), 'Parameter not set.', 'None'),
 ])
 def test_get_line(value, line, hidden):
     assert param.get_line(value) == line
     assert param.get_line(value, hide_type=True) == hidden
+
+
+@pytest.mark.parametrize('kind, items, label', [
+    (ParameterType.BYTE_ARRAY, [b'\x01', b'a'], 'Byte values are:'),
+    (ParameterType.BOOL_ARRAY, [True, False], 'Boolean values are:'),
+    (ParameterType.INTEGER_ARRAY, [1, -2], 'Integer values are:'),
+    (ParameterType.DOUBLE_ARRAY, [1.0, 2.5], 'Double values are:'),
+    (ParameterType.DOUBLE_ARRAY, [], 'Double values are:'),
+    (ParameterType.STRING_ARRAY, ['a', 'b'], 'String values are:'),
+])
+def test_get_line_of_an_array_prints_the_field_as_ros2param(kind, items, label):
+    # ros2param's get: print(label, value), value the ParameterValue field as rclpy holds it.
+    msg = ParameterValue(type=int(kind), **{param.VALUE_FIELDS[kind]: items})
+    field = getattr(msg, param.VALUE_FIELDS[kind])
+    value = param.value_of({name: getattr(msg, name)
+                            for name in msg.get_fields_and_field_types()})
+    assert param.get_line(value) == f'{label} {field}'
+    assert param.get_line(value, hide_type=True) == str(field)
 
 
 def test_describe_lines_of_a_float_range_with_step_read_only_and_constraints():

@@ -18,8 +18,11 @@ The rules, ros2param's unless said otherwise:
   rclpy differs: text YAML cannot scan (``a: b: c``) is the text (rclpy catches only parser
   errors and raises); a mapping, a date, null or an integer beyond int64 is the text (rclpy
   stores the object and its message raises).
-- **get** prints ``<Type> value is: V`` (``values are`` for arrays, in Python's list form), or
-  V alone with ``--hide-type``; a parameter the node does not have: ``Parameter not set``.
+- **get** prints ``<Type> value is: V`` (``values are`` for arrays), or V alone with
+  ``--hide-type``; V is the ParameterValue field as Python prints it: integer and double
+  arrays as ``array('q', [1, 2])`` and ``array('d', [1.0, 2.0])``, byte arrays as a list of
+  bytes (``[b'a']``), bool and string arrays as lists; a parameter the node does not
+  have: ``Parameter not set``.
 - **describe** prints ``Parameter name:``, ``  Type:``, ``  Description:`` (when there is one),
   then always ``  Constraints:`` with ``    Read only: true``, the first range's
   ``    Min value:``/``    Max value:`` (and ``    Step:`` when not 0) and
@@ -39,6 +42,7 @@ The rules, ros2param's unless said otherwise:
   gave one; failures go to stderr.
 """
 
+import array
 from dataclasses import dataclass
 import enum
 import re
@@ -98,6 +102,8 @@ _GET_LABELS = {
     ParameterType.STRING_ARRAY: 'String values are:',
     ParameterType.NOT_SET: 'Parameter not set.',
 }
+# The array.array typecode of the ParameterValue fields rclpy holds as arrays (get prints them).
+_ARRAY_TYPECODES = {ParameterType.INTEGER_ARRAY: 'q', ParameterType.DOUBLE_ARRAY: 'd'}
 # (success, failure) text of each verb that sets parameters; ``{name}`` is the parameter.
 _RESULT_TEXTS = {
     'set': ('Set parameter successful', 'Setting parameter failed'),
@@ -187,10 +193,13 @@ def value_fields(value: Value) -> dict[str, Any]:
 
 def get_line(value: Value, hide_type: bool = False) -> str:
     """Return the line ``ros2 param get`` prints for ``value``."""
+    shown = value.value
+    if value.kind in _ARRAY_TYPECODES:
+        shown = array.array(_ARRAY_TYPECODES[value.kind], shown)
     if hide_type:
-        return str(value.value)
+        return str(shown)
     label = _GET_LABELS[value.kind]
-    return label if value.value is None else f'{label} {value.value}'
+    return label if shown is None else f'{label} {shown}'
 
 
 # --- list and describe ----------------------------------------------------------------------
