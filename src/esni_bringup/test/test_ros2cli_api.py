@@ -2,10 +2,12 @@
 
 import array
 import os
+import pkgutil
 import signal
 import subprocess
 import sys
 
+from action_msgs.msg import GoalStatus as GoalStatusMsg
 from builtin_interfaces.msg import Time
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli.api.graph import Endpoint, Graph, graph_settled, NodeInfo, QosInfo
@@ -374,15 +376,36 @@ def test_topic_list_lines():
 
 
 def test_goal_status_names():
-    from action_msgs.msg import GoalStatus
-    assert api.goal_status_name(GoalStatus.STATUS_SUCCEEDED) == 'SUCCEEDED'
-    assert api.goal_status_name(GoalStatus.STATUS_ABORTED) == 'ABORTED'
-    assert api.goal_status_name(GoalStatus.STATUS_CANCELED) == 'CANCELED'
-    assert api.goal_status_name(GoalStatus.STATUS_UNKNOWN) == 'UNKNOWN'
+    assert api.goal_status_name(GoalStatusMsg.STATUS_SUCCEEDED) == 'SUCCEEDED'
+    assert api.goal_status_name(GoalStatusMsg.STATUS_ABORTED) == 'ABORTED'
+    assert api.goal_status_name(GoalStatusMsg.STATUS_CANCELED) == 'CANCELED'
+    assert api.goal_status_name(GoalStatusMsg.STATUS_UNKNOWN) == 'UNKNOWN'
+    assert api.goal_status_name(42) == 'UNKNOWN'
 
 
-def test_api_module_does_not_import_rclpy():
-    code = ('import sys; import esni_bringup.ros2cli.api; '
+def test_goal_status_is_action_msgs_goal_status():
+    # The generated class is built with its constants: every STATUS_* must be a member.
+    constants = dict(type(GoalStatusMsg).__prepare__(GoalStatusMsg.__name__, ()))
+    statuses = {name[len('STATUS_'):]: value for name, value in constants.items()
+                if name.startswith('STATUS_')}
+    assert statuses == {member.name: member.value for member in api.GoalStatus}
+    for name, value in statuses.items():
+        assert getattr(GoalStatusMsg, f'STATUS_{name}') == api.GoalStatus[name] == value
+
+
+API_MODULES = ['esni_bringup.ros2cli.api'] + [
+    f'esni_bringup.ros2cli.api.{module.name}' for module in pkgutil.iter_modules(api.__path__)]
+
+
+def test_every_api_submodule_is_checked():
+    assert {name.rsplit('.', 1)[1] for name in API_MODULES[1:]} >= {
+        'graph', 'node', 'service', 'action', 'topic', 'interface', 'bag', 'param'}
+
+
+@pytest.mark.parametrize('module', API_MODULES)
+def test_api_module_does_not_import_rclpy(module):
+    # Each in a fresh interpreter, on its own: what one imports cannot hide another's import.
+    code = (f'import sys; import {module}; '
             "sys.exit(1 if 'rclpy' in sys.modules else 0)")
     assert subprocess.run([sys.executable, '-c', code], timeout=30).returncode == 0
 
@@ -436,9 +459,3 @@ def test_graph_lookups():
 def test_graph_settles_after_a_quiet_period_with_a_cap(changes, now, settled):
     assert graph_settled(changes, now, started=0.0, minimum=1.0, quiet=0.5,
                          cap=5.0) is settled
-
-
-def test_graph_module_does_not_import_rclpy():
-    code = ('import sys; import esni_bringup.ros2cli.api.graph; '
-            "sys.exit(1 if 'rclpy' in sys.modules else 0)")
-    assert subprocess.run([sys.executable, '-c', code], timeout=30).returncode == 0

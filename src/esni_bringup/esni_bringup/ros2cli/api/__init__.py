@@ -16,6 +16,7 @@ rosidl_runtime_py is not published as a wheel, hence the re-implementation here.
 import array
 from collections import OrderedDict
 import copy
+import enum
 import functools
 import importlib
 import os
@@ -38,10 +39,17 @@ ROS2RUN_PREFIX = '[ros2run]:'
 DEFAULT_TRUNCATE_LENGTH = 128
 NOT_A_DICTIONARY = 'The passed value needs to be a dictionary in YAML format'
 
-# action_msgs/GoalStatus constants (kept here so that this module needs no message import).
-GOAL_STATUS_NAMES = {
-    1: 'ACCEPTED', 2: 'EXECUTING', 3: 'CANCELING', 4: 'SUCCEEDED', 5: 'CANCELED', 6: 'ABORTED',
-}
+
+class GoalStatus(enum.IntEnum):
+    """action_msgs/msg/GoalStatus's ``STATUS_*`` constants (here: no message import)."""
+
+    UNKNOWN = 0
+    ACCEPTED = 1
+    EXECUTING = 2
+    CANCELING = 3
+    SUCCEEDED = 4
+    CANCELED = 5
+    ABORTED = 6
 
 
 class PackageNotFound(Exception):
@@ -447,5 +455,8 @@ def topic_list_lines(names_and_types: Iterable[tuple[str, Sequence[str]]],
 
 
 def goal_status_name(status: int) -> str:
-    """Return the name ros2cli prints for an action_msgs/GoalStatus value."""
-    return GOAL_STATUS_NAMES.get(status, 'UNKNOWN')
+    """Return the name ros2cli prints for an action_msgs/GoalStatus value (UNKNOWN if none)."""
+    try:
+        return GoalStatus(status).name
+    except ValueError:
+        return GoalStatus.UNKNOWN.name
