@@ -117,6 +117,15 @@ def test_node_list():
                         'exact name, which can have unintended side effects.']
 
 
+def test_a_node_is_hidden_by_its_base_name_only():
+    # ros2node's rule, which ``param`` uses too: a hidden namespace does not hide a node.
+    in_hidden_namespace = NodeInfo(name='visible', namespace='/_private')
+    graph = Graph(nodes=[in_hidden_namespace, HIDDEN, NAVIGATOR])
+    assert node_api.visible_nodes(graph) == [in_hidden_namespace, NAVIGATOR]
+    assert node_api.visible_nodes(graph, include_hidden=True) == graph.nodes
+    assert node_api.is_hidden_node(NodeInfo(name='', namespace='/'))
+
+
 # --- ros2 service ---------------------------------------------------------------------------
 
 def test_service_list():

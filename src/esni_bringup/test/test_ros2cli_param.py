@@ -7,13 +7,18 @@ test/conftest.py gave this process its own ROS domain; the children inherit it. 
 for events (a ready line, a node in the graph via ``--timeout``), never for fixed times.
 """
 
+import argparse
+import contextlib
 import os
 import subprocess
 import sys
 import time
+from types import SimpleNamespace
 
 from esni_bringup.ros2cli import api
+from esni_bringup.ros2cli import param as param_verb
 from esni_bringup.ros2cli.api import param
+from esni_bringup.ros2cli.api.graph import Graph, NodeInfo
 from esni_bringup.ros2cli.strategy import is_daemon_running
 from esni_navigator.navigator_node import PARAMETERS
 from esni_ros.node_main import READY_MESSAGE
@@ -64,9 +69,10 @@ def navigator():
     """
     Start a navigator node and wait until the ros2 daemon's graph has it.
 
-    The daemon is started first and waited for: a command that finds none starts one and
-    answers from its own node, and the next command may then ask a daemon that has not
-    discovered the navigator yet (``Node not found`` after the default 1 s).
+    The daemon is started first and waited for (a command that finds none would start one as
+    well, wait for it and answer from it); the first command then waits up to ``DISCOVERY`` s
+    for the daemon to discover the navigator, so that later commands find it within their
+    default 1 s ``--timeout``.
     """
     subprocess.run([*ROS2_PARAM[:-1], 'daemon', 'start'], check=True, timeout=TIMEOUT,
                    capture_output=True)
@@ -240,3 +246,35 @@ def test_a_node_without_parameter_services_times_out():
         result = ros2_param('dump', '/mute')
         assert (result.returncode, result.stderr) == (
             1, 'Wait for service timed out waiting for parameter services for node /mute\n')
+
+
+def _lists_parameters(name):
+    return NodeInfo(name=name, namespace='/', service_servers=[
+        (f'/{name}/list_parameters', ['rcl_interfaces/srv/ListParameters'])])
+
+
+@pytest.mark.parametrize('param_type', [False, True])
+def test_list_of_every_node_goes_on_after_a_failed_call(monkeypatch, capsys, param_type):
+    # In-process, with the graph and the service answers faked: /broken's call fails.
+    graph = Graph(nodes=[_lists_parameters('broken'), _lists_parameters('fine')])
+    strategy = SimpleNamespace(graph=lambda: graph, direct_node=lambda: None)
+    monkeypatch.setattr(param_verb, 'NodeStrategy',
+                        lambda args: contextlib.nullcontext(strategy))
+    client = SimpleNamespace(list_parameters=lambda prefixes: 'list',
+                             describe_parameters=lambda names: 'describe')
+    monkeypatch.setattr(param_verb, '_client', lambda node, node_name: client)
+
+    def answer(node, future, node_name, service=''):
+        if node_name == '/broken' and future == ('describe' if param_type else 'list'):
+            raise RuntimeError(param.service_error(node_name, 'it broke', service))
+        if future == 'list':
+            return SimpleNamespace(result=SimpleNamespace(names=['x']))
+        return SimpleNamespace(descriptors=[SimpleNamespace(name='x', type=2)])
+
+    monkeypatch.setattr(param_verb, '_answer', answer)
+    args = argparse.Namespace(node_name=None, include_hidden_nodes=False, param_prefixes=[],
+                              param_type=param_type, filter=None)
+    assert param_verb.list_main(args) == 1
+    out, err = capsys.readouterr()
+    assert out == ('/fine:\n  x (type: integer)\n' if param_type else '/fine:\n  x\n')
+    assert err == "Exception while calling service of node '/broken': it broke\n"

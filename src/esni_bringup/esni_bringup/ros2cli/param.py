@@ -7,7 +7,9 @@ is looked up in the graph (``NodeStrategy``: the daemon's, else a direct node's)
 to ``--timeout`` s for it to appear (ros2node's wait_for_node); then the direct node calls the
 node's parameter services through rclpy's ``AsyncParameterClient``. Every wait is bounded:
 the services get ros2param's 5 s to appear (``Wait for service timed out``, exit code 1) and
-each answer ``SERVICE_TIMEOUT`` s (Jazzy waits for ever). As in ros2cli, a refused ``set``,
+each answer ``SERVICE_TIMEOUT`` s (Jazzy waits for ever). ``list`` without a node prints a
+node's failure (services not there, a failed call) to stderr and goes on with the next, as
+ros2param does for a failed call, then exits with code 1. As in ros2cli, a refused ``set``,
 ``load`` or ``delete`` prints the node's reason to stderr and still exits with code 0.
 """
 
@@ -20,7 +22,7 @@ from typing import Any, Callable, Iterator, Optional, Union
 
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli import STANDIN_NOTE
-from esni_bringup.ros2cli.api import param as param_api
+from esni_bringup.ros2cli.api import node as node_api, param as param_api
 from esni_bringup.ros2cli.api.graph import NodeInfo
 from esni_bringup.ros2cli.direct import add_graph_arguments, DirectNode
 from esni_bringup.ros2cli.strategy import NodeStrategy
@@ -95,8 +97,7 @@ def main(args: argparse.Namespace) -> Union[int, str, None]:
 # --- nodes and calls ------------------------------------------------------------------------
 
 def _nodes(strategy: NodeStrategy, include_hidden: bool) -> list[NodeInfo]:
-    return [node for node in strategy.graph().nodes
-            if include_hidden or not api.is_hidden_name(node.full_name)]
+    return node_api.visible_nodes(strategy.graph(), include_hidden)
 
 
 def _wait_for_node(strategy: NodeStrategy, args: argparse.Namespace) -> Optional[str]:
@@ -192,6 +193,21 @@ def _print_results(verb: str, names: list[str], results: list, prefixed: bool) -
 
 # --- list -----------------------------------------------------------------------------------
 
+def _list(node: DirectNode, client: AsyncParameterClient, node_name: str,
+          args: argparse.Namespace) -> tuple[list[str], Optional[dict[str, int]]]:
+    """
+    Return the node's parameter names that ``args`` asks for, and their types if asked.
+
+    :raises RuntimeError: see ``_answer``.
+    """
+    response = _answer(node, client.list_parameters(args.param_prefixes or None), node_name)
+    names = param_api.filter_names(response.result.names, args.filter)
+    if not args.param_type:
+        return names, None
+    described = _answer(node, client.describe_parameters(names), node_name)
+    return names, {descriptor.name: descriptor.type for descriptor in described.descriptors}
+
+
 def list_main(args: argparse.Namespace) -> Union[int, str]:
     """Print the parameters of one node, or of every node with parameter services."""
     failed = False
@@ -213,17 +229,18 @@ def list_main(args: argparse.Namespace) -> Union[int, str]:
             if client is None:
                 if wanted is not None:
                     return param_api.services_timed_out(info.full_name)
-                print(param_api.services_timed_out(info.full_name))
+                print(param_api.services_timed_out(info.full_name), file=sys.stderr)
                 failed = True
                 continue
-            response = _answer(direct, client.list_parameters(args.param_prefixes or None),
-                               info.full_name)
-            names = param_api.filter_names(response.result.names, args.filter)
-            types = None
-            if args.param_type:
-                described = _answer(direct, client.describe_parameters(names), info.full_name)
-                types = {descriptor.name: descriptor.type
-                         for descriptor in described.descriptors}
+            try:
+                names, types = _list(direct, client, info.full_name, args)
+            except RuntimeError as error:
+                if wanted is not None:
+                    raise
+                # ros2param reports the node's failed call and lists the next nodes.
+                print(error, file=sys.stderr)
+                failed = True
+                continue
             if wanted is None:
                 print(f'{info.full_name}:')
             for line in param_api.list_lines(names, types):

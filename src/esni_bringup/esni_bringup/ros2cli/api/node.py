@@ -34,10 +34,19 @@ INFO_SECTIONS = (
 )
 
 
+def is_hidden_node(node: NodeInfo) -> bool:
+    """Return whether a node is hidden: its base name is empty or starts with ``_``."""
+    return not node.name or node.name.startswith(HIDDEN_NODE_PREFIX)
+
+
+def visible_nodes(graph: Graph, include_hidden: bool = False) -> list[NodeInfo]:
+    """Return the graph's nodes (duplicates kept) that are not hidden, all of them if asked."""
+    return [node for node in graph.nodes if include_hidden or not is_hidden_node(node)]
+
+
 def node_names(graph: Graph, include_hidden: bool = False) -> list[str]:
     """Return the full names of the graph's nodes (duplicates kept), hidden ones if asked."""
-    return [node.full_name for node in graph.nodes
-            if include_hidden or (node.name and not node.name.startswith(HIDDEN_NODE_PREFIX))]
+    return [node.full_name for node in visible_nodes(graph, include_hidden)]
 
 
 def has_duplicates(values: list[str]) -> bool:
