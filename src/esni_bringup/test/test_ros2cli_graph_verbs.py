@@ -4,8 +4,8 @@
 The parser node (esni_language) and the navigator node (esni_navigator) run as their own
 processes; every command runs as ``python -m esni_bringup.ros2cli.main`` (helpers of
 test_ros2cli_processes). A verb that reads the graph may ask a daemon started a moment ago,
-whose discovery is still filling in: the tests ask again until the output is the one
-expected, within a deadline, instead of sleeping.
+whose discovery is still filling in: the tests ask again (0.2 s apart) until the output is
+the one expected, within a deadline, instead of sleeping a fixed time.
 """
 
 import pathlib
@@ -20,6 +20,7 @@ import pytest
 from test_ros2cli_processes import ENV, ROS2, ros2, start, wait_output
 
 READY = 'spinning: ready for requests'
+RETRY_PAUSE = 0.2  # between runs of the same command [s]
 NAVIGATOR_INFO = """\
 /navigator
   Subscribers:
@@ -61,12 +62,18 @@ def nodes():
 
 
 def ros2_until(args, done, timeout=20.0):
-    """Run ``ros2 ARGS`` until ``done(result)`` holds; return the last result."""
+    """
+    Run ``ros2 ARGS`` until ``done(result)`` holds; return the last result.
+
+    With a pause of ``RETRY_PAUSE`` s between runs: back to back, the runs would load the
+    machine (two cores) that the nodes under test run on.
+    """
     deadline = time.monotonic() + timeout
     while True:
         result = ros2(*args)
         if done(result) or time.monotonic() > deadline:
             return result
+        time.sleep(RETRY_PAUSE)
 
 
 def assert_count_matches(list_args, count_args, timeout=20.0):
@@ -82,6 +89,7 @@ def assert_count_matches(list_args, count_args, timeout=20.0):
         count = ros2(*count_args).stdout
         if count == f'{len(lines)}\n' or time.monotonic() > deadline:
             break
+        time.sleep(RETRY_PAUSE)
     assert count == f'{len(lines)}\n'
 
 

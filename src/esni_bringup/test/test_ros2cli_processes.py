@@ -13,8 +13,11 @@ import subprocess
 import sys
 import threading
 import time
+import xmlrpc.client
 
 from esni_bringup.ros2cli import api, main
+from esni_bringup.ros2cli.api.graph import Graph
+from esni_bringup.ros2cli.strategy import daemon_proxy, is_daemon_running
 from esni_interfaces.action import Explore
 from esni_ros.testing import ClientNode, NodeProcess
 import numpy
@@ -46,6 +49,30 @@ def wait_output(process, text, timeout=15.0):
         assert time.monotonic() < deadline, f'no {text!r} in:\n{process.output()}'
         time.sleep(0.05)
     return process.output()
+
+
+def daemon_graph_until(done, timeout=30.0):
+    """
+    Wait until ``done(graph)`` holds for the ros2 daemon's graph; return that graph.
+
+    ``ros2 daemon start`` first (nothing when one runs), then the daemon is asked over XML-RPC
+    every 0.1 s: no process is started per look. Its first answer comes once its discovery
+    settled.
+    """
+    started = ros2('daemon', 'start')
+    assert started.returncode == 0, started.stderr
+    deadline = time.monotonic() + timeout
+    graph = None
+    while True:
+        try:
+            graph = Graph.from_json(daemon_proxy().graph())
+        except (OSError, xmlrpc.client.Error):
+            pass  # just spawned: not listening yet
+        if graph is not None and done(graph):
+            return graph
+        assert time.monotonic() < deadline, \
+            f'daemon running: {is_daemon_running()}, its last graph: {graph}'
+        time.sleep(0.1)
 
 
 def finish(process, timeout=20.0):
@@ -82,14 +109,11 @@ def test_latched_occupancy_grid_echoes_to_a_late_subscriber():
                '/esni_test/map', 'nav_msgs/OccupancyGrid', values) as pub:
         wait_output(pub, 'publishing #1: nav_msgs.msg.OccupancyGrid(')
         with start('topic', 'echo', '--once', '/esni_test/map') as echo:  # type from graph
-            # Without a daemon, list shows what discovery found within --spin-time: on a busy
-            # machine that can take a few seconds, so ask again until the map shows.
-            deadline = time.monotonic() + 15
-            while True:
-                listed = ros2('topic', 'list', '-t', '--spin-time', '1').stdout.splitlines()
-                if '/esni_test/map [nav_msgs/msg/OccupancyGrid]' in listed or \
-                        time.monotonic() > deadline:
-                    break
+            # list asks the daemon, whose discovery may not have found the publisher yet on
+            # a busy machine: wait until the daemon's graph has it, then list once.
+            daemon_graph_until(lambda graph: any(
+                name == '/esni_test/map' for name, _ in graph.topics))
+            listed = ros2('topic', 'list', '-t').stdout.splitlines()
             assert '/esni_test/map [nav_msgs/msg/OccupancyGrid]' in listed
             assert listed == sorted(listed)
             assert '/rosout [rcl_interfaces/msg/Log]' in listed
@@ -215,6 +239,7 @@ class FakeExplorer(ClientNode):
 
     def __init__(self, name):
         super().__init__('fake_explorer', num_threads=2)  # execute blocks a thread
+        self.feedback_topic = f'{name}/_action/feedback'
         self.canceled = threading.Event()
         self.server = ActionServer(
             self.node, Explore, name, execute_callback=self._execute,
@@ -228,7 +253,7 @@ class FakeExplorer(ClientNode):
     def _execute(self, goal_handle):
         goal = goal_handle.request
         result = Explore.Result()
-        time.sleep(0.3)  # let the client's feedback subscription match
+        self._wait_for_feedback_subscriber()
         for step in range(1, goal.max_steps + 1):
             if goal_handle.is_cancel_requested:
                 self.canceled.set()
@@ -249,6 +274,14 @@ class FakeExplorer(ClientNode):
         else:
             goal_handle.succeed()
         return result
+
+    def _wait_for_feedback_subscriber(self, timeout=10.0):
+        # Feedback published before the client's subscription matched is lost; the client
+        # subscribes before it sends the goal, so this is at most a discovery delay.
+        deadline = time.monotonic() + timeout
+        while self.node.count_subscribers(self.feedback_topic) == 0 and \
+                time.monotonic() < deadline:
+            time.sleep(0.02)
 
     def close(self):
         self.executor.shutdown()

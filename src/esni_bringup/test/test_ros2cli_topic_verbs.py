@@ -26,6 +26,7 @@ ROS2 = [sys.executable, '-m', 'esni_bringup.ros2cli.main']
 ENV = {**os.environ, 'PYTHONUNBUFFERED': '1'}
 CHATTER = '/esni_test/verbs/chatter'
 RATE = 10.0  # [Hz] of the chatter publisher
+RETRY_PAUSE = 0.2  # between runs of ros2_until [s]
 
 
 def ros2(*args, timeout=60.0, env=None):
@@ -45,12 +46,18 @@ def wait_output(process, text, timeout=30.0):
 
 
 def ros2_until(predicate, *args, timeout=30.0):
-    """Run the stand-in again until ``predicate(result)`` holds (discovery takes its time)."""
+    """
+    Run the stand-in again until ``predicate(result)`` holds (discovery takes its time).
+
+    With a pause of ``RETRY_PAUSE`` s between runs: back to back, the runs would load the
+    machine (two cores) that the nodes under test run on.
+    """
     deadline = time.monotonic() + timeout
     while True:
         result = ros2(*args)
         if predicate(result) or time.monotonic() > deadline:
             return result
+        time.sleep(RETRY_PAUSE)
 
 
 @pytest.fixture(scope='module')
