@@ -22,6 +22,7 @@ from esni_bringup.ros2cli.direct import add_spin_time_argument, apply_qos_argume
 from esni_bringup.ros2cli.direct import endpoint_of, full_topic_name, subscription_qos
 from esni_bringup.ros2cli.strategy import NodeStrategy
 from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
 
 
@@ -234,6 +235,8 @@ def _print_lines(lines: list[str], count_only: bool) -> None:
 
 # --- echo -----------------------------------------------------------------------------------
 
+# Longest wait of pub for its subscribers to acknowledge the last message [s].
+ACK_WAIT = 5.0
 # How often echo looks again at the publishers it matched, to follow their QoS [s].
 QOS_FOLLOW_PERIOD = 0.2
 
@@ -438,8 +441,11 @@ def pub_main(args: argparse.Namespace) -> Union[int, str]:
             timer = node.node.create_timer(1.0 / args.rate, publish)
             node.spin_until(lambda: times != 0 and count >= times)
             node.node.destroy_timer(timer)
-        # Give the last message time to reach the wire (and late joiners of a transient
-        # local topic time to get it) before the node goes away.
+        # A subscriber this publisher has matched may not have matched it yet, and drops what
+        # arrives before: reliable data is sent again until acknowledged, so wait (bounded)
+        # for every acknowledgement before the node goes away, then --keep-alive (late
+        # joiners of a transient local topic get it meanwhile).
+        publisher.wait_for_all_acked(Duration(seconds=ACK_WAIT))
         node.spin_for(args.keep_alive)
     sys.stdout.flush()
     return 0
