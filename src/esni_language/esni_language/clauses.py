@@ -86,13 +86,18 @@ class BoundaryFinder:
     """A NaiveBayes classifier of the gaps between words: sentence end, clause end, none."""
 
     def __init__(self, streams: Iterable[Sequence[str]],
-                 is_name: Callable[[str], bool] = lambda word: False):
+                 is_name: Callable[[str], bool] = lambda word: False,
+                 phrases: Iterable[Sequence[str]] = ()):
         """
         Learn from typed token streams (their punctuation gives the labels).
 
         :param streams: the token streams of the training commands.
         :param is_name: whether a word is (part of) a knowledge-base name.
+        :param phrases: the knowledge base's multi-word names: no boundary is found inside
+            one ("the room where i | cook" is not split).
         """
+        self._phrases = frozenset(tuple(phrase) for phrase in phrases if len(phrase) > 1)
+        self._longest = max((len(phrase) for phrase in self._phrases), default=0)
         self._patterns = tokens.Tagger()
         # "to" and "for" are in names ("next to", "something to read") but stay grammar here
         self._is_name = lambda word: is_name(word) and \
@@ -136,8 +141,11 @@ class BoundaryFinder:
     def predict(self, words: Sequence[str]) -> list[str]:
         """Return the boundary before each word, from the words alone, left to right."""
         marks = [NONE] * len(words)
+        inside = self._inside_phrases(words)
         opener = at_start = 0
         for index in range(1, len(words)):
+            if index in inside:
+                continue
             if words[index].startswith("'") or words[index] == "n't":
                 continue  # "ca n't", "i 'm": one word to the speaker
             if self._patterns.closed_class(words[index]) == tokens.PREP:
@@ -159,6 +167,15 @@ class BoundaryFinder:
                 if marks[index] == SENTENCE:
                     opener = index
         return marks
+
+    def _inside_phrases(self, words: Sequence[str]) -> set[int]:
+        """Return the gaps (indices of the word after) inside a multi-word name."""
+        inside: set[int] = set()
+        for start in range(len(words) - 1):
+            for length in range(2, min(self._longest, len(words) - start) + 1):
+                if tuple(words[start:start + length]) in self._phrases:
+                    inside.update(range(start + 1, start + length))
+        return inside
 
     def split(self, stream: Sequence[str]) -> list[list[str]]:
         """

@@ -62,7 +62,16 @@ REFUSAL_CODES = (EMPTY, NOT_UNDERSTOOD, OUTSIDE, UNKNOWN_WORD, IMMOVABLE, SWAP_O
 _SOURCE_WORDS = frozenset(('from', 'off', 'out'))
 _TO_WORDS = frozenset(('to', 'into', 'onto', 'towards', 'toward'))
 _STATEMENT_PREPOSITIONS = frozenset(('in', 'at', 'on', 'inside', 'by'))
-_CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'))
+# Word sequences that ask to drop the task, in any sentence without an object or place.
+_CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'),
+                   ('forget', 'about', 'it'), ('forget', 'about', 'that'), ('do', "n't", 'bother'),
+                   ('do', "n't", 'do', 'that'), ('do', "n't", 'do', 'it'), ('leave', 'it'),
+                   ('changed', 'my', 'mind'), ('change', 'of', 'plan'), ('no', 'need'),
+                   ('scratch', 'that'), ('not', 'any', 'more'), ('not', 'anymore'))
+# Words between "I am" and "in the X" that keep it a statement ("I'm out on the patio").
+_STATEMENT_ADVERBS = frozenset(('out', 'over', 'up', 'down', 'here', 'just', 'now', 'still'))
+# Object pronouns that refer back to a thing named in an earlier sentence.
+_ANAPHORS = frozenset(('it', 'them', 'they', 'those', 'these', 'one'))
 _ARTICLES = frozenset(('a', 'an', 'the', 'some'))
 # "the second bedroom": the rank of a room in its kind (the robot's words, and synonyms).
 ROOM_ORDINALS = {**{word: rank for rank, word in enumerate(room_names.ORDINALS, start=1)},
@@ -230,7 +239,8 @@ class Parser:
         names = self.lexicon.phrase_words
         self.boundaries = BoundaryFinder(
             (self._stream(normalise(example.text)) for example in self.corpus.train),
-            lambda word: word in names or self.lexicon.singular(word) in names)
+            lambda word: word in names or self.lexicon.singular(word) in names,
+            self.lexicon.phrases)
         labelled = []
         for example in self.corpus.train:
             label = example.kind if example.kind in QUERY_KINDS else (
@@ -280,7 +290,8 @@ class Parser:
             fillers = 0
             while position < len(tagged) and fillers < 3 \
                     and tagged[position][0] not in _STATEMENT_PREPOSITIONS \
-                    and tagged[position][1] in (tokens.KNOWN, tokens.USER, tokens.UNKNOWN):
+                    and (tagged[position][1] in (tokens.KNOWN, tokens.USER, tokens.UNKNOWN)
+                         or tagged[position][0] in _STATEMENT_ADVERBS):
                 position += 1
                 fillers += 1
             if position >= len(tagged) or tagged[position][0] not in _STATEMENT_PREPOSITIONS:
@@ -335,14 +346,15 @@ class Parser:
         known = any(tag in meaningful for sentence in sentences for _, tag in sentence.tagged)
         unknown_place = next((s.unknown_statement for s in sentences if s.unknown_statement),
                              None)
+        request_mentions = [m for s in sentences for m in s.request_mentions()]
+        if self._cancel_asked(sentences) and not request_mentions:
+            return done(Cancel())
         if not known and unknown_place:
             return done(self._unknown(unknown_place, ('section',)))
         if not known:
             return done(Refusal(f'I did not understand any word of {_quote(clean)}.',
                                 NOT_UNDERSTOOD))
-        request_mentions = [m for s in sentences for m in s.request_mentions()]
-        if self._cancel_asked(sentences) and not request_mentions:
-            return done(Cancel())
+        previous = None  # the label of the last request sentence
         for sentence in sentences:
             if self._is_request_like(sentence):
                 sentence.label, sentence.probability = \
@@ -352,6 +364,10 @@ class Parser:
                 if sentence.probability < MIN_CONFIDENCE and not sentence.request_mentions() \
                         and tokens.USER not in {tag for _, tag in sentence.tagged}:
                     sentence.label = NONE
+                if previous is not None and _only_a_correction(sentence):
+                    sentence.label = previous  # "Bring me the apple. No, I meant the orange."
+            if sentence.label in QUERY_KINDS:
+                previous = sentence.label
         requests = [s for s in sentences if s.label in QUERY_KINDS]
         if not requests:
             if location:
@@ -362,13 +378,18 @@ class Parser:
                 f'Sorry, I cannot do that ({_quote(clean)}): I can bring you things, find '
                 'them, swap two of them, or go to a place.', OUTSIDE))
         main = next((s for s in reversed(requests)
-                     if s.request_mentions() or tokens.USER in
+                     if s.request_mentions() or _refers_back(s) or tokens.USER in
                      {tag for index, (_, tag) in enumerate(s.tagged)
                       if not s.in_statement(index)}), requests[-1])
         kind = main.label
+        # "Where's my phone? Bring it here.": a request naming no thing but "it" takes the
+        # things of the sentences before it, whatever those asked.
+        back = _refers_back(main) and not any(
+            m.kind in ('object', 'category') for m in main.request_mentions())
         taking_part = [s for s in sentences
-                       if s is main or not (s.label in QUERY_KINDS and s.label != kind
-                                            and s.request_mentions())]
+                       if s is main or (back and s.label in QUERY_KINDS)
+                       or not (s.label in QUERY_KINDS and s.label != kind
+                               and s.request_mentions())]
         return done(self._fill(kind, main, taking_part, location))
 
     def _is_request_like(self, sentence: _Sentence) -> bool:
@@ -385,12 +406,13 @@ class Parser:
 
     def _cancel_asked(self, sentences: list[_Sentence]) -> bool:
         for sentence in sentences:
-            words = sentence.words()
             if any(tag == tokens.CANCEL for _, tag in sentence.tagged):
                 return True
-            pairs = set(zip(words, words[1:]))
-            if any(phrase in pairs for phrase in _CANCEL_PHRASES):
-                return True
+            for words in (sentence.words(), sentence.heard):
+                said = ' ' + ' '.join(word for word in words if word.isalnum()
+                                      or word == "n't") + ' '
+                if any(' ' + ' '.join(phrase) + ' ' in said for phrase in _CANCEL_PHRASES):
+                    return True
         return False
 
     # --- arguments ----------------------------------------------------------------------
@@ -589,10 +611,42 @@ def _role(tagged: list[tuple[str, str]], mention: Mention) -> str:
         while before >= 0 and tagged[before][1] == tokens.DET:
             before -= 1
         if index >= 2 and tagged[index - 1][1] == tokens.BE and before >= 0 \
-                and tagged[before][1] in (tokens.OBJECT, tokens.CATEGORY):
+                and (tagged[before][1] in (tokens.OBJECT, tokens.CATEGORY)
+                     or tagged[before][0] in ('it', 'they', 'those', 'these')):
             return 'source'
         return 'at'
     return 'plain'
+
+
+def _refers_back(sentence: _Sentence) -> bool:
+    """Return whether a sentence has an object pronoun ("bring it here", "get them")."""
+    return any(word in _ANAPHORS and tag in (tokens.PRON, tokens.DET, tokens.KNOWN)
+               for index, (word, tag) in enumerate(sentence.tagged)
+               if not sentence.in_statement(index))
+
+
+def _only_a_correction(sentence: _Sentence) -> bool:
+    """
+    Return whether a sentence only corrects the last one ("No, sorry, I meant the orange").
+
+    A correction marker (``no``, ``actually``, ``sorry``, ``I mean``) comes before its
+    first mention, and besides it there is at most one other word ("wait") and no
+    preposition or verb that would make it a request of its own ("no, go to the studio").
+    """
+    mentions = sentence.request_mentions()
+    if not mentions:
+        return False
+    first = min(m.start for m in mentions)
+    covered = {i for m in mentions for i in range(m.start, m.end)}
+    markers = [i for i, (_, tag) in enumerate(sentence.tagged[:first])
+               if tag in (tokens.NO, tokens.CORRECT)]
+    if not markers:
+        return False
+    others = [word for index, (word, tag) in enumerate(sentence.tagged)
+              if index not in covered and tag not in (
+                  tokens.NO, tokens.CORRECT, tokens.DET, tokens.PRON, tokens.PUNCT, tokens.UNKNOWN,
+                  tokens.NEG, tokens.CONJ)]
+    return len(others) <= 1
 
 
 def _after_to(tagged: list[tuple[str, str]], index: int) -> bool:

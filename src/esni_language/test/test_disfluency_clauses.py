@@ -88,3 +88,11 @@ def test_split_keeps_every_word_in_order(words):
     split = finder.split(words)
     assert [w for sentence in split for w in sentence if w != ','] == words
     assert as_transcript(' '.join(words)) == ' '.join(words) or ',' in words or '.' in words
+
+
+def test_no_boundary_inside_a_multi_word_name():
+    streams = [['i', 'want', 'tea', '.', 'i', 'am', 'cold', '.']] * 5
+    words = ['i', 'want', 'tea', 'i', 'am', 'cold']
+    assert clauses.BoundaryFinder(streams).split(words) != [words]
+    kept = clauses.BoundaryFinder(streams, phrases=[('tea', 'i', 'am')])
+    assert kept.split(words) == [words]

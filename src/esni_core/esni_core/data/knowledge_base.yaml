@@ -20,19 +20,21 @@
 sections:
   kitchen:
     letter: K
-    synonyms: [cookhouse, kitchenette, scullery]
+    synonyms: [cookhouse, kitchenette, scullery, where i cook, where we cook]
   living_room:
     letter: L
     synonyms: [lounge, sitting room, living area, family room, front room, parlour, parlor]
   bedroom:
     letter: B
-    synonyms: [bed room, sleeping room, master bedroom, guest room]
+    synonyms: [bed room, sleeping room, master bedroom, guest room, where i sleep,
+               where we sleep]
   studio:
     letter: S
     synonyms: [study, office, workroom, work room, den, library]
   bathroom:
     letter: W
-    synonyms: [washroom, restroom, toilet room, lavatory, wc, loo, bath room, shower room]
+    synonyms: [washroom, restroom, toilet room, lavatory, wc, loo, bath room, shower room,
+               where i wash, where i have a bath, where i shower]
   balcony:
     letter: Y
     synonyms: [terrace, veranda, verandah, patio, porch, deck]
@@ -238,7 +240,8 @@ objects:
     key: false
     movable: true
     category: electronics
-    synonyms: [remote control, tv remote, controller, clicker]
+    synonyms: [remote control, tv remote, telly remote, television remote, tv controller,
+               controller, clicker, zapper]
   glasses:
     sections: {bedroom: 0.5, studio: 0.3, living_room: 0.2}
     key: false
@@ -256,7 +259,7 @@ objects:
     key: false
     movable: true
     category: drink
-    synonyms: [water, bottle, bottle of water, drinking water]
+    synonyms: [water, bottle, bottle of water, drinking water, drink of water, glass of water]
   blanket:
     sections: {bedroom: 0.6, living_room: 0.4}
     key: false

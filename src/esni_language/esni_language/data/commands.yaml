@@ -256,6 +256,10 @@ train:
   - {text: "I don't need the book. I need my glasses.", expect: "Bring[glasses, user]"}
   - {text: "Go to the balcony. Then bring me the newspaper.",
      expect: "Bring[newspaper, user]"}
+  # --- indirect phrasings of elderly users (issue 16: generalisation) ------------------------
+  - {text: "could you pop the keys in the kitchen for me", expect: "Bring[keys, kitchen]"}
+  - {text: "I don't know where I left my phone", expect: "Find[phone]"}
+  - {text: "my book is too far away, would you get it for me", expect: "Bring[book, user]"}
 
 heldout:
   # --- Bring ---------------------------------------------------------------------------------

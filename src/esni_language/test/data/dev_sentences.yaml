@@ -1,0 +1,116 @@
+# Development sentences for generalisation (issue 16): written the way elderly and disabled
+# people talk to a helper robot, to find and fix what the parser misses. They are NOT the
+# blind set (src/esni_eval), which was never looked at while these were written or fixed.
+# Same {text, expect} format and grammar as esni_language/data/commands.yaml; nothing
+# trains on them (test/test_dev_sentences.py scores them, typed and as transcripts).
+
+dev:
+  # --- Bring: polite, indirect, several sentences ------------------------------------------
+  - {text: "Would you be a dear and bring me my specs?", expect: "Bring[glasses, user]"}
+  - {text: "Be a love and fetch my cardigan, I'm freezing.", expect: "Refusal[unknown_word]"}
+  - {text: "I can't reach my tablets. Could you bring them over?",
+     expect: "Bring[medicine, user]"}
+  - {text: "It's time for my pills, would you get them for me", expect: "Bring[medicine, user]"}
+  - {text: "My eyes are tired. Could I have my reading glasses, please?",
+     expect: "Bring[glasses, user]"}
+  - {text: "I'd be ever so grateful if you could bring me the telly remote",
+     expect: "Bring[remote, user]"}
+  - {text: "Where's my mobile got to? Bring it here, would you.", expect: "Bring[phone, user]"}
+  - {text: "I'm parched, a bottle of water would be lovely", expect: "Bring[water_bottle, user]"}
+  - {text: "Could you do me a favour and fetch the newspaper?",
+     expect: "Bring[newspaper, user]"}
+  - {text: "I fancy a banana, dear", expect: "Bring[banana, user]"}
+  - {text: "Do you think you could get me my blanket? My legs are cold.",
+     expect: "Bring[blanket, user]"}
+  - {text: "Is it possible to bring the mug into the kitchen?", expect: "Bring[cup, kitchen]"}
+  - {text: "Would you kindly take my laptop to the study", expect: "Bring[computer, studio]"}
+  - {text: "I would really appreciate it if you brought me an apple",
+     expect: "Bring[apple, user]"}
+  - {text: "The phone is ringing, bring me the phone quickly", expect: "Bring[phone, user]"}
+  - {text: "Can you pop the towel in the bathroom for me", expect: "Bring[towel, bathroom]"}
+  - {text: "Please take the cup back to the kitchen when you can",
+     expect: "Bring[cup, kitchen]"}
+  - {text: "I left my book in the bedroom. Could you bring it to me?",
+     expect: "Bring[book, user]"}
+  - {text: "I'm in the lounge and I need my medication", expect: "Bring[medicine, living_room]"}
+  - {text: "I'm sitting in the front room, could you fetch my glasses",
+     expect: "Bring[glasses, living_room]"}
+  - {text: "I'm lying on the couch, bring me the clicker", expect: "Bring[remote, user]"}
+  - {text: "Fetch me my cellphone please", expect: "Bring[phone, user]"}
+  - {text: "I need my meds, they're in the kitchen", expect: "Bring[medicine, user]"}
+  # --- Bring: objects and rooms by description -------------------------------------------
+  - {text: "Bring me the thing I read with", expect: "Bring[glasses, user]"}
+  - {text: "Could you get me something to read", expect: "Bring[reading, user]"}
+  - {text: "Take the towel to the room where I cook", expect: "Bring[towel, kitchen]"}
+  - {text: "Bring the book to the room where I sleep", expect: "Bring[book, bedroom]"}
+  - {text: "Bring my toothbrush to the room where I wash", expect: "Bring[toothbrush, bathroom]"}
+  - {text: "Can you bring me something for my headache", expect: "Bring[medicine, user]"}
+  - {text: "Bring me the thing for the telly", expect: "Bring[remote, user]"}
+  # --- Bring: corrections ------------------------------------------------------------------
+  - {text: "No, not the apple, the banana", expect: "Bring[banana, user]"}
+  - {text: "Bring me the apple. Oh no, sorry, I meant the orange.",
+     expect: "Bring[orange, user]"}
+  - {text: "Fetch my keys, I mean my phone", expect: "Bring[phone, user]"}
+  - {text: "Take the blanket to the bedroom. No wait, the lounge.",
+     expect: "Bring[blanket, living_room]"}
+  - {text: "Bring me the cup, not the glasses, the cup", expect: "Bring[cup, user]"}
+  # --- Bring: transcripts with fillers and restarts -----------------------------------------
+  - {text: "um could you uh bring me my my glasses", expect: "Bring[glasses, user]"}
+  - {text: "er bring the the remote to the lounge please", expect: "Bring[remote, living_room]"}
+  - {text: "hmm I need er my tablets", expect: "Bring[medicine, user]"}
+  - {text: "so um can you get me a a drink of water", expect: "Bring[water_bottle, user]"}
+  - {text: "well er bring me an orange you know", expect: "Bring[orange, user]"}
+  # --- Find -------------------------------------------------------------------------------
+  - {text: "I've lost my specs again, can you find them?", expect: "Find[glasses]"}
+  - {text: "Have you seen my mobile anywhere?", expect: "Find[phone]"}
+  - {text: "I don't know where I put my keys", expect: "Find[keys]"}
+  - {text: "Can you have a look for the remote", expect: "Find[remote]"}
+  - {text: "My glasses have gone missing", expect: "Find[glasses]"}
+  - {text: "I can't remember where my tablets are", expect: "Find[medicine]"}
+  - {text: "Could you help me look for my book", expect: "Find[book]"}
+  - {text: "Any idea where the newspaper is?", expect: "Find[newspaper]"}
+  - {text: "um where have I put my phone", expect: "Find[phone]"}
+  - {text: "I wonder where my towel is", expect: "Find[towel]"}
+  - {text: "See if you can find the clicker", expect: "Find[remote]"}
+  # --- Navigate ---------------------------------------------------------------------------
+  - {text: "Would you come into the kitchen please", expect: "Navigate[kitchen]"}
+  - {text: "Come and see me in the lounge", expect: "Navigate[living_room]"}
+  - {text: "Could you come here a moment, dear", expect: "Navigate[user]"}
+  - {text: "Please pop into the bedroom", expect: "Navigate[bedroom]"}
+  - {text: "Go to the room where I cook", expect: "Navigate[kitchen]"}
+  - {text: "I'd like you to go to the bathroom", expect: "Navigate[bathroom]"}
+  - {text: "Can you go and wait in the hallway", expect: "Refusal[unknown_word]"}
+  - {text: "uh go to the er the study", expect: "Navigate[studio]"}
+  - {text: "I need you over here", expect: "Navigate[user]"}
+  - {text: "Come to the front room", expect: "Navigate[living_room]"}
+  # --- Statement --------------------------------------------------------------------------
+  - {text: "I'm sitting in the lounge", expect: "Statement[living_room]"}
+  - {text: "I'm in the kitchen at the moment", expect: "Statement[kitchen]"}
+  - {text: "I'm out on the patio", expect: "Statement[balcony]"}
+  - {text: "We're sitting in the front room", expect: "Statement[living_room]"}
+  - {text: "I'm just in the bathroom", expect: "Statement[bathroom]"}
+  - {text: "I am now in the study", expect: "Statement[studio]"}
+  - {text: "I'm lying in bed", expect: "Statement[bedroom]"}
+  - {text: "um I'm in the er bedroom", expect: "Statement[bedroom]"}
+  - {text: "Just so you know, I'm in the kitchen", expect: "Statement[kitchen]"}
+  # --- Cancel -----------------------------------------------------------------------------
+  - {text: "Never mind, dear", expect: "Cancel"}
+  - {text: "Oh, forget about it", expect: "Cancel"}
+  - {text: "Don't bother", expect: "Cancel"}
+  - {text: "No, don't do that", expect: "Cancel"}
+  - {text: "Stop what you're doing", expect: "Cancel"}
+  - {text: "That's alright, leave it", expect: "Cancel"}
+  - {text: "I've changed my mind", expect: "Cancel"}
+  - {text: "No need, thank you", expect: "Cancel"}
+  - {text: "Please stop", expect: "Cancel"}
+  - {text: "um never mind that", expect: "Cancel"}
+  - {text: "Scratch that", expect: "Cancel"}
+  # --- Swap -------------------------------------------------------------------------------
+  - {text: "Could you swap round the cup and the book", expect: "Swap[cup, book]"}
+  - {text: "Swap over my specs and the telly remote", expect: "Swap[glasses, remote]"}
+  # --- Refusals ---------------------------------------------------------------------------
+  - {text: "Could you make me a cup of tea", expect: "Refusal[outside]"}
+  - {text: "Help me get out of bed", expect: "Refusal[outside]"}
+  - {text: "Would you call my son for me", expect: "Refusal[outside]"}
+  - {text: "Bring me the cat", expect: "Refusal[unknown_word]"}
+  - {text: "Fetch the sofa for me", expect: "Refusal[immovable]"}

@@ -1,0 +1,86 @@
+"""
+Development sentences in users' own words (data/dev_sentences.yaml) and the rules they led to.
+
+Nothing trains on dev_sentences.yaml; the blind set (esni_eval) was never read to write or fix
+them. Accuracy reached when they were written and fixed (2026-12-17): 80/88 typed, 78/88 as
+transcripts (60/88 and 60/88 before the fixes); the test fails below that.
+"""
+
+import pathlib
+
+from esni_language.corpus import parse_expectation
+from esni_language.normalise import as_transcript
+from esni_language.parser import parse
+import pytest
+import yaml
+
+DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
+                     .read_text())['dev']
+REACHED = {'typed': 80, 'transcript': 78}  # of 88
+
+
+def test_the_dev_sentences_are_well_formed():
+    assert len(DEV) == 88
+    for example in DEV:
+        assert set(example) == {'text', 'expect'}, example
+        parse_expectation(example['expect'])
+
+
+@pytest.mark.parametrize('form', ['typed', 'transcript'])
+def test_dev_sentences_accuracy(form):
+    right, wrong = 0, []
+    for example in DEV:
+        text = example['text'] if form == 'typed' else as_transcript(example['text'])
+        got = parse(text).expect
+        if got == example['expect']:
+            right += 1
+        else:
+            wrong.append(f'{text!r}: {got}, want {example["expect"]}')
+    assert right >= REACHED[form], f'{right}/{len(DEV)} {form}; wrong:\n' + '\n'.join(wrong)
+
+
+@pytest.mark.parametrize('text', [
+    'forget about it', "don't bother", "no, don't do that", "I've changed my mind",
+    'no need, thank you', 'scratch that', 'oh leave it'])
+def test_cancel_phrases(text):
+    assert parse(text).expect == 'Cancel'
+    assert parse(as_transcript(text)).expect == 'Cancel'
+
+
+def test_a_cancel_phrase_with_an_object_is_a_request():
+    assert parse('leave it in the kitchen, bring me the apple').query is not None
+
+
+@pytest.mark.parametrize('text, expect', [
+    # "I am <adverb> in the X" is still a statement
+    ("I'm out on the balcony", 'Statement[balcony]'),
+    ('I am just in the kitchen', 'Statement[kitchen]'),
+    # a sentence that only corrects keeps the request it corrects
+    ('Bring me the cup. Oh no, sorry, I meant the book.', 'Bring[book, user]'),
+    ('Take the towel to the kitchen. No wait, the bedroom.', 'Bring[towel, bedroom]'),
+    ('Go to the kitchen. No, go to the studio.', 'Navigate[studio]'),
+    # "it" / "them" takes the thing of an earlier sentence, whatever that one asked
+    ("Where's my phone? Bring it here.", 'Bring[phone, user]'),
+    ("I can't reach my keys. Could you bring them over?", 'Bring[keys, user]'),
+    # "they're in the bedroom": where the thing is, not where it should go
+    ("I need my glasses, they're in the bedroom", 'Bring[glasses, user]'),
+])
+def test_rules(text, expect):
+    assert parse(text).expect == expect
+
+
+@pytest.mark.parametrize('text, expect', [
+    ('take the cup to the room where I cook', 'Bring[cup, kitchen]'),
+    ('go to the room where I sleep', 'Navigate[bedroom]'),
+])
+def test_rooms_by_description_stay_one_phrase(text, expect):
+    assert parse(text).expect == expect
+    assert parse(as_transcript(text)).expect == expect
+
+
+@pytest.mark.parametrize('text, expect', [
+    ('bring me the telly remote', 'Bring[remote, user]'),
+    ('get me a glass of water', 'Bring[water_bottle, user]'),
+])
+def test_synonyms(text, expect):
+    assert parse(text).expect == expect
