@@ -17,6 +17,8 @@ from nltk.classify import NaiveBayesClassifier
 QUERY_KINDS = ('Bring', 'Navigate', 'Find', 'Swap')
 NONE = 'none'
 MENTION_TAGS = frozenset((tokens.OBJECT, tokens.SECTION, tokens.CATEGORY))
+# "have" around a negation says the user lacks a thing ("I haven't got", "I don't have").
+_HAVE = frozenset(('have', "'ve", 'has', 'had', 'got'))
 # Kinds that a correction replaces with one another ("the cup, actually some fruit").
 _GROUPS = {'object': 'thing', 'category': 'thing', 'section': 'place'}
 
@@ -121,6 +123,7 @@ def negated(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention]) -> s
     A ``not``/``n't``/``never`` (or ``instead of``, ``rather than``) rejects the mentions that
     follow it in its clause: ``bring the banana, not the apple``, ``don't bring the apple``,
     ``I don't want the orange``. Inability is not negation: ``I can't find my keys`` asks
+    to find them; nor is not having: ``I haven't got my glasses``, ``I don't have my pills``
     to find them.
     """
     mentions = list(mentions)
@@ -134,6 +137,8 @@ def negated(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention]) -> s
                 if previous[1] == tokens.MODAL \
                         and previous[0] not in ('would', 'should', 'must'):
                     continue  # can't / cannot / couldn't: the user cannot, not "do not"
+                if previous[0] in _HAVE or following in _HAVE:
+                    continue  # "I haven't got my glasses": the user lacks them
             elif not ((word == 'instead' and following == 'of')
                       or (word == 'rather' and following == 'than')):
                 continue

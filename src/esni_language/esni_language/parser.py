@@ -67,7 +67,8 @@ _CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'),
                    ('forget', 'about', 'it'), ('forget', 'about', 'that'), ('do', "n't", 'bother'),
                    ('do', "n't", 'do', 'that'), ('do', "n't", 'do', 'it'), ('leave', 'it'),
                    ('changed', 'my', 'mind'), ('change', 'of', 'plan'), ('no', 'need'),
-                   ('scratch', 'that'), ('not', 'any', 'more'), ('not', 'anymore'))
+                   ('scratch', 'that'), ('not', 'any', 'more'), ('not', 'anymore'),
+                   ('do', "n't", 'worry'), ('does', "n't", 'matter'), ('no', 'matter'))
 # Words between "I am" and "in the X" that keep it a statement ("I'm out on the patio").
 _STATEMENT_ADVERBS = frozenset(('out', 'over', 'up', 'down', 'here', 'just', 'now', 'still'))
 # Object pronouns that refer back to a thing named in an earlier sentence.

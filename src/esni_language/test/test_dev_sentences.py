@@ -2,8 +2,10 @@
 Development sentences in users' own words (data/dev_sentences.yaml) and the rules they led to.
 
 Nothing trains on dev_sentences.yaml; the blind set (esni_eval) was never read to write or fix
-them. Accuracy reached when they were written and fixed (2026-12-17): 80/88 typed, 78/88 as
-transcripts (60/88 and 60/88 before the fixes); the test fails below that.
+them. Accuracy reached when they were written and fixed (2026-12-17): 89/100 typed, 87/100 as
+transcripts (first 88: 60/88 typed and as transcripts before the fixes, 80/88 and 78/88 after
+the first fixes; the 12 of the second batch: 4/12 before its fixes, 9/12 after); the test
+fails below that.
 """
 
 import pathlib
@@ -16,11 +18,11 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 80, 'transcript': 78}  # of 88
+REACHED = {'typed': 89, 'transcript': 87}  # of 100
 
 
 def test_the_dev_sentences_are_well_formed():
-    assert len(DEV) == 88
+    assert len(DEV) == 100
     for example in DEV:
         assert set(example) == {'text', 'expect'}, example
         parse_expectation(example['expect'])
@@ -41,7 +43,8 @@ def test_dev_sentences_accuracy(form):
 
 @pytest.mark.parametrize('text', [
     'forget about it', "don't bother", "no, don't do that", "I've changed my mind",
-    'no need, thank you', 'scratch that', 'oh leave it'])
+    'no need, thank you', 'scratch that', 'oh leave it', "don't worry about it",
+    "it doesn't matter"])
 def test_cancel_phrases(text):
     assert parse(text).expect == 'Cancel'
     assert parse(as_transcript(text)).expect == 'Cancel'
@@ -62,6 +65,10 @@ def test_a_cancel_phrase_with_an_object_is_a_request():
     # "it" / "them" takes the thing of an earlier sentence, whatever that one asked
     ("Where's my phone? Bring it here.", 'Bring[phone, user]'),
     ("I can't reach my keys. Could you bring them over?", 'Bring[keys, user]'),
+    # not having is no negation: "I haven't got my glasses" asks for them
+    ("I haven't got my keys, could you bring them", 'Bring[keys, user]'),
+    ("I don't have my pills", 'Bring[medicine, user]'),
+    ("I don't want the orange, I want an apple", 'Bring[apple, user]'),
     # "they're in the bedroom": where the thing is, not where it should go
     ("I need my glasses, they're in the bedroom", 'Bring[glasses, user]'),
 ])

@@ -260,6 +260,8 @@ train:
   - {text: "could you pop the keys in the kitchen for me", expect: "Bring[keys, kitchen]"}
   - {text: "I don't know where I left my phone", expect: "Find[phone]"}
   - {text: "my book is too far away, would you get it for me", expect: "Bring[book, user]"}
+  - {text: "can you tell me where my keys are", expect: "Find[keys]"}
+  - {text: "go and wait by the bed", expect: "Navigate[bed]"}
 
 heldout:
   # --- Bring ---------------------------------------------------------------------------------

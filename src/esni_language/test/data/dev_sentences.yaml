@@ -114,3 +114,17 @@ dev:
   - {text: "Would you call my son for me", expect: "Refusal[outside]"}
   - {text: "Bring me the cat", expect: "Refusal[unknown_word]"}
   - {text: "Fetch the sofa for me", expect: "Refusal[immovable]"}
+  # --- second batch, written after the first fixes ----------------------------------------
+  - {text: "I haven't got my glasses, could you find them and bring them to me",
+     expect: "Bring[glasses, user]"}
+  - {text: "My throat is dry, I could do with some water", expect: "Bring[water_bottle, user]"}
+  - {text: "I'm peckish, have we got any fruit", expect: "Bring[fruit, user]"}
+  - {text: "Can I have my phone back", expect: "Bring[phone, user]"}
+  - {text: "Can you tell me where the tablets are", expect: "Find[medicine]"}
+  - {text: "Where on earth are my keys", expect: "Find[keys]"}
+  - {text: "I've gone into the kitchen", expect: "Statement[kitchen]"}
+  - {text: "Hold on, stop", expect: "Cancel"}
+  - {text: "Actually, don't worry about it", expect: "Cancel"}
+  - {text: "It doesn't matter", expect: "Cancel"}
+  - {text: "Come through to the kitchen", expect: "Navigate[kitchen]"}
+  - {text: "Go and wait by the sofa", expect: "Navigate[sofa]"}
