@@ -19,6 +19,8 @@ KIND_TAGS = {'object': tokens.OBJECT, 'section': tokens.SECTION, 'category': tok
 # Typos are only guessed for words the tagger has never seen, and at most this many per
 # command: a 10 kB paste of noise must not cost seconds.
 MAX_CORRECTIONS = 40
+# Subject pronouns: the word after one is a verb, never corrected into a knowledge-base name.
+_SUBJECTS = frozenset(('i', 'you', 'we', 'they'))
 
 
 def typo_threshold(word: str) -> int:
@@ -211,6 +213,11 @@ class Lexicon:
             mentions in order.
         """
         words, changed = self.canonical(tagged)
+        for index in range(1, len(words)):
+            # "could you wander": a word after a subject is a verb, not a misspelt name
+            if changed[index] and tagged[index][1] == tokens.UNKNOWN \
+                    and tagged[index - 1][0] in _SUBJECTS and words[index] in self.phrase_words:
+                words[index], changed[index] = tagged[index][0], False
         retagged = [(word, tag) for word, (_, tag) in zip(words, tagged)]
         for index, was_changed in enumerate(changed):
             if was_changed and retagged[index][1] == tokens.UNKNOWN \

@@ -43,6 +43,7 @@ from esni_language.normalise import normalise
 
 MAX_CHARACTERS = 2000  # longer input is refused before any work [characters]
 MIN_CONFIDENCE = 0.5   # least probability of a query class for a sentence naming nothing
+FURNITURE_ROOM = 0.8   # least section weight of furniture that tells the user's room
 USER = 'user'          # the destination "wherever the user is", resolved at execution
 
 # Refusal codes (Refusal.code), one per reason the parser gives up.
@@ -68,7 +69,9 @@ _CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'),
                    ('do', "n't", 'do', 'that'), ('do', "n't", 'do', 'it'), ('leave', 'it'),
                    ('changed', 'my', 'mind'), ('change', 'of', 'plan'), ('no', 'need'),
                    ('scratch', 'that'), ('not', 'any', 'more'), ('not', 'anymore'),
-                   ('do', "n't", 'worry'), ('does', "n't", 'matter'), ('no', 'matter'))
+                   ('do', "n't", 'worry'), ('does', "n't", 'matter'), ('no', 'matter'),
+                   ('ignore', 'that'), ('ignore', 'it'), ('forget', 'what'), ('enough',),
+                   ("n't", 'need', 'it'), ('any', 'more'))
 # Words between "I am" and "in the X" that keep it a statement ("I'm out on the patio").
 _STATEMENT_ADVERBS = frozenset(('out', 'over', 'up', 'down', 'here', 'just', 'now', 'still'))
 # Object pronouns that refer back to a thing named in an earlier sentence.
@@ -291,7 +294,8 @@ class Parser:
             fillers = 0
             while position < len(tagged) and fillers < 3 \
                     and tagged[position][0] not in _STATEMENT_PREPOSITIONS \
-                    and (tagged[position][1] in (tokens.KNOWN, tokens.USER, tokens.UNKNOWN)
+                    and (tagged[position][1] in (tokens.KNOWN, tokens.USER, tokens.UNKNOWN,
+                                                 tokens.DET)
                          or tagged[position][0] in _STATEMENT_ADVERBS):
                 position += 1
                 fillers += 1
@@ -304,7 +308,7 @@ class Parser:
             if mention is not None:
                 section = mention.name if mention.kind == 'section' else None
                 if mention.kind == 'object':
-                    section = self.knowledge_base.objects[mention.name].key_section
+                    section = _room_of(self.knowledge_base.objects[mention.name])
                 if section:
                     sentence.statement = (section, index, mention.end)
                     return
@@ -413,6 +417,8 @@ class Parser:
                 said = ' ' + ' '.join(word for word in words if word.isalnum()
                                       or word == "n't") + ' '
                 if any(' ' + ' '.join(phrase) + ' ' in said for phrase in _CANCEL_PHRASES):
+                    return True
+                if said.endswith(" do n't "):  # "no, please don't"
                     return True
         return False
 
@@ -617,6 +623,22 @@ def _role(tagged: list[tuple[str, str]], mention: Mention) -> str:
             return 'source'
         return 'at'
     return 'plain'
+
+
+def _room_of(thing) -> Optional[str]:
+    """
+    Return the room that a piece of furniture tells, for "I'm on the sofa", or None.
+
+    A key object's section (a bed), else the section of an immovable object that stands
+    there with a weight of at least FURNITURE_ROOM (a sofa: the living room); a movable
+    thing or one found in several rooms tells none.
+    """
+    if thing.key_section:
+        return thing.key_section
+    if thing.movable or not thing.sections:
+        return None
+    section, weight = max(thing.sections.items(), key=lambda item: item[1])
+    return section if weight >= FURNITURE_ROOM else None
 
 
 def _refers_back(sentence: _Sentence) -> bool:

@@ -2,10 +2,10 @@
 Development sentences in users' own words (data/dev_sentences.yaml) and the rules they led to.
 
 Nothing trains on dev_sentences.yaml; the blind set (esni_eval) was never read to write or fix
-them. Accuracy reached when they were written and fixed (2026-12-17): 89/100 typed, 87/100 as
+them. Accuracy reached when they were written and fixed (2026-12-17): 97/110 typed, 95/110 as
 transcripts (first 88: 60/88 typed and as transcripts before the fixes, 80/88 and 78/88 after
-the first fixes; the 12 of the second batch: 4/12 before its fixes, 9/12 after); the test
-fails below that.
+the first fixes; the 12 of the second batch: 4/12 before its fixes, 9/12 after; the 10 of
+the third: 0/10 before, 8/10 after); the test fails below that.
 """
 
 import pathlib
@@ -18,11 +18,11 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 89, 'transcript': 87}  # of 100
+REACHED = {'typed': 97, 'transcript': 95}  # of 110
 
 
 def test_the_dev_sentences_are_well_formed():
-    assert len(DEV) == 100
+    assert len(DEV) == 110
     for example in DEV:
         assert set(example) == {'text', 'expect'}, example
         parse_expectation(example['expect'])
@@ -44,7 +44,8 @@ def test_dev_sentences_accuracy(form):
 @pytest.mark.parametrize('text', [
     'forget about it', "don't bother", "no, don't do that", "I've changed my mind",
     'no need, thank you', 'scratch that', 'oh leave it', "don't worry about it",
-    "it doesn't matter"])
+    "it doesn't matter", 'ignore that', 'that is enough', "no, please don't",
+    'forget what I said', "I don't need it any more"])
 def test_cancel_phrases(text):
     assert parse(text).expect == 'Cancel'
     assert parse(as_transcript(text)).expect == 'Cancel'
@@ -58,6 +59,14 @@ def test_a_cancel_phrase_with_an_object_is_a_request():
     # "I am <adverb> in the X" is still a statement
     ("I'm out on the balcony", 'Statement[balcony]'),
     ('I am just in the kitchen', 'Statement[kitchen]'),
+    # "I am <words> in the X", and furniture that stands in one room, are statements
+    ("I'm having a rest in the bedroom", 'Statement[bedroom]'),
+    ("I'm on the sofa", 'Statement[living_room]'),
+    ("I'm at the desk, bring me my glasses", 'Bring[glasses, studio]'),
+    ("I'm by the armchair, bring me my glasses", 'Bring[glasses, user]'),  # 3 rooms
+    # a word after a subject is a verb, never a misspelt name ("wander" is no "washer")
+    ('could you wander over to the kitchen', 'Navigate[kitchen]'),
+    ('can you brng me the cup', 'Bring[cup, user]'),
     # a sentence that only corrects keeps the request it corrects
     ('Bring me the cup. Oh no, sorry, I meant the book.', 'Bring[book, user]'),
     ('Take the towel to the kitchen. No wait, the bedroom.', 'Bring[towel, bedroom]'),

@@ -68,6 +68,9 @@ def _match(lexicon, text, known=('bring', 'me', 'go', 'to', 'where', 'is')):
     ('where is my laptop', ['computer']),
     ('bring me the cap', []),                            # 3 letters: never guessed
     ('change the channel', []),                          # 2 edits, other first letter
+    ('could you wander over', []),                       # after a subject: a verb
+    ('i bannana', []),
+    ('the bannana', ['banana']),
 ])
 def test_lexicon_matches(text, names):
     mentions = _match(Lexicon(KB), text)

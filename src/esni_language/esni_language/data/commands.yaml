@@ -262,6 +262,7 @@ train:
   - {text: "my book is too far away, would you get it for me", expect: "Bring[book, user]"}
   - {text: "can you tell me where my keys are", expect: "Find[keys]"}
   - {text: "go and wait by the bed", expect: "Navigate[bed]"}
+  - {text: "find me my phone", expect: "Find[phone]"}
 
 heldout:
   # --- Bring ---------------------------------------------------------------------------------

@@ -35,7 +35,8 @@ dev:
   - {text: "I'm in the lounge and I need my medication", expect: "Bring[medicine, living_room]"}
   - {text: "I'm sitting in the front room, could you fetch my glasses",
      expect: "Bring[glasses, living_room]"}
-  - {text: "I'm lying on the couch, bring me the clicker", expect: "Bring[remote, user]"}
+  - {text: "I'm lying on the couch, bring me the clicker",
+     expect: "Bring[remote, living_room]"}
   - {text: "Fetch me my cellphone please", expect: "Bring[phone, user]"}
   - {text: "I need my meds, they're in the kitchen", expect: "Bring[medicine, user]"}
   # --- Bring: objects and rooms by description -------------------------------------------
@@ -128,3 +129,14 @@ dev:
   - {text: "It doesn't matter", expect: "Cancel"}
   - {text: "Come through to the kitchen", expect: "Navigate[kitchen]"}
   - {text: "Go and wait by the sofa", expect: "Navigate[sofa]"}
+  # --- third batch ------------------------------------------------------------------------
+  - {text: "I'm having a rest in the bedroom", expect: "Statement[bedroom]"}
+  - {text: "I'm on the sofa", expect: "Statement[living_room]"}
+  - {text: "It's me, I'm in the bathroom", expect: "Statement[bathroom]"}
+  - {text: "I don't need it any more", expect: "Cancel"}
+  - {text: "Forget what I said", expect: "Cancel"}
+  - {text: "Ignore that", expect: "Cancel"}
+  - {text: "Enough, thank you", expect: "Cancel"}
+  - {text: "Please don't", expect: "Cancel"}
+  - {text: "Could you wander over to the kitchen", expect: "Navigate[kitchen]"}
+  - {text: "Can you get yourself to the bathroom", expect: "Navigate[bathroom]"}
