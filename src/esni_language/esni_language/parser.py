@@ -434,12 +434,15 @@ class Parser:
         unknown = []   # (word, after a preposition "to")
         place_words = []  # words after "to" and a determiner ("to the moon") that name nothing
         user_said = False
+        last_section = last_user = (-1, -1)  # (sentence, token) of the last of each
         for number, sentence in enumerate(taking_part):
             for mention in sentence.request_mentions():
                 if sentence.label == NONE and mention.kind != 'section':
                     continue  # "I want to take a shower.": no request, no object
                 if (number, mention) not in rejected:
                     mentions.append((mention, _role(sentence.tagged, mention)))
+                    if mention.kind == 'section' and mentions[-1][1] != 'source':
+                        last_section = (number, mention.start)
             for index, (word, tag) in enumerate(sentence.tagged):
                 if sentence.in_statement(index):
                     continue
@@ -451,6 +454,8 @@ class Parser:
                     place_words.append(sentence.heard[index])  # "moon", not "noon"
                 if tag == tokens.USER or (sentence is main and tokens.stem(word) == 'come'):
                     user_said = True
+                if tag == tokens.USER and (index == 0 or sentence.tagged[index - 1][0] != 'for'):
+                    last_user = (number, index)  # "for me" is a favour, not a destination
         objects = self.knowledge_base.objects
         things = [(m, role) for m, role in mentions if m.kind in ('object', 'category')]
         sections = [m.name for m, role in mentions
@@ -488,6 +493,8 @@ class Parser:
             if not movable(names[0]):
                 return _immovable(names[0])
             place = sections[-1] if sections else None
+            if last_user > last_section:
+                place = None  # "go to the kitchen and fetch me an apple": to me, not there
             if place is None:
                 to_unknown = [word for word, after_to in unknown if after_to]
                 if to_unknown:

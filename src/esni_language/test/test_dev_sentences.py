@@ -2,10 +2,11 @@
 Development sentences in users' own words (data/dev_sentences.yaml) and the rules they led to.
 
 Nothing trains on dev_sentences.yaml; the blind set (esni_eval) was never read to write or fix
-them. Accuracy reached when they were written and fixed (2026-12-17): 97/110 typed, 95/110 as
+them. Accuracy reached when they were written and fixed (2026-12-17): 98/110 typed, 96/110 as
 transcripts (first 88: 60/88 typed and as transcripts before the fixes, 80/88 and 78/88 after
 the first fixes; the 12 of the second batch: 4/12 before its fixes, 9/12 after; the 10 of
-the third: 0/10 before, 8/10 after); the test fails below that.
+the third: 0/10 before, 8/10 after; then a rule found on other sentences, "me" after the last
+room, made one more right); the test fails below that.
 """
 
 import pathlib
@@ -18,7 +19,7 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 97, 'transcript': 95}  # of 110
+REACHED = {'typed': 98, 'transcript': 96}  # of 110
 
 
 def test_the_dev_sentences_are_well_formed():
@@ -78,6 +79,11 @@ def test_a_cancel_phrase_with_an_object_is_a_request():
     ("I haven't got my keys, could you bring them", 'Bring[keys, user]'),
     ("I don't have my pills", 'Bring[medicine, user]'),
     ("I don't want the orange, I want an apple", 'Bring[apple, user]'),
+    # "me" or "here" after the last room: the thing comes to the user ("for me" is a favour)
+    ('Go to the kitchen and fetch me an apple', 'Bring[apple, user]'),
+    ('I left my keys in the bedroom. Could you bring them to me?', 'Bring[keys, user]'),
+    ('bring me the book to the studio', 'Bring[book, studio]'),
+    ('take the towel to the bathroom for me', 'Bring[towel, bathroom]'),
     # "they're in the bedroom": where the thing is, not where it should go
     ("I need my glasses, they're in the bedroom", 'Bring[glasses, user]'),
 ])
