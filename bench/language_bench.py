@@ -119,7 +119,8 @@ def bench_sets(parser_figures: dict, blind: bool, show_failures: bool) -> dict:
     if blind:
         from esni_eval.language_sets import load_language_set
         blind_set = load_language_set('blind_text')
-        print(f'blind text set, frozen {blind_set.frozen}:')
+        print(f'blind text set, frozen {blind_set.frozen} ({len(blind_set.left_out)} left out: '
+              'tuned on since, esni_eval.language_sets.TUNED_ON):')
         figures['blind'] = {'data_set': 'blind_text', 'frozen': str(blind_set.frozen),
                             **score_set(parser, blind_set.examples, 'blind', False)}
     return figures

@@ -13,18 +13,26 @@ import importlib.resources
 import pathlib
 
 from esni_language.corpus import Example, parse_expectation
+from esni_language.normalise import as_transcript
 import yaml
 
 SETS = ('blind_text', 'blind_speech')
+# Blind sentences that a development text came to equal after the freeze (as transcripts):
+# tuned on, so left out of every blind figure. Each with how it happened.
+TUNED_ON = {
+    "i'm sitting in the lounge": "written independently into the parser's development "
+                                 'sentences (esni_language/test/data), 2026-12-17',
+}
 
 
 @dataclass(frozen=True)
 class LanguageSet:
-    """One frozen evaluation set."""
+    """One frozen evaluation set, without the sentences tuned on since (``TUNED_ON``)."""
 
     name: str
     frozen: datetime.date
     examples: tuple[Example, ...]
+    left_out: tuple[Example, ...] = ()
 
 
 def language_set_path(name: str) -> pathlib.Path:
@@ -58,4 +66,6 @@ def load_language_set(name: str) -> LanguageSet:
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(f'{path}: command #{number}: {error}') from None
         examples.append(Example(str(entry['text']), kind, args))
-    return LanguageSet(name, frozen, tuple(examples))
+    kept = tuple(e for e in examples if as_transcript(e.text) not in TUNED_ON)
+    left_out = tuple(e for e in examples if as_transcript(e.text) in TUNED_ON)
+    return LanguageSet(name, frozen, kept, left_out)

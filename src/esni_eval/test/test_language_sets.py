@@ -1,13 +1,19 @@
 """The frozen blind language sets: they load, keep their freeze, and stay out of training."""
 
 import datetime
+import pathlib
 
 from esni_core.knowledge import load_knowledge_base
-from esni_eval.language_sets import language_set_path, load_language_set, SETS
+from esni_eval.language_sets import language_set_path, load_language_set, SETS, TUNED_ON
 from esni_language.corpus import load_corpus
 from esni_language.normalise import as_transcript
 from esni_language.parser import REFUSAL_CODES, USER
 import pytest
+import yaml
+
+# The parser's own development sentences (esni_language/test/data), in the source tree.
+DEV_SENTENCES = (pathlib.Path(__file__).resolve().parents[2] / 'esni_language' / 'test'
+                 / 'data' / 'dev_sentences.yaml')
 
 
 @pytest.fixture(scope='module')
@@ -46,6 +52,25 @@ def test_no_blind_sentence_is_in_the_language_model_training_text(sets):
     for language_set in sets.values():
         for example in language_set.examples:
             assert as_transcript(example.text) not in trained, (language_set.name, example.text)
+
+
+def test_no_blind_sentence_is_a_development_sentence(sets):
+    # The parser is tuned on its development sentences: a blind one among them is tuned on.
+    entries = yaml.safe_load(DEV_SENTENCES.read_text())
+    entries = entries['dev']
+    developed = {as_transcript(entry['text']) for entry in entries}
+    assert len(developed) >= 50
+    for language_set in sets.values():
+        for example in language_set.examples:  # those tuned on since are left out
+            assert as_transcript(example.text) not in developed, (language_set.name,
+                                                                  example.text)
+
+
+def test_sentences_tuned_on_are_left_out_of_the_blind_figures(sets):
+    left_out = {as_transcript(e.text) for s in sets.values() for e in s.left_out}
+    assert left_out == set(TUNED_ON)
+    for language_set in sets.values():
+        assert not {as_transcript(e.text) for e in language_set.examples} & set(TUNED_ON)
 
 
 def test_unknown_set_and_bad_entries_are_refused(tmp_path, monkeypatch):
