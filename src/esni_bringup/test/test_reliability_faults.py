@@ -62,6 +62,9 @@ from rclpy.action import ActionClient
 
 
 SERVER_TIMEOUT = 2.0   # the commander's timeouts.server [s]
+# The commander's timeouts.service [s]: no test here waits for it to expire, and under load a
+# goal's acceptance once took over 3 s (test 10 then failed on the acceptance, not the race).
+SERVICE_TIMEOUT = 10.0
 STEP_DELAY = 0.08      # the navigator's pause after each move [s]
 COMMAND = 90.0         # longest wait for one command's final status [s]
 PEERS = ('sim', 'explorer', 'segmentation', 'navigator')
@@ -82,7 +85,7 @@ class Rig:
 @pytest.fixture(scope='module')
 def rig(tmp_path_factory):
     graph = reliability.ReliabilityGraph('paper', overrides={
-        'commander': {'timeouts.server': SERVER_TIMEOUT, 'timeouts.service': 3.0,
+        'commander': {'timeouts.server': SERVER_TIMEOUT, 'timeouts.service': SERVICE_TIMEOUT,
                       'timeouts.navigate': 60.0, 'timeouts.explore': 120.0},
         'navigator': {'step_delay': STEP_DELAY}},
         log_dir=tmp_path_factory.mktemp('logs'))
