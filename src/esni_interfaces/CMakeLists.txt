@@ -17,6 +17,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/BasicTask.msg"
   "msg/TaskPlan.msg"
   "msg/TaskStatus.msg"
+  "msg/Utterance.msg"
   "srv/Move.srv"
   "srv/Pickup.srv"
   "srv/Drop.srv"

@@ -34,6 +34,7 @@ class TaskState(enum.IntEnum):
     FAILED = 5     # a basic task failed
     CANCELED = 6   # stopped by the user
     REFUSED = 7    # not understood, the queue was full, or the room named is in doubt
+    ASKING = 8     # waiting for the user to confirm what was heard
 
     @property
     def final(self) -> bool:

@@ -8,6 +8,7 @@ uint8 FAILED=5      # a basic task failed (message names it and why)
 uint8 CANCELED=6    # stopped by the user
 uint8 REFUSED=7     # not understood, the queue was full, or the room named is not known
                     # surely (message says why)
+uint8 ASKING=8      # waiting for the user to confirm (message is the question); not final
 
 std_msgs/Header header
 uint32 task_id       # increasing id of the command, starting at 1

@@ -4,12 +4,12 @@ import pytest
 
 from esni_interfaces.action import ExecuteTask, Explore, Navigate
 from esni_interfaces.msg import (BasicTask, Cell, Object, ObjectArray, Observation, SectionEdge,
-                                 SectionGraph, SectionMap, TaskPlan, TaskStatus)
+                                 SectionGraph, SectionMap, TaskPlan, TaskStatus, Utterance)
 from esni_interfaces.srv import Drop, GetGroundTruth, Move, ParseCommand, Pickup, Reset
 
 
 MESSAGES = [BasicTask, Cell, Object, ObjectArray, Observation, SectionEdge, SectionGraph,
-            SectionMap, TaskPlan, TaskStatus]
+            SectionMap, TaskPlan, TaskStatus, Utterance]
 SERVICES = [Drop, GetGroundTruth, Move, ParseCommand, Pickup, Reset]
 ACTIONS = [ExecuteTask, Explore, Navigate]
 
@@ -20,7 +20,7 @@ GROUPS = {
     'BasicTask.target_type': (BasicTask, ('TARGET_OBJECT', 'TARGET_SECTION', 'TARGET_USER',
                                           'TARGET_ORIGIN'), 'target_type', 'uint8'),
     'TaskStatus.state': (TaskStatus, ('ACCEPTED', 'STARTED', 'RUNNING', 'SUCCEEDED', 'FAILED',
-                                      'CANCELED', 'REFUSED'), 'state', 'uint8'),
+                                      'CANCELED', 'REFUSED', 'ASKING'), 'state', 'uint8'),
     'SectionMap.data': (SectionMap, ('NO_SECTION',), 'data', 'sequence<int16>'),
     'Move.direction': (Move.Request, ('UP', 'DOWN', 'LEFT', 'RIGHT', 'STAY'), 'direction',
                        'uint8'),
@@ -167,7 +167,7 @@ def test_basic_task_actions_and_targets():
 
 def test_task_status_states_are_distinct():
     states = [TaskStatus.ACCEPTED, TaskStatus.STARTED, TaskStatus.RUNNING, TaskStatus.SUCCEEDED,
-              TaskStatus.FAILED, TaskStatus.CANCELED, TaskStatus.REFUSED]
+              TaskStatus.FAILED, TaskStatus.CANCELED, TaskStatus.REFUSED, TaskStatus.ASKING]
     assert len(set(states)) == len(states)
 
 

@@ -137,12 +137,15 @@ class ParseResult:
     What :func:`parse` made of one command.
 
     ``user_location`` is the section the user said they are in, if they did (also when the
-    outcome is a query or a refusal), so that a commander can remember it.
+    outcome is a query or a refusal), so that a commander can remember it. ``confidence``
+    is the intent classifier's probability of the query's kind (1 for other outcomes): the
+    parser's own margin, which a commander may want to confirm below some level.
     """
 
     text: str
     outcome: Outcome
     user_location: Optional[str] = None
+    confidence: float = 1.0
 
     @property
     def query(self) -> Optional[ContextualQuery]:
@@ -395,7 +398,9 @@ class Parser:
                        if s is main or (back and s.label in QUERY_KINDS)
                        or not (s.label in QUERY_KINDS and s.label != kind
                                and s.request_mentions())]
-        return done(self._fill(kind, main, taking_part, location))
+        outcome = self._fill(kind, main, taking_part, location)
+        confidence = main.probability if isinstance(outcome, ContextualQuery) else 1.0
+        return ParseResult(text, outcome, location, confidence)
 
     def _is_request_like(self, sentence: _Sentence) -> bool:
         """Return whether a sentence says more than a location statement or a filler."""
