@@ -6,7 +6,8 @@ them. Accuracy reached when they were written and fixed (2026-12-17): 98/110 typ
 transcripts (first 88: 60/88 typed and as transcripts before the fixes, 80/88 and 78/88 after
 the first fixes; the 12 of the second batch: 4/12 before its fixes, 9/12 after; the 10 of
 the third: 0/10 before, 8/10 after; then a rule found on other sentences, "me" after the last
-room, made one more right); the test fails below that.
+room, made one more right; the 68 of the fourth: 54/68 typed and as transcripts before its
+fixes); the test fails below that.
 """
 
 import pathlib
@@ -19,11 +20,11 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 98, 'transcript': 96}  # of 110
+REACHED = {'typed': 152, 'transcript': 150}  # of 178
 
 
 def test_the_dev_sentences_are_well_formed():
-    assert len(DEV) == 110
+    assert len(DEV) == 178
     for example in DEV:
         assert set(example) == {'text', 'expect'}, example
         parse_expectation(example['expect'])

@@ -140,3 +140,77 @@ dev:
   - {text: "Please don't", expect: "Cancel"}
   - {text: "Could you wander over to the kitchen", expect: "Navigate[kitchen]"}
   - {text: "Can you get yourself to the bathroom", expect: "Navigate[bathroom]"}
+  # --- fourth batch: Find vs Bring, indirect requests, descriptions, several sentences ---
+  - {text: "Have you seen my glasses anywhere, dear?", expect: "Find[glasses]"}
+  - {text: "Do you know where I put the remote?", expect: "Find[remote]"}
+  - {text: "Could you look for my keys? I think I dropped them.", expect: "Find[keys]"}
+  - {text: "Where have my tablets gone?", expect: "Find[medicine]"}
+  - {text: "I can't see my phone anywhere", expect: "Find[phone]"}
+  - {text: "Would you be able to find my book for me?", expect: "Find[book]"}
+  - {text: "I've mislaid my specs", expect: "Find[glasses]"}
+  - {text: "Look around for my mobile please", expect: "Find[phone]"}
+  - {text: "Is my laptop in the study?", expect: "Find[computer]"}
+  - {text: "Try to find the telly remote, it's somewhere in the lounge", expect: "Find[remote]"}
+  - {text: "My keys have disappeared, could you search for them?", expect: "Find[keys]"}
+  - {text: "Find my glasses and bring them to me", expect: "Bring[glasses, user]"}
+  - {text: "um I've lost the er the clicker", expect: "Find[remote]"}
+  - {text: "I could do with my blanket, it's chilly", expect: "Bring[blanket, user]"}
+  - {text: "Would you mind fetching my glasses", expect: "Bring[glasses, user]"}
+  - {text: "Would you mind getting me a drink of water?", expect: "Bring[water_bottle, user]"}
+  - {text: "I wouldn't mind an orange", expect: "Bring[orange, user]"}
+  - {text: "If it's not too much trouble, I'd like the newspaper",
+     expect: "Bring[newspaper, user]"}
+  - {text: "Any chance of a banana?", expect: "Bring[banana, user]"}
+  - {text: "I'm dying for a drink", expect: "Bring[drink, user]"}
+  - {text: "Could I trouble you for my pills", expect: "Bring[medicine, user]"}
+  - {text: "Be an angel and get me the paper", expect: "Bring[newspaper, user]"}
+  - {text: "It would be nice to have my book", expect: "Bring[book, user]"}
+  - {text: "Pet, could you bring us a cup", expect: "Bring[cup, user]"}
+  - {text: "Be a good lad and bring me the paper from the porch",
+     expect: "Bring[newspaper, user]"}
+  - {text: "Could you fetch me something to keep me warm", expect: "Bring[blanket, user]"}
+  - {text: "Bring the thing I brush my teeth with to the bathroom",
+     expect: "Bring[toothbrush, bathroom]"}
+  - {text: "I need something to dry myself with", expect: "Bring[towel, user]"}
+  - {text: "Fetch me a bit of fruit", expect: "Bring[fruit, user]"}
+  - {text: "Please take the blanket to the spare room", expect: "Bring[blanket, bedroom]"}
+  - {text: "Bring my book to the sitting room", expect: "Bring[book, living_room]"}
+  - {text: "Can you go to the loo", expect: "Navigate[bathroom]"}
+  - {text: "Pop the newspaper on the veranda", expect: "Bring[newspaper, balcony]"}
+  - {text: "Nip into the kitchen for me", expect: "Navigate[kitchen]"}
+  - {text: "Take the book to the 2nd bedroom", expect: "Bring[book, bedroom_2]"}
+  - {text: "I'm in the bedroom. I'd like my glasses please.", expect: "Bring[glasses, bedroom]"}
+  - {text: "I'm sat in the lounge. Could you find the remote?", expect: "Find[remote]"}
+  - {text: "I'm in the kitchen. Bring me my phone, it's in the bedroom.",
+     expect: "Bring[phone, kitchen]"}
+  - {text: "We're out on the terrace and we'd love some fruit", expect: "Bring[fruit, balcony]"}
+  - {text: "I'm in bed. Please come here.", expect: "Navigate[bedroom]"}
+  - {text: "I'm in the bathroom and I've run out of towels", expect: "Bring[towel, bathroom]"}
+  - {text: "Bring me the book, no sorry, the newspaper", expect: "Bring[newspaper, user]"}
+  - {text: "Take the cup to the lounge. Actually, take it to the kitchen.",
+     expect: "Bring[cup, kitchen]"}
+  - {text: "Find my keys. Oh wait, I mean my glasses.", expect: "Find[glasses]"}
+  - {text: "Go to the kitchen, sorry, I meant the bedroom", expect: "Navigate[bedroom]"}
+  - {text: "Not the blanket, I want the towel", expect: "Bring[towel, user]"}
+  - {text: "Don't go to the kitchen, come to me", expect: "Navigate[user]"}
+  - {text: "I don't want an apple, get me a banana instead", expect: "Bring[banana, user]"}
+  - {text: "Don't bring anything, just find my phone", expect: "Find[phone]"}
+  - {text: "Change round the apple and the orange", expect: "Swap[apple, orange]"}
+  - {text: "Could you make me a sandwich", expect: "Refusal[outside]"}
+  - {text: "Bring me my walking stick", expect: "Refusal[unknown_word]"}
+  - {text: "Please carry the wardrobe into the bedroom", expect: "Refusal[immovable]"}
+  - {text: "Go to the garden", expect: "Refusal[unknown_word]"}
+  - {text: "Open the front door for me", expect: "Refusal[outside]"}
+  - {text: "Bring the television over here", expect: "Refusal[immovable]"}
+  - {text: "Dear, would you fetch my slippers", expect: "Refusal[unknown_word]"}
+  - {text: "Can you take me for a walk", expect: "Refusal[outside]"}
+  - {text: "I need to find my glasses", expect: "Find[glasses]"}
+  - {text: "I'd like you to find my phone", expect: "Find[phone]"}
+  - {text: "I want to know where my keys are", expect: "Find[keys]"}
+  - {text: "Go and look for my book in the bedroom", expect: "Find[book]"}
+  - {text: "Could you check whether my phone is in the kitchen", expect: "Find[phone]"}
+  - {text: "My glasses, please", expect: "Bring[glasses, user]"}
+  - {text: "A glass of water please, love", expect: "Bring[water_bottle, user]"}
+  - {text: "Could I get my pills", expect: "Bring[medicine, user]"}
+  - {text: "Would it be possible to have an apple", expect: "Bring[apple, user]"}
+  - {text: "I'm after the newspaper", expect: "Bring[newspaper, user]"}
