@@ -10,8 +10,10 @@ clause ends there, or neither. It learns from the training commands of the corpu
 their punctuation taken away: the punctuation that was there is the label. Its features
 are words around the gap (stems; knowledge-base names only as ``NAME``, so that it
 generalises over things and places) and their closed-class tags. ``and then`` always
-starts a new sentence, and a name followed by a determiner ("not the studio the
-balcony") ends a clause: rules the corpus is too small to learn.
+starts a new sentence, a name followed by a determiner ("not the studio the balcony",
+but not "water the plants" or "you phone my son") ends a clause, and no clause ends
+after a subject, an article or "where" ("I don't know where I put my keys"): rules the
+corpus is too small to learn.
 
 Punctuation typed by the user is kept as well (a typed full stop is a boundary), but no
 command needs it: the classifier finds the boundaries of the unpunctuated text.
@@ -31,6 +33,13 @@ _CLAUSE_MARKS = frozenset((',', ':', '--', '...'))
 _GREETINGS = frozenset(('hey', 'hi', 'hello', 'robot', 'please', 'ok', 'okay', 'so', 'well',
                         'oh', 'now'))
 MIN_PROBABILITY = 0.9  # least probability of a boundary for the classifier to place one
+# Words that never end a clause, since what follows them completes it: a subject ("I |
+# meant the orange"), an auxiliary ("I've | run out"), an article or possessive ("the |
+# cup"), a word opening an indirect question ("I don't know where | I put my keys") and
+# "to" and "of". The classifier, trained on a small corpus, would sometimes split there.
+_CONTINUED = frozenset(('i', 'we', 'you', 'they', 'he', 'she', "'ve", "'m", "'re", "'d",
+                        "'ll", 'the', 'a', 'an', 'my', 'your', 'our', 'their', 'where',
+                        'whether', 'if', 'to', 'of', 'into', 'onto'))
 
 
 def is_word(token: str) -> bool:
@@ -148,13 +157,17 @@ class BoundaryFinder:
                 continue
             if words[index].startswith("'") or words[index] == "n't":
                 continue  # "ca n't", "i 'm": one word to the speaker
+            if words[index - 1] in _CONTINUED:
+                continue
             if self._patterns.closed_class(words[index]) == tokens.PREP:
                 continue  # "the bedroom next to the bathroom": a preposition attaches
             if words[index] == 'then' and words[index - 1] == 'and':
                 marks[index - 1] = SENTENCE  # "go to the kitchen and then bring me a cup"
                 opener = at_start = index - 1
                 continue
-            if self._is_name(words[index - 1]) and not self._is_name(words[index]) \
+            if index > 1 and self._is_name(words[index - 1]) \
+                    and words[index - 2] not in tokens.VERB_BEFORE \
+                    and not self._is_name(words[index]) \
                     and self._patterns.closed_class(words[index]) == tokens.DET:
                 marks[index] = CLAUSE  # "not the bathroom | the kitchen": no word between
                 continue

@@ -19,6 +19,15 @@ NONE = 'none'
 MENTION_TAGS = frozenset((tokens.OBJECT, tokens.SECTION, tokens.CATEGORY))
 # "have" around a negation says the user lacks a thing ("I haven't got", "I don't have").
 _HAVE = frozenset(('have', "'ve", 'has', 'had', 'got'))
+# Verbs after a negation that take nothing back: the user does not know or see where a
+# thing is ("I don't know where I put my keys", "I don't see my phone") or does not mind
+# having it ("I wouldn't mind an orange"); nor does "not too much trouble".
+_UNKNOWING = frozenset(('know', 'remember', 'recall', 'sure', 'see', 'mind', 'too'))
+# Words that open an indirect question: the verb in it says what happened to the thing, not
+# what is asked ("I don't know where I put my keys" asks to find them, "put" or not).
+_QUESTION = frozenset(('where', 'whether'))
+# Command words that are never the verb of a request.
+_NO_VERBS = frozenset(('with', 'for', 'please', 'kindly', 'just', 'again', 'also', 'too'))
 # Kinds that a correction replaces with one another ("the cup, actually some fruit").
 _GROUPS = {'object': 'thing', 'category': 'thing', 'section': 'place'}
 
@@ -33,8 +42,9 @@ def features(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention],
 
     Words become their Porter stems (``w:bring``); knowledge-base words only say their kind
     (``m:object``), so that the classifier generalises over names; unknown words (typos
-    that could not be corrected, names ESNI does not know) say nothing. Adjacent pairs give
-    bigrams (``b:come_to``).
+    that could not be corrected, names ESNI does not know) say nothing, nor do the words
+    between ``where``/``whether`` and the next name ("where I put my keys"). Adjacent pairs
+    give bigrams (``b:come_to``).
 
     :param skip: token indices to leave out (a location statement, already understood).
     """
@@ -44,6 +54,8 @@ def features(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention],
     sequence = []
     by_start = {mention.start: mention for mention in mentions}
     index = 0
+    asking = False  # inside an indirect question, before its thing or place
+    verb = ''  # the last command word before the first name: the request's verb
     while index < len(tagged):
         if index in skip:
             index += 1
@@ -53,20 +65,31 @@ def features(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention],
             sequence.append(f'<{mention.kind}>')
             result[f'm:{mention.kind}'] = True
             index = mention.end
+            asking = False
             continue
         word, tag = tagged[index]
         index += 1
-        if tag in (tokens.PUNCT, tokens.UNKNOWN):
+        if tag == tokens.PUNCT:
+            asking = False
+        if tag in (tokens.PUNCT, tokens.UNKNOWN) or asking:
             continue
+        asking = word in _QUESTION
         stemmed = tokens.stem(word)
         result[f'w:{stemmed}'] = True
         if tag != tokens.DET:
             sequence.append(stemmed)
+        if tag == tokens.KNOWN and word not in _NO_VERBS \
+                and not any(key.startswith('m:') for key in result):
+            verb = stemmed
+    if verb:
+        result[f'v:{verb}'] = True
     for first, second in zip(sequence, sequence[1:]) if BIGRAMS else ():
         result[f'b:{first}_{second}'] = True
     things = {mention.name for mention in mentions if mention.kind != 'section'}
     if len(things) >= 2:
         result['things:2+'] = True
+    elif things:
+        result['things:1'] = True  # few Swaps name one thing ("any chance of a banana")
     return result
 
 
@@ -123,8 +146,9 @@ def negated(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention]) -> s
     A ``not``/``n't``/``never`` (or ``instead of``, ``rather than``) rejects the mentions that
     follow it in its clause: ``bring the banana, not the apple``, ``don't bring the apple``,
     ``I don't want the orange``. Inability is not negation: ``I can't find my keys`` asks
-    to find them; nor is not having: ``I haven't got my glasses``, ``I don't have my pills``
-    to find them.
+    to find them; nor is not having (``I haven't got my glasses``, ``I don't have my
+    pills``), not knowing (``I don't know where I put my keys``), not minding (``I
+    wouldn't mind an orange``) or a polite condition (``if it's not too much trouble``).
     """
     mentions = list(mentions)
     rejected = set()
@@ -139,6 +163,9 @@ def negated(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention]) -> s
                     continue  # can't / cannot / couldn't: the user cannot, not "do not"
                 if previous[0] in _HAVE or following in _HAVE:
                     continue  # "I haven't got my glasses": the user lacks them
+                if following in _UNKNOWING or any(tagged[before][0] == 'if'
+                                                  for before in range(start, index)):
+                    continue  # "I don't know where", "if it's not too much trouble"
             elif not ((word == 'instead' and following == 'of')
                       or (word == 'rather' and following == 'than')):
                 continue

@@ -23,17 +23,30 @@ MAX_CORRECTIONS = 40
 _SUBJECTS = frozenset(('i', 'you', 'we', 'they'))
 
 
+def _said_as_verb(tagged: list[tuple[str, str]], index: int) -> bool:
+    """
+    Return whether a one-word name is said as a verb: "water the plants", "phone my son".
+
+    So it is at the start of a sentence or after a subject, "please" or "to", and a
+    determiner follows it ("could you book a taxi", "remember to water the plants").
+    """
+    following = tagged[index + 1][1] if index + 1 < len(tagged) else ''
+    previous = tagged[index - 1][0] if index > 0 else ''
+    return following == tokens.DET and (index == 0 or previous in tokens.VERB_BEFORE)
+
+
 def typo_threshold(word: str) -> int:
     """
     Return the largest edit distance accepted as a typo of a ``len(word)``-letter word.
 
-    0 below 4 letters (``cap`` is not ``cup``), 1 for 4-5 letters (``banan``), 2 for 6-9
-    (``bedrom``, ``tothbrush``), 3 from 10 letters on.
+    0 below 4 letters (``cap`` is not ``cup``), 1 for 4-6 letters (``banan``, ``bedrom``),
+    2 for 7-9 (``tothbrsh``), 3 from 10 letters on. Two edits make a six-letter word into
+    too many other words (``chance`` -> ``cancel``, ``throat`` -> ``throw``).
     """
     length = len(word)
     if length < 4:
         return 0
-    if length < 6:
+    if length < 7:
         return 1
     if length < 10:
         return 2
@@ -61,21 +74,27 @@ def within(word: str, target: str, limit: int, letters: Optional[Counter] = None
     return min(edit_distance(word, target, transpositions=True), limit + 1)
 
 
-def find_typos(counts: dict[str, int], vocabulary: Iterable[str]) -> set[str]:
+def find_typos(counts: dict[str, int], vocabulary: Iterable[str],
+               names: Optional[Iterable[str]] = None) -> set[str]:
     """
     Return the words of a corpus that look like typos of other words.
 
-    A word seen once is a typo when it is one edit from a vocabulary word or from a word
-    seen at least three times (``brng`` of ``bring``), other than an inflection of it (same
-    Porter stem); vocabulary words and their plurals never are. The tagger must not learn
-    typos as known words, or they would never be corrected.
+    A word seen once is a typo when it is one edit from a name or from a word seen at least
+    three times (``brng`` of ``bring``), starting with the same letter (``call`` is no typo
+    of ``all``), other than an inflection of it (same Porter stem); vocabulary words and
+    their plurals never are. The tagger must not learn typos as known words, or they would
+    never be corrected.
+
+    :param names: the vocabulary words that are a name on their own (``call`` is no typo of
+        the ``cell`` of "cell phone"); all of ``vocabulary`` when None.
     """
     vocabulary = set(vocabulary)
+    names = vocabulary if names is None else set(names)
     targets: dict[int, list[str]] = {}
     for word, count in counts.items():
-        if word.isalpha() and (word in vocabulary or count >= 3):
+        if word.isalpha() and (word in names or count >= 3):
             targets.setdefault(len(word), []).append(word)
-    for word in vocabulary:
+    for word in names:
         if word.isalpha():
             targets.setdefault(len(word), []).append(word)
     typos = set()
@@ -85,7 +104,8 @@ def find_typos(counts: dict[str, int], vocabulary: Iterable[str]) -> set[str]:
                 or any(word.endswith(suffix) and word[:-len(suffix)] in vocabulary
                        for suffix in ('s', 'es')):
             continue
-        if any(target != word and within(word, target, limit) <= limit
+        if any(target != word and target[0] == word[0]
+               and within(word, target, limit) <= limit
                and tokens.stem(word) != tokens.stem(target)
                for length in range(len(word) - limit, len(word) + limit + 1)
                for target in targets.get(length, ())):
@@ -145,9 +165,10 @@ class Lexicon:
         """
         Return the known word closest to ``word`` within the typo threshold, or None.
 
-        Beyond one edit the first letters must agree. Ties prefer a whole knowledge-base
-        word (``towl`` -> ``towel``, not the ``bowl`` of "toilet bowl"), then any
-        knowledge-base word, then the same first letter.
+        The first letters must agree: people seldom mistype the first letter, and a word
+        that differs there is most often another word (``make``, not ``take``). Ties prefer a
+        whole knowledge-base word (``towl`` -> ``towel``, not the ``bowl`` of "toilet bowl"),
+        then any knowledge-base word.
         """
         limit = typo_threshold(word)
         if limit == 0 or not word.isalpha():
@@ -156,10 +177,11 @@ class Lexicon:
         for length in range(len(word) - limit, len(word) + limit + 1):
             for target, letters in self._targets.get(length, ()):
                 distance = within(word, target, limit, letters)
-                # beyond one edit, only words that start alike ("change" is not "orange")
-                if distance <= limit and (distance <= 1 or target[0] == word[0]):
+                # only words that start alike ("change" is not "orange", "make" no "take",
+                # "able" no "table"): people seldom mistype the first letter
+                if distance <= limit and target[0] == word[0]:
                     key = (distance, (target,) not in self.phrases,
-                           target not in self.phrase_words, target[0] != word[0], target)
+                           target not in self.phrase_words, target)
                     if best is None or key < best:
                         best = key
         return best[-1] if best else None
@@ -228,6 +250,8 @@ class Lexicon:
         while index < len(words):
             for length in range(min(self.max_length, len(words) - index), 0, -1):
                 entry = self.phrases.get(tuple(words[index:index + length]))
+                if entry is not None and length == 1 and _said_as_verb(tagged, index):
+                    entry = None
                 if entry is not None:
                     kind, name = entry
                     surface = ' '.join(word for word, _ in tagged[index:index + length])

@@ -229,9 +229,15 @@ class Parser:
                             and example.args[:1] in (('unknown_word',), ('not_understood',)))]
         sentences = [tokens.tokenize(sentence) for example in training
                      for sentence in tokens.split_sentences(normalise(example.text))]
-        vocabulary = Lexicon(self.knowledge_base).phrase_words
+        plain = Lexicon(self.knowledge_base)
+        vocabulary = plain.phrase_words
         counts = Counter(word for sentence in sentences for word in sentence)
-        typos = find_typos(counts, vocabulary)
+        typos = find_typos(counts, vocabulary,
+                           {phrase[0] for phrase in plain.phrases if len(phrase) == 1})
+        # The requests ESNI refuses are written in plain words: "sing me a song" has no
+        # misspelt "sink".
+        typos -= {word for example in training if example.kind == 'Refusal'
+                  for word in tokens.tokenize(normalise(example.text))}
         # The corpus names things of the shipped knowledge base; with another one, those
         # names must stay unknown words ("I don't know what 'banana' is").
         shipped = self.knowledge_base
@@ -405,6 +411,8 @@ class Parser:
     def _is_request_like(self, sentence: _Sentence) -> bool:
         """Return whether a sentence says more than a location statement or a filler."""
         if not any(key.startswith(('w:', 'm:')) for key in sentence.features):
+            return False
+        if _where_a_thing_is(sentence):
             return False
         if sentence.statement is None:
             return True
@@ -651,6 +659,23 @@ def _room_of(thing) -> Optional[str]:
         return None
     section, weight = max(thing.sections.items(), key=lambda item: item[1])
     return section if weight >= FURNITURE_ROOM else None
+
+
+def _where_a_thing_is(sentence: _Sentence) -> bool:
+    """
+    Return whether a sentence only says where the thing is ("they're in the kitchen").
+
+    An anaphor and a form of *be* open it, and its only names are places it is in: "I need
+    my meds. They're in the kitchen." asks for the meds, to the user.
+    """
+    words = [(word, tag) for word, tag in sentence.tagged if tag != tokens.PUNCT]
+    if len(words) < 3 or words[0][0] not in _ANAPHORS or words[1][1] != tokens.BE:
+        return False
+    mentions = sentence.request_mentions()
+    return bool(mentions) and all(mention.kind == 'section'
+                                  and _role(sentence.tagged, mention) == 'source'
+                                  for mention in mentions) \
+        and not any(tag in (tokens.USER, tokens.CANCEL) for _, tag in words)
 
 
 def _refers_back(sentence: _Sentence) -> bool:

@@ -52,6 +52,10 @@ CLOSED_CLASSES = [
     (r'^[^a-z0-9]+$', PUNCT),
 ]
 
+# Words after which a one-word name followed by a determiner is a verb ("could you phone
+# my son", "please water the plants", "remember to book a taxi").
+VERB_BEFORE = frozenset(('i', 'you', 'we', 'they', 'please', 'to', "'ll"))
+
 _SENTENCES = RegexpTokenizer(r'[^.!?;]+')
 _PAUSE = re.compile(r'\.{2,}')
 _WORDS = TreebankWordTokenizer()

@@ -7,7 +7,8 @@ transcripts (first 88: 60/88 typed and as transcripts before the fixes, 80/88 an
 the first fixes; the 12 of the second batch: 4/12 before its fixes, 9/12 after; the 10 of
 the third: 0/10 before, 8/10 after; then a rule found on other sentences, "me" after the last
 room, made one more right; the 68 of the fourth: 54/68 typed and as transcripts before its
-fixes); the test fails below that.
+fixes, 63/68 both ways after the first (the old 110: 103/110 both ways));
+the test fails below that.
 """
 
 import pathlib
@@ -20,7 +21,7 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 152, 'transcript': 150}  # of 178
+REACHED = {'typed': 166, 'transcript': 166}  # of 178
 
 
 def test_the_dev_sentences_are_well_formed():
@@ -90,6 +91,29 @@ def test_a_cancel_phrase_with_an_object_is_a_request():
 ])
 def test_rules(text, expect):
     assert parse(text).expect == expect
+
+
+@pytest.mark.parametrize('text, expect', [
+    # "they're in the bedroom" as a sentence of its own says where the thing is
+    ("I need my glasses, they're in the bedroom", 'Bring[glasses, user]'),
+    ("I'd like my book. It's in the studio.", 'Bring[book, user]'),
+    # not knowing, not seeing, not minding and a polite "if not" take nothing back
+    ("I don't know where I left the remote", 'Find[remote]'),
+    ("I don't see my keys anywhere", 'Find[keys]'),
+    ("I wouldn't mind the newspaper", 'Bring[newspaper, user]'),
+    ("if it's not too much bother, bring me a banana", 'Bring[banana, user]'),
+    # the verb says what is asked, whatever the politeness before it
+    ('would you be able to find my phone', 'Find[phone]'),
+    ('can you check whether the book is in the studio', 'Find[book]'),
+    ('any chance of an apple', 'Bring[apple, user]'),
+    # a name said as a verb names nothing; a plain word is no typo of another
+    ('please water the plants', 'Refusal[outside]'),
+    ('could you phone the doctor', 'Refusal[outside]'),
+    ('could you make me a sandwich', 'Refusal[outside]'),
+])
+def test_rules_typed_and_heard(text, expect):
+    assert parse(text).expect == expect
+    assert parse(as_transcript(text)).expect == expect
 
 
 @pytest.mark.parametrize('text, expect', [

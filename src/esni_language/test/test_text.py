@@ -69,6 +69,9 @@ def _match(lexicon, text, known=('bring', 'me', 'go', 'to', 'where', 'is')):
     ('bring me the cap', []),                            # 3 letters: never guessed
     ('change the channel', []),                          # 2 edits, other first letter
     ('could you wander over', []),                       # after a subject: a verb
+    ('could you make me one', []),                       # other first letter: no "take"
+    ('any chance of it', []),                            # 6 letters: one edit only
+    ('would you be able to', []),                        # not "table"
     ('i bannana', []),
     ('the bannana', ['banana']),
 ])
@@ -79,7 +82,7 @@ def test_lexicon_matches(text, names):
 
 def test_typo_threshold_grows_with_length():
     assert [typo_threshold('x' * n) for n in (2, 3, 4, 5, 6, 9, 10, 14)] == \
-        [0, 0, 1, 1, 2, 2, 3, 3]
+        [0, 0, 1, 1, 1, 2, 3, 3]
 
 
 def test_corrected_mentions_say_what_was_heard():

@@ -263,6 +263,24 @@ train:
   - {text: "can you tell me where my keys are", expect: "Find[keys]"}
   - {text: "go and wait by the bed", expect: "Navigate[bed]"}
   - {text: "find me my phone", expect: "Find[phone]"}
+  - {text: "would you be able to get me my book", expect: "Bring[book, user]"}
+  - {text: "could I trouble you for a glass of water", expect: "Bring[water_bottle, user]"}
+  - {text: "any chance you could get me the remote", expect: "Bring[remote, user]"}
+  - {text: "we've run out of water", expect: "Bring[water_bottle, user]"}
+  - {text: "I've lost the remote again", expect: "Find[remote]"}
+  - {text: "we need to find the remote", expect: "Find[remote]"}
+  - {text: "can you check if my book is in the bedroom", expect: "Find[book]"}
+  - {text: "could you see whether the newspaper is on the balcony", expect: "Find[newspaper]"}
+  - {text: "make your way to the balcony", expect: "Navigate[balcony]"}
+  - {text: "can you make me some toast", expect: "Refusal[outside]"}
+  - {text: "could you make me a cup of coffee", expect: "Refusal[outside]"}
+  - {text: "would you make me something to eat", expect: "Refusal[outside]"}
+  - {text: "can you ring my son", expect: "Refusal[outside]"}
+  - {text: "I could do with my glasses", expect: "Bring[glasses, user]"}
+  - {text: "please call the doctor", expect: "Refusal[outside]"}
+  - {text: "phone my daughter for me", expect: "Refusal[outside]"}
+  - {text: "help me get dressed", expect: "Refusal[outside]"}
+  - {text: "take me out for a walk", expect: "Refusal[outside]"}
 
 heldout:
   # --- Bring ---------------------------------------------------------------------------------
