@@ -20,21 +20,25 @@
 sections:
   kitchen:
     letter: K
-    synonyms: [cookhouse, kitchenette, scullery, where i cook, where we cook]
+    synonyms: [cookhouse, kitchenette, scullery, where i cook, where we cook, where i eat,
+               where we eat]
   living_room:
     letter: L
-    synonyms: [lounge, sitting room, living area, family room, front room, parlour, parlor]
+    synonyms: [lounge, sitting room, living area, family room, front room, parlour, parlor,
+               tv room, telly room, drawing room, day room, lounge room, where i watch tv,
+               where i watch telly, where we watch tv, where we watch telly]
   bedroom:
     letter: B
-    synonyms: [bed room, sleeping room, master bedroom, guest room, where i sleep,
-               where we sleep]
+    synonyms: [bed room, sleeping room, master bedroom, guest room, guest bedroom, spare room,
+               spare bedroom, box room, where i sleep, where we sleep]
   studio:
     letter: S
-    synonyms: [study, office, workroom, work room, den, library]
+    synonyms: [study, office, workroom, work room, den, library, computer room, where i work]
   bathroom:
     letter: W
     synonyms: [washroom, restroom, toilet room, lavatory, wc, loo, bath room, shower room,
-               where i wash, where i have a bath, where i shower]
+               where i wash, where i have a bath, where i shower, en suite, ensuite, lav, lavvy,
+               powder room]
   balcony:
     letter: Y
     synonyms: [terrace, veranda, verandah, patio, porch, deck]
@@ -204,19 +208,19 @@ objects:
     key: false
     movable: true
     category: toiletry
-    synonyms: [tooth brush]
+    synonyms: [tooth brush, brush my teeth, clean my teeth]
   towel:
     sections: {bathroom: 0.8, balcony: 0.2}
     key: false
     movable: true
     category: toiletry
-    synonyms: [bath towel, hand towel]
+    synonyms: [bath towel, hand towel, dry myself, dry my hands, dry my face]
   cup:
     sections: {kitchen: 0.7, living_room: 0.3}
     key: false
     movable: true
     category: drink
-    synonyms: [mug, teacup, coffee cup]
+    synonyms: [mug, teacup, coffee cup, cuppa]
   book:
     sections: {studio: 0.6, bedroom: 0.2, living_room: 0.2}
     key: false
@@ -228,7 +232,8 @@ objects:
     key: false
     movable: true
     category: toiletry
-    synonyms: [pills, medication, medicines, tablets, meds, pill box]
+    synonyms: [pills, medication, medicines, tablets, meds, pill box, painkillers, painkiller,
+               paracetamol, aspirin, ibuprofen, headache, prescription]
   phone:
     sections: {living_room: 0.4, bedroom: 0.4, studio: 0.2}
     key: false
@@ -247,7 +252,7 @@ objects:
     key: false
     movable: true
     category: reading
-    synonyms: [spectacles, reading glasses, specs, eyeglasses]
+    synonyms: [spectacles, reading glasses, specs, eyeglasses, bifocals, read with, see with]
   keys:
     sections: {living_room: 0.6, kitchen: 0.2, bedroom: 0.2}
     key: false
@@ -265,7 +270,7 @@ objects:
     key: false
     movable: true
     category: ''
-    synonyms: [quilt, duvet, throw, rug]
+    synonyms: [quilt, duvet, throw, rug, keep me warm, keep warm, warm me up]
   newspaper:
     sections: {living_room: 0.6, balcony: 0.2, studio: 0.2}
     key: false
