@@ -22,6 +22,7 @@ command needs it: the classifier finds the boundaries of the unpunctuated text.
 from typing import Callable, Iterable, Sequence
 
 from esni_language import tokens
+from esni_language.normalise import ONES
 from nltk.classify import NaiveBayesClassifier
 
 NONE = ''          # the sentence goes on
@@ -32,6 +33,7 @@ _SENTENCE_MARKS = frozenset(('.', '!', '?', ';'))
 _CLAUSE_MARKS = frozenset((',', ':', '--', '...'))
 _GREETINGS = frozenset(('hey', 'hi', 'hello', 'robot', 'please', 'ok', 'okay', 'so', 'well',
                         'oh', 'now'))
+_NUMBERS = frozenset(ONES) | {'number'}
 MIN_PROBABILITY = 0.9  # least probability of a boundary for the classifier to place one
 # Words that never end a clause, since what follows them completes it: a subject ("I |
 # meant the orange"), an auxiliary ("I've | run out"), an article or possessive ("the |
@@ -157,8 +159,8 @@ class BoundaryFinder:
                 continue
             if words[index].startswith("'") or words[index] == "n't":
                 continue  # "ca n't", "i 'm": one word to the speaker
-            if words[index - 1] in _CONTINUED:
-                continue
+            if words[index - 1] in _CONTINUED or words[index] in _NUMBERS:
+                continue  # "bedroom | two": a number is said with what it counts or ranks
             if self._patterns.closed_class(words[index]) == tokens.PREP:
                 continue  # "the bedroom next to the bathroom": a preposition attaches
             if words[index] == 'then' and words[index - 1] == 'and':

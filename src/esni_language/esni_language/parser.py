@@ -39,7 +39,7 @@ from esni_language.corpus import Corpus, load_corpus
 from esni_language.intent import (corrected, features, IntentClassifier, negated, NONE,
                                   QUERY_KINDS)
 from esni_language.lexicon import find_typos, Lexicon, Mention
-from esni_language.normalise import normalise
+from esni_language.normalise import normalise, ONES, ordinal_words
 
 MAX_CHARACTERS = 2000  # longer input is refused before any work [characters]
 MIN_CONFIDENCE = 0.5   # least probability of a query class for a sentence naming nothing
@@ -78,8 +78,12 @@ _STATEMENT_ADVERBS = frozenset(('out', 'over', 'up', 'down', 'here', 'just', 'no
 _ANAPHORS = frozenset(('it', 'them', 'they', 'those', 'these', 'one'))
 _ARTICLES = frozenset(('a', 'an', 'the', 'some'))
 # "the second bedroom": the rank of a room in its kind (the robot's words, and synonyms).
-ROOM_ORDINALS = {**{word: rank for rank, word in enumerate(room_names.ORDINALS, start=1)},
-                 'first': 1, 'biggest': 1}
+# Ordinals past the robot's words are normalised digits ("the 11th bedroom": eleventh).
+ROOM_ORDINALS = {**{ordinal_words(rank): rank for rank in range(1, 21)},
+                 **{word: rank for rank, word in enumerate(room_names.ORDINALS, start=1)},
+                 'biggest': 1}
+# "bedroom two", "bedroom number 2": the rank said after the room, as on a plan.
+ROOM_NUMBERS = {ONES[rank]: rank for rank in range(1, 20)}
 _NEXT_TO = (('next', 'to'), ('beside',), ('near',))  # "the bedroom next to the bathroom"
 
 
@@ -576,7 +580,9 @@ class Parser:
 def room_references(heard: list[str], tagged: list[tuple[str, str]], mentions: list[Mention]
                     ) -> tuple[list[tuple[str, str]], list[Mention]]:
     """
-    Make one section mention of "the second bedroom" and "the bedroom next to the bathroom".
+    Make one section mention of "the second bedroom", "bedroom two", "the bedroom next to".
+
+    "The bedroom next to the bathroom" names it by a neighbour.
 
     The robot tells rooms of one kind apart so (``esni_core.room_names``); the mention's
     name becomes the reference of those words (``bedroom_2``, ``bedroom_next_to_bathroom``),
@@ -598,6 +604,13 @@ def room_references(heard: list[str], tagged: list[tuple[str, str]], mentions: l
         before = heard[start - 1] if start > 0 else ''
         if before in ROOM_ORDINALS:
             start, rank = start - 1, ROOM_ORDINALS[before]
+        else:
+            after = heard[end:end + 2]
+            if after[:1] == ['number']:
+                after = after[1:]
+            if after and after[0] in ROOM_NUMBERS:
+                end += 1 + (heard[end] == 'number')
+                rank = ROOM_NUMBERS[after[0]]
         following = mentions[index] if index < len(mentions) else None
         if rank == 1 and following is not None and following.kind == 'section':
             between = tuple(heard[i] for i in range(end, following.start)

@@ -7,8 +7,8 @@ transcripts (first 88: 60/88 typed and as transcripts before the fixes, 80/88 an
 the first fixes; the 12 of the second batch: 4/12 before its fixes, 9/12 after; the 10 of
 the third: 0/10 before, 8/10 after; then a rule found on other sentences, "me" after the last
 room, made one more right; the 68 of the fourth: 54/68 typed and as transcripts before its
-fixes, 63/68 both ways after the first (the old 110: 103/110 both ways));
-the test fails below that.
+fixes, 63/68 both ways after the first rules, 68/68 with knowledge-base synonyms and numbers
+typed as digits (the old 110: 105/110 both ways)); the test fails below that.
 """
 
 import pathlib
@@ -21,7 +21,7 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 166, 'transcript': 166}  # of 178
+REACHED = {'typed': 173, 'transcript': 173}  # of 178
 
 
 def test_the_dev_sentences_are_well_formed():

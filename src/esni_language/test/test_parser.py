@@ -7,7 +7,7 @@ from esni_core.knowledge import load_knowledge_base, parse_knowledge_base
 from esni_core.room_names import person_names, resolve, Rooms
 from esni_language import parser as language
 from esni_language.corpus import load_corpus
-from esni_language.normalise import as_transcript
+from esni_language.normalise import as_transcript, ordinal_words
 from esni_language.parser import (Cancel, ContextualQuery, parse, Parser, ParseResult,
                                   Refusal, Statement)
 from hypothesis import given, HealthCheck, settings
@@ -199,9 +199,26 @@ def test_statements_give_the_users_location(parser, text, place):
     ('take the cup to the bedroom beside a bathroom', 'Bring[cup, bedroom_next_to_bathroom]'),
     ('bring the apple to the second bedroom', 'Bring[apple, bedroom_2]'),
     ('move next to the bed', 'Navigate[bed]'),  # no room on either side: as before
+    # numbers typed as digits, said as words, or after the room as on a plan
+    ('go to the 2nd bedroom', 'Navigate[bedroom_2]'),
+    ('take the cup to the 3rd bathroom', 'Bring[cup, bathroom_3]'),
+    ('go to bedroom 2', 'Navigate[bedroom_2]'),
+    ('go to bedroom number two', 'Navigate[bedroom_2]'),
+    ('bring my glasses to bathroom two', 'Bring[glasses, bathroom_2]'),
+    ('go to the first bedroom', 'Navigate[bedroom]'),
 ])
 def test_rooms_said_as_the_robot_says_them(parser, text, expected):
     assert parser.parse(text).expect == expected
+    assert parser.parse(as_transcript(text)).expect == expected
+
+
+@settings(max_examples=30, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(rank=st.integers(min_value=2, max_value=20), said=st.sampled_from(['{n}th', '{w}']))
+def test_a_rank_in_digits_or_in_words_is_one_room(parser, rank, said):
+    text = 'take the book to the ' + said.format(n=rank, w=ordinal_words(rank)) + ' bedroom'
+    assert parser.parse(text).expect == f'Bring[book, bedroom_{rank}]'
+    assert parser.parse(as_transcript(text)).expect == f'Bring[book, bedroom_{rank}]'
 
 
 def test_the_robots_names_lead_back_to_its_rooms(parser):
