@@ -36,12 +36,13 @@ _GREETINGS = frozenset(('hey', 'hi', 'hello', 'robot', 'please', 'ok', 'okay', '
 _NUMBERS = frozenset(ONES) | {'number'}
 MIN_PROBABILITY = 0.9  # least probability of a boundary for the classifier to place one
 # Words that never end a clause, since what follows them completes it: a subject ("I |
-# meant the orange"), an auxiliary ("I've | run out"), an article or possessive ("the |
-# cup"), a word opening an indirect question ("I don't know where | I put my keys") and
-# "to" and "of". The classifier, trained on a small corpus, would sometimes split there.
+# meant the orange"), an auxiliary ("I've | run out", "where did | I put"), an article or
+# possessive ("the | cup"), a word opening an indirect question ("I don't know where | I
+# put my keys") and "to" and "of". The classifier, trained on a small corpus, would
+# sometimes split there.
 _CONTINUED = frozenset(('i', 'we', 'you', 'they', 'he', 'she', "'ve", "'m", "'re", "'d",
-                        "'ll", 'the', 'a', 'an', 'my', 'your', 'our', 'their', 'where',
-                        'whether', 'if', 'to', 'of', 'into', 'onto'))
+                        "'ll", 'do', 'does', 'did', 'the', 'a', 'an', 'my', 'your', 'our',
+                        'their', 'where', 'whether', 'if', 'to', 'of', 'into', 'onto'))
 
 
 def is_word(token: str) -> bool:

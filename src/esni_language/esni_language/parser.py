@@ -408,6 +408,8 @@ class Parser:
                        if s is main or (back and s.label in QUERY_KINDS)
                        or not (s.label in QUERY_KINDS and s.label != kind
                                and s.request_mentions())]
+        if kind == 'Navigate' and _carries(main):
+            kind = 'Bring'  # "move the fridge into the lounge": a thing taken, not a trip
         outcome = self._fill(kind, main, taking_part, location)
         confidence = main.probability if isinstance(outcome, ContextualQuery) else 1.0
         return ParseResult(text, outcome, location, confidence)
@@ -672,6 +674,20 @@ def _room_of(thing) -> Optional[str]:
         return None
     section, weight = max(thing.sections.items(), key=lambda item: item[1])
     return section if weight >= FURNITURE_ROOM else None
+
+
+def _carries(sentence: _Sentence) -> bool:
+    """
+    Return whether a sentence takes a thing somewhere, not the robot.
+
+    A thing is named as the object of the verb, then a place it goes to: "move the fridge
+    into the lounge" asks to carry the fridge (and is refused), not to go to the lounge.
+    """
+    roles = [(mention.kind, _role(sentence.tagged, mention))
+             for mention in sentence.request_mentions()]
+    return any(kind in ('object', 'category') and role == 'plain'
+               and any(later == 'to' for _, later in roles[position + 1:])
+               for position, (kind, role) in enumerate(roles))
 
 
 def _where_a_thing_is(sentence: _Sentence) -> bool:

@@ -8,7 +8,8 @@ the first fixes; the 12 of the second batch: 4/12 before its fixes, 9/12 after; 
 the third: 0/10 before, 8/10 after; then a rule found on other sentences, "me" after the last
 room, made one more right; the 68 of the fourth: 54/68 typed and as transcripts before its
 fixes, 63/68 both ways after the first rules, 68/68 with knowledge-base synonyms and numbers
-typed as digits (the old 110: 105/110 both ways)); the test fails below that.
+typed as digits (the old 110: 105/110 both ways); the 37 of the fifth: 33/37 both ways
+before its fixes, 35/37 after); the test fails below that.
 """
 
 import pathlib
@@ -21,11 +22,11 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 173, 'transcript': 173}  # of 178
+REACHED = {'typed': 208, 'transcript': 208}  # of 215
 
 
 def test_the_dev_sentences_are_well_formed():
-    assert len(DEV) == 178
+    assert len(DEV) == 215
     for example in DEV:
         assert set(example) == {'text', 'expect'}, example
         parse_expectation(example['expect'])
@@ -110,6 +111,9 @@ def test_rules(text, expect):
     ('please water the plants', 'Refusal[outside]'),
     ('could you phone the doctor', 'Refusal[outside]'),
     ('could you make me a sandwich', 'Refusal[outside]'),
+    # a thing as the verb's object, then where it goes: carrying it, not a trip
+    ('move the sofa into the kitchen', 'Refusal[immovable]'),
+    ('where did I leave the remote', 'Find[remote]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect

@@ -277,6 +277,7 @@ train:
   - {text: "would you make me something to eat", expect: "Refusal[outside]"}
   - {text: "can you ring my son", expect: "Refusal[outside]"}
   - {text: "I could do with my glasses", expect: "Bring[glasses, user]"}
+  - {text: "I'd appreciate a glass of water", expect: "Bring[water_bottle, user]"}
   - {text: "please call the doctor", expect: "Refusal[outside]"}
   - {text: "phone my daughter for me", expect: "Refusal[outside]"}
   - {text: "help me get dressed", expect: "Refusal[outside]"}

@@ -214,3 +214,47 @@ dev:
   - {text: "Could I get my pills", expect: "Bring[medicine, user]"}
   - {text: "Would it be possible to have an apple", expect: "Bring[apple, user]"}
   - {text: "I'm after the newspaper", expect: "Bring[newspaper, user]"}
+  # --- fifth batch: harder Find vs Bring, refused Bring, written after the fourth's fixes --
+  - {text: "Could you have a look and see where my phone is?", expect: "Find[phone]"}
+  - {text: "I've been looking for my keys all morning", expect: "Find[keys]"}
+  - {text: "Do you happen to know where the remote has got to?", expect: "Find[remote]"}
+  - {text: "Where did I put my tablets, dear?", expect: "Find[medicine]"}
+  - {text: "I want to know where my book is", expect: "Find[book]"}
+  - {text: "I'm looking for my specs", expect: "Find[glasses]"}
+  - {text: "Can you find out where my mobile is", expect: "Find[phone]"}
+  - {text: "Would you go and look for the newspaper", expect: "Find[newspaper]"}
+  - {text: "Please help me find my walking frame", expect: "Refusal[unknown_word]"}
+  - {text: "Search the bedroom for my glasses", expect: "Find[glasses]"}
+  - {text: "Is the remote in the lounge?", expect: "Find[remote]"}
+  - {text: "I think I left my phone somewhere in the kitchen, can you find it?",
+     expect: "Find[phone]"}
+  - {text: "I'd love a cuppa", expect: "Bring[cup, user]"}
+  - {text: "Oh, my back is killing me, I need my painkillers", expect: "Bring[medicine, user]"}
+  - {text: "I'm so cold, could you get my blanket from the bedroom",
+     expect: "Bring[blanket, user]"}
+  - {text: "Could you be so kind as to fetch my book", expect: "Bring[book, user]"}
+  - {text: "I'd appreciate my newspaper", expect: "Bring[newspaper, user]"}
+  - {text: "I'm sitting in the armchair, could I have the remote", expect: "Bring[remote, user]"}
+  - {text: "Can you bring my tablets through to the lounge",
+     expect: "Bring[medicine, living_room]"}
+  - {text: "My phone is in the bedroom, can you get it for me", expect: "Bring[phone, user]"}
+  - {text: "I'm after a drink, love", expect: "Bring[drink, user]"}
+  - {text: "Hand me my glasses, would you", expect: "Bring[glasses, user]"}
+  - {text: "Get us a banana, pet", expect: "Bring[banana, user]"}
+  - {text: "Could you carry my cup to the kitchen for me", expect: "Bring[cup, kitchen]"}
+  - {text: "I'm in the study. My laptop is in the bedroom. Bring it here please.",
+     expect: "Bring[computer, studio]"}
+  - {text: "Bring the bed over here", expect: "Refusal[immovable]"}
+  - {text: "Move the fridge into the lounge", expect: "Refusal[immovable]"}
+  - {text: "Fetch me a beer from the fridge", expect: "Refusal[unknown_word]"}
+  - {text: "Go to the cellar", expect: "Refusal[unknown_word]"}
+  - {text: "Can you do the washing up", expect: "Refusal[outside]"}
+  - {text: "Please put the kettle on", expect: "Refusal[outside]"}
+  - {text: "Bring me the remote. No, not the remote, my glasses.", expect: "Bring[glasses, user]"}
+  - {text: "Go to the bedroom, no wait, the bathroom", expect: "Navigate[bathroom]"}
+  - {text: "Not my book, my newspaper please", expect: "Bring[newspaper, user]"}
+  - {text: "I don't need the blanket any more, but could you bring me a cup",
+     expect: "Bring[cup, user]"}
+  - {text: "Could you swap the book on my desk with the newspaper",
+     expect: "Swap[book, newspaper]"}
+  - {text: "go to the second bathroom please", expect: "Navigate[bathroom_2]"}
