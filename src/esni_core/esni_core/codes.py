@@ -55,6 +55,7 @@ class ExecuteError(enum.IntEnum):
     CANCELED = 3
     QUEUE_FULL = 4
     UNSURE_ROOM = 5     # the room named is not on the map, or not surely: nothing moved
+    NOT_CONFIRMED = 6   # asked to confirm, no answer came in time: nothing moved
 
 
 class ExploreError(enum.IntEnum):
