@@ -1,6 +1,11 @@
 """
 Send a command on /esni/command and follow it through /esni/task_status to its end.
 
+``hear`` sends it as the speech node does instead, an ``Utterance`` on /esni/heard with how
+sure the hearing is; the commander may then ask back first (``ASKING``, the question in
+the status message and on /esni/reply), and the command ends only once the user answered
+with another command ("yes", "no", a correction) or the question timed out.
+
 Used by ``esni say``, ``esni demo``, the reliability harness and every test that gives the
 commander commands; it speaks only the public topics, as any ROS user could. A command's
 statuses carry its text and task id; the final status's message is the sentence the
@@ -14,10 +19,10 @@ outcome, or it takes the statuses of the resent one.
 
 import threading
 import time
-from typing import Callable, Optional
+from typing import Callable, Optional, Sequence
 
 from esni_core.codes import FINAL_STATES, TaskState
-from esni_interfaces.msg import TaskPlan, TaskStatus
+from esni_interfaces.msg import TaskPlan, TaskStatus, Utterance
 from esni_ros.qos import EVENTS
 from rclpy.node import Node
 from std_msgs.msg import String
@@ -49,6 +54,13 @@ class TaskOutcome:
         """Return whether the task ended in SUCCEEDED."""
         return self.final is not None and self.final.state == TaskState.SUCCEEDED
 
+    @property
+    def question(self) -> str:
+        """Return the commander's question while the task is ASKING, else ''."""
+        if self.statuses and self.statuses[-1].state == TaskState.ASKING:
+            return self.statuses[-1].message
+        return ''
+
 
 class TaskClient:
     """Publishes commands and collects what the commander says about them."""
@@ -61,6 +73,7 @@ class TaskClient:
         self._statuses: list[TaskStatus] = []
         self.on_status: Optional[Callable[[TaskOutcome, TaskStatus], None]] = None
         self._publisher = node.create_publisher(String, 'esni/command', EVENTS)
+        self._heard = node.create_publisher(Utterance, 'esni/heard', EVENTS)
         node.create_subscription(TaskStatus, 'esni/task_status', self._on_status, EVENTS)
         node.create_subscription(TaskPlan, 'esni/task_plan', self._on_plan, EVENTS)
 
@@ -112,6 +125,27 @@ class TaskClient:
             self._outcomes.append(outcome)
         self._publisher.publish(String(data=text))
         return outcome
+
+    def hear(self, text: str, confidence: float, alternatives: Sequence[str] = (),
+             source: str = 'topic') -> TaskOutcome:
+        """
+        Publish ``text`` on /esni/heard as the speech node would; return its outcome.
+
+        :param confidence: how sure the hearing is of the text's meaning, 0 to 1.
+        :param alternatives: the n-best transcripts (``text`` among them or not).
+        """
+        outcome = TaskOutcome(text)
+        with self._lock:
+            self._outcomes.append(outcome)
+        msg = Utterance(text=text, confidence=float(confidence),
+                        alternatives=list(alternatives), source=source)
+        msg.header.stamp = self.node.get_clock().now().to_msg()
+        self._heard.publish(msg)
+        return outcome
+
+    def heard_count(self) -> int:
+        """Return how many subscriptions of /esni/heard are matched."""
+        return self._heard.get_subscription_count()
 
     def wait(self, outcome: TaskOutcome, timeout: float) -> bool:
         """
