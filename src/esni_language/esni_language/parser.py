@@ -72,10 +72,18 @@ _CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'),
                    ('do', "n't", 'worry'), ('does', "n't", 'matter'), ('no', 'matter'),
                    ('ignore', 'that'), ('ignore', 'it'), ('forget', 'what'), ('enough',),
                    ("n't", 'need', 'it'), ('any', 'more'))
+# "I've gone into the kitchen", "we're moving to the lounge": the user says where they go.
+_HAVE = frozenset(("'ve", 'have'))
+_MOVING = frozenset(('gone', 'going', 'come', 'coming', 'moved', 'moving', 'heading', 'headed',
+                     'popped', 'popping', 'nipped', 'nipping', 'off', 'back', 'got'))
+_MOVING_PREPOSITIONS = frozenset(('to', 'into', 'through'))
 # Words between "I am" and "in the X" that keep it a statement ("I'm out on the patio").
-_STATEMENT_ADVERBS = frozenset(('out', 'over', 'up', 'down', 'here', 'just', 'now', 'still'))
+_STATEMENT_ADVERBS = frozenset(('out', 'over', 'up', 'down', 'here', 'just', 'now', 'still',
+                                'off', 'back'))
 # Object pronouns that refer back to a thing named in an earlier sentence.
 _ANAPHORS = frozenset(('it', 'them', 'they', 'those', 'these', 'one'))
+# Words for a thing not named ("bring me something from the fridge": which thing?).
+_SOME_THING = frozenset(('something', 'anything', 'thing', 'things', 'stuff', 'one'))
 _ARTICLES = frozenset(('a', 'an', 'the', 'some'))
 # "the second bedroom": the rank of a room in its kind (the robot's words, and synonyms).
 # Ordinals past the robot's words are normalised digits ("the 11th bedroom": eleventh).
@@ -297,22 +305,28 @@ class Parser:
         return result
 
     def _find_statement(self, sentence: _Sentence) -> None:
-        """Find "I am (now) in the X" / "we're on the terrace" / "I'm lying in bed"."""
+        """Find "I am (now) in the X" / "we're on the terrace" / "I'm off to bed"."""
         tagged = sentence.tagged
         starts = {mention.start: mention for mention in sentence.mentions}
         for index in range(len(tagged) - 2):
-            if tagged[index][0] not in ('i', 'we') or tagged[index + 1][1] != tokens.BE:
+            if tagged[index][0] not in ('i', 'we') or (tagged[index + 1][1] != tokens.BE
+                                                       and tagged[index + 1][0] not in _HAVE):
                 continue
             position = index + 2
             fillers = 0
+            moving = False  # "I'm going to the kitchen", "I've gone into the lounge"
             while position < len(tagged) and fillers < 3 \
                     and tagged[position][0] not in _STATEMENT_PREPOSITIONS \
+                    and not (moving and tagged[position][0] in _MOVING_PREPOSITIONS) \
                     and (tagged[position][1] in (tokens.KNOWN, tokens.USER, tokens.UNKNOWN,
                                                  tokens.DET)
                          or tagged[position][0] in _STATEMENT_ADVERBS):
+                moving = moving or tagged[position][0] in _MOVING
                 position += 1
                 fillers += 1
-            if position >= len(tagged) or tagged[position][0] not in _STATEMENT_PREPOSITIONS:
+            if position >= len(tagged) or not (
+                    tagged[position][0] in _STATEMENT_PREPOSITIONS
+                    or moving and tagged[position][0] in _MOVING_PREPOSITIONS):
                 continue
             position += 1
             while position < len(tagged) and tagged[position][1] == tokens.DET:
@@ -392,9 +406,7 @@ class Parser:
                 return done(Statement(location))
             if unknown_place:
                 return done(self._unknown(unknown_place, ('section',)))
-            return done(Refusal(
-                f'Sorry, I cannot do that ({_quote(clean)}): I can bring you things, find '
-                'them, swap two of them, or go to a place.', OUTSIDE))
+            return done(_outside(clean))
         main = next((s for s in reversed(requests)
                      if s.request_mentions() or _refers_back(s) or tokens.USER in
                      {tag for index, (_, tag) in enumerate(s.tagged)
@@ -410,6 +422,9 @@ class Parser:
                                and s.request_mentions())]
         if kind == 'Navigate' and _carries(main):
             kind = 'Bring'  # "move the fridge into the lounge": a thing taken, not a trip
+        if kind == 'Bring' and 'yourself' in main.words() and not any(
+                m.kind in ('object', 'category') for m in main.request_mentions()):
+            kind = 'Navigate'  # "get yourself to the bathroom": the robot is what goes
         outcome = self._fill(kind, main, taking_part, location)
         confidence = main.probability if isinstance(outcome, ContextualQuery) else 1.0
         return ParseResult(text, outcome, location, confidence)
@@ -502,6 +517,11 @@ class Parser:
 
         if kind == 'Bring':
             names = candidates(carried=True)
+            if not names and not unknown and not _refers_back(main) \
+                    and any(role in ('source', 'at') for _, role in things) \
+                    and not _SOME_THING & set(main.words()):
+                # "help me get out of bed": nothing to carry, only furniture the user is at
+                return _outside(normalise(' '.join(main.heard)))
             if not names:
                 return self._missing_or_unknown(
                     unknown, ('object', 'category'), 'What should I bring? I did not catch '
@@ -758,6 +778,11 @@ def _no_words(text: str) -> str:
         return (f'I heard only control characters ({controls}), no words. Try: "bring me '
                 'a banana".')
     return 'I did not hear any words: the command is empty.'
+
+
+def _outside(clean: str) -> Refusal:
+    return Refusal(f'Sorry, I cannot do that ({_quote(clean)}): I can bring you things, find '
+                   'them, swap two of them, or go to a place.', OUTSIDE)
 
 
 def _immovable(name: str) -> Refusal:

@@ -43,7 +43,7 @@ CLOSED_CLASSES = [
     (r"^(not|n't|never)$", NEG),
     (r'^(no|nope)$', NO),
     (r'^(me|here|us)$', USER),
-    (r'^(i|we|you|it|they|he|she|them|him|there)$', PRON),
+    (r'^(i|we|you|it|they|he|she|them|him|there|myself|yourself|ourselves|themselves)$', PRON),
     (r"^(am|'m|are|'re|is|'s|was|were|be)$", BE),
     (r'^(and|or|but|then|plus)$', CONJ),
     (r'^(actually|instead|rather|sorry|mean|correction)$', CORRECT),

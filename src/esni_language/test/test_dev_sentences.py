@@ -9,7 +9,8 @@ the third: 0/10 before, 8/10 after; then a rule found on other sentences, "me" a
 room, made one more right; the 68 of the fourth: 54/68 typed and as transcripts before its
 fixes, 63/68 both ways after the first rules, 68/68 with knowledge-base synonyms and numbers
 typed as digits (the old 110: 105/110 both ways); the 37 of the fifth: 33/37 both ways
-before its fixes, 35/37 after); the test fails below that.
+before its fixes, 35/37 after; then statements of going somewhere, "yourself" and nothing
+to carry but furniture the user is at: 211/215 both ways); the test fails below that.
 """
 
 import pathlib
@@ -22,7 +23,7 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 208, 'transcript': 208}  # of 215
+REACHED = {'typed': 211, 'transcript': 211}  # of 215
 
 
 def test_the_dev_sentences_are_well_formed():
@@ -114,6 +115,14 @@ def test_rules(text, expect):
     # a thing as the verb's object, then where it goes: carrying it, not a trip
     ('move the sofa into the kitchen', 'Refusal[immovable]'),
     ('where did I leave the remote', 'Find[remote]'),
+    # the user says where they go
+    ("I've gone into the kitchen", 'Statement[kitchen]'),
+    ("I'm off to bed, could you bring my glasses", 'Bring[glasses, bedroom]'),
+    ("I'm going to the lounge, bring me my book", 'Bring[book, living_room]'),
+    # "yourself": the robot goes; nothing to carry but furniture the user is at: refused
+    ('take yourself off to the kitchen', 'Navigate[kitchen]'),
+    ('get me off the sofa', 'Refusal[outside]'),
+    ('bring me something from the fridge', 'Refusal[missing]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect
