@@ -15,5 +15,10 @@ commander:
       service: 5.0                  # pickup/drop answer, goal acceptance, cancel [s]
       navigate: 300.0               # longest navigate goal [s]
       explore: 600.0                # longest explore goal [s]
+    confirm:                        # ask back instead of guessing (yes / no / a correction)
+      enabled: true                 # false: act on every command as understood
+      min_speech_confidence: 0.5    # least hearing confidence (esni/heard) to act without asking [1]
+      min_parse_confidence: 0.9     # least intent probability of the parse to act without asking [1]
+      timeout: 30.0                 # a question unanswered this long: refused, nothing done [s]
     knowledge_base: ''              # knowledge base YAML; empty: the one shipped with esni_core
     corpus: ''                      # command corpus YAML; empty: the one shipped with esni_language

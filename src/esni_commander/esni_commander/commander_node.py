@@ -3,11 +3,15 @@ The commander node: commands to robot actions, one task at a time, with a status
 
 ``ros2 run esni_language commander_node --ros-args --params-file config/commander.yaml``
 
-Subscribes ``esni/command`` (std_msgs/String, EVENTS QoS). Publishes ``esni/task_plan``
+Subscribes ``esni/command`` (std_msgs/String: typed text, heard with confidence 1) and
+``esni/heard`` (esni_interfaces/Utterance: what the speech node heard, with how sure it is),
+both EVENTS QoS. Publishes ``esni/task_plan``
 (TaskPlan, just before a task starts), ``esni/task_status`` (TaskStatus: ACCEPTED, STARTED,
 RUNNING per basic task, then one of SUCCEEDED / FAILED / CANCELED / REFUSED: not
-understood, queue full, or a room in doubt, before any move) and
-``esni/reply`` (std_msgs/String: the final status's message), all with EVENTS QoS. Serves
+understood, queue full, or a room in doubt, before any move; ASKING while a command waits
+for the user to confirm it, ``confirm.*``) and
+``esni/reply`` (std_msgs/String: the final status's message, and the question of an
+ASKING one, which people must hear), all with EVENTS QoS. Serves
 the ``esni/execute`` action (ExecuteTask: goals share the command queue; feedback per
 basic task) and ``esni/parse_command`` (the parser node's service, without executing).
 
@@ -16,15 +20,19 @@ Drives the robot through :class:`esni_commander.ros_robot.RosRobot` (``esni/navi
 ``esni/objects``, ``esni/sections`` and ``esni/pose``). The queue and the plan executor
 are pure (:mod:`esni_commander.task_queue`, :mod:`esni_commander.execution`); this module
 only converts messages and wires callbacks. Callbacks run on one ReentrantCallbackGroup
-under a MultiThreadedExecutor (the command subscription on its own mutually exclusive
-group, so that commands are numbered in arrival order); plans run on the commander's own
+under a MultiThreadedExecutor (the command and utterance subscriptions on their own
+mutually exclusive group, so that commands are numbered in arrival order and an answer
+comes after its question); plans run on the commander's own
 worker thread, which waits for service and action answers handled by the executor threads.
 """
 
+import dataclasses
 import sys
 import threading
 from typing import Any, Optional
 
+from esni_commander.confirmation import (ConfirmationPolicy, DEFAULT_MIN_PARSE_CONFIDENCE,
+                                         DEFAULT_MIN_SPEECH_CONFIDENCE, DEFAULT_TIMEOUT)
 from esni_commander.execution import Executor, ExecutorConfig
 from esni_commander.ros_robot import RobotSettings, RosRobot
 from esni_commander.task_queue import Commander, Status, Task
@@ -32,7 +40,7 @@ from esni_core.codes import TaskState
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.action import ExecuteTask
 from esni_interfaces.msg import TaskPlan as TaskPlanMsg
-from esni_interfaces.msg import TaskStatus
+from esni_interfaces.msg import TaskStatus, Utterance
 from esni_language.conversions import to_task_plan_msg
 from esni_language.corpus import load_corpus
 from esni_language.parse_service import ParseCommandService
@@ -77,6 +85,17 @@ PARAMETERS = [
           bounds=(0.1, 36000.0)),
     Param('timeouts.explore', 600.0, 'longest explore goal before the step fails [s]',
           bounds=(0.1, 36000.0)),
+    Param('confirm.enabled', True, 'ask the user to confirm a command heard or understood '
+          'without enough confidence before anything moves (false: act on every command as '
+          'understood)'),
+    Param('confirm.min_speech_confidence', DEFAULT_MIN_SPEECH_CONFIDENCE, 'least confidence '
+          'of the hearing (esni/heard Utterance.confidence) to act without asking; typed '
+          'commands are heard with 1 [1]', bounds=(0.0, 1.0)),
+    Param('confirm.min_parse_confidence', DEFAULT_MIN_PARSE_CONFIDENCE, 'least probability '
+          "of the parser's intent classifier for the query's kind to act without asking "
+          '(bench/confirmation_bench.py measures it) [1]', bounds=(0.0, 1.0)),
+    Param('confirm.timeout', DEFAULT_TIMEOUT, 'how long a question waits for yes or no; '
+          'then the command is refused, nothing done [s]', bounds=(0.1, 3600.0)),
     Param('knowledge_base', '', 'knowledge base YAML file; empty: the one shipped with '
           'esni_core', read_only=True),
     Param('corpus', '', 'command corpus YAML that trains the parser; empty: the one shipped '
@@ -88,7 +107,12 @@ _CANCEL_STATE_WAIT = 2.0
 
 
 class _Goal:
-    """An esni/execute goal and its task: execute() once the task starts or ends."""
+    """
+    An esni/execute goal and its task: execute() once the task starts or ends.
+
+    A task that is ASKING (waiting for the user's yes or no) neither started nor ended:
+    its goal stays accepted, not executing, until the answer queues it or ends it.
+    """
 
     def __init__(self, handle: ServerGoalHandle):
         self.handle = handle
@@ -144,13 +168,18 @@ class CommanderNode(Node):
         self._reply_pub = self.create_publisher(String, 'esni/reply', EVENTS)
         self.commander = Commander(self.task_executor, self.parser.parse, self.knowledge_base,
                                    self._publish_status, self._publish_plan,
-                                   values['queue_size'])
+                                   values['queue_size'], self._policy(values))
         self._goals: dict[bytes, _Goal] = {}
         self._goals_lock = threading.Lock()
         # Bursts of commands are kept by the EVENTS QoS depth until read; a mutually
         # exclusive group takes them one at a time, so task ids follow the arrival order.
+        # Typed and heard commands share it: a spoken question's typed answer (or the
+        # reverse) is taken after the question, never beside it.
+        commands = MutuallyExclusiveCallbackGroup()
         self.create_subscription(String, 'esni/command', self._on_command, EVENTS,
-                                 callback_group=MutuallyExclusiveCallbackGroup())
+                                 callback_group=commands)
+        self.create_subscription(Utterance, 'esni/heard', self._on_heard, EVENTS,
+                                 callback_group=commands)
         self.parse_service = ParseCommandService(self, self.parser, callback_group=group)
         self._action = ActionServer(self, ExecuteTask, 'esni/execute',
                                     execute_callback=self._execute,
@@ -190,6 +219,20 @@ class CommanderNode(Node):
         settings.service_timeout = values.get('timeouts.service', settings.service_timeout)
         settings.navigate_timeout = values.get('timeouts.navigate', settings.navigate_timeout)
         settings.explore_timeout = values.get('timeouts.explore', settings.explore_timeout)
+        if hasattr(self, 'commander'):  # at start the commander is built with the policy
+            self.commander.confirmation = self._policy(values)
+
+    def _policy(self, values: dict) -> ConfirmationPolicy:
+        """Return the confirmation policy of ``values`` over the current one."""
+        current = self.commander.confirmation if hasattr(self, 'commander') \
+            else ConfirmationPolicy()
+        return dataclasses.replace(
+            current, enabled=values.get('confirm.enabled', current.enabled),
+            min_speech_confidence=values.get('confirm.min_speech_confidence',
+                                             current.min_speech_confidence),
+            min_parse_confidence=values.get('confirm.min_parse_confidence',
+                                            current.min_parse_confidence),
+            timeout=values.get('confirm.timeout', current.timeout))
 
     # --- publishing -----------------------------------------------------------------------
 
@@ -202,10 +245,11 @@ class CommanderNode(Node):
             state=status.state, step_index=status.step_index, step_count=status.step_count,
             current_step=status.current_step, message=status.message,
             robot_steps=status.robot_steps))
-        if status.final:
+        if status.final or status.state is TaskState.ASKING:
             self._reply_pub.publish(String(data=status.message))
-            self.get_logger().info(f'task {status.task_id} {status.state.name} '
-                                   f'({status.robot_steps} steps): {status.message}')
+            steps = '' if status.state is TaskState.ASKING else f' ({status.robot_steps} steps)'
+            self.get_logger().info(f'task {status.task_id} {status.state.name}{steps}: '
+                                   f'{status.message}')
 
     def _publish_plan(self, task: Task) -> None:
         self._plan_pub.publish(to_task_plan_msg(task.plan, self.get_clock().now().to_msg()))
@@ -214,6 +258,9 @@ class CommanderNode(Node):
 
     def _on_command(self, msg: String) -> None:
         self.commander.submit(msg.data)
+
+    def _on_heard(self, msg: Utterance) -> None:
+        self.commander.submit(msg.text, confidence=msg.confidence)
 
     # --- esni/execute -----------------------------------------------------------------------
 

@@ -15,6 +15,27 @@ Pure Python, no rclpy. :class:`Commander` gives every received command a task id
   ends CANCELED once the robot stopped and put down what it carried) and the cancel
   command itself ends SUCCEEDED saying what is stopped, or that nothing runs.
 
+**Asking instead of guessing** (:mod:`esni_commander.confirmation`). A query that the
+policy wants confirmed (heard or parsed without enough confidence) is ASKING, its message
+the question, and is not queued. One question waits at a time; the next command answers it
+and is a task of its own:
+
+- yes: the answer ends SUCCEEDED ("OK."), then the asked task is ACCEPTED and goes on as
+  any other (a yes heard below ``min_speech_confidence`` is asked again instead);
+- no, or a cancel ("never mind"): the answer ends SUCCEEDED ("OK."), the asked task
+  CANCELED ("OK, I will not do that.");
+- a correction (the answer parses as a query, also any new query): the asked task ends
+  CANCELED saying that the next command replaces it, and the answer is handled as a new
+  command, so it may be asked about in turn;
+- a statement is handled as one and the question keeps waiting;
+- anything else ends REFUSED with the question again, shorter, and the question waits
+  ``timeout`` seconds more;
+- no answer within ``timeout`` seconds: the asked task ends REFUSED ("I did not hear an
+  answer to my question, so I did nothing.", ``NOT_CONFIRMED``); a timer thread of its own
+  ends it, and :meth:`Commander.stop` ends a waiting question CANCELED.
+
+A pure yes or no when nothing is asked is REFUSED, saying so.
+
 Statuses go to ``publish_status`` (the node publishes them on ``esni/task_status``, and
 the final ones' messages on ``esni/reply``) and to the task's own listener (the node's
 ``esni/execute`` goals).
@@ -22,9 +43,12 @@ the final ones' messages on ``esni/reply``) and to the task's own listener (the 
 
 from collections import deque
 from dataclasses import dataclass
+import math
 import threading
 from typing import Callable, Optional
 
+from esni_commander import confirmation
+from esni_commander.confirmation import Answer, ConfirmationPolicy
 from esni_commander.execution import ExecutionResult, Executor
 from esni_core.codes import ExecuteError, FINAL_STATES, TaskState
 from esni_core.knowledge import KnowledgeBase
@@ -41,6 +65,7 @@ KIND_QUERY = 'query'
 KIND_STATEMENT = 'statement'
 KIND_CANCEL = 'cancel'
 KIND_REFUSAL = 'refusal'
+KIND_ANSWER = 'answer'
 
 
 @dataclass(frozen=True)
@@ -143,6 +168,16 @@ class TaskQueue:
         return tasks
 
 
+@dataclass
+class Question:
+    """The question waiting for an answer: the asked task, its parse and its timer."""
+
+    task: Task
+    result: ParseResult
+    said: str                # the request in the user's words (confirmation.request)
+    timer: threading.Timer
+
+
 def refusal_message(result: ParseResult) -> str:
     """Return the reply for a parser refusal ("Sorry, I can't do that: the bed ...")."""
     refusal = result.refusal
@@ -162,13 +197,17 @@ class Commander:
     :param publish_status: called with every status, in order, from the calling thread.
     :param publish_plan: called with a task's plan just before its STARTED status.
     :param queue_size: most tasks waiting behind the running one.
+    :param confirmation: when to ask back (the default policy when None); ``confirmation``
+        may be replaced at any time, and the next question follows the new one.
     """
 
     def __init__(self, executor: Executor, parse: Callable[[str], ParseResult],
                  knowledge_base: KnowledgeBase, publish_status: StatusListener,
-                 publish_plan: Optional[Callable[[Task], None]] = None, queue_size: int = 10):
+                 publish_plan: Optional[Callable[[Task], None]] = None, queue_size: int = 10,
+                 confirmation: Optional[ConfirmationPolicy] = None):
         self.executor = executor
         self.knowledge_base = knowledge_base
+        self.confirmation = confirmation or ConfirmationPolicy()
         self._parse = parse
         self._publish_status = publish_status
         self._publish_plan = publish_plan
@@ -179,6 +218,7 @@ class Commander:
         self._queue = TaskQueue(queue_size)
         self._next_id = 1
         self._running: Optional[Task] = None
+        self._question: Optional[Question] = None
         self._closing = False
         self._worker: Optional[threading.Thread] = None
 
@@ -192,13 +232,19 @@ class Commander:
             self._worker.start()
 
     def stop(self, timeout: float = 10.0) -> None:
-        """Cancel the running task, end the waiting ones CANCELED and join the worker."""
+        """Cancel the running task, end the waiting ones (and a question) CANCELED, join."""
         with self._lock:
             self._closing = True
             waiting = self._queue.drain()
+            question = self._end_question()
+            if question is not None:
+                waiting.insert(0, question.task)
             if self._running is not None:
                 self._running.cancel.set()
             self._wake.notify_all()
+        if question is not None and question.timer.ident is not None and \
+                question.timer is not threading.current_thread():
+            question.timer.join(timeout)  # a timer firing now finds no question and returns
         for task in waiting:
             self._finish(task, TaskState.CANCELED, 'I am shutting down: I did not start this '
                          'task.', ExecuteError.CANCELED)
@@ -218,28 +264,60 @@ class Commander:
             return len(self._queue)
 
     @property
+    def question(self) -> Optional[Question]:
+        """Return the question waiting for an answer, or None."""
+        with self._lock:
+            return self._question
+
+    @property
     def queue_size(self) -> int:
         """Return the most tasks that may wait."""
         return self._queue.size
 
     # --- commands -----------------------------------------------------------------------
 
-    def submit(self, text: str, listener: Optional[StatusListener] = None) -> Task:
+    def submit(self, text: str, listener: Optional[StatusListener] = None,
+               confidence: float = 1.0) -> Task:
         """
-        Take one command: parse it, then queue, refuse or handle it at once.
+        Take one command: parse it, then queue, ask about, refuse or handle it at once.
+
+        While a question waits, the command is its answer (module docstring).
 
         :param listener: called with every status of this task (after publish_status).
-        :returns: the task; ``task.done`` is already set unless it was queued.
+        :param confidence: how sure the hearing is of ``text``, 0 to 1 (1 for typed text;
+            ``esni_interfaces/Utterance.confidence`` for speech).
+        :returns: the task; ``task.done`` is already set unless it was queued or asked.
         """
         text = '' if text is None else str(text)
+        try:
+            confidence = float(confidence)
+        except (TypeError, ValueError):
+            confidence = 0.0
+        if math.isnan(confidence):
+            confidence = 0.0  # a hearing that cannot say how sure it is is not sure
         with self._lock:
             task_id = self._next_id
             self._next_id += 1
-            result = self._parse(text)
+            if self._question is not None:
+                answer = confirmation.classify_answer(text, self._parse)
+                if answer.kind not in (confirmation.CORRECTION, confirmation.STATEMENT):
+                    return self._answer(task_id, text, answer, listener, confidence)
+                result = answer.result
+                if answer.kind == confirmation.CORRECTION:
+                    question = self._end_question()
+                    self._finish(question.task, TaskState.CANCELED, confirmation.REPLACED,
+                                 ExecuteError.CANCELED)
+            else:
+                result = self._parse(text)
+                if not result.ok and confirmation.pure_answer(text) is not None:
+                    task = Task(task_id, text, KIND_ANSWER, listener=listener)
+                    self._finish(task, TaskState.REFUSED, confirmation.NOTHING_ASKED,
+                                 ExecuteError.NOT_UNDERSTOOD)
+                    return task
             if result.user_location:
                 self.executor.set_user_place(result.user_location)
             if result.query is not None:
-                return self._queue_query(task_id, text, result, listener)
+                return self._take_query(task_id, text, result, listener, confidence)
             if result.is_statement:
                 task = Task(task_id, text, KIND_STATEMENT, listener=listener)
                 self._finish(task, TaskState.SUCCEEDED, result.message())
@@ -253,8 +331,8 @@ class Commander:
                          ExecuteError.NOT_UNDERSTOOD)
             return task
 
-    def _queue_query(self, task_id: int, text: str, result: ParseResult,
-                     listener: Optional[StatusListener]) -> Task:
+    def _take_query(self, task_id: int, text: str, result: ParseResult,
+                    listener: Optional[StatusListener], confidence: float) -> Task:
         try:
             plan = make_plan(text, result.query, self.knowledge_base)
         except ValueError as error:
@@ -267,12 +345,20 @@ class Commander:
             self._finish(task, TaskState.REFUSED, 'Sorry, I am shutting down.',
                          ExecuteError.QUEUE_FULL)
             return task
+        if self.confirmation.asks(result, confidence):
+            self._ask(task, result, heard=confidence < 1.0)
+            return task
+        self._queue_query(task, result)
+        return task
+
+    def _queue_query(self, task: Task, result: ParseResult) -> None:
+        text, plan = task.command, task.plan
         if self._queue.full:
             self._finish(task, TaskState.REFUSED, f'Sorry, my queue is full ({self._queue.size} '
                          f'commands are waiting, the most it holds), so I cannot take {text!r} '
                          'now. Please ask again when I have finished one.',
                          ExecuteError.QUEUE_FULL)
-            return task
+            return
         ahead = len(self._queue) + (self._running is not None)
         later = f' I will do it after {ahead} other task{"s" if ahead > 1 else ""}.' \
             if ahead else ''
@@ -280,6 +366,62 @@ class Commander:
                                 message=f'{result.message()}{later}'))
         self._queue.put(task)
         self._wake.notify_all()
+
+    # --- the question ---------------------------------------------------------------------
+
+    def _ask(self, task: Task, result: ParseResult, heard: bool) -> None:
+        said = confirmation.request(result.query, self.knowledge_base)
+        self._question = Question(task, result, said, self._timer(task))
+        self._emit(task, Status(task.id, task.command, TaskState.ASKING,
+                                step_count=len(task.plan.steps),
+                                message=confirmation.question(said, heard)))
+        self._question.timer.start()
+
+    def _timer(self, task: Task) -> threading.Timer:
+        timer = threading.Timer(self.confirmation.timeout, self._on_timeout, (task,))
+        timer.name = f'commander-question-{task.id}'
+        timer.daemon = True
+        return timer
+
+    def _end_question(self) -> Optional[Question]:
+        """Take the waiting question away (its timer stopped); return it, or None."""
+        question, self._question = self._question, None
+        if question is not None:
+            question.timer.cancel()
+        return question
+
+    def _on_timeout(self, task: Task) -> None:
+        with self._lock:
+            question = self._question
+            # A timer canceled or replaced just as it fired finds another question here.
+            if question is None or question.task is not task or \
+                    question.timer is not threading.current_thread():
+                return
+            self._question = None
+            self._finish(task, TaskState.REFUSED, confirmation.NO_ANSWER,
+                         ExecuteError.NOT_CONFIRMED)
+
+    def _answer(self, task_id: int, text: str, answer: Answer,
+                listener: Optional[StatusListener], confidence: float) -> Task:
+        """Handle a yes, a no, a cancel or an unclear answer to the waiting question."""
+        question = self._question
+        task = Task(task_id, text, KIND_ANSWER, listener=listener)
+        yes = answer.kind == confirmation.YES and self.confirmation.trusts_yes(confidence)
+        if yes or answer.kind in (confirmation.NO, confirmation.CANCEL):
+            self._end_question()
+            self._finish(task, TaskState.SUCCEEDED, confirmation.CONFIRMED)
+            if yes:
+                self._queue_query(question.task, question.result)
+            else:
+                self._finish(question.task, TaskState.CANCELED, confirmation.DECLINED,
+                             ExecuteError.CANCELED)
+            return task
+        # Neither: ask again, and give the user the whole timeout again.
+        question.timer.cancel()
+        question.timer = self._timer(question.task)
+        self._finish(task, TaskState.REFUSED, confirmation.ask_again(question.said),
+                     ExecuteError.NOT_UNDERSTOOD)
+        question.timer.start()
         return task
 
     def _cancel_running(self) -> str:
@@ -293,13 +435,18 @@ class Commander:
         """
         Cancel ``task``: stop it if it runs, take it out of the queue if it waits.
 
-        :returns: whether the task was running or waiting.
+        A task that is asked about (ASKING) is canceled as a waiting one.
+
+        :returns: whether the task was running, waiting or asked about.
         """
         with self._lock:
             if self._running is task:
                 task.cancel.set()
                 return True
             removed = self._queue.remove(task)
+            if self._question is not None and self._question.task is task:
+                self._end_question()
+                removed = True
         if removed:
             self._finish(task, TaskState.CANCELED, 'Canceled before it started.',
                          ExecuteError.CANCELED)

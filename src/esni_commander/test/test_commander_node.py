@@ -4,8 +4,9 @@ import time
 
 from action_msgs.msg import GoalStatus
 from esni_commander.commander_node import CommanderNode
+from esni_commander.confirmation import DEFAULT_MIN_PARSE_CONFIDENCE as MIN_PARSE
 from esni_core.codes import FINAL_STATES
-from esni_interfaces.action import ExecuteTask
+from esni_interfaces.action import ExecuteTask, Navigate
 from esni_interfaces.msg import SectionMap, TaskPlan, TaskStatus
 from esni_interfaces.srv import ParseCommand
 from esni_ros.conversions import labels_to_section_map, map_info
@@ -15,7 +16,7 @@ from esni_ros.testing import ClientNode, wait_for
 import numpy as np
 import pytest
 import rclpy
-from rclpy.action import ActionClient
+from rclpy.action import ActionClient, ActionServer
 from rclpy.parameter import Parameter
 from std_msgs.msg import String
 
@@ -29,8 +30,8 @@ class Client(ClientNode):
     The commander under test spins with it, on its four threads.
     """
 
-    def __init__(self):
-        super().__init__('commander_test_client', num_threads=4)
+    def __init__(self, **node_kwargs):
+        super().__init__('commander_test_client', num_threads=4, **node_kwargs)
         self.plans, self.replies = [], []
         self.tasks = TaskClient(self.node)
         self.node.create_subscription(TaskPlan, 'esni/task_plan', self.plans.append, EVENTS)
@@ -277,3 +278,138 @@ def test_a_room_in_doubt_is_refused_over_dds(graph):
     assert not commander.set_parameters([Parameter('min_confidence', value=1.5)])[0].successful
     assert commander.set_parameters([Parameter('min_confidence', value=0.2)])[0].successful
     assert commander.task_executor.config.min_confidence == 0.2
+
+
+# --- asking instead of guessing, over DDS -------------------------------------------------
+# A second commander in its own namespace (its topics are relative), so that the module's
+# first one hears none of this; with a stand-in navigator that reaches every target.
+
+QUESTION = 'Did you say: go to the bedroom? Please say yes or no.'
+
+
+@pytest.fixture(scope='module')
+def dialogue():
+    overrides = [Parameter('timeouts.server', value=2.0), Parameter('confirm.timeout', value=20.0)]
+    client = Client(namespace='dialogue')
+    try:
+        commander = client.add_node(CommanderNode(context=client.context, namespace='dialogue',
+                                                  parameter_overrides=overrides))
+        goals = []
+
+        def arrive(handle):
+            goals.append(handle.request.target_name)
+            handle.succeed()
+            return Navigate.Result(success=True)
+
+        client.navigator = ActionServer(client.node, Navigate, 'esni/navigate', arrive)
+        client.navigate_goals = goals
+        client.spin_in_background()
+        wait_for(lambda: client.tasks.commander_count() > 0 and client.tasks.heard_count() > 0,
+                 TIMEOUT, lambda: time.sleep(0.05), 'the commander subscribing esni/command '
+                 'and esni/heard')
+        yield commander, client
+    finally:
+        client.close()
+
+
+def asked(client, text='go to the bedroom', confidence=0.2):
+    """Say ``text`` as heard unsure; wait for its ASKING status and the question's reply."""
+    outcome = client.tasks.hear(text, confidence)
+    wait_for(lambda: outcome.question, TIMEOUT, lambda: time.sleep(0.02), 'the question')
+    wait_for(lambda: outcome.question in client.replies, TIMEOUT, lambda: time.sleep(0.02),
+             'the question on esni/reply')
+    return outcome
+
+
+def test_an_unsure_utterance_is_asked_and_a_yes_runs_it(dialogue):
+    commander, client = dialogue
+    outcome = asked(client)
+    assert outcome.question == QUESTION and outcome.final is None
+    assert [s.state for s in outcome.statuses] == [TaskStatus.ASKING]
+    assert outcome.statuses[0].command == 'go to the bedroom'
+    assert client.navigate_goals == []  # nothing moves on a guess
+    yes = client.say('yes')
+    assert client.wait_final(yes).state == TaskStatus.SUCCEEDED and yes.reply == 'OK.'
+    final = client.wait_final(outcome)
+    assert final.state == TaskStatus.SUCCEEDED, final.message
+    assert [s.state for s in outcome.statuses][:3] == [TaskStatus.ASKING, TaskStatus.ACCEPTED,
+                                                       TaskStatus.STARTED]
+    assert client.navigate_goals == ['bedroom']
+    assert yes.task_id == outcome.task_id + 1
+
+
+def test_a_sure_utterance_is_not_asked(dialogue):
+    commander, client = dialogue
+    outcome = client.tasks.hear('go to the kitchen', 0.9)
+    final = client.wait_final(outcome)
+    assert final.state == TaskStatus.SUCCEEDED
+    assert TaskStatus.ASKING not in [s.state for s in outcome.statuses]
+
+
+def test_a_no_cancels_the_asked_command(dialogue):
+    commander, client = dialogue
+    goals = len(client.navigate_goals)
+    outcome = asked(client)
+    no = client.say('no')
+    assert client.wait_final(no).state == TaskStatus.SUCCEEDED
+    final = client.wait_final(outcome)
+    assert final.state == TaskStatus.CANCELED and final.message == 'OK, I will not do that.'
+    wait_for(lambda: final.message in client.replies, TIMEOUT, lambda: time.sleep(0.02),
+             'the reply')
+    assert len(client.navigate_goals) == goals
+
+
+def test_an_asked_goal_waits_for_the_answer(dialogue):
+    commander, client = dialogue
+    commander.set_parameters([Parameter('confirm.min_parse_confidence', value=1.0)])
+    try:
+        handle = send_goal(client, 'go to the studio')  # typed, but every parse is unsure now
+        assert handle.accepted
+        wait_for(lambda: any(s.command == 'go to the studio' and s.state == TaskStatus.ASKING
+                             for s in client.statuses), TIMEOUT, lambda: time.sleep(0.02),
+                 'the question of the goal')
+        result = handle.get_result_async()
+        assert not result.done()
+        client.say('yes')
+        wait_for(result.done, TIMEOUT, lambda: time.sleep(0.02), 'the result')
+        assert result.result().status == GoalStatus.STATUS_SUCCEEDED
+        assert result.result().result.success and result.result().result.plan.query == \
+            'Navigate'
+    finally:
+        commander.set_parameters([Parameter('confirm.min_parse_confidence', value=MIN_PARSE)])
+
+
+def test_an_unanswered_question_is_refused_after_the_timeout(dialogue):
+    commander, client = dialogue
+    assert not commander.set_parameters([Parameter('confirm.timeout', value=0.0)])[0].successful
+    assert not commander.set_parameters(
+        [Parameter('confirm.min_speech_confidence', value=1.5)])[0].successful
+    assert commander.set_parameters([Parameter('confirm.timeout', value=0.5)])[0].successful
+    try:
+        goals = len(client.navigate_goals)
+        outcome = asked(client)
+        final = client.wait_final(outcome)
+        assert final.state == TaskStatus.REFUSED
+        assert final.message == 'I did not hear an answer to my question, so I did nothing.'
+        assert len(client.navigate_goals) == goals
+        sent = send_goal(client, 'go to the kitchen')
+        commander.set_parameters([Parameter('confirm.min_parse_confidence', value=1.0)])
+        result_of(sent)  # sent before: not asked
+        unanswered = send_goal(client, 'go to the bathroom')
+        response = result_of(unanswered)
+        assert response.status == GoalStatus.STATUS_ABORTED
+        assert response.result.error_code == ExecuteTask.Result.NOT_CONFIRMED
+    finally:
+        commander.set_parameters([Parameter('confirm.timeout', value=20.0),
+                                  Parameter('confirm.min_parse_confidence', value=MIN_PARSE)])
+
+
+def test_confirmation_can_be_turned_off(dialogue):
+    commander, client = dialogue
+    commander.set_parameters([Parameter('confirm.enabled', value=False)])
+    try:
+        outcome = client.tasks.hear('go to the balcony', 0.1)
+        assert client.wait_final(outcome).state == TaskStatus.SUCCEEDED
+        assert TaskStatus.ASKING not in [s.state for s in outcome.statuses]
+    finally:
+        commander.set_parameters([Parameter('confirm.enabled', value=True)])
