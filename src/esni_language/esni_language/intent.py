@@ -56,6 +56,7 @@ def features(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention],
     index = 0
     asking = False  # inside an indirect question, before its thing or place
     verb = ''  # the last command word before the first name: the request's verb
+    named = False  # a name has been seen
     while index < len(tagged):
         if index in skip:
             index += 1
@@ -66,6 +67,7 @@ def features(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention],
             result[f'm:{mention.kind}'] = True
             index = mention.end
             asking = False
+            named = True
             continue
         word, tag = tagged[index]
         index += 1
@@ -78,8 +80,7 @@ def features(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention],
         result[f'w:{stemmed}'] = True
         if tag != tokens.DET:
             sequence.append(stemmed)
-        if tag == tokens.KNOWN and word not in _NO_VERBS \
-                and not any(key.startswith('m:') for key in result):
+        if tag == tokens.KNOWN and word not in _NO_VERBS and not named:
             verb = stemmed
     if verb:
         result[f'v:{verb}'] = True
