@@ -187,6 +187,9 @@ def _print_outcome(index: int, outcome: TaskOutcome, finished: bool) -> None:
     if outcome.plan is not None and outcome.plan.query:
         print(f'     query: {outcome.plan.query}[{", ".join(outcome.plan.args)}]')
         print(f'     tasks: {" -> ".join(step.text for step in outcome.plan.steps)}')
+    for status in outcome.statuses:
+        if status.state == TaskState.ASKING:  # nobody answers a demo: it times out, refused
+            print(f'     asked: {status.message}')
     if not finished:
         print('     outcome: TIMED OUT (no final status)')
         return

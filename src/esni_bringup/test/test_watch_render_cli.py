@@ -170,6 +170,26 @@ def test_watcher_lines_use_state_names():
     assert lines[5].endswith('pose    (3, 4) in the kitchen')
 
 
+def test_watch_shows_the_question():
+    lines = []
+    watcher = Watcher(lines.append, SceneState())
+    watcher.on_status(TaskStatus(task_id=7, state=TaskStatus.ASKING, command='go to the bedroom',
+                                 step_count=1, message='Did you say: go to the bedroom? Please '
+                                 'say yes or no.'))
+    assert lines[0].endswith('status  #7 ASKING about "go to the bedroom": Did you say: go to '
+                             'the bedroom? Please say yes or no.')
+
+
+def test_say_prints_the_question_and_how_to_answer():
+    from esni_bringup.commands import say
+    line = say._status_line(TaskStatus(task_id=3, state=TaskStatus.ASKING,
+                                       message='Do you mean: find the keys? Please say yes or '
+                                       'no.'))
+    assert line == 'task 3 ASKING: Do you mean: find the keys? Please say yes or no.'
+    assert 'esni say yes' in say.ANSWER_HINT and 'esni say no' in say.ANSWER_HINT
+    assert set(say.EXIT_CODES) == {state for state in say.TaskState if state.final}
+
+
 def test_watch_says_rooms_as_people_do_never_ids():
     lines = []
     watcher = Watcher(lines.append, SceneState())

@@ -1,4 +1,10 @@
-"""``esni say "TEXT"`` / ``esni say --wav FILE``: give the robot a command and follow it."""
+"""
+``esni say "TEXT"`` / ``esni say --wav FILE``: give the robot a command and follow it.
+
+When the commander is not sure of the command it asks back (the task is ASKING): the
+question is printed with how to answer, and ``esni say`` keeps waiting for the task's end;
+the user answers with another ``esni say yes`` (or ``no``, or the right command).
+"""
 
 import argparse
 import sys
@@ -17,6 +23,8 @@ EXIT_CODES = {TaskState.SUCCEEDED: 0, TaskState.FAILED: 1, TaskState.REFUSED: 2,
 EXIT_NO_COMMANDER = 4
 EXIT_TIMEOUT = 5
 REPLY_WAIT = 5.0  # longest wait for the reply sentence after the final status [s]
+ANSWER_HINT = ('  (the robot asks before it acts: answer with esni say yes, esni say no, or '
+               'esni say "the right command"; this one waits for the answer)')
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -58,7 +66,13 @@ def run(args: argparse.Namespace) -> int:
             replies.append(msg.data)
 
         node.create_subscription(String, 'esni/reply', on_reply, EVENTS)
-        client.on_status = lambda outcome, status: print(_status_line(status), flush=True)
+
+        def on_status(outcome, status) -> None:
+            print(_status_line(status), flush=True)
+            if status.state == TaskState.ASKING and outcome.command == text:
+                print(ANSWER_HINT, flush=True)
+
+        client.on_status = on_status
         if not client.wait_for_commander(10.0):
             print('esni say: nothing subscribes /esni/command: start the robot with ./esni up',
                   file=sys.stderr)
@@ -67,9 +81,10 @@ def run(args: argparse.Namespace) -> int:
         if not client.wait(outcome, args.timeout):
             print(f'esni say: no final status within {args.timeout:.0f} s', file=sys.stderr)
             return EXIT_TIMEOUT
-        # The reply sentence comes on its own topic just after the final status.
+        # The reply sentence comes on its own topic just after the final status (a question
+        # asked before it was a reply too).
         deadline = time.monotonic() + REPLY_WAIT
-        while not replies and time.monotonic() < deadline:
+        while outcome.final.message not in replies and time.monotonic() < deadline:
             time.sleep(0.02)
         return EXIT_CODES[TaskState(outcome.final.state)]
 

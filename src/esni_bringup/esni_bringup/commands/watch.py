@@ -40,10 +40,13 @@ class Watcher:
         self.write(f'{stamp()} {kind:<7} {text}')
 
     def on_status(self, msg) -> None:
-        """Print a TaskStatus: task id, state name, step, moves, message."""
+        """Print a TaskStatus: task id, state name, step, moves, message (or the question)."""
         from esni_core.codes import TaskState
         from esni_ros.codes import code_name
         state = code_name(TaskState, msg.state)
+        if msg.state == TaskState.ASKING:  # the question about a command, before any step
+            self._line('status', f'#{msg.task_id} ASKING about "{msg.command}": {msg.message}')
+            return
         parts = [f'#{msg.task_id} {state}']
         if msg.step_count:
             step = min(msg.step_index + 1, msg.step_count)
