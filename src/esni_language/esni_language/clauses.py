@@ -124,6 +124,13 @@ class BoundaryFinder:
                 if marks[index] == SENTENCE:
                     opener = index
         self._classifier = NaiveBayesClassifier.train(labelled) if labelled else None
+        # The values each feature took in training: an unseen one (a word the corpus never
+        # has) is no evidence, yet NLTK's smoothing would make it favour the rare labels,
+        # putting boundaries around every unknown word ("I didn't | ask | for the remote").
+        self._seen: dict[str, set] = {}
+        for featureset, _ in labelled:
+            for name, value in featureset.items():
+                self._seen.setdefault(name, set()).add(value)
 
     def features(self, words: Sequence[str], index: int, opener: str = '<edge>'
                  ) -> dict[str, object]:
@@ -177,7 +184,9 @@ class BoundaryFinder:
             if self._classifier is None or index == at_start + 1 and index > 1:
                 continue
             distribution = self._classifier.prob_classify(
-                self.features(words, index, _opener(words, opener)))
+                {name: value for name, value in
+                 self.features(words, index, _opener(words, opener)).items()
+                 if value in self._seen.get(name, ())})
             if distribution.prob('none') < 1 - MIN_PROBABILITY:
                 marks[index] = max((SENTENCE, CLAUSE), key=distribution.prob)
                 if marks[index] == SENTENCE:

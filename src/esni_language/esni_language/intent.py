@@ -26,6 +26,8 @@ _UNKNOWING = frozenset(('know', 'remember', 'recall', 'sure', 'see', 'mind', 'to
 # Words that open an indirect question: the verb in it says what happened to the thing, not
 # what is asked ("I don't know where I put my keys" asks to find them, "put" or not).
 _QUESTION = frozenset(('where', 'whether'))
+# Words for what a negation denies that end its scope ("don't bring it | bring the cup").
+_NEGATED_THING = frozenset(('anything', 'nothing', 'it', 'them'))
 # Command words that are never the verb of a request.
 _NO_VERBS = frozenset(('with', 'for', 'please', 'kindly', 'just', 'again', 'also', 'too'))
 # Kinds that a correction replaces with one another ("the cup, actually some fruit").
@@ -149,7 +151,9 @@ def negated(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention]) -> s
     ``I don't want the orange``. Inability is not negation: ``I can't find my keys`` asks
     to find them; nor is not having (``I haven't got my glasses``, ``I don't have my
     pills``), not knowing (``I don't know where I put my keys``), not minding (``I
-    wouldn't mind an orange``) or a polite condition (``if it's not too much trouble``).
+    wouldn't mind an orange``) or a polite condition (``if it's not too much trouble``). A
+    pronoun after the negation is what it denies, and ends it (``don't bring anything, just
+    find my phone``).
     """
     mentions = list(mentions)
     rejected = set()
@@ -164,14 +168,17 @@ def negated(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention]) -> s
                     continue  # can't / cannot / couldn't: the user cannot, not "do not"
                 if previous[0] in _HAVE or following in _HAVE:
                     continue  # "I haven't got my glasses": the user lacks them
-                if following in _UNKNOWING or any(tagged[before][0] == 'if'
-                                                  for before in range(start, index)):
+                if (following in _UNKNOWING and (word, following) != ('never', 'mind')) \
+                        or any(tagged[before][0] == 'if' for before in range(start, index)):
                     continue  # "I don't know where", "if it's not too much trouble"
             elif not ((word == 'instead' and following == 'of')
                       or (word == 'rather' and following == 'than')):
                 continue
+            # "don't bring anything, just find my phone": the negated thing ends the scope
+            scope = next((after for after in range(index + 1, end)
+                          if tagged[after][0] in _NEGATED_THING), end)
             rejected.update(mention for mention in mentions
-                            if index < mention.start < end)
+                            if index < mention.start < scope)
     return rejected
 
 

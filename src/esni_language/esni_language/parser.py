@@ -391,6 +391,17 @@ class Parser:
             if self._is_request_like(sentence):
                 sentence.label, sentence.probability = \
                     self.classifier.classify(sentence.features)
+                named = Counter(m.name for m in sentence.request_mentions()
+                                if m.kind != 'section')
+                if sentence.label == 'Swap' and max(named.values(), default=0) < 2:
+                    # Two things alone make no swap ("find the cup and the book", "where
+                    # are my keys and my phone"): the words must ask for one as well, or
+                    # each thing be said twice ("put the cup where the book is and ...").
+                    words_only = {key: value for key, value in sentence.features.items()
+                                  if key.startswith(('w:', 'v:'))}
+                    label, probability = self.classifier.classify(words_only)
+                    if label != 'Swap' and words_only:
+                        sentence.label, sentence.probability = label, probability
                 # Without an object, place or "me/here", a request must be a clear one:
                 # "hey" or "please" alone asks for nothing.
                 if sentence.probability < MIN_CONFIDENCE and not sentence.request_mentions() \
@@ -420,6 +431,8 @@ class Parser:
                        if s is main or (back and s.label in QUERY_KINDS)
                        or not (s.label in QUERY_KINDS and s.label != kind
                                and s.request_mentions())]
+        if kind == 'Find' and self._then_brought(main):
+            kind = 'Bring'  # "can you find the remote and bring it here"
         if kind == 'Navigate' and _carries(main):
             kind = 'Bring'  # "move the fridge into the lounge": a thing taken, not a trip
         if kind == 'Bring' and 'yourself' in main.words() and not any(
@@ -428,6 +441,20 @@ class Parser:
         outcome = self._fill(kind, main, taking_part, location)
         confidence = main.probability if isinstance(outcome, ContextualQuery) else 1.0
         return ParseResult(text, outcome, location, confidence)
+
+    def _then_brought(self, sentence: _Sentence) -> bool:
+        """Return whether a request goes on "and bring it (to me)" after what it names."""
+        mentions = sentence.request_mentions()
+        if not mentions:
+            return False
+        tagged = sentence.tagged
+        for index in range(mentions[0].end, len(tagged) - 1):
+            if tagged[index][0] == 'and':
+                tail = [pair for pair in tagged[index + 1:] if pair[0] != 'then']
+                if any(word in _ANAPHORS for word, _ in tail):
+                    label, _ = self.classifier.classify(features(tail, ()))
+                    return label == 'Bring'
+        return False
 
     def _is_request_like(self, sentence: _Sentence) -> bool:
         """Return whether a sentence says more than a location statement or a filler."""

@@ -108,10 +108,22 @@ class Tagger:
             else self._patterns
         self.known_words = frozenset(word for sentence in tagged for word, tag in sentence
                                      if tag != UNKNOWN)
+        self._known_stems = frozenset(stem(word) for word in self.known_words
+                                      if word.isalpha() and len(word) >= 4)
+        self._unknown = unknown
 
     def tag(self, words: list[str]) -> list[tuple[str, str]]:
-        """Return ``(word, tag)`` for each word."""
-        return [(word, tag or UNKNOWN) for word, tag in self._tagger.tag(words)]
+        """
+        Return ``(word, tag)`` for each word.
+
+        An unseen inflection of a command word is known too ("finding" of "find").
+        """
+        return [(word, KNOWN if tag in (None, UNKNOWN) and self._inflects(word) else
+                 tag or UNKNOWN) for word, tag in self._tagger.tag(words)]
+
+    def _inflects(self, word: str) -> bool:
+        return word.isalpha() and len(word) > 4 and word not in self._unknown \
+            and word[-1] in 'sgd' and stem(word) in self._known_stems
 
     def closed_class(self, word: str) -> str:
         """Return the closed-class tag of ``word``, or UNK."""

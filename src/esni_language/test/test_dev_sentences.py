@@ -10,7 +10,8 @@ room, made one more right; the 68 of the fourth: 54/68 typed and as transcripts 
 fixes, 63/68 both ways after the first rules, 68/68 with knowledge-base synonyms and numbers
 typed as digits (the old 110: 105/110 both ways); the 37 of the fifth: 33/37 both ways
 before its fixes, 35/37 after; then statements of going somewhere, "yourself" and nothing
-to carry but furniture the user is at: 211/215 both ways); the test fails below that.
+to carry but furniture the user is at: 211/215 both ways; then rules found on other
+sentences: 213/215); the test fails below that.
 """
 
 import pathlib
@@ -23,7 +24,7 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 211, 'transcript': 211}  # of 215
+REACHED = {'typed': 213, 'transcript': 213}  # of 215
 
 
 def test_the_dev_sentences_are_well_formed():
@@ -123,6 +124,20 @@ def test_rules(text, expect):
     ('take yourself off to the kitchen', 'Navigate[kitchen]'),
     ('get me off the sofa', 'Refusal[outside]'),
     ('bring me something from the fridge', 'Refusal[missing]'),
+    # an unknown word is no evidence of a boundary; a pronoun ends a negation's scope
+    ("No, I didn't ask for the remote, I want my glasses", 'Bring[glasses, user]'),
+    ("don't fetch anything, just find the remote", 'Find[remote]'),
+    ('never mind the apple, get me an orange', 'Bring[orange, user]'),
+    # an unseen inflection of a command word is known
+    ('would you mind finding my keys', 'Find[keys]'),
+    # "find it and bring it" brings it
+    ('can you find the remote and bring it here', 'Bring[remote, user]'),
+    ('find my keys and then take them to the kitchen', 'Bring[keys, kitchen]'),
+    # two things alone make no swap; each said twice does
+    ('find the cup and the book', 'Refusal[ambiguous]'),
+    ('where are my keys and my phone', 'Refusal[ambiguous]'),
+    ('move the cup to where the book is and the book to where the cup was',
+     'Swap[cup, book]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect
