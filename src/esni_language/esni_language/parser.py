@@ -460,7 +460,7 @@ class Parser:
         """Return whether a sentence says more than a location statement or a filler."""
         if not any(key.startswith(('w:', 'm:')) for key in sentence.features):
             return False
-        if _where_a_thing_is(sentence):
+        if _where_a_thing_is(sentence, self.knowledge_base):
             return False
         if sentence.statement is None:
             return True
@@ -497,8 +497,10 @@ class Parser:
         user_said = False
         last_section = last_user = (-1, -1)  # (sentence, token) of the last of each
         for number, sentence in enumerate(taking_part):
+            where_it_is = sentence.label == NONE and \
+                _where_a_thing_is(sentence, self.knowledge_base)
             for mention in sentence.request_mentions():
-                if sentence.label == NONE and mention.kind != 'section':
+                if sentence.label == NONE and mention.kind != 'section' or where_it_is:
                     continue  # "I want to take a shower.": no request, no object
                 if (number, mention) not in rejected:
                     mentions.append((mention, _role(sentence.tagged, mention)))
@@ -737,20 +739,23 @@ def _carries(sentence: _Sentence) -> bool:
                for position, (kind, role) in enumerate(roles))
 
 
-def _where_a_thing_is(sentence: _Sentence) -> bool:
+def _where_a_thing_is(sentence: _Sentence, knowledge_base: KnowledgeBase) -> bool:
     """
     Return whether a sentence only says where the thing is ("they're in the kitchen").
 
-    An anaphor and a form of *be* open it, and its only names are places it is in: "I need
-    my meds. They're in the kitchen." asks for the meds, to the user.
+    An anaphor and a form of *be* open it, and its only names are places it is in, rooms
+    or furniture: "I need my meds. They're in the kitchen." and "Bring me my glasses.
+    They're on the desk in the study." ask for the thing, to the user.
     """
     words = [(word, tag) for word, tag in sentence.tagged if tag != tokens.PUNCT]
     if len(words) < 3 or words[0][0] not in _ANAPHORS or words[1][1] != tokens.BE:
         return False
+    objects = knowledge_base.objects
     mentions = sentence.request_mentions()
-    return bool(mentions) and all(mention.kind == 'section'
-                                  and _role(sentence.tagged, mention) == 'source'
-                                  for mention in mentions) \
+    return bool(mentions) and all(
+        (mention.kind == 'section'
+         or mention.kind == 'object' and not objects[mention.name].movable)
+        and _role(sentence.tagged, mention) in ('source', 'at') for mention in mentions) \
         and not any(tag in (tokens.USER, tokens.CANCEL) for _, tag in words)
 
 

@@ -100,6 +100,7 @@ def test_rules(text, expect):
     # "they're in the bedroom" as a sentence of its own says where the thing is
     ("I need my glasses, they're in the bedroom", 'Bring[glasses, user]'),
     ("I'd like my book. It's in the studio.", 'Bring[book, user]'),
+    ("Can you bring me my glasses? They're on the desk in the study.", 'Bring[glasses, user]'),
     # not knowing, not seeing, not minding and a polite "if not" take nothing back
     ("I don't know where I left the remote", 'Find[remote]'),
     ("I don't see my keys anywhere", 'Find[keys]'),
