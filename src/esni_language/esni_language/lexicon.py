@@ -19,6 +19,10 @@ KIND_TAGS = {'object': tokens.OBJECT, 'section': tokens.SECTION, 'category': tok
 # Typos are only guessed for words the tagger has never seen, and at most this many per
 # command: a 10 kB paste of noise must not cost seconds.
 MAX_CORRECTIONS = 40
+# Words that may stand inside a phrase ("brush my teeth" is the phrase "brush teeth").
+_INSIDE_PHRASES = frozenset(('my', 'your', 'our', 'his', 'her', 'their', 'me', 'us'))
+# Endings of English inflections: a word with one is a word, no typo of a name without it.
+_INFLECTIONS = ('ing', 'ed', 'er', 'est', 'ly')
 # Subject pronouns: the word after one is a verb, never corrected into a knowledge-base name.
 _SUBJECTS = frozenset(('i', 'you', 'we', 'they'))
 
@@ -166,20 +170,23 @@ class Lexicon:
         Return the known word closest to ``word`` within the typo threshold, or None.
 
         The first letters must agree: people seldom mistype the first letter, and a word
-        that differs there is most often another word (``make``, not ``take``). Ties prefer a
+        that differs there is most often another word (``make``, not ``take``); so must an
+        inflection's ending (``closer`` is no ``closet``). Ties prefer a
         whole knowledge-base word (``towl`` -> ``towel``, not the ``bowl`` of "toilet bowl"),
         then any knowledge-base word.
         """
         limit = typo_threshold(word)
         if limit == 0 or not word.isalpha():
             return None
+        suffix = next((ending for ending in _INFLECTIONS if word.endswith(ending)), '')
         best = None
         for length in range(len(word) - limit, len(word) + limit + 1):
             for target, letters in self._targets.get(length, ()):
                 distance = within(word, target, limit, letters)
                 # only words that start alike ("change" is not "orange", "make" no "take",
                 # "able" no "table"): people seldom mistype the first letter
-                if distance <= limit and target[0] == word[0]:
+                if distance <= limit and target[0] == word[0] \
+                        and target.endswith(suffix):
                     key = (distance, (target,) not in self.phrases,
                            target not in self.phrase_words, target)
                     if best is None or key < best:
@@ -248,8 +255,8 @@ class Lexicon:
         mentions = []
         index = 0
         while index < len(words):
-            for length in range(min(self.max_length, len(words) - index), 0, -1):
-                entry = self.phrases.get(tuple(words[index:index + length]))
+            for length in range(min(self.max_length + 1, len(words) - index), 0, -1):
+                entry = self._phrase_at(words[index:index + length])
                 if entry is not None and length == 1 and _said_as_verb(tagged, index):
                     entry = None
                 if entry is not None:
@@ -267,6 +274,23 @@ class Lexicon:
                     retagged[index] = tagged[index]  # a guess that named nothing: undo it
                 index += 1
         return retagged, mentions
+
+    def _phrase_at(self, words: list[str]) -> Optional[tuple[str, str]]:
+        """
+        Return the (kind, name) of a phrase said as ``words``, or None.
+
+        The words are the phrase itself, or the phrase with one possessive or "me" inside
+        it: "brush my teeth" says the phrase "brush teeth", "keep me warm" "keep warm".
+        """
+        entry = self.phrases.get(tuple(words))
+        if entry is not None or len(words) < 3:
+            return entry
+        for inner in range(1, len(words) - 1):
+            if words[inner] in _INSIDE_PHRASES:
+                entry = self.phrases.get(tuple(words[:inner] + words[inner + 1:]))
+                if entry is not None:
+                    return entry
+        return None
 
     def closest(self, word: str, kinds: Iterable[str], count: int = 3) -> list[str]:
         """

@@ -577,6 +577,9 @@ class Parser:
             targets = [m.name for m, role in things if role != 'source']
             if targets:
                 return ContextualQuery('Navigate', (targets[-1],))
+            to_unknown = [word for word, after_to in unknown if after_to]
+            if to_unknown:  # "drive me to the shops": a place ESNI does not know
+                return self._unknown(to_unknown[0], ('section',))
             if user_said or location:
                 return ContextualQuery('Navigate', (location or USER,))
             # "go to the moon": a word after "to the" names the place, known word or not.

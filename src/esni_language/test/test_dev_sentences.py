@@ -125,6 +125,8 @@ def test_rules(text, expect):
     ('take yourself off to the kitchen', 'Navigate[kitchen]'),
     ('get me off the sofa', 'Refusal[outside]'),
     ('bring me something from the fridge', 'Refusal[missing]'),
+    ('can you drive me to the shops', 'Refusal[unknown_word]'),
+    ('bring the armchair closer', 'Refusal[immovable]'),  # "closer" is no "closet"
     # an unknown word is no evidence of a boundary; a pronoun ends a negation's scope
     ("No, I didn't ask for the remote, I want my glasses", 'Bring[glasses, user]'),
     ("don't fetch anything, just find the remote", 'Find[remote]'),
@@ -157,6 +159,13 @@ def test_rooms_by_description_stay_one_phrase(text, expect):
 @pytest.mark.parametrize('text, expect', [
     ('bring me the telly remote', 'Bring[remote, user]'),
     ('get me a glass of water', 'Bring[water_bottle, user]'),
+    # things by what they are for, rooms by other names
+    ('could you get me something to read with', 'Bring[glasses, user]'),
+    ('bring me the thing I watch tv with', 'Bring[remote, user]'),
+    ('bring me something to drink out of', 'Bring[cup, user]'),
+    ('I need something to keep me warm', 'Bring[blanket, user]'),
+    ('take the towel to the spare room', 'Bring[towel, bedroom]'),
+    ('I have a headache', 'Bring[medicine, user]'),
 ])
 def test_synonyms(text, expect):
     assert parse(text).expect == expect

@@ -72,6 +72,10 @@ def _match(lexicon, text, known=('bring', 'me', 'go', 'to', 'where', 'is')):
     ('could you make me one', []),                       # other first letter: no "take"
     ('any chance of it', []),                            # 6 letters: one edit only
     ('would you be able to', []),                        # not "table"
+    ('move it closer', []),                              # an inflection: not "closet"
+    ('the thing i brush my teeth with', ['toothbrush']),  # a possessive inside a phrase
+    ('something to keep me warm', ['blanket']),
+    ('hand me the towel', ['towel']),                    # one word inside at most
     ('i bannana', []),
     ('the bannana', ['banana']),
 ])

@@ -47,7 +47,7 @@ categories:
   fruit:
     synonyms: [fruits, something to eat, snack]
   clothing:
-    synonyms: [clothes to wear, garments]
+    synonyms: [clothes to wear, garments, something to wear]
   furniture:
     synonyms: []
   appliance:
@@ -202,25 +202,25 @@ objects:
     key: false
     movable: true
     category: clothing
-    synonyms: [clothes, clothing, shirt, dress, outfit]
+    synonyms: [clothes, clothing, shirt, dress, outfit, laundry]
   toothbrush:
     sections: {bathroom: 1.0}
     key: false
     movable: true
     category: toiletry
-    synonyms: [tooth brush, brush my teeth, clean my teeth]
+    synonyms: [tooth brush, brush teeth, clean teeth]
   towel:
     sections: {bathroom: 0.8, balcony: 0.2}
     key: false
     movable: true
     category: toiletry
-    synonyms: [bath towel, hand towel, dry myself, dry my hands, dry my face]
+    synonyms: [bath towel, hand towel, dry myself, dry hands, dry face]
   cup:
     sections: {kitchen: 0.7, living_room: 0.3}
     key: false
     movable: true
     category: drink
-    synonyms: [mug, teacup, coffee cup, cuppa]
+    synonyms: [mug, teacup, coffee cup, cuppa, something to drink out of]
   book:
     sections: {studio: 0.6, bedroom: 0.2, living_room: 0.2}
     key: false
@@ -233,7 +233,8 @@ objects:
     movable: true
     category: toiletry
     synonyms: [pills, medication, medicines, tablets, meds, pill box, painkillers, painkiller,
-               paracetamol, aspirin, ibuprofen, headache, prescription]
+               pain killers, pain relief, paracetamol, aspirin, ibuprofen, headache,
+               prescription]
   phone:
     sections: {living_room: 0.4, bedroom: 0.4, studio: 0.2}
     key: false
@@ -246,13 +247,15 @@ objects:
     movable: true
     category: electronics
     synonyms: [remote control, tv remote, telly remote, television remote, tv controller,
-               controller, clicker, zapper]
+               controller, clicker, zapper, watch tv with, watch telly with,
+               watch television with]
   glasses:
     sections: {bedroom: 0.5, studio: 0.3, living_room: 0.2}
     key: false
     movable: true
     category: reading
-    synonyms: [spectacles, reading glasses, specs, eyeglasses, bifocals, read with, see with]
+    synonyms: [spectacles, reading glasses, specs, eyeglasses, bifocals, read with, see with,
+               something to read with]
   keys:
     sections: {living_room: 0.6, kitchen: 0.2, bedroom: 0.2}
     key: false
@@ -270,7 +273,7 @@ objects:
     key: false
     movable: true
     category: ''
-    synonyms: [quilt, duvet, throw, rug, keep me warm, keep warm, warm me up]
+    synonyms: [quilt, duvet, throw, rug, keep warm]
   newspaper:
     sections: {living_room: 0.6, balcony: 0.2, studio: 0.2}
     key: false
