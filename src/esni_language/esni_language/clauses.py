@@ -34,15 +34,22 @@ _CLAUSE_MARKS = frozenset((',', ':', '--', '...'))
 _GREETINGS = frozenset(('hey', 'hi', 'hello', 'robot', 'please', 'ok', 'okay', 'so', 'well',
                         'oh', 'now'))
 _NUMBERS = frozenset(ONES) | {'number'}
+_QUESTIONS = frozenset(('where', 'what', 'when', 'how', 'who', 'why', 'which'))
+# Words a command verb after them belongs to: "could you | bring" is no boundary, nor "go and
+# fetch", "please take", "help me find", "I'll bring", "let me have".
+_ATTACHING = frozenset(('i', 'we', 'you', 'they', 'to', 'and', 'then', 'or', 'please', 'me',
+                        'us', 'not', "n't", 'just', 'also', "'ll", 'let', 'help', 'do',
+                        'did', 'does', 'kindly', 'now', 'first'))
 MIN_PROBABILITY = 0.9  # least probability of a boundary for the classifier to place one
 # Words that never end a clause, since what follows them completes it: a subject ("I |
 # meant the orange"), an auxiliary ("I've | run out", "where did | I put"), an article or
 # possessive ("the | cup"), a word opening an indirect question ("I don't know where | I
-# put my keys") and "to" and "of". The classifier, trained on a small corpus, would
-# sometimes split there.
+# put my keys"), a negation ("I didn't | mean the book") and "to" and "of". The
+# classifier, trained on a small corpus, would sometimes split there.
 _CONTINUED = frozenset(('i', 'we', 'you', 'they', 'he', 'she', "'ve", "'m", "'re", "'d",
-                        "'ll", 'do', 'does', 'did', 'the', 'a', 'an', 'my', 'your', 'our',
-                        'their', 'where', 'whether', 'if', 'to', 'of', 'into', 'onto'))
+                        "'ll", 'do', 'does', 'did', "n't", 'not', 'the', 'a', 'an', 'my',
+                        'your', 'our', 'their', 'where', 'whether', 'if', 'to', 'of', 'into',
+                        'onto'))
 
 
 def is_word(token: str) -> bool:
@@ -115,15 +122,29 @@ class BoundaryFinder:
         self._is_name = lambda word: is_name(word) and \
             self._patterns.closed_class(word) == tokens.UNKNOWN
         labelled = []
+        opening: dict[str, list[int]] = {}  # word -> [times it opens a sentence, times seen]
         for stream in streams:
             words, marks = marks_of(stream)
             opener = 0
+            for index, word in enumerate(words):
+                counts = opening.setdefault(word, [0, 0])
+                counts[1] += 1
+                counts[0] += index == 0 or marks[index] == SENTENCE
             for index in range(1, len(words)):
                 labelled.append((self.features(words, index, _opener(words, opener)),
                                  marks[index] or 'none'))
                 if marks[index] == SENTENCE:
                     opener = index
         self._classifier = NaiveBayesClassifier.train(labelled) if labelled else None
+        # Command verbs that mostly open a sentence in the corpus (bring, go, take, fetch):
+        # said after a word they cannot attach to, a new sentence begins ("I'm not feeling
+        # well | bring me my pills", "where's my phone | bring it here"), even where the
+        # classifier has no evidence of one.
+        self._openers = frozenset(
+            word for word, (opens, seen) in opening.items()
+            if seen >= 3 and opens * 2 >= seen and word not in _GREETINGS
+            and word not in _QUESTIONS and self._patterns.closed_class(word) == tokens.UNKNOWN
+            and not self._is_name(word))
         # The values each feature took in training: an unseen one (a word the corpus never
         # has) is no evidence, yet NLTK's smoothing would make it favour the rare labels,
         # putting boundaries around every unknown word ("I didn't | ask | for the remote").
@@ -180,6 +201,12 @@ class BoundaryFinder:
                     and not self._is_name(words[index]) \
                     and self._patterns.closed_class(words[index]) == tokens.DET:
                 marks[index] = CLAUSE  # "not the bathroom | the kitchen": no word between
+                continue
+            if words[index] in self._openers and words[index - 1] not in _ATTACHING \
+                    and words[index - 1] not in self._openers \
+                    and self._patterns.closed_class(words[index - 1]) != tokens.MODAL:
+                marks[index] = SENTENCE
+                opener = at_start = index
                 continue
             if self._classifier is None or index == at_start + 1 and index > 1:
                 continue

@@ -20,9 +20,10 @@ MENTION_TAGS = frozenset((tokens.OBJECT, tokens.SECTION, tokens.CATEGORY))
 # "have" around a negation says the user lacks a thing ("I haven't got", "I don't have").
 _HAVE = frozenset(('have', "'ve", 'has', 'had', 'got'))
 # Verbs after a negation that take nothing back: the user does not know or see where a
-# thing is ("I don't know where I put my keys", "I don't see my phone") or does not mind
-# having it ("I wouldn't mind an orange"); nor does "not too much trouble".
-_UNKNOWING = frozenset(('know', 'remember', 'recall', 'sure', 'see', 'mind', 'too'))
+# thing is ("I don't know where I put my keys", "I don't see my phone"), does not mind
+# having it ("I wouldn't mind an orange") or wants it not forgotten ("don't forget my
+# tablets"); nor does "not too much trouble".
+_UNKNOWING = frozenset(('know', 'remember', 'recall', 'sure', 'see', 'mind', 'too', 'forget'))
 # Words that open an indirect question: the verb in it says what happened to the thing, not
 # what is asked ("I don't know where I put my keys" asks to find them, "put" or not).
 _QUESTION = frozenset(('where', 'whether'))

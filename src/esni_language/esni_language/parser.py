@@ -218,8 +218,11 @@ class _Sentence:
     features: dict = field(default_factory=dict)
     heard: list[str] = field(default_factory=list)  # the words before typo correction
 
+    denied: list[tuple[int, int]] = field(default_factory=list)  # "I'm not in X": (start, end)
+
     def in_statement(self, index: int) -> bool:
-        return self.statement is not None and self.statement[1] <= index < self.statement[2]
+        return (self.statement is not None and self.statement[1] <= index < self.statement[2]
+                or any(start <= index < end for start, end in self.denied))
 
     def request_mentions(self) -> list[Mention]:
         return [mention for mention in self.mentions if not self.in_statement(mention.start)]
@@ -298,8 +301,7 @@ class Parser:
             tagged, mentions = room_references(words, *self.lexicon.match(self.tagger.tag(words)))
             sentence = _Sentence(tagged, mentions, heard=words)
             self._find_statement(sentence)
-            skip = range(sentence.statement[1], sentence.statement[2]) \
-                if sentence.statement else ()
+            skip = [index for index in range(len(tagged)) if sentence.in_statement(index)]
             sentence.features = features(tagged, mentions, skip)
             result.append(sentence)
         return result
@@ -313,6 +315,8 @@ class Parser:
                                                        and tagged[index + 1][0] not in _HAVE):
                 continue
             position = index + 2
+            denied = position < len(tagged) and tagged[position][1] == tokens.NEG
+            position += denied  # "I'm not in the kitchen (, I'm in the lounge)"
             fillers = 0
             moving = False  # "I'm going to the kitchen", "I've gone into the lounge"
             while position < len(tagged) and fillers < 3 \
@@ -336,10 +340,13 @@ class Parser:
                 section = mention.name if mention.kind == 'section' else None
                 if mention.kind == 'object':
                     section = _room_of(self.knowledge_base.objects[mention.name])
-                if section:
+                if section and denied:  # a denied place is no location, nor a request
+                    sentence.denied.append((index, mention.end))
+                elif section:
                     sentence.statement = (section, index, mention.end)
                     return
-            elif position < len(tagged) and tagged[position][1] == tokens.UNKNOWN:
+            elif position < len(tagged) and tagged[position][1] == tokens.UNKNOWN \
+                    and not denied:
                 sentence.unknown_statement = tagged[position][0]
 
     # --- parsing ------------------------------------------------------------------------
@@ -462,7 +469,7 @@ class Parser:
             return False
         if _where_a_thing_is(sentence, self.knowledge_base):
             return False
-        if sentence.statement is None:
+        if sentence.statement is None and not sentence.denied:
             return True
         rest = [tag for index, (_, tag) in enumerate(sentence.tagged)
                 if not sentence.in_statement(index) and tag not in (tokens.PUNCT, tokens.UNKNOWN)]
@@ -490,6 +497,16 @@ class Parser:
         for number, sentence in enumerate(taking_part):
             rejected.update((number, mention)
                             for mention in negated(sentence.tagged, sentence.mentions))
+        if _refers_back(main):
+            # "Don't take the cup to the kitchen, take it to the lounge": "it" is the cup,
+            # so the negation denied where it went, not the thing
+            denied = [(number, m) for number, m in sorted(rejected, key=lambda item: (
+                item[0], item[1].start)) if m.kind in ('object', 'category')]
+            if denied and not any(m.kind in ('object', 'category')
+                                  for number, s in enumerate(taking_part)
+                                  for m in s.request_mentions()
+                                  if (number, m) not in rejected):
+                rejected.discard(denied[-1])
         rejected |= corrected([(s.tagged, s.request_mentions()) for s in taking_part])
         mentions = []  # (mention, role) in order
         unknown = []   # (word, after a preposition "to")

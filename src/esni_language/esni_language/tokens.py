@@ -46,7 +46,7 @@ CLOSED_CLASSES = [
     (r'^(i|we|you|it|they|he|she|them|him|there|myself|yourself|ourselves|themselves)$', PRON),
     (r"^(am|'m|are|'re|is|'s|was|were|be)$", BE),
     (r'^(and|or|but|then|plus)$', CONJ),
-    (r'^(actually|instead|rather|sorry|mean|correction)$', CORRECT),
+    (r'^(actually|instead|rather|sorry|mean|meant|correction)$', CORRECT),
     (r'^(can|ca|could|cannot|would|will|wo|should|must|may)$', MODAL),
     (r'^(stop|cancel|abort|halt|nevermind|freeze)$', CANCEL),
     (r'^[^a-z0-9]+$', PUNCT),

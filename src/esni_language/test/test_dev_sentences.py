@@ -141,6 +141,14 @@ def test_rules(text, expect):
     ('where are my keys and my phone', 'Refusal[ambiguous]'),
     ('move the cup to where the book is and the book to where the cup was',
      'Swap[cup, book]'),
+    # a command verb that cannot attach to the word before it opens a sentence
+    ("I'm not feeling well, bring me my pills", 'Bring[medicine, user]'),
+    ("Where's my phone? Bring it here.", 'Bring[phone, user]'),
+    # "I meant", "don't forget", "it" after a negation, "I'm not in the kitchen"
+    ("I didn't mean the book, I meant the newspaper", 'Bring[newspaper, user]'),
+    ("Don't take the cup to the kitchen, take it to the lounge", 'Bring[cup, living_room]'),
+    ("I'm not in the kitchen, I'm in the lounge", 'Statement[living_room]'),
+    ("I'm not in the kitchen, bring me a cup", 'Bring[cup, user]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect

@@ -56,8 +56,10 @@ def test_marks_and_sentences_round_trip():
     ('hey i want to take a shower can you swap my cloth and toothbrush',
      ['hey , i want to take a shower', 'can you swap my cloth and toothbrush']),
     ('i want a banana i am at bedroom', ['i want a banana', 'i am at bedroom']),
+    # a command verb that cannot attach to the word before it opens a sentence
     ("don't bring the apple bring the banana",
-     ["do n't bring the apple , bring the banana"]),
+     ["do n't bring the apple", 'bring the banana']),
+    ("i'm not feeling well bring me my pills", ["i 'm not feeling well", 'bring me my pills']),
     ('go to the kitchen and then bring me a cup',
      ['go to the kitchen', 'and then , bring me a cup']),
     ('go to the bedroom next to the bathroom', ['go to the bedroom next to the bathroom']),
