@@ -8,6 +8,7 @@ the ``TreebankWordTokenizer`` for words (it splits ``can't`` into ``ca n't``), a
 closed word classes, and the Porter stemmer.
 """
 
+import functools
 import re
 from typing import Iterable
 
@@ -83,8 +84,9 @@ def tokenize(sentence: str) -> list[str]:
     return _WORDS.tokenize(sentence)
 
 
+@functools.lru_cache(maxsize=16384)
 def stem(word: str) -> str:
-    """Return the Porter stem of ``word`` (``bringing`` -> ``bring``)."""
+    """Return the Porter stem of ``word`` (``bringing`` -> ``bring``); memoised."""
     return _STEMMER.stem(word)
 
 
@@ -100,6 +102,7 @@ class Tagger:
                  unknown: Iterable[str] = ()):
         """Train on tokenised sentences; words in ``unknown`` (typos) stay UNK."""
         self._patterns = RegexpTagger(CLOSED_CLASSES, backoff=DefaultTagger(UNKNOWN))
+        self._closed: dict[str, str] = {}  # word -> closed-class tag, memoised
         unknown = set(unknown)
         tagged = [[(word, tag if tag != UNKNOWN or word in unknown else KNOWN)
                    for word, tag in self._patterns.tag(sentence)]
@@ -127,4 +130,9 @@ class Tagger:
 
     def closed_class(self, word: str) -> str:
         """Return the closed-class tag of ``word``, or UNK."""
-        return self._patterns.tag([word])[0][1] or UNKNOWN
+        tag = self._closed.get(word)
+        if tag is None:
+            tag = self._patterns.tag([word])[0][1] or UNKNOWN
+            if len(self._closed) < 16384:  # a bound: a flood of new words must not grow it
+                self._closed[word] = tag
+        return tag
