@@ -524,10 +524,15 @@ class Parser:
                     if mention.kind == 'section' and mentions[-1][1] != 'source':
                         last_section = (number, mention.start)
             for index, (word, tag) in enumerate(sentence.tagged):
-                if sentence.in_statement(index):
+                if sentence.in_statement(index) or where_it_is:
                     continue
                 if tag == tokens.UNKNOWN and word.isalpha():
-                    unknown.append((word, _after_to(sentence.tagged, index)))
+                    # "sorry to bother you, ...": after a bare "to" in another sentence an
+                    # unknown word is a verb; "they're next to my X" says where a thing is
+                    destination = _after_to(sentence.tagged, index) \
+                        and (sentence is main or sentence.tagged[index - 1][1] == tokens.DET) \
+                        and not _located(sentence.tagged, index)
+                    unknown.append((word, destination))
                 if tag == tokens.KNOWN and word.isalpha() and index > 0 and \
                         sentence.tagged[index - 1][1] == tokens.DET and \
                         _after_to(sentence.tagged, index):
@@ -772,7 +777,9 @@ def _where_a_thing_is(sentence: _Sentence, knowledge_base: KnowledgeBase) -> boo
         return False
     objects = knowledge_base.objects
     mentions = sentence.request_mentions()
-    return bool(mentions) and all(
+    if not mentions:  # "they're next to my crossword": a place ESNI does not know
+        return words[2][1] == tokens.PREP and any(tag == tokens.UNKNOWN for _, tag in words)
+    return all(
         (mention.kind == 'section'
          or mention.kind == 'object' and not objects[mention.name].movable)
         and _role(sentence.tagged, mention) in ('source', 'at') for mention in mentions) \
@@ -808,6 +815,16 @@ def _only_a_correction(sentence: _Sentence) -> bool:
                   tokens.NO, tokens.CORRECT, tokens.DET, tokens.PRON, tokens.PUNCT, tokens.UNKNOWN,
                   tokens.NEG, tokens.CONJ)]
     return len(others) <= 1
+
+
+def _located(tagged: list[tuple[str, str]], index: int) -> bool:
+    """Return whether word ``index`` ends "<it/they/a thing> is next to (the) X"."""
+    index -= 1
+    while index >= 0 and tagged[index][1] in (tokens.DET, tokens.PREP):
+        index -= 1
+    return index >= 1 and tagged[index][1] == tokens.BE \
+        and (tagged[index - 1][0] in _ANAPHORS
+             or tagged[index - 1][1] in (tokens.OBJECT, tokens.CATEGORY))
 
 
 def _after_to(tagged: list[tuple[str, str]], index: int) -> bool:

@@ -149,6 +149,11 @@ def test_rules(text, expect):
     ("Don't take the cup to the kitchen, take it to the lounge", 'Bring[cup, living_room]'),
     ("I'm not in the kitchen, I'm in the lounge", 'Statement[living_room]'),
     ("I'm not in the kitchen, bring me a cup", 'Bring[cup, user]'),
+    # an unknown word after a bare "to" elsewhere is a verb; "next to my X" is where it is
+    ('Sorry to bother you, but could you get my book', 'Bring[book, user]'),
+    ("Could you fetch my glasses, they're next to my crossword", 'Bring[glasses, user]'),
+    ('take the cup to the garage', 'Refusal[unknown_word]'),
+    ('what have I done with my glasses', 'Find[glasses]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect

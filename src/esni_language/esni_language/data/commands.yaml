@@ -269,6 +269,8 @@ train:
   - {text: "we've run out of water", expect: "Bring[water_bottle, user]"}
   - {text: "I've lost the remote again", expect: "Find[remote]"}
   - {text: "we need to find the remote", expect: "Find[remote]"}
+  - {text: "what have I done with the remote", expect: "Find[remote]"}
+  - {text: "I had my phone a minute ago", expect: "Find[phone]"}
   - {text: "can you check if my book is in the bedroom", expect: "Find[book]"}
   - {text: "could you see whether the newspaper is on the balcony", expect: "Find[newspaper]"}
   - {text: "make your way to the balcony", expect: "Navigate[balcony]"}
