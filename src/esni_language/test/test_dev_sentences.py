@@ -11,7 +11,8 @@ fixes, 63/68 both ways after the first rules, 68/68 with knowledge-base synonyms
 typed as digits (the old 110: 105/110 both ways); the 37 of the fifth: 33/37 both ways
 before its fixes, 35/37 after; then statements of going somewhere, "yourself" and nothing
 to carry but furniture the user is at: 211/215 both ways; then rules found on other
-sentences: 213/215); the test fails below that.
+sentences: 213/215; the 44 of the sixth: 34/44 both ways before its fixes); the test fails
+below that.
 """
 
 import pathlib
@@ -24,11 +25,11 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 213, 'transcript': 213}  # of 215
+REACHED = {'typed': 247, 'transcript': 247}  # of 259
 
 
 def test_the_dev_sentences_are_well_formed():
-    assert len(DEV) == 215
+    assert len(DEV) == 259
     for example in DEV:
         assert set(example) == {'text', 'expect'}, example
         parse_expectation(example['expect'])

@@ -258,3 +258,58 @@ dev:
   - {text: "Could you swap the book on my desk with the newspaper",
      expect: "Swap[book, newspaper]"}
   - {text: "go to the second bathroom please", expect: "Navigate[bathroom_2]"}
+  # --- sixth batch: written before running them (statements with other words around them,
+  # elderly phrasing, indirect Navigate, Find vs Bring, unusual Swap, refusals) -------------
+  - {text: "Hello dear, it's only me, I'm in the kitchen now", expect: "Statement[kitchen]"}
+  - {text: "I've just sat down in the lounge", expect: "Statement[living_room]"}
+  - {text: "I'm having my bath, so I'm in the bathroom if you need me",
+     expect: "Statement[bathroom]"}
+  - {text: "I'll be in the bedroom having a lie down", expect: "Statement[bedroom]"}
+  - {text: "Just to let you know I'm out on the balcony", expect: "Statement[balcony]"}
+  - {text: "I'm upstairs in the bedroom now, love", expect: "Statement[bedroom]"}
+  - {text: "I've come through to the study", expect: "Statement[studio]"}
+  - {text: "Right, I'm sat in the kitchen", expect: "Statement[kitchen]"}
+  - {text: "Would you mind coming to the bedroom", expect: "Navigate[bedroom]"}
+  - {text: "I need you in the kitchen, please", expect: "Navigate[kitchen]"}
+  - {text: "Can you make your way to the bathroom", expect: "Navigate[bathroom]"}
+  - {text: "Why don't you go and wait in the study", expect: "Navigate[studio]"}
+  - {text: "Come over here, will you", expect: "Navigate[user]"}
+  - {text: "I'd like you to go out onto the balcony", expect: "Navigate[balcony]"}
+  - {text: "Off you go to the kitchen", expect: "Navigate[kitchen]"}
+  - {text: "It's lonely in here. Come to the lounge and keep me company.",
+     expect: "Navigate[living_room]"}
+  - {text: "Could you tell me where my glasses are?", expect: "Find[glasses]"}
+  - {text: "I can't find the remote anywhere", expect: "Find[remote]"}
+  - {text: "Do you know where I left my keys?", expect: "Find[keys]"}
+  - {text: "My phone has disappeared again", expect: "Find[phone]"}
+  - {text: "Have a look round for my book, would you", expect: "Find[book]"}
+  - {text: "I'm not sure where the newspaper went", expect: "Find[newspaper]"}
+  - {text: "I had my book a minute ago. Now I can't find it.", expect: "Find[book]"}
+  - {text: "Could you fetch my glasses from wherever I left them",
+     expect: "Bring[glasses, user]"}
+  - {text: "Find my phone and bring it to me", expect: "Bring[phone, user]"}
+  - {text: "Oh dear, I've dropped my glasses and I can't bend down. Could you pick them up for
+       me?", expect: "Bring[glasses, user]"}
+  - {text: "I'm a bit thirsty. Could I trouble you for a glass of water?",
+     expect: "Bring[water_bottle, user]"}
+  - {text: "When you get a minute, would you bring me the paper",
+     expect: "Bring[newspaper, user]"}
+  - {text: "I'm in the bedroom and I'm cold. Bring me the blanket, please.",
+     expect: "Bring[blanket, bedroom]"}
+  - {text: "My hands are wet, pass me a towel", expect: "Bring[towel, user]"}
+  - {text: "I've finished with this cup, take it to the kitchen", expect: "Bring[cup, kitchen]"}
+  - {text: "Could you put my book back in the study", expect: "Bring[book, studio]"}
+  - {text: "Pop the blanket on the sofa in the lounge", expect: "Bring[blanket, living_room]"}
+  - {text: "I'm feeling a bit peckish, could you get me an apple", expect: "Bring[apple, user]"}
+  - {text: "Put the cup where the book is and the book where the cup is",
+     expect: "Swap[cup, book]"}
+  - {text: "Could you switch the places of my keys and my phone", expect: "Swap[keys, phone]"}
+  - {text: "Can you make the towel and the blanket change places",
+     expect: "Swap[towel, blanket]"}
+  - {text: "Would you be able to run me a bath", expect: "Refusal[outside]"}
+  - {text: "Help me up the stairs, please", expect: "Refusal[outside]"}
+  - {text: "Turn the heating up a bit, would you", expect: "Refusal[outside]"}
+  - {text: "Call my daughter for me", expect: "Refusal[outside]"}
+  - {text: "Fetch my handbag from the bedroom", expect: "Refusal[unknown_word]"}
+  - {text: "Carry the sofa out to the balcony", expect: "Refusal[immovable]"}
+  - {text: "Oh, hang on, don't bother with that", expect: "Cancel"}
