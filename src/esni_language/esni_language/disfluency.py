@@ -20,6 +20,14 @@ _LIKE_KEEPS = frozenset(('i', 'we', 'you', 'they', 'he', 'she', 'would', "'d", '
                          'really', 'also', 'just', 'thing', 'things', 'something', 'anything',
                          'look', 'looks', 'feel', 'feels', 'sound', 'sounds', 'is', 'more'))
 _MAX_RESTART = 6  # longest phrase said again [words]
+# Asides that tell the robot nothing to do ("just to let you know, I'm on the balcony", "I'm
+# in the bathroom if you need me"): their "you" and "me" are no request. Not when "to"
+# follows ("if you want me to fetch it" asks).
+ASIDES = (('let', 'you', 'know'), ('so', 'you', 'know'), ('if', 'you', 'need', 'me'),
+          ('if', 'you', 'want', 'me'), ('in', 'case', 'you', 'need', 'me'),
+          ('when', 'you', 'need', 'me'), ('if', 'you', 'are', 'looking', 'for', 'me'),
+          ('if', 'you', "'re", 'looking', 'for', 'me'))
+_LONGEST_ASIDE = max(len(phrase) for phrase in ASIDES)
 
 
 def _is_word(token: str) -> bool:
@@ -83,6 +91,27 @@ def _restart_at(said: list[str], start: int) -> 'int | None':
     return None
 
 
+def drop_asides(tokens: Sequence[str]) -> list[str]:
+    """Return ``tokens`` without the asides that ask for nothing (:data:`ASIDES`)."""
+    tokens = list(tokens)
+    index = 0
+    while index < len(tokens):
+        aside = next((phrase for phrase in ASIDES
+                      if tuple(tokens[index:index + len(phrase)]) == phrase
+                      and tokens[index + len(phrase):index + len(phrase) + 1] != ['to']), None)
+        if aside:
+            del tokens[index:index + len(aside)]
+            index = max(0, index - _LONGEST_ASIDE)  # the words around it may make another
+        else:
+            index += 1
+    return tokens
+
+
 def clean(tokens: Sequence[str]) -> list[str]:
-    """Return the tokens of a command without fillers and abandoned starts."""
-    return drop_restarts(drop_fillers(tokens))
+    """Return the tokens of a command without fillers, asides and abandoned starts."""
+    tokens = drop_fillers(tokens)
+    while True:  # taking out a restart may leave an aside, and the other way round
+        cleaned = drop_asides(drop_restarts(tokens))
+        if cleaned == tokens:
+            return cleaned
+        tokens = cleaned

@@ -152,7 +152,8 @@ def negated(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention]) -> s
     ``I don't want the orange``. Inability is not negation: ``I can't find my keys`` asks
     to find them; nor is not having (``I haven't got my glasses``, ``I don't have my
     pills``), not knowing (``I don't know where I put my keys``), not minding (``I
-    wouldn't mind an orange``) or a polite condition (``if it's not too much trouble``). A
+    wouldn't mind an orange``), a polite condition (``if it's not too much trouble``) or a
+    suggestion (``why don't you wait in the study``). A
     pronoun after the negation is what it denies, and ends it (``don't bring anything, just
     find my phone``).
     """
@@ -170,8 +171,10 @@ def negated(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention]) -> s
                 if previous[0] in _HAVE or following in _HAVE:
                     continue  # "I haven't got my glasses": the user lacks them
                 if (following in _UNKNOWING and (word, following) != ('never', 'mind')) \
-                        or any(tagged[before][0] == 'if' for before in range(start, index)):
-                    continue  # "I don't know where", "if it's not too much trouble"
+                        or any(tagged[before][0] in ('if', 'why')
+                               for before in range(start, index)):
+                    continue  # "I don't know where", "if it's not too much trouble", and
+                    # "why don't you go to the study": a suggestion, no negation
             elif not ((word == 'instead' and following == 'of')
                       or (word == 'rather' and following == 'than')):
                 continue

@@ -80,6 +80,12 @@ _MOVING_PREPOSITIONS = frozenset(('to', 'into', 'through'))
 # Words between "I am" and "in the X" that keep it a statement ("I'm out on the patio").
 _STATEMENT_ADVERBS = frozenset(('out', 'over', 'up', 'down', 'here', 'just', 'now', 'still',
                                 'off', 'back'))
+# "I'll be in the bedroom": the user says where they will be.
+_WILL = frozenset(("'ll", 'will', 'shall'))
+# Words after "I'm in the X" that keep it a statement ("I'm upstairs in the bedroom now"),
+# and terms of endearment said to the robot ("I'm in the kitchen, love").
+_STATEMENT_AFTER = frozenset(('now', 'again', 'already', 'still', 'today', 'tonight', 'love',
+                              'dear', 'pet', 'darling', 'sweetheart', 'dearie'))
 # Object pronouns that refer back to a thing named in an earlier sentence.
 _ANAPHORS = frozenset(('it', 'them', 'they', 'those', 'these', 'one'))
 # Words for a thing not named ("bring me something from the fridge": which thing?).
@@ -311,10 +317,14 @@ class Parser:
         tagged = sentence.tagged
         starts = {mention.start: mention for mention in sentence.mentions}
         for index in range(len(tagged) - 2):
-            if tagged[index][0] not in ('i', 'we') or (tagged[index + 1][1] != tokens.BE
-                                                       and tagged[index + 1][0] not in _HAVE):
+            if tagged[index][0] not in ('i', 'we'):
                 continue
-            position = index + 2
+            position = index + 1
+            if tagged[position][0] in _WILL and tagged[position + 1][0] == 'be':
+                position += 1  # "I'll be in the bedroom": where the user will be
+            if tagged[position][1] != tokens.BE and tagged[position][0] not in _HAVE:
+                continue
+            position += 1
             denied = position < len(tagged) and tagged[position][1] == tokens.NEG
             position += denied  # "I'm not in the kitchen (, I'm in the lounge)"
             fillers = 0
@@ -333,8 +343,9 @@ class Parser:
                     or moving and tagged[position][0] in _MOVING_PREPOSITIONS):
                 continue
             position += 1
-            while position < len(tagged) and tagged[position][1] == tokens.DET:
-                position += 1
+            while position < len(tagged) and (tagged[position][1] == tokens.DET or moving and
+                                              tagged[position][0] in _MOVING_PREPOSITIONS):
+                position += 1  # "I've come through to the study"
             mention = starts.get(position)
             if mention is not None:
                 section = mention.name if mention.kind == 'section' else None
@@ -343,7 +354,13 @@ class Parser:
                 if section and denied:  # a denied place is no location, nor a request
                     sentence.denied.append((index, mention.end))
                 elif section:
-                    sentence.statement = (section, index, mention.end)
+                    end = mention.end  # "I'm in the bedroom now": the adverb says no more
+                    while end < len(tagged) and (tagged[end][0] in _STATEMENT_AFTER or
+                                                 tagged[end][1] == tokens.PUNCT):
+                        end += 1
+                    while tagged[end - 1][1] == tokens.PUNCT:
+                        end -= 1
+                    sentence.statement = (section, index, end)
                     return
             elif position < len(tagged) and tagged[position][1] == tokens.UNKNOWN \
                     and not denied:
@@ -471,8 +488,16 @@ class Parser:
             return False
         if sentence.statement is None and not sentence.denied:
             return True
-        rest = [tag for index, (_, tag) in enumerate(sentence.tagged)
-                if not sentence.in_statement(index) and tag not in (tokens.PUNCT, tokens.UNKNOWN)]
+        tagged = sentence.tagged
+        rest = []
+        describing = False  # "I'm having my bath, so I'm in the bathroom": what the user does
+        for index, (word, tag) in enumerate(tagged):
+            if word in ('i', 'we') or tag == tokens.PUNCT:
+                describing = word in ('i', 'we') and index + 1 < len(tagged) \
+                    and tagged[index + 1][1] == tokens.BE
+            if not (sentence.in_statement(index) or describing
+                    or tag in (tokens.PUNCT, tokens.UNKNOWN)):
+                rest.append(tag)
         # "I'm in the kitchen now": one stray word after a statement asks for nothing
         return bool(sentence.request_mentions()) or tokens.USER in rest or \
             sum(tag == tokens.KNOWN for tag in rest) >= 2

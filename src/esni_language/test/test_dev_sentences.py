@@ -11,8 +11,8 @@ fixes, 63/68 both ways after the first rules, 68/68 with knowledge-base synonyms
 typed as digits (the old 110: 105/110 both ways); the 37 of the fifth: 33/37 both ways
 before its fixes, 35/37 after; then statements of going somewhere, "yourself" and nothing
 to carry but furniture the user is at: 211/215 both ways; then rules found on other
-sentences: 213/215; the 44 of the sixth: 34/44 both ways before its fixes); the test fails
-below that.
+sentences: 213/215; the 44 of the sixth: 35/44 both ways before its fixes, 41/44 after
+the first); the test fails below that.
 """
 
 import pathlib
@@ -25,7 +25,7 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 247, 'transcript': 247}  # of 259
+REACHED = {'typed': 254, 'transcript': 254}  # of 259
 
 
 def test_the_dev_sentences_are_well_formed():
@@ -155,6 +155,17 @@ def test_rules(text, expect):
     ("Could you fetch my glasses, they're next to my crossword", 'Bring[glasses, user]'),
     ('take the cup to the garage', 'Refusal[unknown_word]'),
     ('what have I done with my glasses', 'Find[glasses]'),
+    # where the user is, with other words around it
+    ("I'll be in the study for a bit", 'Statement[studio]'),
+    ("I've come back through to the kitchen", 'Statement[kitchen]'),
+    ("I've just sat down on the sofa", 'Statement[living_room]'),
+    ("I'm in the kitchen now, dear", 'Statement[kitchen]'),
+    ("I'm having a nap, so I'm in the bedroom", 'Statement[bedroom]'),
+    ("Just so you know, I'm on the balcony if you want me", 'Statement[balcony]'),
+    ("I'm in the lounge if you want me to bring the book", 'Bring[book, living_room]'),
+    # "why don't you": a suggestion, no negation
+    ("Why don't you take the cup to the kitchen", 'Bring[cup, kitchen]'),
+    ("Don't take the cup to the kitchen, take it to the lounge", 'Bring[cup, living_room]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect

@@ -23,6 +23,11 @@ def parser():
     ('can you bring can you bring me the book', 'can you bring me the book'),
     ('bring the cup to the kitchen', 'bring the cup to the kitchen'),
     ('swap the apple and the banana', 'swap the apple and the banana'),
+    # asides ask for nothing, unless "to" follows
+    ("just to let you know i 'm on the balcony", "just to i 'm on the balcony"),
+    ("i 'm in the bathroom if you need me", "i 'm in the bathroom"),
+    ('if you want me to fetch it', 'if you want me to fetch it'),
+    ('let you let you know', ''),
 ])
 def test_hesitations_go(heard, clean):
     assert ' '.join(disfluency.clean(heard.split())) == clean
@@ -33,7 +38,7 @@ def test_a_restart_across_a_comma_goes_with_the_comma():
 
 
 _WORDS = ['bring', 'me', 'the', 'apple', 'go', 'to', 'kitchen', 'um', 'like', 'i', 'would',
-          ',', '.']
+          'let', 'you', 'know', 'if', 'need', ',', '.']
 
 
 @given(st.lists(st.sampled_from(_WORDS), max_size=20))
