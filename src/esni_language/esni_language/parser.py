@@ -36,8 +36,8 @@ from esni_core.knowledge import default_knowledge_base_path, KnowledgeBase, load
 from esni_language import disfluency, tokens
 from esni_language.clauses import BoundaryFinder
 from esni_language.corpus import Corpus, load_corpus
-from esni_language.intent import (corrected, features, IntentClassifier, negated, NONE,
-                                  QUERY_KINDS)
+from esni_language.intent import (corrected, features, IntentClassifier, MENTION_TAGS,
+                                  negated, NONE, QUERY_KINDS)
 from esni_language.lexicon import find_typos, Lexicon, Mention
 from esni_language.normalise import normalise, ONES, ordinal_words
 
@@ -441,6 +441,13 @@ class Parser:
                 return done(Statement(location))
             if unknown_place:
                 return done(self._unknown(unknown_place, ('section',)))
+            # "¿me traes un plátano?": no command word at all, only words ESNI does not
+            # know; saying which word is not known helps more than "I cannot do that".
+            unknown = [word for s in sentences for word, tag in s.tagged
+                       if tag == tokens.UNKNOWN and word.isalpha()]
+            if unknown and not any(tag in (tokens.KNOWN, tokens.CANCEL) or tag in MENTION_TAGS
+                                   for s in sentences for _, tag in s.tagged):
+                return done(self._unknown(unknown[0], ('object', 'category')))
             return done(_outside(clean))
         main = next((s for s in reversed(requests)
                      if s.request_mentions() or _refers_back(s) or tokens.USER in

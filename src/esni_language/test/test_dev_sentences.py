@@ -166,6 +166,9 @@ def test_rules(text, expect):
     # "why don't you": a suggestion, no negation
     ("Why don't you take the cup to the kitchen", 'Bring[cup, kitchen]'),
     ("Don't take the cup to the kitchen, take it to the lounge", 'Bring[cup, living_room]'),
+    # another language: no command word, only unknown ones, is an unknown word, not "outside"
+    ('¿me traes un plátano?', 'Refusal[unknown_word]'),
+    ('sing me a song', 'Refusal[outside]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect
