@@ -5,10 +5,19 @@ Built from the knowledge base words (objects, places, categories and their synon
 command corpus (its training commands and its templates), never from a separate word list.
 Files are generated on first use into a cache directory, named by a hash of their inputs, so
 a changed knowledge base or corpus gives a new model and nothing is downloaded.
+
+People say more words than the domain sentences hold ("I'd be ever so grateful"). A
+recogniser that knows only the domain words hears each of those as the nearest domain word,
+often a thing or a room ("stove", "table"), which the parser then acts on. The n-gram model
+therefore also holds a **background vocabulary**: the most frequent words of pocketsphinx's
+general English model, as unigrams that share a small part of the probability
+(:data:`BACKGROUND_WORDS`, :data:`BACKGROUND_WEIGHT`). They are heard as themselves, and
+the parser treats them as the words they are.
 """
 
 import hashlib
 import itertools
+import math
 import os
 import pathlib
 import re
@@ -18,10 +27,12 @@ from typing import Iterable, Optional, Union
 from esni_core.knowledge import KnowledgeBase
 from esni_language.corpus import Corpus
 from esni_language.normalise import normalise
-from pocketsphinx import get_model_path
+from pocketsphinx import get_model_path, NGramModel
 from pocketsphinx.lm import ArpaBoLM
 
 SLOT = re.compile(r'\{(object|place|category)\}')
+BACKGROUND_WORDS = 5000   # most frequent general English words added as unigrams
+BACKGROUND_WEIGHT = 0.05  # their share of the unigram probability
 _WORD = re.compile(r"[a-z]+(?:'[a-z]+)?")
 
 
@@ -153,6 +164,52 @@ def jsgf_grammar(knowledge_base: KnowledgeBase, corpus: Corpus,
             + f'public <command> = {body};\n')
 
 
+def background_vocabulary(pronunciations: dict[str, list[str]], count: int = BACKGROUND_WORDS
+                          ) -> list[tuple[str, float]]:
+    """
+    Return the ``count`` most frequent words of the general English model, with log10 P.
+
+    Only words of the pronunciation dictionary; ranked by the general model's unigram
+    probability.
+    """
+    if count <= 0:
+        return []
+    general = NGramModel.readfile(str(model_dir() / 'en-us.lm.bin'))
+    to_log10 = math.log10(1.0001)  # pocketsphinx's log base
+    ranked = sorted(((general.prob([word]), word) for word in pronunciations
+                     if _WORD.fullmatch(word)), reverse=True)
+    return [(word, score * to_log10) for score, word in ranked[:count]]
+
+
+def add_background(arpa: str, vocabulary: list[tuple[str, float]],
+                   weight: float = BACKGROUND_WEIGHT) -> str:
+    """
+    Return an ARPA model with the words of ``vocabulary`` added as unigrams.
+
+    The new words share ``weight`` of the unigram probability, in proportion to their
+    general probability; the model's own unigrams keep ``1 - weight``. Words the model has
+    already are left as they are.
+    """
+    lines = arpa.split('\n')
+    start = lines.index('\\1-grams:') + 1
+    end = next(index for index in range(start, len(lines)) if not lines[index].strip())
+    own = {line.split()[1] for line in lines[start:end]}
+    new = [(word, log) for word, log in vocabulary if word not in own]
+    if not new:
+        return arpa
+    keep = math.log10(1.0 - weight)
+    total = math.log10(sum(10 ** log for _, log in new))
+    unigrams = []
+    for line in lines[start:end]:
+        fields = line.split()
+        fields[0] = f'{float(fields[0]) + keep:.4f}'
+        unigrams.append(' '.join(fields))
+    unigrams += [f'{log - total + math.log10(weight):.4f} {word} 0.0000' for word, log in new]
+    header = [re.sub(r'^ngram 1=\d+$', f'ngram 1={len(unigrams)}', line)
+              for line in lines[:start]]
+    return '\n'.join(header + unigrams + lines[end:])
+
+
 def _digest(*parts: str) -> str:
     digest = hashlib.sha256()
     for part in parts:
@@ -170,13 +227,15 @@ def _write_atomically(path: pathlib.Path, text: str) -> None:
 
 
 def build_model_files(knowledge_base: KnowledgeBase, corpus: Corpus, mode: str = 'ngram',
-                      cache_dir: Union[str, pathlib.Path, None] = None) -> dict[str, str]:
+                      cache_dir: Union[str, pathlib.Path, None] = None,
+                      background: int = BACKGROUND_WORDS) -> dict[str, str]:
     """
     Generate (or reuse from the cache) the files a pocketsphinx decoder needs.
 
-    :param mode: ``ngram`` (a trigram ARPA model of :func:`domain_sentences`), ``jsgf`` (a
-        grammar of the templates and commands) or ``default`` (pocketsphinx's general
-        English model and full dictionary).
+    :param mode: ``ngram`` (a trigram ARPA model of :func:`domain_sentences`, with the
+        background vocabulary), ``jsgf`` (a grammar of the templates and commands) or
+        ``default`` (pocketsphinx's general English model and full dictionary).
+    :param background: words of the background vocabulary (ngram mode; 0: none).
     :returns: decoder settings: ``dict`` and one of ``lm`` or ``jsgf``.
     :raises ValueError: for an unknown mode.
     """
@@ -192,15 +251,17 @@ def build_model_files(knowledge_base: KnowledgeBase, corpus: Corpus, mode: str =
     else:
         text = jsgf_grammar(knowledge_base, corpus, pronunciations)
     directory = pathlib.Path(cache_dir) if cache_dir else default_cache_dir() / 'language'
-    stem = directory / f'{mode}-{_digest(mode, text)}'
+    stem = directory / f'{mode}-{_digest(mode, text, str(background), str(BACKGROUND_WEIGHT))}'
     model = stem.with_suffix('.lm' if mode == 'ngram' else '.gram')
     dictionary = stem.with_suffix('.dict')
     if not (model.exists() and dictionary.exists()):
         if mode == 'jsgf':
             sentences = sentences + [word for words in slot_words(knowledge_base).values()
                                      for word in words]
+        vocabulary = background_vocabulary(pronunciations, background) \
+            if mode == 'ngram' else []
         words = sorted({word for sentence in sentences for word in sentence.split()
-                        if word in pronunciations})
+                        if word in pronunciations} | {word for word, _ in vocabulary})
         _write_atomically(dictionary, '\n'.join(line for word in words
                                                 for line in pronunciations[word]) + '\n')
         if mode == 'ngram':
@@ -213,7 +274,8 @@ def build_model_files(knowledge_base: KnowledgeBase, corpus: Corpus, mode: str =
                     lines.append(chunk)
 
             arpa.write(_Sink())
-            _write_atomically(model, ''.join(lines))
+            _write_atomically(model, add_background(''.join(lines), vocabulary,
+                                                    BACKGROUND_WEIGHT))
         else:
             _write_atomically(model, text)
     key = 'lm' if mode == 'ngram' else 'jsgf'

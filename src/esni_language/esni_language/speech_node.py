@@ -1,13 +1,21 @@
 """
-The speech node: spoken commands to text on ``esni/command``.
+The speech node: spoken commands to what was heard, with how sure, on ``esni/heard``.
 
 ``ros2 run esni_language speech_node --ros-args --params-file config/speech_node.yaml``
 
-Subscribes ``esni/audio_file`` (std_msgs/String: the path of a WAV file), transcribes it with
-pocketsphinx and ESNI's domain language model, and publishes the text on ``esni/command``
-(std_msgs/String), where the commander takes it like a typed command. With
-``microphone.enabled`` it also listens to a live input device, when sounddevice (PortAudio)
-and a device exist; without them it says so and goes on with files only.
+Three sources of speech, each transcribed by pocketsphinx with ESNI's domain language model:
+
+- ``esni/audio_file`` (std_msgs/String): the path of a WAV file, one utterance;
+- ``esni/audio`` (std_msgs/UInt8MultiArray): a live stream of raw PCM, **16 kHz, mono,
+  signed 16-bit little-endian**, in blocks of any size (``layout`` is ignored), as a web
+  page's microphone sends it. Voice-activity detection ends an utterance on silence, and
+  ``stream.idle_timeout`` seconds without audio end one still open (push-to-talk released);
+- with ``microphone.enabled``, a live input device (sounddevice and PortAudio).
+
+Each utterance's n-best list is rescored by the parser, and the result is published on
+``esni/heard`` (esni_interfaces/Utterance: the chosen text, its confidence, the n-best
+list, the source), where the commander acts on it or asks back
+(:mod:`esni_language.hearing`).
 """
 
 import queue
@@ -16,13 +24,17 @@ import threading
 from typing import Any, Optional
 
 from esni_core.knowledge import load_knowledge_base
+from esni_interfaces.msg import Utterance
 from esni_language.corpus import load_corpus
+from esni_language.hearing import DEPTH, Hearing, understand
+from esni_language.parser import Parser
 from esni_language.transcribe import MODES, SAMPLE_RATE, StreamTranscriber, Transcriber
 from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import EVENTS
 from rclpy.node import Node
-from std_msgs.msg import String
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Header, String, UInt8MultiArray
 
 PARAMETERS = [
     Param('knowledge_base', '', 'knowledge base YAML file (the words of the language model); '
@@ -33,15 +45,69 @@ PARAMETERS = [
           'grammar of them) or default (general English)', read_only=True, choices=MODES),
     Param('cache_dir', '', 'directory for the generated language model files; empty: '
           '$ESNI_CACHE_DIR or ~/.cache/esni', read_only=True),
+    Param('nbest', DEPTH, 'n-best transcripts of an utterance parsed to choose the one that '
+          "is understood (1: the recogniser's best only)", bounds=(1, 50), read_only=True),
+    Param('stream.idle_timeout', 0.5, 'seconds without audio on esni/audio that end an '
+          'utterance still open (push-to-talk released) [s]', bounds=(0.05, 60.0),
+          read_only=True),
+    Param('stream.max_seconds', 30.0, 'longest utterance kept from esni/audio; a longer one '
+          'is heard as it stands [s]', bounds=(1.0, 600.0), read_only=True),
     Param('microphone.enabled', False, 'also listen to a live input device (needs '
           'sounddevice and PortAudio)', read_only=True),
     Param('microphone.device', '', 'input device name or index for sounddevice; empty: the '
           'default input', read_only=True),
 ]
 
+# Raw audio: every block counts, so the stream is reliable, with room for a second of it.
+AUDIO_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+BYTES_PER_SECOND = 2 * SAMPLE_RATE
+
+
+class _Listener:
+    """A stream of PCM blocks on its own thread: cut into utterances, each one heard."""
+
+    def __init__(self, node: 'SpeechNode', source: str, idle_timeout: Optional[float]):
+        self._node = node
+        self._source = source
+        self._idle_timeout = idle_timeout
+        self._blocks: queue.Queue = queue.Queue()
+        self._stop = threading.Event()
+        self._stream = StreamTranscriber(node.transcriber, depth=node.nbest)
+        self._bytes = 0
+        self._thread = threading.Thread(target=self._work, name=f'esni-{source}', daemon=True)
+        self._thread.start()
+
+    def put(self, block: bytes) -> None:
+        self._blocks.put(block)
+
+    def stop(self) -> None:
+        self._stop.set()
+        self._thread.join(timeout=5.0)
+
+    def _work(self) -> None:
+        while not self._stop.is_set():
+            try:
+                block = self._blocks.get(timeout=self._idle_timeout or 0.2)
+            except queue.Empty:
+                if self._idle_timeout is not None and self._stream.in_speech:
+                    self._heard(self._stream.close(), 'the stream paused')
+                    self._bytes = 0
+                continue
+            self._bytes += len(block)
+            self._heard(self._stream.feed(block), 'silence')
+            if not self._stream.in_speech:
+                self._bytes = 0
+            elif self._bytes > self._node.max_stream_bytes:
+                self._heard(self._stream.close(), 'the longest utterance')
+                self._bytes = 0
+
+    def _heard(self, hearings: list[Hearing], ended_by: str) -> None:
+        for hearing in hearings:
+            self._node.publish_hearing(hearing, f'{self._source} (ended by {ended_by})')
+
 
 class SpeechNode(Node):
-    """Transcribe WAV files (and optionally a microphone) onto esni/command."""
+    """Hear WAV files, a PCM stream (and optionally a microphone); publish esni/heard."""
 
     def __init__(self, **kwargs: Any):
         super().__init__('speech', **kwargs)
@@ -50,68 +116,84 @@ class SpeechNode(Node):
         corpus = load_corpus(values['corpus'] or None)
         self.transcriber = Transcriber(knowledge_base, values['mode'],
                                        values['cache_dir'] or None, corpus)
-        self._publisher = self.create_publisher(String, 'esni/command', EVENTS)
+        self.parser = Parser(knowledge_base, corpus)
+        self.nbest = values['nbest']
+        self.max_stream_bytes = values['stream.max_seconds'] * BYTES_PER_SECOND
+        self._publisher = self.create_publisher(Utterance, 'esni/heard', EVENTS)
         self.create_subscription(String, 'esni/audio_file', self._on_audio_file, EVENTS)
+        self._stream = _Listener(self, 'esni/audio', values['stream.idle_timeout'])
+        self.create_subscription(UInt8MultiArray, 'esni/audio', self._on_audio, AUDIO_QOS)
         self._microphone = None
-        self._stop = threading.Event()
+        self._microphone_listener: Optional[_Listener] = None
         if values['microphone.enabled']:
             self._start_microphone(values['microphone.device'])
-        self.get_logger().info(f'listening on {self.resolve_topic_name("esni/audio_file")} '
-                               f'({values["mode"]} language model)')
+        self.get_logger().info(
+            f'listening on {self.resolve_topic_name("esni/audio_file")} and '
+            f'{self.resolve_topic_name("esni/audio")} (16 kHz mono s16le); '
+            f'{values["mode"]} language model, {self.nbest}-best rescoring')
 
-    def _publish(self, text: str, source: str) -> None:
-        self.get_logger().info(f'heard {text!r} ({source})')
-        self._publisher.publish(String(data=text))
+    def publish_hearing(self, hearing: Hearing, source: str) -> None:
+        """Rescore a hearing with the parser and publish what it most likely says."""
+        understanding = understand(hearing, self.parser.parse, self.nbest)
+        rescored = f', rescored from {hearing.text!r}' if understanding.rescored else ''
+        self.get_logger().info(f'heard {understanding.text!r} (confidence '
+                               f'{understanding.confidence:.2f}{rescored}; {source})')
+        self._publisher.publish(Utterance(
+            header=Header(stamp=self.get_clock().now().to_msg()), text=understanding.text,
+            confidence=float(understanding.confidence),
+            alternatives=list(hearing.alternatives), source=source))
 
     def _on_audio_file(self, msg: String) -> None:
         try:
-            text = self.transcriber.transcribe_wav(msg.data)
+            hearing = self.transcriber.hear_wav(msg.data, self.nbest)
         except (OSError, ValueError) as error:
             self.get_logger().error(f'cannot transcribe {msg.data!r}: {error}')
             return
-        if not text:
+        if not hearing.text:
             self.get_logger().warning(f'heard no words in {msg.data}')
             return
-        self._publish(text, msg.data)
+        self.publish_hearing(hearing, msg.data)
+
+    def _on_audio(self, msg: UInt8MultiArray) -> None:
+        block = bytes(msg.data)
+        if len(block) % 2:
+            self.get_logger().error(
+                f'esni/audio: a block of {len(block)} bytes is no whole number of 16-bit '
+                'samples; send 16 kHz mono signed 16-bit little-endian PCM (2 bytes a '
+                'sample). Block dropped')
+            return
+        self._stream.put(block)
 
     def _start_microphone(self, device: str) -> None:
         try:
             import sounddevice
         except (ImportError, OSError) as error:  # PortAudio missing raises OSError
             self.get_logger().warning(f'no microphone: sounddevice unavailable ({error}); '
-                                      'transcribing files only')
+                                      'hearing files and esni/audio only')
             return
-        blocks: queue.Queue = queue.Queue()
+        listener = _Listener(self, 'microphone', None)
         try:
             stream = sounddevice.RawInputStream(
                 samplerate=SAMPLE_RATE, channels=1, dtype='int16',
                 device=(int(device) if device.isdigit() else device) or None,
-                callback=lambda data, frames, time, status: blocks.put(bytes(data)))
+                callback=lambda data, frames, time, status: listener.put(bytes(data)))
             stream.start()
         except Exception as error:  # noqa: B902 - sounddevice raises PortAudioError et al.
-            self.get_logger().warning(f'no microphone: {error}; transcribing files only')
+            listener.stop()
+            self.get_logger().warning(f'no microphone: {error}; hearing files and esni/audio '
+                                      'only')
             return
-        self._microphone = stream
-        listener = StreamTranscriber(self.transcriber)
-
-        def work() -> None:
-            while not self._stop.is_set():
-                try:
-                    block = blocks.get(timeout=0.2)
-                except queue.Empty:
-                    continue
-                for text in listener.feed(block):
-                    self._publish(text, 'microphone')
-
-        threading.Thread(target=work, name='esni-microphone', daemon=True).start()
+        self._microphone, self._microphone_listener = stream, listener
         self.get_logger().info('listening to the microphone')
 
     def destroy_node(self) -> None:
-        """Stop the microphone, then the node."""
-        self._stop.set()
+        """Stop the microphone and the stream listeners, then the node."""
         if self._microphone is not None:
             self._microphone.stop()
             self._microphone.close()
+        for listener in (self._microphone_listener, self._stream):
+            if listener is not None:
+                listener.stop()
         super().destroy_node()
 
 

@@ -1,7 +1,9 @@
 """
 Speech to text with pocketsphinx and ESNI's domain language model (no rclpy).
 
-``Transcriber(kb).transcribe_wav(path)`` returns what was said, in lower case. Any PCM WAV
+``Transcriber(kb).transcribe_wav(path)`` returns what was said, in lower case;
+``hear_wav``/``hear_pcm`` also return the n-best list and the word posteriors
+(:class:`esni_language.hearing.Hearing`). Any PCM WAV
 is accepted (8/16/32-bit, mono or stereo, any rate); it is mixed to mono and resampled to
 the acoustic model's 16 kHz. The language model is built from the knowledge base and the
 command corpus on first use (:mod:`esni_language.language_model`).
@@ -15,6 +17,7 @@ import wave
 
 from esni_core.knowledge import KnowledgeBase, load_knowledge_base
 from esni_language.corpus import Corpus, load_corpus
+from esni_language.hearing import DEPTH, distinct, Hearing, word_posteriors
 from esni_language.language_model import build_model_files, model_dir
 import numpy as np
 from pocketsphinx import Decoder
@@ -100,6 +103,16 @@ class Transcriber:
 
     def transcribe_pcm(self, samples: np.ndarray, sample_rate: int = SAMPLE_RATE) -> str:
         """Return the words in ``samples`` (float mono in [-1, 1], or int16), lower case."""
+        return self.hear_pcm(samples, sample_rate, depth=1).text
+
+    def hear_pcm(self, samples: np.ndarray, sample_rate: int = SAMPLE_RATE,
+                 depth: int = DEPTH) -> Hearing:
+        """
+        Return what ``samples`` hold (float mono in [-1, 1], or int16).
+
+        Up to ``depth`` distinct n-best transcripts, best first, and the best one's word
+        posteriors.
+        """
         samples = np.asarray(samples)
         if samples.dtype == np.int16:
             samples = samples.astype(np.float64) / 32768.0
@@ -109,7 +122,30 @@ class Transcriber:
             self._decoder.process_raw(audio, no_search=False, full_utt=True)
             self._decoder.end_utt()
             hypothesis = self._decoder.hyp()
-        return hypothesis.hypstr.strip() if hypothesis is not None else ''
+            if hypothesis is None or not hypothesis.hypstr.strip():
+                return Hearing(())
+            best = hypothesis.hypstr
+            words = word_posteriors((segment.word, segment.prob)
+                                    for segment in self._decoder.seg())
+            alternatives = [best]
+            if depth > 1:
+                # The A* search over the lattice can offer the same words many times.
+                for number, entry in enumerate(self._decoder.nbest()):
+                    if number >= 4 * depth:
+                        break
+                    if entry is not None:  # an A* path that ended without words
+                        alternatives.append(entry.hypstr)
+        return Hearing(distinct(alternatives, depth), words)
+
+    def hear_wav(self, path: Union[str, pathlib.Path], depth: int = DEPTH) -> Hearing:
+        """
+        Return what a WAV file holds (:meth:`hear_pcm`).
+
+        :raises OSError: if the file cannot be read.
+        :raises ValueError: if it is not a PCM WAV file.
+        """
+        samples, rate = read_wav(path)
+        return self.hear_pcm(samples, rate, depth)
 
     def transcribe_wav(self, path: Union[str, pathlib.Path]) -> str:
         """
@@ -118,31 +154,37 @@ class Transcriber:
         :raises OSError: if the file cannot be read.
         :raises ValueError: if it is not a PCM WAV file.
         """
-        samples, rate = read_wav(path)
-        return self.transcribe_pcm(samples, rate)
+        return self.hear_wav(path, depth=1).text
 
 
 class StreamTranscriber:
     """
-    Cut a live 16 kHz 16-bit stream into utterances and transcribe each one.
+    Cut a live 16 kHz 16-bit stream into utterances and hear each one.
 
     pocketsphinx's ``Endpointer`` (voice activity detection over a sliding window) finds
     where speech starts and stops; each finished utterance goes to the transcriber. Feed it
-    microphone blocks of any size.
+    blocks of any size; :meth:`close` ends an utterance still open (the stream stopped).
     """
 
-    def __init__(self, transcriber: Transcriber, window: float = 0.3, ratio: float = 0.9):
+    def __init__(self, transcriber: Transcriber, window: float = 0.3, ratio: float = 0.9,
+                 depth: int = DEPTH):
         from pocketsphinx import Endpointer
         self.transcriber = transcriber
+        self.depth = depth
         self._endpointer = Endpointer(window=window, ratio=ratio, sample_rate=SAMPLE_RATE)
         self._pending = b''
         self._speech: list[bytes] = []
 
-    def feed(self, pcm: bytes) -> list[str]:
-        """Add audio; return the transcripts of the utterances it completed (non-empty)."""
+    @property
+    def in_speech(self) -> bool:
+        """Return whether an utterance is open."""
+        return bool(self._endpointer.in_speech)
+
+    def feed(self, pcm: bytes) -> list[Hearing]:
+        """Add audio; return the hearings of the utterances it completed (with words)."""
         self._pending += pcm
         size = self._endpointer.frame_bytes
-        texts = []
+        heard = []
         while len(self._pending) >= size:
             frame, self._pending = self._pending[:size], self._pending[size:]
             was_speech = self._endpointer.in_speech
@@ -150,11 +192,11 @@ class StreamTranscriber:
             if speech is not None:
                 self._speech.append(speech)
             if was_speech and not self._endpointer.in_speech:
-                texts.extend(self._finish())
-        return texts
+                heard.extend(self._finish())
+        return heard
 
-    def close(self) -> list[str]:
-        """End the stream; return the transcript of an utterance still open."""
+    def close(self) -> list[Hearing]:
+        """End the stream; return the hearing of an utterance still open."""
         if self._endpointer.in_speech:
             rest = self._endpointer.end_stream(self._pending)
             if rest is not None:
@@ -162,9 +204,10 @@ class StreamTranscriber:
         self._pending = b''
         return self._finish()
 
-    def _finish(self) -> list[str]:
+    def _finish(self) -> list[Hearing]:
         audio, self._speech = b''.join(self._speech), []
         if not audio:
             return []
-        text = self.transcriber.transcribe_pcm(np.frombuffer(audio, '<i2'), SAMPLE_RATE)
-        return [text] if text else []
+        hearing = self.transcriber.hear_pcm(np.frombuffer(audio, '<i2'), SAMPLE_RATE,
+                                            self.depth)
+        return [hearing] if hearing.text else []

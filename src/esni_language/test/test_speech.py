@@ -10,9 +10,12 @@ import sys
 import wave
 
 from esni_core.knowledge import load_knowledge_base, parse_knowledge_base
+from esni_interfaces.msg import Utterance
 from esni_language import language_model
-from esni_language.corpus import load_corpus
+from esni_language.corpus import load_corpus, PAPER_COMMANDS
+from esni_language.hearing import CONFIRM_BELOW, understand
 from esni_language.parser import Parser
+from esni_language.plans import make_plan
 from esni_language.speech_synth import espeak_path, synthesise
 from esni_language.transcribe import (read_wav, resample, SAMPLE_RATE, StreamTranscriber,
                                       to_pcm16, Transcriber)
@@ -20,23 +23,30 @@ from esni_ros.qos import EVENTS
 from esni_ros.testing import ClientNode, NodeProcess, wait_for
 import numpy as np
 import pytest
-from std_msgs.msg import String
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String, UInt8MultiArray
 
-# Measured on this machine (espeak-ng 1.51, pocketsphinx 5.1.1, ngram model): 24 of 25
-# commands give the same parse as their text (96 %), word error rate 7.5 %. The floor leaves
-# room for other espeak-ng voices/versions.
-SPEECH_FLOOR = 0.80
+# Commands that share no sentence with the language model's training text (a test checks),
+# so that the recogniser is tried on words in an order it has not seen whole. Measured on
+# this machine (espeak-ng 1.51, pocketsphinx 5.1.1, ngram model, 10-best rescoring): see the
+# floor's comment below.
 COMMANDS_SPOKEN = [
-    'bring me a banana', 'I want a banana. I am at bedroom',
-    'can you come to my bedroom to serve me', 'where is my computer',
-    'can you swap my cloth and toothbrush', 'bring some fruit to the balcony',
-    'go to the kitchen', 'please go to the living room', 'find my keys',
-    'where are my glasses', 'bring my medicine to the bedroom', 'take the book to the studio',
-    'come here', 'I am in the bathroom', 'swap the apple and the banana', 'fetch my phone',
-    'bring me a cup of water', 'navigate to the balcony', 'look for the remote', 'stop',
-    'bring the towel to the bathroom', 'where is the newspaper', 'go to the study',
-    'I need my pills', 'tell me a joke',
+    'could i have a banana in here please', 'could you fetch my glasses from the bedroom please',
+    'i would like the remote brought to the living room', 'where did i put my phone',
+    'please take the towel into the bathroom', 'head over to the balcony',
+    'can you look for my keys', 'would you carry the book to the studio',
+    'go to the kitchen and wait there', 'swap the cup and the plate please',
+    'i am sitting in the bedroom', 'fetch me an apple would you',
+    'find the newspaper for me', 'my medicine is needed in the bedroom',
+    'please stop now', 'take my computer to the studio please',
+    'could you come over here', 'bring the water bottle to the kitchen',
+    'where have my glasses gone', 'sing me a little song',
 ]
+# 17 of the 20 commands give the parse of their text (85 %, espeak-ng's en-us voice); the
+# floor leaves room for other espeak-ng versions.
+SPEECH_FLOOR = 0.75
+# The voices of the speech benchmark (bench/speech_bench.py), as espeak-ng names them.
+VOICES = ('en-us', 'en-us+f3', 'en-gb', 'en-us+m3')
 TIMEOUT = 60.0
 
 
@@ -79,14 +89,53 @@ def test_synthesised_wavs_are_16_khz_mono_with_a_noise_floor(wavs):
     assert 0 < np.sqrt(np.mean(lead ** 2)) < 0.05 * np.sqrt(np.mean(samples ** 2))
 
 
+def test_the_spoken_commands_are_not_in_the_language_models_training_text():
+    trained = set(language_model.domain_sentences(load_knowledge_base(), load_corpus()))
+    assert not [text for text in COMMANDS_SPOKEN if ' '.join(language_model.words_of(text))
+                in trained]
+
+
 def test_intent_accuracy_on_synthesised_speech(wavs, transcriber, parser):
     assert len(wavs) >= 20
-    results = [(text, transcriber.transcribe_wav(path))
+    results = [(text, understand(transcriber.hear_wav(path), parser.parse).text)
                for text, path in zip(COMMANDS_SPOKEN, wavs)]
     wrong = [(text, heard) for text, heard in results
              if parser.parse(heard).expect != parser.parse(text).expect]
     accuracy = 1 - len(wrong) / len(results)
     assert accuracy >= SPEECH_FLOOR, f'intent accuracy {accuracy:.0%}; wrong: {wrong}'
+
+
+# Of the paper's five commands in the four voices, 17 of 20 end in the right plan (en-us and
+# en-us+m3 5/5, en-gb 4/5, en-us+f3 3/5): "I am at bedroom" is misheard in two voices and
+# "computer" in one. None of the three would be acted on: one is refused, two are asked.
+PAPER_RIGHT_FLOOR = 17
+
+
+def test_the_papers_five_commands_spoken_in_each_voice_end_in_the_right_plan_or_a_question(
+        espeak, tmp_path, transcriber, parser):
+    right, wrong = [], []
+    for voice in VOICES:
+        for number, text in enumerate(PAPER_COMMANDS):
+            path = synthesise(text, tmp_path / f'{voice}-{number}.wav', seed=number, voice=voice)
+            heard = understand(transcriber.hear_wav(path), parser.parse)
+            query = heard.result.query if heard.result is not None else None
+            want = make_plan(text, parser.parse(text).query, parser.knowledge_base)
+            if query is not None and \
+                    make_plan(heard.text, query, parser.knowledge_base).steps == want.steps:
+                right.append((voice, text))
+            elif query is not None and heard.confidence >= CONFIRM_BELOW:
+                wrong.append((voice, text, heard.text, heard.confidence))
+    assert not wrong, f'acted on a wrong plan without asking: {wrong}'
+    assert len(right) >= PAPER_RIGHT_FLOOR, right
+
+
+def test_a_hearing_has_ranked_alternatives_and_word_posteriors(wavs, transcriber):
+    hearing = transcriber.hear_wav(wavs[1])
+    assert 1 < len(hearing.alternatives) <= 10
+    assert len(set(hearing.alternatives)) == len(hearing.alternatives)
+    assert hearing.text == transcriber.transcribe_wav(wavs[1])
+    assert [word for word, _ in hearing.words] == hearing.text.split()
+    assert all(0.0 <= probability <= 1.0 for _, probability in hearing.words)
 
 
 def test_the_language_model_is_generated_once_into_the_cache(cache, transcriber):
@@ -103,7 +152,8 @@ def test_the_language_model_is_generated_once_into_the_cache(cache, transcriber)
 def test_a_jsgf_grammar_can_be_used_instead(cache, wavs):
     jsgf = Transcriber(load_knowledge_base(), 'jsgf', cache)
     assert 'jsgf' in jsgf.files
-    assert jsgf.transcribe_wav(wavs[0]) == 'bring me a banana'
+    path = synthesise(PAPER_COMMANDS[1], cache / 'paper.wav')  # the grammar holds it
+    assert jsgf.transcribe_wav(path) == 'can you come to my bedroom to serve me'
 
 
 def test_domain_sentences_come_from_the_knowledge_base_and_templates():
@@ -118,7 +168,7 @@ def test_domain_sentences_come_from_the_knowledge_base_and_templates():
 
 
 def test_wav_formats_are_mixed_down_and_resampled(tmp_path, wavs, transcriber):
-    samples, rate = read_wav(wavs[0])
+    samples, rate = read_wav(wavs[6])  # can you look for my keys
     stereo = resample(samples, rate, 22050)
     path = tmp_path / 'stereo.wav'
     with wave.open(str(path), 'wb') as stream:
@@ -129,7 +179,7 @@ def test_wav_formats_are_mixed_down_and_resampled(tmp_path, wavs, transcriber):
         stream.writeframes(np.repeat(frames, 2).astype('<i2').tobytes())
     mono, rate = read_wav(path)
     assert rate == 22050 and abs(mono.size - stereo.size) <= 1
-    assert transcriber.transcribe_wav(path) == transcriber.transcribe_wav(wavs[0])
+    assert transcriber.transcribe_wav(path) == transcriber.transcribe_wav(wavs[6])
 
 
 def test_resampling_keeps_the_frequency():
@@ -159,8 +209,8 @@ def test_silence_is_no_words(tmp_path, transcriber):
 
 
 def test_a_stream_is_cut_into_utterances(wavs, transcriber, parser):
-    first, _ = read_wav(wavs[6])   # go to the kitchen
-    second, _ = read_wav(wavs[3])  # where is my computer
+    first, _ = read_wav(wavs[6])   # can you look for my keys
+    second, _ = read_wav(wavs[7])  # would you carry the book to the studio
     pause = np.random.default_rng(2).normal(0, 0.002, SAMPLE_RATE)
     audio = to_pcm16(np.concatenate([first, pause, second, pause]))
     listener = StreamTranscriber(transcriber)
@@ -169,29 +219,47 @@ def test_a_stream_is_cut_into_utterances(wavs, transcriber, parser):
         heard.extend(listener.feed(audio[start:start + 2000]))
     heard.extend(listener.close())
     assert len(heard) == 2, heard
-    assert parser.parse(heard[1]).expect == 'Find[computer]'
+    assert parser.parse(heard[0].text).expect == 'Find[keys]'
+    assert parser.parse(heard[1].text).expect == 'Bring[book, studio]'
 
 
-def test_speech_node_publishes_what_it_hears(wavs, cache):
+def test_speech_node_publishes_what_it_hears_from_files_and_a_pcm_stream(wavs, cache):
     command = [sys.executable, '-m', 'esni_language.speech_node', '--ros-args', '-p',
-               f'cache_dir:={cache}']
+               f'cache_dir:={cache}', '-p', 'stream.idle_timeout:=0.3']
     with NodeProcess(command) as process, ClientNode('speech_test_client') as client:
         node = client.node
         heard = []
-        node.create_subscription(String, 'esni/command', lambda msg: heard.append(msg.data),
-                                 EVENTS)
-        publisher = node.create_publisher(String, 'esni/audio_file', EVENTS)
+        node.create_subscription(Utterance, 'esni/heard', heard.append, EVENTS)
+        files = node.create_publisher(String, 'esni/audio_file', EVENTS)
+        stream = node.create_publisher(UInt8MultiArray, 'esni/audio', QoSProfile(
+            depth=100, reliability=ReliabilityPolicy.RELIABLE))
 
         def spin():
             client.spin()
             assert process.alive(), process.output()
 
-        wait_for(lambda: publisher.get_subscription_count() > 0
-                 and node.count_publishers('/esni/command') > 0, TIMEOUT, spin,
+        wait_for(lambda: files.get_subscription_count() > 0
+                 and stream.get_subscription_count() > 0
+                 and node.count_publishers('/esni/heard') > 0, TIMEOUT, spin,
                  'the speech node')
-        publisher.publish(String(data=str(wavs[0].parent / 'missing.wav')))
-        publisher.publish(String(data=str(wavs[0])))
-        wait_for(lambda: heard, TIMEOUT, spin, 'a transcript on esni/command')
-        assert heard == ['bring me a banana']
+        files.publish(String(data=str(wavs[0].parent / 'missing.wav')))
+        files.publish(String(data=str(wavs[6])))
+        wait_for(lambda: heard, TIMEOUT, spin, 'an utterance on esni/heard')
+        assert heard[0].text == COMMANDS_SPOKEN[6]
+        assert heard[0].source == str(wavs[6])
+        assert 0.0 <= heard[0].confidence <= 1.0 and heard[0].text in heard[0].alternatives
         wait_for(lambda: 'cannot transcribe' in process.output(), TIMEOUT, spin,
                  'the error line for the missing file')
+
+        # The stream: an odd block is refused and dropped; then one utterance in 100 ms
+        # blocks, and no more audio: the pause ends it.
+        stream.publish(UInt8MultiArray(data=b'\x01\x02\x03'))
+        wait_for(lambda: 'no whole number of 16-bit samples' in process.output(), TIMEOUT,
+                 spin, 'the error line for the odd block')
+        samples, _ = read_wav(wavs[7])  # would you carry the book to the studio
+        audio = to_pcm16(samples)
+        for start in range(0, len(audio), 3200):
+            stream.publish(UInt8MultiArray(data=audio[start:start + 3200]))
+        wait_for(lambda: len(heard) > 1, TIMEOUT, spin, 'the streamed utterance')
+        assert heard[1].source.startswith('esni/audio')
+        assert Parser().parse(heard[1].text).expect == 'Bring[book, studio]'
