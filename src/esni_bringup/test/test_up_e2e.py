@@ -104,10 +104,18 @@ def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_pa
         from esni_language.speech_synth import synthesise
         wav = tmp_path / 'command.wav'
         synthesise('where is my computer', wav)
-        spoken = subprocess.run([sys.executable, '-m', 'esni_bringup.cli', 'say', '--wav',
-                                 str(wav)], capture_output=True, text=True, timeout=300)
-        assert spoken.returncode == 0, spoken.stdout + spoken.stderr
-        assert 'heard: "' in spoken.stdout and 'computer' in spoken.stdout
+        spoken = subprocess.Popen([sys.executable, '-m', 'esni_bringup.cli', 'say', '--wav',
+                                   str(wav)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                  text=True)
+        lines = []
+        for line in spoken.stdout:  # a heard command may be asked back: answer yes
+            lines.append(line)
+            if ' ASKING' in line and 'computer' in line:
+                subprocess.run([sys.executable, '-m', 'esni_bringup.cli', 'say', 'yes'],
+                               capture_output=True, text=True, timeout=120)
+        assert spoken.wait(300) == 0, ''.join(lines)
+        assert 'heard: "' in lines[0] and 'confidence' in lines[0] and 'computer' in lines[0]
+        assert 'SUCCEEDED' in ''.join(lines)
     finally:
         if up.poll() is None:
             os.killpg(up.pid, signal.SIGINT)

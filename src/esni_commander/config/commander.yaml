@@ -17,7 +17,7 @@ commander:
       explore: 600.0                # longest explore goal [s]
     confirm:                        # ask back instead of guessing (yes / no / a correction)
       enabled: true                 # false: act on every command as understood
-      min_speech_confidence: 0.5    # least hearing confidence (esni/heard) to act without asking [1]
+      min_speech_confidence: 0.55   # least hearing confidence (esni/heard) to act without asking [1]
       min_parse_confidence: 0.9     # least intent probability of the parse to act without asking [1]
       timeout: 30.0                 # a question unanswered this long: refused, nothing done [s]
     knowledge_base: ''              # knowledge base YAML; empty: the one shipped with esni_core

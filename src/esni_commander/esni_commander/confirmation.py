@@ -51,6 +51,7 @@ from typing import Callable, Optional
 from esni_commander.replies import the
 from esni_core import room_names
 from esni_core.knowledge import KnowledgeBase
+from esni_language.hearing import CONFIRM_BELOW
 from esni_language.parser import ContextualQuery, ParseResult, spoken
 from esni_language.plans import place_type, TARGET_SECTION, TARGET_USER
 
@@ -60,8 +61,8 @@ from esni_language.plans import place_type, TARGET_SECTION, TARGET_USER
 # per 100 commands; a wrong action costs the people we serve more than a question
 # (esni_commander/README.md has the table).
 DEFAULT_MIN_PARSE_CONFIDENCE = 0.9
-# Until the speech engineer measures it on the speech sets.
-DEFAULT_MIN_SPEECH_CONFIDENCE = 0.5
+# Measured on the development speech set (esni_language.hearing, bench/speech_bench.py).
+DEFAULT_MIN_SPEECH_CONFIDENCE = CONFIRM_BELOW
 DEFAULT_TIMEOUT = 30.0  # [s]
 
 # Why a query is asked about (ConfirmationPolicy.reason).

@@ -81,10 +81,14 @@ class TaskClient:
         """Return how many subscriptions of /esni/command are matched (a killed one's too)."""
         return self._publisher.get_subscription_count()
 
-    def wait_for_commander(self, timeout: float) -> bool:
-        """Wait until something subscribes /esni/command; return whether it did."""
+    def wait_for_commander(self, timeout: float, heard: bool = False) -> bool:
+        """
+        Wait until something subscribes /esni/command; return whether it did.
+
+        :param heard: wait for a subscription of /esni/heard as well (before :meth:`hear`).
+        """
         deadline = time.monotonic() + timeout
-        while self.commander_count() == 0:
+        while self.commander_count() == 0 or (heard and self.heard_count() == 0):
             if time.monotonic() > deadline:
                 return False
             time.sleep(0.05)

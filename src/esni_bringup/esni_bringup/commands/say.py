@@ -31,8 +31,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``say``."""
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument('text', nargs='?', help='the command, e.g. "bring me a banana"')
-    source.add_argument('--wav', metavar='FILE', help='a WAV recording of the command '
-                        '(transcribed with esni_language, then published)')
+    source.add_argument('--wav', metavar='FILE', help='a WAV recording of the command (heard '
+                        'as the speech node hears it, then published on /esni/heard with '
+                        'its confidence)')
     parser.add_argument('--timeout', type=float, default=600.0, metavar='S',
                         help='give up after S seconds (default: 600)')
 
@@ -43,16 +44,14 @@ def run(args: argparse.Namespace) -> int:
 
     :returns: 0 succeeded, 1 failed, 2 refused, 3 canceled, 4 no commander, 5 timeout.
     """
-    text = args.text
+    text, heard = args.text, None
     if args.wav:
-        from esni_core.knowledge import load_knowledge_base
-        from esni_language.transcribe import Transcriber
-        try:
-            text = Transcriber(load_knowledge_base()).transcribe_wav(args.wav)
-        except (OSError, ValueError) as error:
-            print(f'esni say: cannot transcribe {args.wav}: {error}', file=sys.stderr)
+        heard = _hear(args.wav)
+        if heard is None:
             return 2
-        print(f'heard: "{text}"')
+        text = heard.text
+        rescored = ' (rescored from the n-best list)' if heard.rescored else ''
+        print(f'heard: "{text}", confidence {heard.confidence:.2f}{rescored}')
     from esni_ros.client_node import ClientNode
     # Its close() joins the spin thread before rclpy goes (see ClientNode.close).
     with ClientNode('esni_say', start_parameter_services=False) as session:
@@ -73,11 +72,12 @@ def run(args: argparse.Namespace) -> int:
                 print(ANSWER_HINT, flush=True)
 
         client.on_status = on_status
-        if not client.wait_for_commander(10.0):
+        if not client.wait_for_commander(10.0, heard=heard is not None):
             print('esni say: nothing subscribes /esni/command: start the robot with ./esni up',
                   file=sys.stderr)
             return EXIT_NO_COMMANDER
-        outcome = client.send(text)
+        outcome = client.send(text) if heard is None else \
+            client.hear(text, heard.confidence, source=args.wav)
         if not client.wait(outcome, args.timeout):
             print(f'esni say: no final status within {args.timeout:.0f} s', file=sys.stderr)
             return EXIT_TIMEOUT
@@ -87,6 +87,24 @@ def run(args: argparse.Namespace) -> int:
         while outcome.final.message not in replies and time.monotonic() < deadline:
             time.sleep(0.02)
         return EXIT_CODES[TaskState(outcome.final.state)]
+
+
+def _hear(path: str):
+    """Return what a WAV file says (esni_language.hearing.Understanding), or None on error."""
+    from esni_core.knowledge import load_knowledge_base
+    from esni_language.hearing import understand
+    from esni_language.parser import Parser
+    from esni_language.transcribe import Transcriber
+    knowledge_base = load_knowledge_base()
+    try:
+        hearing = Transcriber(knowledge_base).hear_wav(path)
+    except (OSError, ValueError) as error:
+        print(f'esni say: cannot transcribe {path}: {error}', file=sys.stderr)
+        return None
+    if not hearing.text:
+        print(f'esni say: heard no words in {path}', file=sys.stderr)
+        return None
+    return understand(hearing, Parser(knowledge_base).parse)
 
 
 def _status_line(status) -> str:
