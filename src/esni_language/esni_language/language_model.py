@@ -49,19 +49,27 @@ def model_dir() -> pathlib.Path:
     return pathlib.Path(get_model_path()) / 'en-us'
 
 
+# Pronunciations of knowledge-base words that the CMU dictionary lacks ("duvet", "wc").
+OWN_PRONUNCIATIONS = pathlib.Path(__file__).resolve().parent / 'data' / 'pronunciations.dict'
+
+
 def load_pronunciations(path: Union[str, pathlib.Path, None] = None) -> dict[str, list[str]]:
     """
-    Return ``word -> [dictionary lines]`` of the CMU dictionary shipped with pocketsphinx.
+    Return ``word -> [dictionary lines]``: the CMU dictionary shipped with pocketsphinx.
 
+    With no ``path``, ESNI's own pronunciations (:data:`OWN_PRONUNCIATIONS`) are added to it.
     Alternative pronunciations (``word(2)``) are kept with their word.
     """
-    path = pathlib.Path(path) if path else model_dir() / 'cmudict-en-us.dict'
+    paths = [pathlib.Path(path)] if path else [model_dir() / 'cmudict-en-us.dict',
+                                               OWN_PRONUNCIATIONS]
     pronunciations: dict[str, list[str]] = {}
-    with open(path, encoding='utf-8') as handle:
-        for line in handle:
-            head = line.split(' ', 1)[0]
-            if head:
-                pronunciations.setdefault(head.split('(', 1)[0], []).append(line.rstrip('\n'))
+    for source in paths:
+        with open(source, encoding='utf-8') as handle:
+            for line in handle:
+                head = line.split(' ', 1)[0]
+                if head:
+                    pronunciations.setdefault(head.split('(', 1)[0], []).append(
+                        line.rstrip('\n'))
     return pronunciations
 
 
@@ -251,7 +259,9 @@ def build_model_files(knowledge_base: KnowledgeBase, corpus: Corpus, mode: str =
     else:
         text = jsgf_grammar(knowledge_base, corpus, pronunciations)
     directory = pathlib.Path(cache_dir) if cache_dir else default_cache_dir() / 'language'
-    stem = directory / f'{mode}-{_digest(mode, text, str(background), str(BACKGROUND_WEIGHT))}'
+    digest = _digest(mode, text, str(background), str(BACKGROUND_WEIGHT),
+                     OWN_PRONUNCIATIONS.read_text(encoding='utf-8'))
+    stem = directory / f'{mode}-{digest}'
     model = stem.with_suffix('.lm' if mode == 'ngram' else '.gram')
     dictionary = stem.with_suffix('.dict')
     if not (model.exists() and dictionary.exists()):

@@ -167,6 +167,35 @@ def test_domain_sentences_come_from_the_knowledge_base_and_templates():
                    if sentence.startswith('bring me the '))
 
 
+def test_every_knowledge_base_word_has_a_pronunciation():
+    pronunciations = language_model.load_pronunciations()
+    words = {word for names in language_model.slot_words(load_knowledge_base()).values()
+             for name in names for word in language_model.words_of(name)}
+    missing = sorted(word for word in words if word not in pronunciations)
+    assert not missing, f'add them to esni_language/data/pronunciations.dict: {missing}'
+    assert 'duvet' in pronunciations and 'wc' in pronunciations  # not in the CMU dictionary
+
+
+def test_the_background_vocabulary_takes_a_share_of_the_unigram_probability():
+    from pocketsphinx.lm import ArpaBoLM
+    arpa = ArpaBoLM(text='go to the kitchen\nbring me the apple\n', add_start=True)
+    arpa.compute()
+    chunks = []
+    arpa.write(type('Sink', (), {'write': lambda self, chunk: chunks.append(chunk)})())
+    vocabulary = [('grateful', -4.0), ('the', -1.4), ('dear', -4.3)]
+    def unigrams(text: str) -> dict[str, float]:
+        lines = text.split('\\1-grams:\n')[1].split('\n\n')[0].splitlines()
+        return {line.split()[1]: 10 ** float(line.split()[0]) for line in lines}
+
+    before = unigrams(''.join(chunks))
+    text = language_model.add_background(''.join(chunks), vocabulary, 0.05)
+    after = unigrams(text)
+    assert f'ngram 1={len(after)}' in text and set(after) == set(before) | {'grateful', 'dear'}
+    assert after['grateful'] + after['dear'] == pytest.approx(0.05, abs=1e-3)
+    assert after['grateful'] > after['dear']
+    assert all(after[word] == pytest.approx(0.95 * before[word], rel=1e-3) for word in before)
+
+
 def test_wav_formats_are_mixed_down_and_resampled(tmp_path, wavs, transcriber):
     samples, rate = read_wav(wavs[6])  # can you look for my keys
     stereo = resample(samples, rate, 22050)
