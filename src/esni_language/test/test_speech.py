@@ -183,6 +183,7 @@ def test_the_background_vocabulary_takes_a_share_of_the_unigram_probability():
     chunks = []
     arpa.write(type('Sink', (), {'write': lambda self, chunk: chunks.append(chunk)})())
     vocabulary = [('grateful', -4.0), ('the', -1.4), ('dear', -4.3)]
+
     def unigrams(text: str) -> dict[str, float]:
         lines = text.split('\\1-grams:\n')[1].split('\n\n')[0].splitlines()
         return {line.split()[1]: 10 ** float(line.split()[0]) for line in lines}
