@@ -83,7 +83,8 @@ def features(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention],
         result[f'w:{stemmed}'] = True
         if tag != tokens.DET:
             sequence.append(stemmed)
-        if tag == tokens.KNOWN and word not in _NO_VERBS and not named:
+        if tag == tokens.KNOWN and word not in _NO_VERBS and not named \
+                and not _modifier(tagged, index - 1):
             verb = stemmed
     if verb:
         result[f'v:{verb}'] = True
@@ -95,6 +96,13 @@ def features(tagged: Sequence[tuple[str, str]], mentions: Iterable[Mention],
     elif things:
         result['things:1'] = True  # few Swaps name one thing ("any chance of a banana")
     return result
+
+
+def _modifier(tagged: Sequence[tuple[str, str]], index: int) -> bool:
+    """Return whether a word between an article and a noun is no verb ("my walking frame")."""
+    following = tagged[index + 1][1] if index + 1 < len(tagged) else ''
+    return index > 0 and tagged[index - 1][1] == tokens.DET \
+        and following in (tokens.UNKNOWN, *MENTION_TAGS)
 
 
 class IntentClassifier:

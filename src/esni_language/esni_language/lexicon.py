@@ -25,6 +25,7 @@ _INSIDE_PHRASES = frozenset(('my', 'your', 'our', 'his', 'her', 'their', 'me', '
 _INFLECTIONS = ('ing', 'ed', 'er', 'est', 'ly')
 # Subject pronouns: the word after one is a verb, never corrected into a knowledge-base name.
 _SUBJECTS = frozenset(('i', 'you', 'we', 'they'))
+_AUXILIARIES = frozenset(('do', 'does', 'did', "'ll", 'will', 'just', 'really', 'never'))
 
 
 def _said_as_verb(tagged: list[tuple[str, str]], index: int) -> bool:
@@ -37,6 +38,15 @@ def _said_as_verb(tagged: list[tuple[str, str]], index: int) -> bool:
     following = tagged[index + 1][1] if index + 1 < len(tagged) else ''
     previous = tagged[index - 1][0] if index > 0 else ''
     return following == tokens.DET and (index == 0 or previous in tokens.VERB_BEFORE)
+
+
+def _after_subject(tagged: list[tuple[str, str]], index: int) -> bool:
+    """Return whether a subject comes before ``index``, past auxiliaries ("I can't")."""
+    before = index - 1
+    while before > 0 and (tagged[before][1] in (tokens.MODAL, tokens.NEG)
+                          or tagged[before][0] in _AUXILIARIES):
+        before -= 1
+    return tagged[before][0] in _SUBJECTS
 
 
 def typo_threshold(word: str) -> int:
@@ -243,9 +253,10 @@ class Lexicon:
         """
         words, changed = self.canonical(tagged)
         for index in range(1, len(words)):
-            # "could you wander": a word after a subject is a verb, not a misspelt name
+            # "could you wander", "I can't bend down": a word after a subject (and its
+            # auxiliaries) is a verb, not a misspelt name
             if changed[index] and tagged[index][1] == tokens.UNKNOWN \
-                    and tagged[index - 1][0] in _SUBJECTS and words[index] in self.phrase_words:
+                    and _after_subject(tagged, index) and words[index] in self.phrase_words:
                 words[index], changed[index] = tagged[index][0], False
         retagged = [(word, tag) for word, (_, tag) in zip(words, tagged)]
         for index, was_changed in enumerate(changed):

@@ -12,7 +12,7 @@ typed as digits (the old 110: 105/110 both ways); the 37 of the fifth: 33/37 bot
 before its fixes, 35/37 after; then statements of going somewhere, "yourself" and nothing
 to carry but furniture the user is at: 211/215 both ways; then rules found on other
 sentences: 213/215; the 44 of the sixth: 35/44 both ways before its fixes, 41/44 after
-the first); the test fails below that.
+the first, 43/44 after the second); the test fails below that.
 """
 
 import pathlib
@@ -25,7 +25,7 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 254, 'transcript': 254}  # of 259
+REACHED = {'typed': 256, 'transcript': 256}  # of 259
 
 
 def test_the_dev_sentences_are_well_formed():
@@ -169,6 +169,10 @@ def test_rules(text, expect):
     # another language: no command word, only unknown ones, is an unknown word, not "outside"
     ('¿me traes un plátano?', 'Refusal[unknown_word]'),
     ('sing me a song', 'Refusal[outside]'),
+    # a word after a subject and its auxiliaries is a verb ("bend" is no "bed")
+    ("I can't bend down, could you bring me my book", 'Bring[book, user]'),
+    # a word between an article and a noun is no verb ("my walking frame")
+    ('could you find my walking stick', 'Refusal[unknown_word]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect

@@ -66,7 +66,7 @@ def test_marks_and_sentences_round_trip():
      ["do n't bring the apple", 'bring the banana']),
     ("i'm not feeling well bring me my pills", ["i 'm not feeling well", 'bring me my pills']),
     ('go to the kitchen and then bring me a cup',
-     ['go to the kitchen', 'and then , bring me a cup']),
+     ['go to the kitchen', 'and then bring me a cup']),
     ('go to the bedroom next to the bathroom', ['go to the bedroom next to the bathroom']),
     ('bring the book from the studio to the bedroom',
      ['bring the book from the studio to the bedroom']),

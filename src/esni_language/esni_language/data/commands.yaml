@@ -220,6 +220,9 @@ train:
   - {text: "wash the cup", expect: "Refusal[outside]"}
   - {text: "open the fridge", expect: "Refusal[outside]"}
   - {text: "charge my phone", expect: "Refusal[outside]"}
+  - {text: "switch the lights off", expect: "Refusal[outside]"}
+  - {text: "turn the radio on for me", expect: "Refusal[outside]"}
+  - {text: "could you help me up", expect: "Refusal[outside]"}
   - {text: "hey", expect: "Refusal[outside]"}
   - {text: "hey robot", expect: "Refusal[outside]"}
   - {text: "please", expect: "Refusal[outside]"}
