@@ -239,4 +239,7 @@ class BoundaryFinder:
         words, typed = marks_of(stream)
         found = self.predict(words)
         marks = [mark or guess for mark, guess in zip(typed, found)]
+        for index in range(1, len(words) - 1):
+            if words[index] == 'and' and words[index + 1] == 'then':
+                marks[index] = SENTENCE  # "..., please, and then come back": typed or not
         return sentences_of(words, marks)

@@ -436,6 +436,10 @@ class Parser:
             if sentence.label in QUERY_KINDS:
                 previous = sentence.label
         requests = [s for s in sentences if s.label in QUERY_KINDS]
+        # "take the towel to the bathroom and then come back here": coming back after
+        # another request is the end of that one's trip, not a request of its own
+        back_trips = {id(s) for s in requests[1:] if _coming_back(s)}
+        requests = [s for s in requests if id(s) not in back_trips]
         if not requests:
             if location:
                 return done(Statement(location))
@@ -458,7 +462,7 @@ class Parser:
         # things of the sentences before it, whatever those asked.
         back = _refers_back(main) and not any(
             m.kind in ('object', 'category') for m in main.request_mentions())
-        taking_part = [s for s in sentences
+        taking_part = [s for s in sentences if id(s) not in back_trips
                        if s is main or (back and s.label in QUERY_KINDS)
                        or not (s.label in QUERY_KINDS and s.label != kind
                                and s.request_mentions())]
@@ -816,6 +820,13 @@ def _where_a_thing_is(sentence: _Sentence, knowledge_base: KnowledgeBase) -> boo
          or mention.kind == 'object' and not objects[mention.name].movable)
         and _role(sentence.tagged, mention) in ('source', 'at') for mention in mentions) \
         and not any(tag in (tokens.USER, tokens.CANCEL) for _, tag in words)
+
+
+def _coming_back(sentence: _Sentence) -> bool:
+    """Return whether a sentence only asks the robot to come back (to the user)."""
+    return sentence.label == 'Navigate' and 'back' in sentence.words() \
+        and not sentence.request_mentions() \
+        and not any(tag in (tokens.NO, tokens.CORRECT) for _, tag in sentence.tagged)
 
 
 def _refers_back(sentence: _Sentence) -> bool:

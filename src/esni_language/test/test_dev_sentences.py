@@ -173,6 +173,11 @@ def test_rules(text, expect):
     ("I can't bend down, could you bring me my book", 'Bring[book, user]'),
     # a word between an article and a noun is no verb ("my walking frame")
     ('could you find my walking stick', 'Refusal[unknown_word]'),
+    # coming back after another request ends that one's trip; "and then" splits, typed or not
+    ('Take the towel to the bathroom, please, and then come back here',
+     'Bring[towel, bathroom]'),
+    ('take the cup to the kitchen and then come straight back to me', 'Bring[cup, kitchen]'),
+    ('come back here', 'Navigate[user]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect
