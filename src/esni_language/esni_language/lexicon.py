@@ -19,8 +19,9 @@ KIND_TAGS = {'object': tokens.OBJECT, 'section': tokens.SECTION, 'category': tok
 # Typos are only guessed for words the tagger has never seen, and at most this many per
 # command: a 10 kB paste of noise must not cost seconds.
 MAX_CORRECTIONS = 40
-# Words that may stand inside a phrase ("brush my teeth" is the phrase "brush teeth").
-_INSIDE_PHRASES = frozenset(('my', 'your', 'our', 'his', 'her', 'their', 'me', 'us'))
+# Words that may stand inside a phrase ("brush my teeth" is the phrase "brush teeth", "the
+# thing for the telly" "thing for telly").
+_INSIDE_PHRASES = frozenset(('my', 'your', 'our', 'his', 'her', 'their', 'me', 'us', 'the'))
 # Endings of English inflections: a word with one is a word, no typo of a name without it.
 _INFLECTIONS = ('ing', 'ed', 'er', 'est', 'ly')
 # Subject pronouns: the word after one is a verb, never corrected into a knowledge-base name.

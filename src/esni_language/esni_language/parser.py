@@ -577,6 +577,10 @@ class Parser:
                     user_said = True
                 if tag == tokens.USER and (index == 0 or sentence.tagged[index - 1][0] != 'for'):
                     last_user = (number, index)  # "for me" is a favour, not a destination
+        if rejected and not mentions and not unknown and not (kind == 'Navigate' and user_said) \
+                and any(_told_not_to(s.tagged) for s in taking_part) \
+                and not any(word in _SOME_THING for s in taking_part for word in s.words()):
+            return Cancel()  # "don't go to the kitchen": all it named is taken back
         objects = self.knowledge_base.objects
         things = [(m, role) for m, role in mentions if m.kind in ('object', 'category')]
         sections = [m.name for m, role in mentions
@@ -820,6 +824,13 @@ def _where_a_thing_is(sentence: _Sentence, knowledge_base: KnowledgeBase) -> boo
          or mention.kind == 'object' and not objects[mention.name].movable)
         and _role(sentence.tagged, mention) in ('source', 'at') for mention in mentions) \
         and not any(tag in (tokens.USER, tokens.CANCEL) for _, tag in words)
+
+
+def _told_not_to(tagged: list[tuple[str, str]]) -> bool:
+    """Return whether a sentence tells the robot not to do something ("don't go ...")."""
+    return any(tag == tokens.NEG and index > 0 and tagged[index - 1][0] == 'do'
+               and index + 1 < len(tagged) and tagged[index + 1][1] == tokens.KNOWN
+               for index, (_, tag) in enumerate(tagged))
 
 
 def _coming_back(sentence: _Sentence) -> bool:

@@ -12,7 +12,8 @@ typed as digits (the old 110: 105/110 both ways); the 37 of the fifth: 33/37 bot
 before its fixes, 35/37 after; then statements of going somewhere, "yourself" and nothing
 to carry but furniture the user is at: 211/215 both ways; then rules found on other
 sentences: 213/215; the 44 of the sixth: 35/44 both ways before its fixes, 41/44 after
-the first, 43/44 after the second); the test fails below that.
+the first, 43/44 after the second; then rules found on other sentences: 257/259); the test
+fails below that.
 """
 
 import pathlib
@@ -25,7 +26,7 @@ import yaml
 
 DEV = yaml.safe_load((pathlib.Path(__file__).parent / 'data' / 'dev_sentences.yaml')
                      .read_text())['dev']
-REACHED = {'typed': 256, 'transcript': 256}  # of 259
+REACHED = {'typed': 257, 'transcript': 257}  # of 259
 
 
 def test_the_dev_sentences_are_well_formed():
@@ -178,6 +179,10 @@ def test_rules(text, expect):
      'Bring[towel, bathroom]'),
     ('take the cup to the kitchen and then come straight back to me', 'Bring[cup, kitchen]'),
     ('come back here', 'Navigate[user]'),
+    # told not to, and nothing else asked: drop it
+    ("Don't go to the kitchen", 'Cancel'),
+    ("don't take the cup to the kitchen", 'Cancel'),
+    ('no, not the bathroom', 'Refusal[missing]'),
 ])
 def test_rules_typed_and_heard(text, expect):
     assert parse(text).expect == expect
@@ -199,6 +204,7 @@ def test_rooms_by_description_stay_one_phrase(text, expect):
     # things by what they are for, rooms by other names
     ('could you get me something to read with', 'Bring[glasses, user]'),
     ('bring me the thing I watch tv with', 'Bring[remote, user]'),
+    ('where is the thing for the tv', 'Find[remote]'),
     ('bring me something to drink out of', 'Bring[cup, user]'),
     ('I need something to keep me warm', 'Bring[blanket, user]'),
     ('take the towel to the spare room', 'Bring[towel, bedroom]'),

@@ -248,7 +248,7 @@ objects:
     category: electronics
     synonyms: [remote control, tv remote, telly remote, television remote, tv controller,
                controller, clicker, zapper, watch tv with, watch telly with,
-               watch television with]
+               watch television with, thing for tv, thing for telly, thing for television]
   glasses:
     sections: {bedroom: 0.5, studio: 0.3, living_room: 0.2}
     key: false
