@@ -86,6 +86,9 @@ _WILL = frozenset(("'ll", 'will', 'shall'))
 # and terms of endearment said to the robot ("I'm in the kitchen, love").
 _STATEMENT_AFTER = frozenset(('now', 'again', 'already', 'still', 'today', 'tonight', 'love',
                               'dear', 'pet', 'darling', 'sweetheart', 'dearie'))
+# What a user seeks, not has ("I'm in the kitchen looking for my keys"): Porter stems.
+_SEEKING = frozenset(('look', 'search', 'hunt', 'want', 'need', 'miss', 'wait', 'tri',
+                      'hope', 'wish', 'lose'))
 # Object pronouns that refer back to a thing named in an earlier sentence.
 _ANAPHORS = frozenset(('it', 'them', 'they', 'those', 'these', 'one'))
 # Words for a thing not named ("bring me something from the fridge": which thing?).
@@ -361,6 +364,7 @@ class Parser:
                     while tagged[end - 1][1] == tokens.PUNCT:
                         end -= 1
                     sentence.statement = (section, index, end)
+                    sentence.denied.extend(_doings(tagged, end))
                     return
             elif position < len(tagged) and tagged[position][1] == tokens.UNKNOWN \
                     and not denied:
@@ -824,6 +828,36 @@ def _where_a_thing_is(sentence: _Sentence, knowledge_base: KnowledgeBase) -> boo
          or mention.kind == 'object' and not objects[mention.name].movable)
         and _role(sentence.tagged, mention) in ('source', 'at') for mention in mentions) \
         and not any(tag in (tokens.USER, tokens.CANCEL) for _, tag in words)
+
+
+def _doings(tagged: list[tuple[str, str]], statement_end: int) -> list[tuple[int, int]]:
+    """
+    Return the spans where a user who says where they are says what they are doing.
+
+    "We're in the lounge watching telly", "I'm reading my book, so I'm in the study": the
+    things of an "-ing" phrase right after the place, or after "I'm" in a clause of the
+    same sentence, are the user's, not asked for, unless the user is seeking them ("I'm
+    in the kitchen looking for my keys").
+    """
+    starts = [statement_end] + [index + 2 for index in range(len(tagged) - 2)
+                                if tagged[index][0] in ('i', 'we')
+                                and tagged[index + 1][1] == tokens.BE]
+    spans = []
+    for start in starts:
+        while start < len(tagged) and tagged[start][1] == tokens.PUNCT:
+            start += 1  # a found clause end around the "-ing" word is no end of the doing
+        word = tagged[start][0] if start < len(tagged) else ''
+        stem = tokens.stem(word)
+        if not word.endswith('ing') or stem == word or stem in _SEEKING:
+            continue  # "bring" and "thing" are no "-ing" form
+        end = start + 1
+        while end < len(tagged) and tagged[end][1] == tokens.PUNCT:
+            end += 1
+        while end < len(tagged) and tagged[end][1] != tokens.PUNCT \
+                and tagged[end][0] not in ('i', 'we', 'and', 'so', 'but', 'then'):
+            end += 1
+        spans.append((start, end))
+    return spans
 
 
 def _told_not_to(tagged: list[tuple[str, str]]) -> bool:

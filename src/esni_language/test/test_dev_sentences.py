@@ -162,6 +162,13 @@ def test_rules(text, expect):
     ("I've just sat down on the sofa", 'Statement[living_room]'),
     ("I'm in the kitchen now, dear", 'Statement[kitchen]'),
     ("I'm having a nap, so I'm in the bedroom", 'Statement[bedroom]'),
+    # what a user who says where they are is doing names nothing asked for, unless sought
+    ("We're all in the lounge watching telly", 'Statement[living_room]'),
+    ("I'm reading my book, so I'm in the study", 'Statement[studio]'),
+    ("I'm in the study reading my book, could you bring me my glasses",
+     'Bring[glasses, studio]'),
+    ("I'm in the kitchen looking for my keys", 'Find[keys]'),
+    ("I'm in the kitchen, bring me the apple", 'Bring[apple, kitchen]'),
     ("Just so you know, I'm on the balcony if you want me", 'Statement[balcony]'),
     ("I'm in the lounge if you want me to bring the book", 'Bring[book, living_room]'),
     # "why don't you": a suggestion, no negation
