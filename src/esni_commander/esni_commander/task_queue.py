@@ -409,7 +409,10 @@ class Commander:
         yes = answer.kind == confirmation.YES and self.confirmation.trusts_yes(confidence)
         if yes or answer.kind in (confirmation.NO, confirmation.CANCEL):
             self._end_question()
-            self._finish(task, TaskState.SUCCEEDED, confirmation.CONFIRMED)
+            reply = confirmation.CONFIRMED
+            if answer.kind == confirmation.CANCEL and self._running is not None:
+                reply = f'{reply} {self._cancel_running()}'  # "stop" stops the robot too
+            self._finish(task, TaskState.SUCCEEDED, reply)
             if yes:
                 self._queue_query(question.task, question.result)
             else:

@@ -283,6 +283,22 @@ def test_no_cancels_it_and_nothing_moves(harness, no):
     assert harness.robot.calls == [] and harness.commander.question is None
 
 
+def test_stop_while_a_question_waits_also_stops_the_running_task(harness):
+    harness.block_if = lambda: harness.robot.held == 1  # carrying it to the bedroom
+    harness.gate.clear()
+    bring = harness.commander.submit('bring the banana to the bedroom')
+    assert harness.moving.wait(WAIT)
+    task = asked(harness, 'go to the kitchen')
+    stop = harness.commander.submit('stop')
+    assert stop.final.message == "OK. OK, I am stopping 'bring the banana to the bedroom'."
+    assert harness.states(task.id) == [TaskState.ASKING, TaskState.CANCELED]
+    harness.gate.set()
+    assert bring.wait(WAIT) and bring.final.state == TaskState.CANCELED
+    no = asked(harness, 'go to the kitchen')
+    harness.commander.submit('no')  # a plain no answers the question and stops nothing
+    assert harness.states(no.id)[-1] == TaskState.CANCELED
+
+
 def test_a_correction_replaces_the_question(harness):
     task = asked(harness)
     correction = harness.commander.submit('no, bring me the apple')

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import re
 from typing import Callable, Iterable, Optional
 
+from esni_language.answers import pure_answer
 from esni_language.parser import ParseResult
 
 DEPTH = 10  # n-best hypotheses parsed
@@ -93,7 +94,10 @@ def understand(hearing: Hearing, parse: Callable[[str], ParseResult],
     Choose the hypothesis to act on and say how sure it is.
 
     The best-ranked hypothesis that the parser understands (a query, a statement or a
-    cancel) wins; if none does, the recogniser's best, with its refusal.
+    cancel) or that is an answer (yes, no: :func:`esni_language.answers.pure_answer`) wins;
+    if none does, the recogniser's best, with its refusal. An answer means its kind, so
+    that "yes" and "yeah" agree, and a heard "yes" is never replaced by a lower "yes in the
+    kitchen".
 
     :param parse: text -> ParseResult (``Parser.parse``).
     """
@@ -101,9 +105,12 @@ def understand(hearing: Hearing, parse: Callable[[str], ParseResult],
     if not hypotheses:
         return Understanding('', None, 0.0, 0.0, False)
     results = [parse(text) for text in hypotheses]
-    chosen = next((index for index, result in enumerate(results) if result.ok), 0)
-    meaning = results[chosen].expect
-    agreement = sum(result.expect == meaning for result in results) / len(results)
+    answers = [pure_answer(text) for text in hypotheses]
+    meanings = [f'answer:{answer}' if answer else result.expect
+                for answer, result in zip(answers, results)]
+    chosen = next((index for index, (answer, result) in enumerate(zip(answers, results))
+                   if answer or result.ok), 0)
+    agreement = meanings.count(meanings[chosen]) / len(meanings)
     posteriors = [probability for _, probability in hearing.words]
     word_posterior = sum(posteriors) / len(posteriors) if posteriors else 1.0
     return Understanding(hypotheses[chosen], results[chosen], agreement, word_posterior,

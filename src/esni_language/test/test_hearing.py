@@ -69,3 +69,12 @@ def test_any_hearing_gives_a_confidence_between_0_and_1(parser, alternatives, wo
     heard = understand(hearing, parser.parse)
     assert 0.0 <= heard.confidence <= 1.0
     assert heard.text in hearing.alternatives or heard.text == ''
+
+
+def test_a_heard_yes_stays_a_yes_and_its_kinds_agree(parser):
+    hearing = Hearing(('yes', 'yes the', 'yes in the kitchen', 'yeah'), (('yes', 0.9),))
+    heard = understand(hearing, parser.parse)
+    assert heard.text == 'yes' and not heard.rescored
+    assert heard.agreement == 0.5  # yes, yeah; not 'yes the' nor the request
+    no = understand(Hearing(('no', 'nope', 'no thanks', 'go'), (('no', 1.0),)), parser.parse)
+    assert no.text == 'no' and no.confidence == 0.75
