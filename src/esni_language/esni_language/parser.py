@@ -477,6 +477,8 @@ class Parser:
         if kind == 'Bring' and 'yourself' in main.words() and not any(
                 m.kind in ('object', 'category') for m in main.request_mentions()):
             kind = 'Navigate'  # "get yourself to the bathroom": the robot is what goes
+        if kind == 'Bring' and _only_a_trip(main):
+            kind = 'Navigate'  # "would you pop through to the kitchen": nothing to carry
         outcome = self._fill(kind, main, taking_part, location)
         confidence = main.probability if isinstance(outcome, ContextualQuery) else 1.0
         return ParseResult(text, outcome, location, confidence)
@@ -858,6 +860,18 @@ def _doings(tagged: list[tuple[str, str]], statement_end: int) -> list[tuple[int
             end += 1
         spans.append((start, end))
     return spans
+
+
+def _only_a_trip(sentence: _Sentence) -> bool:
+    """Return whether a request names only a place to go to and no thing at all."""
+    mentions = sentence.request_mentions()
+    words = sentence.words()
+    return bool(mentions) and all(m.kind == 'section' for m in mentions) \
+        and _role(sentence.tagged, mentions[-1]) == 'to' \
+        and not any(tag in (tokens.USER, tokens.UNKNOWN)
+                    for index, (_, tag) in enumerate(sentence.tagged)
+                    if not sentence.in_statement(index)) \
+        and not any(word in _SOME_THING or word in _ANAPHORS for word in words)
 
 
 def _told_not_to(tagged: list[tuple[str, str]]) -> bool:

@@ -125,6 +125,10 @@ def test_rules(text, expect):
     ("I'm going to the lounge, bring me my book", 'Bring[book, living_room]'),
     # "yourself": the robot goes; nothing to carry but furniture the user is at: refused
     ('take yourself off to the kitchen', 'Navigate[kitchen]'),
+    # a request to carry that names only where to go is a trip; "it" or "something" asks what
+    ('Would you pop through to the kitchen', 'Navigate[kitchen]'),
+    ('bring it to the kitchen', 'Refusal[missing]'),
+    ('bring something to the kitchen', 'Refusal[missing]'),
     ('get me off the sofa', 'Refusal[outside]'),
     ('bring me something from the fridge', 'Refusal[missing]'),
     ('can you drive me to the shops', 'Refusal[unknown_word]'),
