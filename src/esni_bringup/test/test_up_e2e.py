@@ -11,6 +11,7 @@ import pathlib
 import signal
 import subprocess
 import sys
+import threading
 
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_ros.task_client import TaskClient
@@ -108,14 +109,19 @@ def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_pa
                                    str(wav)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                   text=True)
         lines = []
-        for line in spoken.stdout:  # a heard command may be asked back: answer yes
-            lines.append(line)
-            if ' ASKING' in line and 'computer' in line:
-                subprocess.run([sys.executable, '-m', 'esni_bringup.cli', 'say', 'yes'],
-                               capture_output=True, text=True, timeout=120)
-        assert spoken.wait(300) == 0, ''.join(lines)
-        assert 'heard: "' in lines[0] and 'confidence' in lines[0] and 'computer' in lines[0]
-        assert 'SUCCEEDED' in ''.join(lines)
+        deadline = threading.Timer(300, spoken.kill)  # a hung say ends the loop below
+        deadline.start()
+        try:
+            for line in spoken.stdout:  # a heard command may be asked back: answer yes
+                lines.append(line)
+                if ' ASKING' in line and 'computer' in line:
+                    subprocess.run([sys.executable, '-m', 'esni_bringup.cli', 'say', 'yes'],
+                                   capture_output=True, text=True, timeout=120)
+        finally:
+            deadline.cancel()
+        assert spoken.wait(10) == 0, ''.join(lines)
+        assert lines and 'heard: "' in lines[0] and 'confidence' in lines[0], lines
+        assert 'computer' in lines[0] and 'SUCCEEDED' in ''.join(lines)
     finally:
         if up.poll() is None:
             os.killpg(up.pid, signal.SIGINT)

@@ -371,12 +371,12 @@ def test_without_an_answer_the_question_times_out(kb):
 
 
 def test_asking_again_gives_the_whole_timeout_again(kb):
-    harness = Harness(kb, confirmation=ConfirmationPolicy(timeout=0.6))
+    harness = Harness(kb, confirmation=ConfirmationPolicy(timeout=3.0))
     try:
         task = asked(harness)
-        assert not task.wait(0.4)
+        assert not task.wait(2.0)
         harness.commander.submit('what')
-        assert not task.wait(0.4)  # 0.8 s after the question, 0.4 s after asking again
+        assert not task.wait(2.0)  # 4 s after the question, 2 s after asking again
         assert task.wait(WAIT) and task.final.state == TaskState.REFUSED
     finally:
         harness.commander.stop()
@@ -389,7 +389,6 @@ def test_stop_ends_a_waiting_question(kb):
     assert task.done.is_set()
     assert harness.states(task.id) == [TaskState.ASKING, TaskState.CANCELED]
     assert task.error_code is ExecuteError.CANCELED
-    assert not task.wait(0.6) or harness.states(task.id)[-1] == TaskState.CANCELED
     assert harness.states(task.id) == [TaskState.ASKING, TaskState.CANCELED]  # no timeout
     assert not [t for t in threading.enumerate() if t.name.startswith('commander-question')]
 

@@ -44,11 +44,12 @@ def run(args: argparse.Namespace) -> int:
 
     :returns: 0 succeeded, 1 failed, 2 refused, 3 canceled, 4 no commander, 5 timeout.
     """
-    text, heard = args.text, None
+    text, heard, alternatives = args.text, None, ()
     if args.wav:
-        heard = _hear(args.wav)
-        if heard is None:
+        heard_file = _hear(args.wav)
+        if heard_file is None:
             return 2
+        heard, alternatives = heard_file
         text = heard.text
         rescored = ' (rescored from the n-best list)' if heard.rescored else ''
         print(f'heard: "{text}", confidence {heard.confidence:.2f}{rescored}')
@@ -73,11 +74,12 @@ def run(args: argparse.Namespace) -> int:
 
         client.on_status = on_status
         if not client.wait_for_commander(10.0, heard=heard is not None):
-            print('esni say: nothing subscribes /esni/command: start the robot with ./esni up',
+            topic = '/esni/command' if heard is None else '/esni/command and /esni/heard'
+            print(f'esni say: nothing subscribes {topic}: start the robot with ./esni up',
                   file=sys.stderr)
             return EXIT_NO_COMMANDER
         outcome = client.send(text) if heard is None else \
-            client.hear(text, heard.confidence, source=args.wav)
+            client.hear(text, heard.confidence, alternatives, source=args.wav)
         if not client.wait(outcome, args.timeout):
             print(f'esni say: no final status within {args.timeout:.0f} s', file=sys.stderr)
             return EXIT_TIMEOUT
@@ -90,7 +92,11 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _hear(path: str):
-    """Return what a WAV file says (esni_language.hearing.Understanding), or None on error."""
+    """
+    Return what a WAV file says, and the n-best list; None on an error (printed).
+
+    :returns: ``(esni_language.hearing.Understanding, alternatives)`` or None.
+    """
     from esni_core.knowledge import load_knowledge_base
     from esni_language.hearing import understand
     from esni_language.parser import Parser
@@ -104,7 +110,7 @@ def _hear(path: str):
     if not hearing.text:
         print(f'esni say: heard no words in {path}', file=sys.stderr)
         return None
-    return understand(hearing, Parser(knowledge_base).parse)
+    return understand(hearing, Parser(knowledge_base).parse), hearing.alternatives
 
 
 def _status_line(status) -> str:
