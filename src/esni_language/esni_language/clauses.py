@@ -45,12 +45,12 @@ MIN_PROBABILITY = 0.9  # least probability of a boundary for the classifier to p
 # meant the orange"), an auxiliary ("I've | run out", "where did | I put"), an article or
 # possessive ("the | cup"), a word opening an indirect question ("I don't know where | I
 # put my keys"), a negation ("I didn't | mean the book"), "just" ("I've just | sat down"),
-# "to", "of" and "for", and "then" ("and then | bring me a cup"). The classifier, trained on
-# a small corpus, would sometimes split there.
+# "to", "of", "for" and "with", and "then" ("and then | bring me a cup"). The classifier,
+# trained on a small corpus, would sometimes split there.
 _CONTINUED = frozenset(('i', 'we', 'you', 'they', 'he', 'she', "'ve", "'m", "'re", "'d",
                         "'ll", 'do', 'does', 'did', "n't", 'not', 'just', 'the', 'a', 'an',
                         'my', 'your', 'our', 'their', 'where', 'whether', 'if', 'to', 'of',
-                        'for', 'into', 'onto', 'then'))
+                        'for', 'with', 'into', 'onto', 'then'))
 
 
 def is_word(token: str) -> bool:

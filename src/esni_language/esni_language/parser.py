@@ -80,8 +80,9 @@ _MOVING_PREPOSITIONS = frozenset(('to', 'into', 'through'))
 # Words between "I am" and "in the X" that keep it a statement ("I'm out on the patio").
 _STATEMENT_ADVERBS = frozenset(('out', 'over', 'up', 'down', 'here', 'just', 'now', 'still',
                                 'off', 'back'))
-# "I'll be in the bedroom": the user says where they will be.
+# "I'll be in the bedroom", "I'll sit in the lounge": the user says where they will be.
 _WILL = frozenset(("'ll", 'will', 'shall'))
+_STAYING = frozenset(('be', 'sit', 'stay', 'wait', 'lie', 'rest'))
 # Words after "I'm in the X" that keep it a statement ("I'm upstairs in the bedroom now"),
 # and terms of endearment said to the robot ("I'm in the kitchen, love").
 _STATEMENT_AFTER = frozenset(('now', 'again', 'already', 'still', 'today', 'tonight', 'love',
@@ -89,6 +90,8 @@ _STATEMENT_AFTER = frozenset(('now', 'again', 'already', 'still', 'today', 'toni
 # What a user seeks, not has ("I'm in the kitchen looking for my keys"): Porter stems.
 _SEEKING = frozenset(('look', 'search', 'hunt', 'want', 'need', 'miss', 'wait', 'tri',
                       'hope', 'wish', 'lose'))
+# "I left it in the kitchen": where the thing is, not where it should go.
+_LEFT = frozenset(('left', 'put', 'dropped', 'placed', 'forgot', 'had', 'saw', 'lost'))
 # Object pronouns that refer back to a thing named in an earlier sentence.
 _ANAPHORS = frozenset(('it', 'them', 'they', 'those', 'these', 'one'))
 # Words for a thing not named ("bring me something from the fridge": which thing?).
@@ -323,11 +326,12 @@ class Parser:
             if tagged[index][0] not in ('i', 'we'):
                 continue
             position = index + 1
-            if tagged[position][0] in _WILL and tagged[position + 1][0] == 'be':
-                position += 1  # "I'll be in the bedroom": where the user will be
-            if tagged[position][1] != tokens.BE and tagged[position][0] not in _HAVE:
+            if tagged[position][0] in _WILL and tagged[position + 1][0] in _STAYING:
+                position += 2  # "I'll be in the bedroom", "I'll sit in the lounge"
+            elif tagged[position][1] == tokens.BE or tagged[position][0] in _HAVE:
+                position += 1
+            else:
                 continue
-            position += 1
             denied = position < len(tagged) and tagged[position][1] == tokens.NEG
             position += denied  # "I'm not in the kitchen (, I'm in the lounge)"
             fillers = 0
@@ -406,7 +410,9 @@ class Parser:
         known = any(tag in meaningful for sentence in sentences for _, tag in sentence.tagged)
         unknown_place = next((s.unknown_statement for s in sentences if s.unknown_statement),
                              None)
-        request_mentions = [m for s in sentences for m in s.request_mentions()]
+        # "don't bother going to the kitchen": what a cancel's negation covers is dropped too
+        request_mentions = [m for s in sentences for m in s.request_mentions()
+                            if m not in negated(s.tagged, s.mentions)]
         if self._cancel_asked(sentences) and not request_mentions:
             return done(Cancel())
         if not known and unknown_place:
@@ -776,6 +782,8 @@ def _role(tagged: list[tuple[str, str]], mention: Mention) -> str:
                 and (tagged[before][1] in (tokens.OBJECT, tokens.CATEGORY)
                      or tagged[before][0] in ('it', 'they', 'those', 'these')):
             return 'source'
+        if _left_there(tagged, index):
+            return 'source'
         return 'at'
     return 'plain'
 
@@ -810,6 +818,22 @@ def _carries(sentence: _Sentence) -> bool:
                for position, (kind, role) in enumerate(roles))
 
 
+def _left_there(tagged: list[tuple[str, str]], preposition: int) -> bool:
+    """Return whether "I left it / my phone" comes before a preposition: where it is."""
+    before = preposition - 1
+    if before >= 0 and tagged[before][0] in _ANAPHORS:
+        before -= 1
+    elif before >= 0 and tagged[before][1] in (tokens.OBJECT, tokens.CATEGORY):
+        while before >= 0 and tagged[before][1] in (tokens.OBJECT, tokens.CATEGORY, tokens.DET):
+            before -= 1
+    else:
+        return False
+    if before < 1 or tagged[before][0] not in _LEFT:
+        return False
+    subject = before - 1 - (tagged[before - 1][0] in _HAVE)  # "I've left it"
+    return subject >= 0 and tagged[subject][0] in ('i', 'we')
+
+
 def _where_a_thing_is(sentence: _Sentence, knowledge_base: KnowledgeBase) -> bool:
     """
     Return whether a sentence only says where the thing is ("they're in the kitchen").
@@ -819,7 +843,11 @@ def _where_a_thing_is(sentence: _Sentence, knowledge_base: KnowledgeBase) -> boo
     They're on the desk in the study." ask for the thing, to the user.
     """
     words = [(word, tag) for word, tag in sentence.tagged if tag != tokens.PUNCT]
-    if len(words) < 3 or words[0][0] not in _ANAPHORS or words[1][1] != tokens.BE:
+    left = len(words) >= 3 and words[0][0] in ('i', 'we') and any(
+        word in _ANAPHORS for word, _ in words[1:4]) and any(
+        word in _LEFT for word, _ in words[1:3])  # "I left it in the kitchen"
+    if len(words) < 3 or not left and (words[0][0] not in _ANAPHORS
+                                       or words[1][1] != tokens.BE):
         return False
     objects = knowledge_base.objects
     mentions = sentence.request_mentions()

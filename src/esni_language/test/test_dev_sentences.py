@@ -129,6 +129,15 @@ def test_rules(text, expect):
     ('Would you pop through to the kitchen', 'Navigate[kitchen]'),
     ('bring it to the kitchen', 'Refusal[missing]'),
     ('bring something to the kitchen', 'Refusal[missing]'),
+    # "I left it in the kitchen" says where the thing is, not where it goes
+    ('Could you get my phone, I left it in the kitchen', 'Bring[phone, user]'),
+    ('I put my keys in the kitchen, can you get them', 'Bring[keys, user]'),
+    ('put my keys in the kitchen', 'Bring[keys, kitchen]'),
+    # "I'll sit in the lounge": where the user will be
+    ("I think I'll sit in the lounge for a while", 'Statement[living_room]'),
+    ("I'll wait in the kitchen, bring me the apple", 'Bring[apple, kitchen]'),
+    # what a cancel's negation covers is dropped with it
+    ("don't bother with the apple", 'Cancel'),
     ('get me off the sofa', 'Refusal[outside]'),
     ('bring me something from the fridge', 'Refusal[missing]'),
     ('can you drive me to the shops', 'Refusal[unknown_word]'),

@@ -223,6 +223,7 @@ train:
   - {text: "switch the lights off", expect: "Refusal[outside]"}
   - {text: "turn the radio on for me", expect: "Refusal[outside]"}
   - {text: "could you help me up", expect: "Refusal[outside]"}
+  - {text: "can you give me a hand", expect: "Refusal[outside]"}
   - {text: "hey", expect: "Refusal[outside]"}
   - {text: "hey robot", expect: "Refusal[outside]"}
   - {text: "please", expect: "Refusal[outside]"}
@@ -266,6 +267,7 @@ train:
   - {text: "can you tell me where my keys are", expect: "Find[keys]"}
   - {text: "go and wait by the bed", expect: "Navigate[bed]"}
   - {text: "find me my phone", expect: "Find[phone]"}
+  - {text: "have a hunt for my keys", expect: "Find[keys]"}
   - {text: "would you be able to get me my book", expect: "Bring[book, user]"}
   - {text: "could I trouble you for a glass of water", expect: "Bring[water_bottle, user]"}
   - {text: "any chance you could get me the remote", expect: "Bring[remote, user]"}
