@@ -23,11 +23,17 @@ _MAX_RESTART = 6  # longest phrase said again [words]
 # Asides that tell the robot nothing to do ("just to let you know, I'm on the balcony", "I'm
 # in the bathroom if you need me"): their "you" and "me" are no request. Not when "to"
 # follows ("if you want me to fetch it" asks).
-ASIDES = (('let', 'you', 'know'), ('so', 'you', 'know'), ('if', 'you', 'need', 'me'),
+ASIDES = (('let', 'you', 'know'), ('letting', 'you', 'know'), ('so', 'you', 'know'),
+          ('if', 'you', 'need', 'me'),
           ('if', 'you', 'want', 'me'), ('in', 'case', 'you', 'need', 'me'),
           ('when', 'you', 'need', 'me'), ('if', 'you', 'are', 'looking', 'for', 'me'),
           ('if', 'you', "'re", 'looking', 'for', 'me'))
 _LONGEST_ASIDE = max(len(phrase) for phrase in ASIDES)
+# Terms of endearment said to the robot after a greeting or at the end ("hello love, ...",
+# "oh dear, ...", "..., pet"): no command word ("I'd love a cuppa" keeps its verb).
+ENDEARMENTS = frozenset(('love', 'dear', 'pet', 'darling', 'sweetheart', 'dearie', 'duck'))
+_GREETING_WORDS = frozenset(('hello', 'hi', 'hey', 'oh', 'morning', 'ok', 'okay', 'right',
+                             'thanks', 'well', 'now', 'yes', 'no'))
 
 
 def _is_word(token: str) -> bool:
@@ -107,11 +113,20 @@ def drop_asides(tokens: Sequence[str]) -> list[str]:
     return tokens
 
 
+def drop_endearments(tokens: Sequence[str]) -> list[str]:
+    """Return ``tokens`` without terms of endearment after a greeting or at the end."""
+    words = [index for index, token in enumerate(tokens) if _is_word(token)]
+    drop = {index for place, index in enumerate(words) if tokens[index] in ENDEARMENTS
+            and (place == len(words) - 1 and place > 0
+                 or place > 0 and tokens[words[place - 1]] in _GREETING_WORDS)}
+    return [token for index, token in enumerate(tokens) if index not in drop]
+
+
 def clean(tokens: Sequence[str]) -> list[str]:
     """Return the tokens of a command without fillers, asides and abandoned starts."""
     tokens = drop_fillers(tokens)
     while True:  # taking out a restart may leave an aside, and the other way round
-        cleaned = drop_asides(drop_restarts(tokens))
+        cleaned = drop_endearments(drop_asides(drop_restarts(tokens)))
         if cleaned == tokens:
             return cleaned
         tokens = cleaned

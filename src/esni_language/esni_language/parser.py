@@ -36,8 +36,8 @@ from esni_core.knowledge import default_knowledge_base_path, KnowledgeBase, load
 from esni_language import disfluency, tokens
 from esni_language.clauses import BoundaryFinder
 from esni_language.corpus import Corpus, load_corpus
-from esni_language.intent import (corrected, features, IntentClassifier, MENTION_TAGS,
-                                  negated, NONE, QUERY_KINDS)
+from esni_language.intent import (clauses, corrected, features, IntentClassifier,
+                                  MENTION_TAGS, negated, NONE, QUERY_KINDS)
 from esni_language.lexicon import find_typos, Lexicon, Mention
 from esni_language.normalise import normalise, ONES, ordinal_words
 
@@ -514,10 +514,15 @@ class Parser:
         tagged = sentence.tagged
         rest = []
         describing = False  # "I'm having my bath, so I'm in the bathroom": what the user does
+        # "I'm in the bathroom, please don't come in": a clause telling not to asks nothing
+        denying = {index for start, end in clauses(tagged) if _told_not_to(tagged[start:end])
+                   for index in range(start, end)}
         for index, (word, tag) in enumerate(tagged):
             if word in ('i', 'we') or tag == tokens.PUNCT:
                 describing = word in ('i', 'we') and index + 1 < len(tagged) \
                     and tagged[index + 1][1] == tokens.BE
+            if index in denying:
+                continue
             if not (sentence.in_statement(index) or describing
                     or tag in (tokens.PUNCT, tokens.UNKNOWN)):
                 rest.append(tag)
@@ -894,12 +899,16 @@ def _only_a_trip(sentence: _Sentence) -> bool:
     """Return whether a request names only a place to go to and no thing at all."""
     mentions = sentence.request_mentions()
     words = sentence.words()
-    return bool(mentions) and all(m.kind == 'section' for m in mentions) \
-        and _role(sentence.tagged, mentions[-1]) == 'to' \
-        and not any(tag in (tokens.USER, tokens.UNKNOWN)
-                    for index, (_, tag) in enumerate(sentence.tagged)
-                    if not sentence.in_statement(index)) \
-        and not any(word in _SOME_THING or word in _ANAPHORS for word in words)
+    said = [(word, tag) for index, (word, tag) in enumerate(sentence.tagged)
+            if not sentence.in_statement(index)]
+    users = [word for word, tag in said if tag == tokens.USER]
+    if any(tag == tokens.UNKNOWN for _, tag in said) \
+            or any(word in _SOME_THING or word in _ANAPHORS for word in words):
+        return False
+    if not mentions:  # "get over here": only "here", no "me" to carry something to
+        return bool(users) and all(word == 'here' for word in users)
+    return all(m.kind == 'section' for m in mentions) and not users \
+        and _role(sentence.tagged, mentions[-1]) == 'to'
 
 
 def _told_not_to(tagged: list[tuple[str, str]]) -> bool:

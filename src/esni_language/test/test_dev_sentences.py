@@ -138,6 +138,14 @@ def test_rules(text, expect):
     ("I'll wait in the kitchen, bring me the apple", 'Bring[apple, kitchen]'),
     # what a cancel's negation covers is dropped with it
     ("don't bother with the apple", 'Cancel'),
+    # beside a statement, asides and a clause telling not to ask for nothing
+    ("Hello love, just letting you know I'm in the kitchen", 'Statement[kitchen]'),
+    ("I'm in the bathroom, please don't come in", 'Statement[bathroom]'),
+    # only "here", no thing and no "me": the robot comes
+    ('Get over here', 'Navigate[user]'),
+    ('bring it here', 'Refusal[missing]'),
+    # what the user would like to do is no request ("I'd like to read it")
+    ("Where's the newspaper? I'd like to read it.", 'Find[newspaper]'),
     ('get me off the sofa', 'Refusal[outside]'),
     ('bring me something from the fridge', 'Refusal[missing]'),
     ('can you drive me to the shops', 'Refusal[unknown_word]'),

@@ -28,6 +28,10 @@ def parser():
     ("i 'm in the bathroom if you need me", "i 'm in the bathroom"),
     ('if you want me to fetch it', 'if you want me to fetch it'),
     ('let you let you know', ''),
+    # terms of endearment after a greeting or at the end
+    ('hello love bring me the apple', 'hello bring me the apple'),
+    ('bring me the apple love dear', 'bring me the apple'),
+    ("i 'd love a cup", "i 'd love a cup"),
 ])
 def test_hesitations_go(heard, clean):
     assert ' '.join(disfluency.clean(heard.split())) == clean
@@ -38,7 +42,7 @@ def test_a_restart_across_a_comma_goes_with_the_comma():
 
 
 _WORDS = ['bring', 'me', 'the', 'apple', 'go', 'to', 'kitchen', 'um', 'like', 'i', 'would',
-          'let', 'you', 'know', 'if', 'need', ',', '.']
+          'let', 'you', 'know', 'if', 'need', 'love', 'hello', ',', '.']
 
 
 @given(st.lists(st.sampled_from(_WORDS), max_size=20))

@@ -224,6 +224,7 @@ train:
   - {text: "turn the radio on for me", expect: "Refusal[outside]"}
   - {text: "could you help me up", expect: "Refusal[outside]"}
   - {text: "can you give me a hand", expect: "Refusal[outside]"}
+  - {text: "I'd like to watch tv", expect: "Refusal[outside]"}
   - {text: "hey", expect: "Refusal[outside]"}
   - {text: "hey robot", expect: "Refusal[outside]"}
   - {text: "please", expect: "Refusal[outside]"}
