@@ -63,7 +63,8 @@ REFUSAL_CODES = (EMPTY, NOT_UNDERSTOOD, OUTSIDE, UNKNOWN_WORD, IMMOVABLE, SWAP_O
 _SOURCE_WORDS = frozenset(('from', 'off', 'out'))
 _TO_WORDS = frozenset(('to', 'into', 'onto', 'towards', 'toward'))
 _STATEMENT_PREPOSITIONS = frozenset(('in', 'at', 'on', 'inside', 'by'))
-# Word sequences that ask to drop the task, in any sentence without an object or place.
+# Word sequences that ask to drop the task, in any sentence without an object or place
+# (matched on the words without clitics: ('that', 'all') is "that's all").
 _CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'),
                    ('forget', 'about', 'it'), ('forget', 'about', 'that'), ('do', "n't", 'bother'),
                    ('do', "n't", 'do', 'that'), ('do', "n't", 'do', 'it'), ('leave', 'it'),
@@ -71,7 +72,7 @@ _CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'),
                    ('scratch', 'that'), ('not', 'any', 'more'), ('not', 'anymore'),
                    ('do', "n't", 'worry'), ('does', "n't", 'matter'), ('no', 'matter'),
                    ('ignore', 'that'), ('ignore', 'it'), ('forget', 'what'), ('enough',),
-                   ("n't", 'need', 'it'), ('any', 'more'))
+                   ("n't", 'need', 'it'), ('any', 'more'), ('that', 'all'))
 # "I've gone into the kitchen", "we're moving to the lounge": the user says where they go.
 _HAVE = frozenset(("'ve", 'have'))
 _MOVING = frozenset(('gone', 'going', 'come', 'coming', 'moved', 'moving', 'heading', 'headed',
@@ -485,6 +486,10 @@ class Parser:
             kind = 'Navigate'  # "get yourself to the bathroom": the robot is what goes
         if kind == 'Bring' and _only_a_trip(main):
             kind = 'Navigate'  # "would you pop through to the kitchen": nothing to carry
+        if kind == 'Find' and _finding_me(main) and not any(
+                m.kind in ('object', 'category')
+                for s in taking_part for m in s.request_mentions()):
+            kind = 'Navigate'  # "can you come and find me? I'm in the lounge": the user
         outcome = self._fill(kind, main, taking_part, location)
         confidence = main.probability if isinstance(outcome, ContextualQuery) else 1.0
         return ParseResult(text, outcome, location, confidence)
@@ -893,6 +898,14 @@ def _doings(tagged: list[tuple[str, str]], statement_end: int) -> list[tuple[int
             end += 1
         spans.append((start, end))
     return spans
+
+
+def _finding_me(sentence: _Sentence) -> bool:
+    """Return whether a request asks to find the user ("come and find me")."""
+    words = sentence.words()
+    return any(tokens.stem(word) == 'find' and after == 'me'
+               for word, after in zip(words, words[1:])) \
+        and not any(tag == tokens.UNKNOWN for _, tag in sentence.tagged)
 
 
 def _only_a_trip(sentence: _Sentence) -> bool:

@@ -40,7 +40,7 @@ CATEGORY = 'CAT'
 CLOSED_CLASSES = [
     (r'^(the|a|an|some|my|our|your|his|her|their|this|that|these|those|any)$', DET),
     (r'^(to|into|in|at|from|on|onto|off|of|near|beside|by|under|inside|towards?|out|'
-     r'next|over|up|down|through|around|behind)$', PREP),
+     r'next|over|up|down|through|around|behind|along|across|past)$', PREP),
     (r"^(not|n't|never)$", NEG),
     (r'^(no|nope)$', NO),
     (r'^(me|here|us)$', USER),

@@ -146,6 +146,11 @@ def test_rules(text, expect):
     ('bring it here', 'Refusal[missing]'),
     # what the user would like to do is no request ("I'd like to read it")
     ("Where's the newspaper? I'd like to read it.", 'Find[newspaper]'),
+    # "come and find me" is the robot coming to the user; "along" is a preposition
+    ("Can you come and find me? I'm in the lounge", 'Navigate[living_room]'),
+    ('find me my book', 'Find[book]'),
+    ('Pop along to the bathroom, would you', 'Navigate[bathroom]'),
+    ("Thank you, that's all", 'Cancel'),
     ('get me off the sofa', 'Refusal[outside]'),
     ('bring me something from the fridge', 'Refusal[missing]'),
     ('can you drive me to the shops', 'Refusal[unknown_word]'),

@@ -269,6 +269,9 @@ train:
   - {text: "go and wait by the bed", expect: "Navigate[bed]"}
   - {text: "find me my phone", expect: "Find[phone]"}
   - {text: "have a hunt for my keys", expect: "Find[keys]"}
+  - {text: "any sign of my phone", expect: "Find[phone]"}
+  - {text: "my glasses have vanished", expect: "Find[glasses]"}
+  - {text: "put the cup and the book the other way round", expect: "Swap[cup, book]"}
   - {text: "would you be able to get me my book", expect: "Bring[book, user]"}
   - {text: "could I trouble you for a glass of water", expect: "Bring[water_bottle, user]"}
   - {text: "any chance you could get me the remote", expect: "Bring[remote, user]"}
