@@ -568,6 +568,7 @@ class Parser:
         rejected |= corrected([(s.tagged, s.request_mentions()) for s in taking_part])
         mentions = []  # (mention, role) in order
         unknown = []   # (word, after a preposition "to")
+        listed = []    # unknown words said in a list with a thing: a thing ESNI lacks
         place_words = []  # words after "to" and a determiner ("to the moon") that name nothing
         user_said = False
         last_section = last_user = (-1, -1)  # (sentence, token) of the last of each
@@ -591,6 +592,8 @@ class Parser:
                         and (sentence is main or sentence.tagged[index - 1][1] == tokens.DET) \
                         and not _located(sentence.tagged, index)
                     unknown.append((word, destination))
+                    if _listed_with_a_thing(sentence.tagged, index):
+                        listed.append(word)  # "my cardigan and my glasses"
                 if tag == tokens.KNOWN and word.isalpha() and index > 0 and \
                         sentence.tagged[index - 1][1] == tokens.DET and \
                         _after_to(sentence.tagged, index):
@@ -642,6 +645,8 @@ class Parser:
             if len(names) > 1:
                 return Refusal(f'I can bring one thing at a time: {_either(names)}?',
                                AMBIGUOUS)
+            if listed:  # "bring me my cardigan and my glasses": not the glasses alone
+                return self._unknown(listed[0], ('object', 'category'))
             if not movable(names[0]):
                 return _immovable(names[0])
             place = sections[-1] if sections else None
@@ -683,6 +688,8 @@ class Parser:
             if len(names) > 1:
                 return Refusal(f'I can look for one thing at a time: {_either(names)}?',
                                AMBIGUOUS)
+            if listed:
+                return self._unknown(listed[0], ('object', 'category'))
             return ContextualQuery('Find', (names[0],))
         names = candidates(carried=True)  # Swap
         if len(names) < 2:
@@ -898,6 +905,25 @@ def _doings(tagged: list[tuple[str, str]], statement_end: int) -> list[tuple[int
             end += 1
         spans.append((start, end))
     return spans
+
+
+def _listed_with_a_thing(tagged: list[tuple[str, str]], index: int) -> bool:
+    """Return whether a word after an article is joined by and/or to a thing's name."""
+    things = (tokens.OBJECT, tokens.CATEGORY)
+    if index == 0 or tagged[index - 1][1] != tokens.DET:
+        return False  # "bring me my glasses and hurry": a verb, no thing
+    after = index + 1
+    if after < len(tagged) and tagged[after][0] in ('and', 'or'):
+        after += 1
+        while after < len(tagged) and tagged[after][1] == tokens.DET:
+            after += 1
+        if after < len(tagged) and tagged[after][1] in things:
+            return True
+    before = index - 1
+    while before >= 0 and tagged[before][1] == tokens.DET:
+        before -= 1
+    return before >= 1 and tagged[before][0] in ('and', 'or') \
+        and tagged[before - 1][1] in things
 
 
 def _finding_me(sentence: _Sentence) -> bool:

@@ -151,6 +151,10 @@ def test_rules(text, expect):
     ('find me my book', 'Find[book]'),
     ('Pop along to the bathroom, would you', 'Navigate[bathroom]'),
     ("Thank you, that's all", 'Cancel'),
+    # an unknown thing in a list with a known one is not left out
+    ('Would you bring me my cardigan and my glasses', 'Refusal[unknown_word]'),
+    ('find my keys or my wallet', 'Refusal[unknown_word]'),
+    ('bring me my glasses and scram', 'Bring[glasses, user]'),
     ('get me off the sofa', 'Refusal[outside]'),
     ('bring me something from the fridge', 'Refusal[missing]'),
     ('can you drive me to the shops', 'Refusal[unknown_word]'),
