@@ -42,9 +42,9 @@ def _said_as_verb(tagged: list[tuple[str, str]], index: int) -> bool:
 
 
 def _after_subject(tagged: list[tuple[str, str]], index: int) -> bool:
-    """Return whether a subject comes before ``index``, past auxiliaries ("I can't")."""
+    """Return whether a subject comes before ``index``, past auxiliaries ("I can't", "I'm")."""
     before = index - 1
-    while before > 0 and (tagged[before][1] in (tokens.MODAL, tokens.NEG)
+    while before > 0 and (tagged[before][1] in (tokens.MODAL, tokens.NEG, tokens.BE)
                           or tagged[before][0] in _AUXILIARIES):
         before -= 1
     return tagged[before][0] in _SUBJECTS

@@ -77,7 +77,7 @@ _CANCEL_PHRASES = (('never', 'mind'), ('forget', 'it'), ('forget', 'that'),
 _HAVE = frozenset(("'ve", 'have'))
 _MOVING = frozenset(('gone', 'going', 'come', 'coming', 'moved', 'moving', 'heading', 'headed',
                      'popped', 'popping', 'nipped', 'nipping', 'off', 'back', 'got'))
-_MOVING_PREPOSITIONS = frozenset(('to', 'into', 'through'))
+_MOVING_PREPOSITIONS = frozenset(('to', 'into', 'onto', 'through'))
 # Words between "I am" and "in the X" that keep it a statement ("I'm out on the patio").
 _STATEMENT_ADVERBS = frozenset(('out', 'over', 'up', 'down', 'here', 'just', 'now', 'still',
                                 'off', 'back'))

@@ -209,6 +209,8 @@ def test_rules(text, expect):
     ('sing me a song', 'Refusal[outside]'),
     # a word after a subject and its auxiliaries is a verb ("bend" is no "bed")
     ("I can't bend down, could you bring me my book", 'Bring[book, user]'),
+    ("I'm resting in the bedroom, dear", 'Statement[bedroom]'),  # "resting" is no "reading"
+    ("I've nipped out onto the balcony for some air", 'Statement[balcony]'),
     # a word between an article and a noun is no verb ("my walking frame")
     ('could you find my walking stick', 'Refusal[unknown_word]'),
     # coming back after another request ends that one's trip; "and then" splits, typed or not
