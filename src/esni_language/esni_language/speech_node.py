@@ -21,7 +21,7 @@ list, the source), where the commander acts on it or asks back
 import queue
 import sys
 import threading
-from typing import Any, Optional
+from typing import Any, Callable, Optional
 
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.msg import Utterance
@@ -31,9 +31,9 @@ from esni_language.parser import Parser
 from esni_language.transcribe import MODES, SAMPLE_RATE, StreamTranscriber, Transcriber
 from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
-from esni_ros.qos import EVENTS
+from esni_ros.qos import AUDIO, EVENTS
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Header, String, UInt8MultiArray
 
 PARAMETERS = [
@@ -58,9 +58,9 @@ PARAMETERS = [
           'default input', read_only=True),
 ]
 
-# Raw audio: every block counts, so the stream is reliable, with room for a second of it.
-AUDIO_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 BYTES_PER_SECOND = 2 * SAMPLE_RATE
+# Blocks waiting for the listener thread: 30 s of audio in 20 ms blocks; more is dropped.
+MAX_WAITING_BLOCKS = 1500
 
 
 class _Listener:
@@ -70,19 +70,25 @@ class _Listener:
         self._node = node
         self._source = source
         self._idle_timeout = idle_timeout
-        self._blocks: queue.Queue = queue.Queue()
+        self._blocks: queue.Queue = queue.Queue(MAX_WAITING_BLOCKS)
         self._stop = threading.Event()
         self._stream = StreamTranscriber(node.transcriber, depth=node.nbest)
         self._bytes = 0
         self._thread = threading.Thread(target=self._work, name=f'esni-{source}', daemon=True)
         self._thread.start()
 
-    def put(self, block: bytes) -> None:
-        self._blocks.put(block)
+    def put(self, block: bytes) -> bool:
+        """Queue a block; return False when the listener is too far behind (block dropped)."""
+        try:
+            self._blocks.put_nowait(block)
+        except queue.Full:
+            return False
+        return True
 
     def stop(self) -> None:
+        """Stop the thread; an utterance still open is dropped (the node is going)."""
         self._stop.set()
-        self._thread.join(timeout=5.0)
+        self._thread.join(timeout=10.0)
 
     def _work(self) -> None:
         while not self._stop.is_set():
@@ -90,20 +96,27 @@ class _Listener:
                 block = self._blocks.get(timeout=self._idle_timeout or 0.2)
             except queue.Empty:
                 if self._idle_timeout is not None and self._stream.in_speech:
-                    self._heard(self._stream.close(), 'the stream paused')
-                    self._bytes = 0
+                    self._step(self._stream.close, 'the stream paused')
                 continue
             self._bytes += len(block)
-            self._heard(self._stream.feed(block), 'silence')
-            if not self._stream.in_speech:
-                self._bytes = 0
-            elif self._bytes > self._node.max_stream_bytes:
-                self._heard(self._stream.close(), 'the longest utterance')
-                self._bytes = 0
+            self._step(lambda: self._stream.feed(block), 'silence')
+            if self._bytes > self._node.max_stream_bytes and self._stream.in_speech:
+                self._step(self._stream.close, 'the longest utterance')
 
-    def _heard(self, hearings: list[Hearing], ended_by: str) -> None:
+    def _step(self, work: Callable[[], list[Hearing]], ended_by: str) -> None:
+        """Run one feed or close and publish what it heard; an error costs one utterance."""
+        try:
+            hearings = work()
+        except Exception as error:  # noqa: B902 - pocketsphinx raises various; keep listening
+            self._node.get_logger().error(f'{self._source}: could not hear an utterance '
+                                          f'({type(error).__name__}: {error}); listening on')
+            self._stream.reset()
+            hearings = []
+        if not self._stream.in_speech:
+            self._bytes = 0
         for hearing in hearings:
-            self._node.publish_hearing(hearing, f'{self._source} (ended by {ended_by})')
+            if not self._stop.is_set():
+                self._node.publish_hearing(hearing, f'{self._source} (ended by {ended_by})')
 
 
 class SpeechNode(Node):
@@ -120,9 +133,14 @@ class SpeechNode(Node):
         self.nbest = values['nbest']
         self.max_stream_bytes = values['stream.max_seconds'] * BYTES_PER_SECOND
         self._publisher = self.create_publisher(Utterance, 'esni/heard', EVENTS)
-        self.create_subscription(String, 'esni/audio_file', self._on_audio_file, EVENTS)
+        # A file takes seconds to hear: it has its own group, so the stream's blocks are
+        # taken meanwhile.
+        self.create_subscription(String, 'esni/audio_file', self._on_audio_file, EVENTS,
+                                 callback_group=MutuallyExclusiveCallbackGroup())
         self._stream = _Listener(self, 'esni/audio', values['stream.idle_timeout'])
-        self.create_subscription(UInt8MultiArray, 'esni/audio', self._on_audio, AUDIO_QOS)
+        self.create_subscription(UInt8MultiArray, 'esni/audio', self._on_audio, AUDIO,
+                                 callback_group=MutuallyExclusiveCallbackGroup())
+        self._dropped = 0
         self._microphone = None
         self._microphone_listener: Optional[_Listener] = None
         if values['microphone.enabled']:
@@ -160,9 +178,13 @@ class SpeechNode(Node):
             self.get_logger().error(
                 f'esni/audio: a block of {len(block)} bytes is no whole number of 16-bit '
                 'samples; send 16 kHz mono signed 16-bit little-endian PCM (2 bytes a '
-                'sample). Block dropped')
+                'sample). Block dropped', throttle_duration_sec=5.0)
             return
-        self._stream.put(block)
+        if not self._stream.put(block):
+            self._dropped += 1
+            self.get_logger().warning(f'esni/audio: hearing is {MAX_WAITING_BLOCKS} blocks '
+                                      f'behind; {self._dropped} block(s) dropped',
+                                      throttle_duration_sec=5.0)
 
     def _start_microphone(self, device: str) -> None:
         try:
@@ -199,7 +221,7 @@ class SpeechNode(Node):
 
 def main(args: Optional[list[str]] = None) -> int:
     """Run the speech node until Ctrl-C."""
-    return run_node(lambda: SpeechNode(), args)
+    return run_node(lambda: SpeechNode(), args, threads=2)  # a file and the stream at once
 
 
 if __name__ == '__main__':

@@ -67,6 +67,9 @@ def read_wav(path: Union[str, pathlib.Path]) -> tuple[np.ndarray, int]:
         data = np.frombuffer(frames, '<i4').astype(np.float64) / 2147483648.0
     else:
         raise ValueError(f'{path}: {8 * width}-bit samples are not supported (8, 16 or 32)')
+    if rate <= 0 or channels <= 0:
+        raise ValueError(f'{path}: the header says {rate} Hz and {channels} channel(s); a WAV '
+                         'file needs a positive rate and at least one channel')
     if channels > 1:
         data = data[:data.size - data.size % channels].reshape(-1, channels).mean(axis=1)
     return data, rate
@@ -168,10 +171,16 @@ class StreamTranscriber:
 
     def __init__(self, transcriber: Transcriber, window: float = 0.3, ratio: float = 0.9,
                  depth: int = DEPTH):
-        from pocketsphinx import Endpointer
         self.transcriber = transcriber
         self.depth = depth
-        self._endpointer = Endpointer(window=window, ratio=ratio, sample_rate=SAMPLE_RATE)
+        self._window, self._ratio = window, ratio
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the open utterance and start listening afresh (after an error)."""
+        from pocketsphinx import Endpointer
+        self._endpointer = Endpointer(window=self._window, ratio=self._ratio,
+                                      sample_rate=SAMPLE_RATE)
         self._pending = b''
         self._speech: list[bytes] = []
 
@@ -198,7 +207,9 @@ class StreamTranscriber:
     def close(self) -> list[Hearing]:
         """End the stream; return the hearing of an utterance still open."""
         if self._endpointer.in_speech:
-            rest = self._endpointer.end_stream(self._pending)
+            # end_stream needs at least one sample: the blocks fed may have filled whole
+            # frames exactly (30 ms blocks), leaving nothing pending.
+            rest = self._endpointer.end_stream(self._pending or bytes(2))
             if rest is not None:
                 self._speech.append(rest)
         self._pending = b''

@@ -19,11 +19,10 @@ from esni_language.plans import make_plan
 from esni_language.speech_synth import espeak_path, synthesise
 from esni_language.transcribe import (read_wav, resample, SAMPLE_RATE, StreamTranscriber,
                                       to_pcm16, Transcriber)
-from esni_ros.qos import EVENTS
+from esni_ros.qos import AUDIO, EVENTS
 from esni_ros.testing import ClientNode, NodeProcess, wait_for
 import numpy as np
 import pytest
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String, UInt8MultiArray
 
 # Commands that share no sentence with the language model's training text (a test checks),
@@ -136,6 +135,7 @@ def test_a_hearing_has_ranked_alternatives_and_word_posteriors(wavs, transcriber
     assert hearing.text == transcriber.transcribe_wav(wavs[1])
     assert [word for word, _ in hearing.words] == hearing.text.split()
     assert all(0.0 <= probability <= 1.0 for _, probability in hearing.words)
+    assert any(probability < 0.999 for _, probability in hearing.words)  # not all sure
 
 
 def test_the_language_model_is_generated_once_into_the_cache(cache, transcriber):
@@ -238,6 +238,32 @@ def test_silence_is_no_words(tmp_path, transcriber):
     assert transcriber.transcribe_wav(path) in ('', 'stop')  # at most one short word
 
 
+@pytest.mark.parametrize('block', [640, 960, 3200])
+def test_a_stream_that_stops_mid_speech_is_heard_at_close(wavs, transcriber, parser, block):
+    samples, _ = read_wav(wavs[6])  # can you look for my keys
+    audio = to_pcm16(samples[:int(0.75 * samples.size)])
+    audio = audio[:len(audio) - len(audio) % 960]  # whole frames: nothing left pending
+    listener = StreamTranscriber(transcriber)
+    heard = []
+    for start in range(0, len(audio), block):
+        heard.extend(listener.feed(audio[start:start + block]))
+    assert listener.in_speech
+    heard.extend(listener.close())
+    assert heard and not listener.in_speech
+    assert 'look' in heard[-1].text or 'keys' in heard[-1].text, heard
+
+
+def test_a_wav_header_without_a_rate_is_a_value_error(tmp_path, transcriber):
+    path = tmp_path / 'zero.wav'
+    path.write_bytes(b'RIFF' + (36).to_bytes(4, 'little') + b'WAVEfmt ' +
+                     (16).to_bytes(4, 'little') + (1).to_bytes(2, 'little') +
+                     (1).to_bytes(2, 'little') + (0).to_bytes(4, 'little') +
+                     (0).to_bytes(4, 'little') + (2).to_bytes(2, 'little') +
+                     (16).to_bytes(2, 'little') + b'data' + (0).to_bytes(4, 'little'))
+    with pytest.raises(ValueError, match='positive rate'):
+        transcriber.transcribe_wav(path)
+
+
 def test_a_stream_is_cut_into_utterances(wavs, transcriber, parser):
     first, _ = read_wav(wavs[6])   # can you look for my keys
     second, _ = read_wav(wavs[7])  # would you carry the book to the studio
@@ -261,8 +287,7 @@ def test_speech_node_publishes_what_it_hears_from_files_and_a_pcm_stream(wavs, c
         heard = []
         node.create_subscription(Utterance, 'esni/heard', heard.append, EVENTS)
         files = node.create_publisher(String, 'esni/audio_file', EVENTS)
-        stream = node.create_publisher(UInt8MultiArray, 'esni/audio', QoSProfile(
-            depth=100, reliability=ReliabilityPolicy.RELIABLE))
+        stream = node.create_publisher(UInt8MultiArray, 'esni/audio', AUDIO)
 
         def spin():
             client.spin()

@@ -21,3 +21,9 @@ EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
 OBSERVATIONS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                           reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# Raw microphone audio (esni/audio): every block counts, none replayed to a late listener;
+# deep enough for 10 s of 20 ms blocks while the listener hears the last utterance.
+AUDIO = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=500,
+                   reliability=ReliabilityPolicy.RELIABLE,
+                   durability=DurabilityPolicy.VOLATILE)
