@@ -184,11 +184,14 @@ def main() -> int:
     speech = bench_speech(args.wavs, args.modes) if args.wavs > 0 else []
     if args.write:
         command = (f'python3 bench/language_bench.py --repeat {args.repeat} --wavs '
-                   f'{args.wavs} --modes {" ".join(args.modes)} --write')
+                   f'{args.wavs} --modes {" ".join(args.modes)}'
+                   + (' --blind' if args.blind else '') + ' --write')
         write_result(args.write, 'bench/language_bench.py', command,
-                     {'repeat': args.repeat, 'wavs': args.wavs, 'modes': args.modes},
+                     {'repeat': args.repeat, 'wavs': args.wavs, 'modes': args.modes,
+                      'blind': args.blind},
                      time.perf_counter() - started,
-                     ['heldout_corpus'] + (['synthesised_speech'] if speech else []),
+                     ['heldout_corpus'] + (['blind_text'] if args.blind else [])
+                     + (['synthesised_speech'] if speech else []),
                      {'parser': parser, 'speech': speech})
     return 0
 

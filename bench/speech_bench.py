@@ -7,9 +7,10 @@ Runs from the sources (every src/* package goes first on the path, as tools/dev-
 
 Each sentence is synthesised by espeak-ng in every voice and speed, with pink (1/f) room
 noise at every signal-to-noise ratio, then heard by pocketsphinx with ESNI's domain language
-model (n-best list and word posteriors), rescored by the parser and judged as the commander
-judges it (:mod:`esni_language.hearing`): a query below the confidence threshold is asked
-back, anything else is acted on. Against the sentence's expected parse, each utterance is:
+model (n-best list and word posteriors), rescored by the parser (:mod:`esni_language.hearing`)
+and judged by the commander's own policy (``esni_commander.confirmation.ConfirmationPolicy``):
+a query heard below the confidence threshold, or parsed below ``min_parse_confidence``, is
+asked back; anything else is acted on. Against the sentence's expected parse, each utterance is:
 
 - **right**: acted on, and its parse is the expected one (a right refusal counts);
 - **asked**: a question ("Did you say ...?"); *asked, right* when its proposal is right (the
@@ -145,10 +146,12 @@ def hear_all(items: list[tuple[str, str]], voices, speeds, snrs, jobs: int) -> l
 
 
 def judge(records: list[dict], threshold: float) -> None:
-    """Give each record its ``outcome`` under the confidence threshold (in place)."""
+    """Give each record its ``outcome`` under the commander's policy at ``threshold``."""
+    from esni_commander.confirmation import ConfirmationPolicy
     from esni_language.hearing import Hearing, understand
     from esni_language.parser import Parser
     parser = Parser()
+    policy = ConfirmationPolicy(min_speech_confidence=threshold)
     for record in records:
         if 'understanding' not in record:
             hearing = Hearing(tuple(record['alternatives']),
@@ -158,7 +161,7 @@ def judge(records: list[dict], threshold: float) -> None:
         got = understanding.result.expect if understanding.result else 'Refusal[empty]'
         query = understanding.result is not None and understanding.result.query is not None
         right = got == record['expect']
-        if query and understanding.confidence < threshold:
+        if query and policy.asks(understanding.result, understanding.confidence):
             record['outcome'] = 'asked_right' if right else 'asked_wrong'
         elif right:
             record['outcome'] = 'right'
@@ -227,12 +230,12 @@ def main() -> int:
     if args.sweep:
         print(f'\n{"threshold":>9} {"right":>7} {"first":>7} {"asked/100":>10} '
               f'{"wrong/100":>10}   (all conditions; wrong/100 at the lowest SNR)')
-        for step in range(0, 11):
-            threshold = step / 10
+        for step in range(0, 21):
+            threshold = step / 20
             judge(records, threshold)
             row = summary(records)
             low = summary([r for r in records if r['snr'] == min(args.snr)])
-            print(f'{threshold:>9.1f} {row["right_rate"]:>7.1%} {row["right_first_rate"]:>7.1%}'
+            print(f'{threshold:>9.2f} {row["right_rate"]:>7.1%} {row["right_first_rate"]:>7.1%}'
                   f' {row["questions_per_100"]:>10.1f} {row["wrong_per_100"]:>10.1f}   '
                   f'{low["wrong_per_100"]:.1f}')
     judge(records, args.threshold)

@@ -33,7 +33,9 @@ def test_every_result_file_names_its_data_sets():
         cases = {'explorer': lambda d: d['results'],
                  'segmentation': lambda d: d['accuracy'] + d['timing'] + [d['experiment']],
                  'navigation': lambda d: [d['paper'], d['grid']],
-                 'language': lambda d: [d['parser']['heldout'], *d['speech']],
+                 'language': lambda d: [d['parser']['heldout'], *d['speech'],
+                                        *d['parser']['sets'].values()],
+                 'speech': lambda d: [d],
                  'real_homes': lambda d: d['homes'],
                  'ros2cli': lambda d: d['results']}[name](document)
         for case in cases:

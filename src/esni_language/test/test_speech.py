@@ -174,6 +174,13 @@ def test_every_knowledge_base_word_has_a_pronunciation():
     missing = sorted(word for word in words if word not in pronunciations)
     assert not missing, f'add them to esni_language/data/pronunciations.dict: {missing}'
     assert 'duvet' in pronunciations and 'wc' in pronunciations  # not in the CMU dictionary
+    # ... and ours use the acoustic model's phones (no stress marks), or pocketsphinx drops them
+    phones = {phone for lines in language_model.load_pronunciations(
+        language_model.model_dir() / 'cmudict-en-us.dict').values()
+        for line in lines for phone in line.split()[1:]}
+    own = language_model.load_pronunciations(language_model.OWN_PRONUNCIATIONS)
+    assert {phone for lines in own.values() for line in lines
+            for phone in line.split()[1:]} <= phones
 
 
 def test_the_background_vocabulary_takes_a_share_of_the_unigram_probability():
