@@ -36,6 +36,7 @@ import statistics
 import sys
 import tempfile
 import time
+import zlib
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SOURCES = [str(path) for path in sorted((ROOT / 'src').iterdir()) if (path / 'setup.py').exists()]
@@ -119,11 +120,14 @@ def hear_all(items: list[tuple[str, str]], voices, speeds, snrs, jobs: int) -> l
     directory = cache_dir()
     directory.mkdir(parents=True, exist_ok=True)
     records, todo = [], []
-    for number, (text, expect) in enumerate(items):
+    for text, expect in items:
+        # The noise's seed follows the sentence, not its place: leaving a sentence out of a
+        # set changes no other sentence's noise.
+        seed = zlib.crc32(text.encode('utf-8'))
         for voice in voices:
             for speed in speeds:
                 for snr in snrs:
-                    job = (text, voice, speed, snr, number)
+                    job = (text, voice, speed, snr, seed)
                     name = hashlib.sha256(repr((key,) + job).encode()).hexdigest()[:24]
                     record = {'text': text, 'expect': expect, 'voice': voice, 'speed': speed,
                               'snr': snr, 'file': directory / f'{name}.json'}

@@ -22,6 +22,8 @@ SETS = ('blind_text', 'blind_speech')
 TUNED_ON = {
     "i'm sitting in the lounge": "written independently into the parser's development "
                                  'sentences (esni_language/test/data), 2026-12-17',
+    'fetch my handbag from the bedroom': "written independently into the parser's "
+                                         'development sentences (sixth batch), 2026-12-17',
 }
 
 

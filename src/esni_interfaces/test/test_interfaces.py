@@ -42,7 +42,8 @@ GROUPS = {
                                             'SIM_UNAVAILABLE', 'CANCELED', 'MOVE_FAILED'),
                            'error_code', 'uint16'),
     'ExecuteTask.error_code': (ExecuteTask.Result, ('NONE', 'NOT_UNDERSTOOD', 'STEP_FAILED',
-                                                    'CANCELED', 'QUEUE_FULL', 'UNSURE_ROOM'),
+                                                    'CANCELED', 'QUEUE_FULL', 'UNSURE_ROOM',
+                                                    'NOT_CONFIRMED'),
                                'error_code', 'uint16'),
 }
 

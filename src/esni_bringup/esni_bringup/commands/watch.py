@@ -2,6 +2,7 @@
 
 import argparse
 import sys
+import threading
 import time
 from typing import Callable, Optional, TextIO
 
@@ -110,9 +111,14 @@ def run(args: argparse.Namespace, out: Optional[TextIO] = None) -> int:
     from std_msgs.msg import String
 
     out = out or sys.stdout
+    writing = threading.Lock()
 
     def write(line: str) -> None:
-        print(line, file=out, flush=True)
+        # One write per line, one line at a time: callbacks on two threads once split a
+        # line ("22:54" ... a whole other line ... ":06.893 pose").
+        with writing:
+            out.write(line + '\n')
+            out.flush()
 
     if args.duration is not None and args.duration <= 0:
         print('esni watch: --duration must be positive', file=sys.stderr)
