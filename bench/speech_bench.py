@@ -149,18 +149,22 @@ def hear_all(items: list[tuple[str, str]], voices, speeds, snrs, jobs: int) -> l
     return records
 
 
-def judge(records: list[dict], threshold: float) -> None:
-    """Give each record its ``outcome`` under the commander's policy at ``threshold``."""
-    from esni_commander.confirmation import ConfirmationPolicy
+def understand_all(records: list[dict]) -> None:
+    """Give each record its ``understanding``: the rescored choice and its confidence."""
     from esni_language.hearing import Hearing, understand
     from esni_language.parser import Parser
     parser = Parser()
+    for record in records:
+        hearing = Hearing(tuple(record['alternatives']),
+                          tuple((word, p) for word, p in record['words']))
+        record['understanding'] = understand(hearing, parser.parse)
+
+
+def judge(records: list[dict], threshold: float) -> None:
+    """Give each understood record its ``outcome`` under the commander's policy."""
+    from esni_commander.confirmation import ConfirmationPolicy
     policy = ConfirmationPolicy(min_speech_confidence=threshold)
     for record in records:
-        if 'understanding' not in record:
-            hearing = Hearing(tuple(record['alternatives']),
-                              tuple((word, p) for word, p in record['words']))
-            record['understanding'] = understand(hearing, parser.parse)
         understanding = record['understanding']
         got = understanding.result.expect if understanding.result else 'Refusal[empty]'
         query = understanding.result is not None and understanding.result.query is not None
@@ -231,6 +235,7 @@ def main() -> int:
     print(f'{name}: {len(items)} sentences x {len(args.voices)} voices x {len(args.speeds)} '
           f'speeds x {len(args.snr)} SNRs, threshold {args.threshold}')
     records = hear_all(items, args.voices, args.speeds, args.snr, args.jobs)
+    understand_all(records)
     if args.sweep:
         print(f'\n{"threshold":>9} {"right":>7} {"first":>7} {"asked/100":>10} '
               f'{"wrong/100":>10}   (all conditions; wrong/100 at the lowest SNR)')
