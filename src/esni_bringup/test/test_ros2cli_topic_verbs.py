@@ -88,8 +88,9 @@ def test_hz_reports_the_publishing_rate(chatter):
     # The publisher's timer on a loaded shared machine: about the rate, not exactly.
     rate = float(reports[-1][0])
     assert 0.6 * RATE < rate < 1.4 * RATE, result.stdout
+    # min and max are printed to 3 decimals, the rate too: allow half a unit of each.
     low, high = float(reports[-1][1]), float(reports[-1][2])
-    assert low <= 1 / rate <= high
+    assert low - 0.0006 <= 1 / rate <= high + 0.0006, result.stdout
 
 
 def test_hz_window_and_filter(chatter):
