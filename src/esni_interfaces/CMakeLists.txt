@@ -5,6 +5,7 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(std_msgs REQUIRED)
 find_package(nav_msgs REQUIRED)
+find_package(builtin_interfaces REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Cell.msg"
@@ -18,16 +19,18 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TaskPlan.msg"
   "msg/TaskStatus.msg"
   "msg/Utterance.msg"
+  "msg/WorldEvent.msg"
   "srv/Move.srv"
   "srv/Pickup.srv"
   "srv/Drop.srv"
   "srv/Reset.srv"
   "srv/GetGroundTruth.srv"
+  "srv/Change.srv"
   "srv/ParseCommand.srv"
   "action/Explore.action"
   "action/Navigate.action"
   "action/ExecuteTask.action"
-  DEPENDENCIES std_msgs nav_msgs
+  DEPENDENCIES builtin_interfaces std_msgs nav_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -30,6 +30,8 @@ class KnownObject:
     movable: bool
     id: int = 0  # noqa: A003 (the field name of esni_interfaces/Object)
     category: str = ''
+    last_seen_step: int = 0  # the sim step at which it was last seen [steps]; 0: not said
+    gone: bool = False       # seen missing from ``cell`` since: negative evidence
 
 
 def occupancy_from_home(home: Home, knowledge_base: KnowledgeBase) -> np.ndarray:

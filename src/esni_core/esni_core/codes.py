@@ -83,6 +83,8 @@ class NavigateError(enum.IntEnum):
     PREEMPTED = 8
     INVALID_GOAL = 9
     INTERNAL = 10        # an unexpected error in the navigator (a bug)
+    DOOR_CLOSED = 11     # reachable only through a door that is closed now
+    OBJECT_GONE = 12     # the object is not where the robot last saw it
 
 
 class MoveError(enum.IntEnum):

@@ -4,13 +4,14 @@ import pytest
 
 from esni_interfaces.action import ExecuteTask, Explore, Navigate
 from esni_interfaces.msg import (BasicTask, Cell, Object, ObjectArray, Observation, SectionEdge,
-                                 SectionGraph, SectionMap, TaskPlan, TaskStatus, Utterance)
-from esni_interfaces.srv import Drop, GetGroundTruth, Move, ParseCommand, Pickup, Reset
+                                 SectionGraph, SectionMap, TaskPlan, TaskStatus, Utterance,
+                                 WorldEvent)
+from esni_interfaces.srv import Change, Drop, GetGroundTruth, Move, ParseCommand, Pickup, Reset
 
 
 MESSAGES = [BasicTask, Cell, Object, ObjectArray, Observation, SectionEdge, SectionGraph,
-            SectionMap, TaskPlan, TaskStatus, Utterance]
-SERVICES = [Drop, GetGroundTruth, Move, ParseCommand, Pickup, Reset]
+            SectionMap, TaskPlan, TaskStatus, Utterance, WorldEvent]
+SERVICES = [Change, Drop, GetGroundTruth, Move, ParseCommand, Pickup, Reset]
 ACTIONS = [ExecuteTask, Explore, Navigate]
 
 # Every enumeration: the class holding its constants, their names in order, the field that
@@ -22,6 +23,7 @@ GROUPS = {
     'TaskStatus.state': (TaskStatus, ('ACCEPTED', 'STARTED', 'RUNNING', 'SUCCEEDED', 'FAILED',
                                       'CANCELED', 'REFUSED', 'ASKING'), 'state', 'uint8'),
     'SectionMap.data': (SectionMap, ('NO_SECTION',), 'data', 'sequence<int16>'),
+    'WorldEvent.kind': (WorldEvent, ('MOVED', 'CLOSED', 'OPENED'), 'kind', 'uint8'),
     'Move.direction': (Move.Request, ('UP', 'DOWN', 'LEFT', 'RIGHT', 'STAY'), 'direction',
                        'uint8'),
     'Move.error_code': (Move.Response, ('NONE', 'WALL', 'FURNITURE', 'OUT_OF_MAP',
@@ -37,7 +39,8 @@ GROUPS = {
     'Navigate.error_code': (Navigate.Result, ('NONE', 'UNKNOWN_TARGET', 'UNREACHABLE', 'NO_MAP',
                                               'UNKNOWN_PLANNER', 'BLOCKED', 'SIM_UNAVAILABLE',
                                               'CANCELED', 'PREEMPTED', 'INVALID_GOAL',
-                                              'INTERNAL'), 'error_code', 'uint16'),
+                                              'INTERNAL', 'DOOR_CLOSED', 'OBJECT_GONE'),
+                             'error_code', 'uint16'),
     'Explore.error_code': (Explore.Result, ('NONE', 'UNKNOWN_STRATEGY', 'INVALID_GOAL',
                                             'SIM_UNAVAILABLE', 'CANCELED', 'MOVE_FAILED'),
                            'error_code', 'uint16'),
@@ -48,7 +51,7 @@ GROUPS = {
 }
 
 # Responses and results that say whether they succeeded, and why not.
-REFUSABLE = [Move.Response, Pickup.Response, Drop.Response, Reset.Response,
+REFUSABLE = [Change.Response, Move.Response, Pickup.Response, Drop.Response, Reset.Response,
              GetGroundTruth.Response, ParseCommand.Response, Navigate.Result,
              ExecuteTask.Result]
 

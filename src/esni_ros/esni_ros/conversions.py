@@ -41,10 +41,14 @@ def to_cell_msgs(cells: Iterable[Cell]) -> list[CellMsg]:
 
 
 def to_object_msg(object_id: int, name: str, cell: Cell, movable: bool,
-                  category: str = '') -> ObjectMsg:
-    """Return an esni_interfaces/Object."""
-    return ObjectMsg(name=name, id=int(object_id), cell=to_cell_msg(cell), movable=bool(movable),
-                     category=category)
+                  category: str = '', last_seen_step: int = 0, gone: bool = False,
+                  last_seen: Optional[Time] = None) -> ObjectMsg:
+    """Return an esni_interfaces/Object (the memory fields zero unless given)."""
+    msg = ObjectMsg(name=name, id=int(object_id), cell=to_cell_msg(cell), movable=bool(movable),
+                    category=category, last_seen_step=int(last_seen_step), gone=bool(gone))
+    if last_seen is not None:
+        msg.last_seen = last_seen
+    return msg
 
 
 def object_to_msg(obj: Optional[Any]) -> ObjectMsg:
@@ -62,7 +66,7 @@ def object_to_msg(obj: Optional[Any]) -> ObjectMsg:
 def object_from_msg(msg: ObjectMsg) -> KnownObject:
     """Return the remembered object (``esni_core.agent_view.KnownObject``) of an Object."""
     return KnownObject(msg.name, from_cell_msg(msg.cell), bool(msg.movable), int(msg.id),
-                       msg.category)
+                       msg.category, int(msg.last_seen_step), bool(msg.gone))
 
 
 def header(stamp: Optional[Time] = None, frame_id: str = MAP_FRAME) -> Header:
