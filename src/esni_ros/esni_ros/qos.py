@@ -27,3 +27,10 @@ OBSERVATIONS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
 AUDIO = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=500,
                    reliability=ReliabilityPolicy.RELIABLE,
                    durability=DurabilityPolicy.VOLATILE)
+
+# The sim's world events (esni/sim/events: objects moved, doors closed and opened): none
+# dropped, and a viewer that starts late still gets the recent ones, so it knows which doors
+# are closed now (a door's last event says).
+WORLD_EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
