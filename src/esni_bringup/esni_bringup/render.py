@@ -56,6 +56,7 @@ ROBOT_COLOUR = '#0b3d91'
 PLAN_COLOUR = '#0096c7'
 TRAJECTORY_COLOUR = '#7b2cbf'
 START_COLOUR = '#2a9d3f'
+CLOSED_DOOR_COLOUR = '#e4572e'  # a doorway that is shut: a wall until it opens
 
 # Above this many objects their names are not written.
 MAX_NAMED_OBJECTS = 150
@@ -160,10 +161,10 @@ def scene_image(occupancy: np.ndarray, labels: Optional[np.ndarray] = None,
 def render_scene(path: str, occupancy: np.ndarray, labels: Optional[np.ndarray] = None,
                  section_names: Sequence[str] = (),
                  boundary_points: Optional[Iterable[Cell]] = None,
-                 objects: Iterable[tuple[str, Cell, bool]] = (),
+                 objects: Iterable[tuple] = (),
                  robot: Optional[Cell] = None, plan: Optional[Sequence[Cell]] = None,
                  trajectory: Optional[Sequence[Cell]] = None,
-                 title: str = '') -> RenderResult:
+                 title: str = '', closed_doors: Iterable[Cell] = ()) -> RenderResult:
     """
     Draw a home map with its sections, boundary points, objects, robot and paths to a PNG.
 
@@ -172,18 +173,25 @@ def render_scene(path: str, occupancy: np.ndarray, labels: Optional[np.ndarray] 
     :param labels: int16 section index per cell ``[H, W]`` (-1 none), or None.
     :param section_names: the name of each section index (``bedroom_2``: a bedroom shade).
     :param boundary_points: cells drawn as small dots (paper's boundary points).
-    :param objects: ``(name, cell, movable)``; movable objects are round, furniture square.
+    :param objects: ``(name, cell, movable)`` or ``(name, cell, movable, note)``; movable
+        objects are round, furniture square. The note is written after the name (how long
+        ago it was last seen); ``gone`` draws a hollow marker: not there any more.
     :param robot: the robot's cell.
     :param plan: the planned path (cells), drawn dashed with an arrow at its end.
     :param trajectory: cells the robot went through, drawn with start and end markers.
     :param title: the picture's title.
+    :param closed_doors: the cells of doorways that are shut now, drawn over the map.
     :returns: the file written and where the grid lies in it.
     :raises ValueError: on arrays of the wrong shape.
     """
     occupancy = np.asarray(occupancy)
-    objects = list(objects)
+    objects = [tuple(obj) + ('',) * (4 - len(obj)) for obj in objects]
     image = scene_image(occupancy, labels, section_names,
-                        [cell for _, cell, movable in objects if not movable])
+                        [cell for _, cell, movable, _ in objects if not movable])
+    closed = [(int(x), int(y)) for x, y in closed_doors]
+    for x, y in closed:
+        if 0 <= x < occupancy.shape[1] and 0 <= y < occupancy.shape[0]:
+            image[y, x] = colors.to_rgb(CLOSED_DOOR_COLOUR)
     height, width = occupancy.shape
     figure = Figure(figsize=(FIGURE_SIZE_PX[0] / DPI, FIGURE_SIZE_PX[1] / DPI), dpi=DPI)
     FigureCanvasAgg(figure)
@@ -202,6 +210,8 @@ def render_scene(path: str, occupancy: np.ndarray, labels: Optional[np.ndarray] 
     handles += _draw_plan(axes, plan, cell_pt)
     handles += _draw_objects(axes, objects, cell_pt)
     handles += _draw_robot(axes, robot, cell_pt)
+    if closed:
+        handles.append(Patch(facecolor=CLOSED_DOOR_COLOUR, label='closed door'))
     handles += [Patch(facecolor=FREE_COLOUR, edgecolor='#999999', label='free, no section'),
                 Patch(facecolor=WALL_COLOUR, label='wall'),
                 Patch(facecolor=UNKNOWN_COLOUR, label='unknown')]
@@ -356,6 +366,7 @@ def _draw_objects(axes, objects, cell_pt: float) -> list:
     """
     Draw movable objects as red dots, furniture as brown squares, each with its name.
 
+    A note follows the name ("cup, 3 min ago"); a ``gone`` one is a hollow dot, "cup (gone)".
     A name goes to the first of four places around its marker where it overlaps no name
     drawn before and stays inside the map. Names are left out when there are more than
     ``MAX_NAMED_OBJECTS`` (they would hide the map).
@@ -372,16 +383,20 @@ def _draw_objects(axes, objects, cell_pt: float) -> list:
     offset = 0.5 * size + 1.0
     places = ((offset, offset, 'left', 'bottom'), (offset, -offset, 'left', 'top'),
               (-offset, offset, 'right', 'bottom'), (-offset, -offset, 'right', 'top'))
-    for name, cell, movable in objects:
+    for name, cell, movable, note in objects:
         x, y = cell[0] + 0.5, cell[1] + 0.5
+        colour = MOVABLE_COLOUR if movable else FURNITURE_COLOUR
+        gone = note == 'gone'
         axes.plot(x, y, marker='o' if movable else 's', markersize=size,
-                  color=MOVABLE_COLOUR if movable else FURNITURE_COLOUR,
-                  markeredgecolor='white', markeredgewidth=0.8, zorder=6)
+                  color='white' if gone else colour,
+                  markeredgecolor=colour if gone else 'white',
+                  markeredgewidth=1.6 if gone else 0.8, zorder=6)
+        label = section_label(name) + (' (gone)' if gone else f', {note}' if note else '')
         if len(objects) > MAX_NAMED_OBJECTS:
             continue
         best = None
         for dx, dy, horizontal, vertical in places:
-            text = axes.annotate(section_label(name), (x, y), xytext=(dx, dy),
+            text = axes.annotate(label, (x, y), xytext=(dx, dy),
                                  textcoords='offset points', fontsize=font, zorder=7,
                                  ha=horizontal, va=vertical, color='#111111',
                                  path_effects=outline)
@@ -399,11 +414,15 @@ def _draw_objects(axes, objects, cell_pt: float) -> list:
                 break
         placed.append(best[2])
     handles = []
-    if any(movable for _, _, movable in objects):
+    if any(movable for _, _, movable, _ in objects):
         handles.append(Line2D([], [], linestyle='none', marker='o', markersize=8,
                               color=MOVABLE_COLOUR, markeredgecolor='white',
                               label='movable object'))
-    if not all(movable for _, _, movable in objects):
+    if any(note == 'gone' for *_, note in objects):
+        handles.append(Line2D([], [], linestyle='none', marker='o', markersize=8,
+                              color='white', markeredgecolor=MOVABLE_COLOUR,
+                              markeredgewidth=1.6, label='not there any more'))
+    if not all(movable for _, _, movable, _ in objects):
         handles.append(Line2D([], [], linestyle='none', marker='s', markersize=8,
                               color=FURNITURE_COLOUR, markeredgecolor='white',
                               label='furniture'))

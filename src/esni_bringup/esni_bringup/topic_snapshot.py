@@ -2,9 +2,11 @@
 The latest map, sections, graph, objects, pose and plan, from live topics or a recording.
 
 ``SceneState`` keeps the last message of each latched ESNI topic, converted through
-``esni_ros.conversions``, and the trajectory of poses seen; it takes messages from anything
-(``ingest(topic, msg)``), so ``esni replay`` feeds it from an MCAP file. ``TopicSnapshot``
-subscribes the topics on a node with ``esni_ros.qos.LATCHED`` and feeds a ``SceneState``.
+``esni_ros.conversions``, the trajectory of poses seen and the doors that the sim's events
+(``/esni/sim/events``, a viewer's ground truth) say are closed; it takes messages from
+anything (``ingest(topic, msg)``), so ``esni replay`` feeds it from an MCAP file.
+``TopicSnapshot`` subscribes the topics on a node with ``esni_ros.qos.LATCHED`` (the events
+with ``WORLD_EVENTS``) and feeds a ``SceneState``.
 """
 
 import signal
@@ -13,10 +15,10 @@ import time
 from typing import Any, Callable, Optional
 
 from esni_core.room_names import person_names, Rooms
-from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
+from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap, WorldEvent
 from esni_ros.conversions import (from_cell_msg, map_origin, occupancy_to_grid, pose_to_cell,
                                   section_map_to_labels)
-from esni_ros.qos import LATCHED
+from esni_ros.qos import LATCHED, WORLD_EVENTS
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
@@ -33,8 +35,10 @@ GRAPH = '/esni/section_graph'
 OBJECTS = '/esni/objects'
 POSE = '/esni/pose'
 PLAN = '/esni/plan'
+EVENTS = '/esni/sim/events'
 
-# Every topic a snapshot follows, with its message type (all latched in the contract).
+# Every topic a snapshot follows, with its message type (latched in the contract, but the
+# events: a history of the last ones, and none at all until the home changes).
 SNAPSHOT_TOPICS = {
     MAP: OccupancyGrid,
     TRUTH_MAP: OccupancyGrid,
@@ -43,7 +47,24 @@ SNAPSHOT_TOPICS = {
     OBJECTS: ObjectArray,
     POSE: PoseStamped,
     PLAN: Path,
+    EVENTS: WorldEvent,
 }
+QOS = {EVENTS: WORLD_EVENTS}  # the topics not subscribed with LATCHED
+
+
+def age_phrase(seconds: float) -> str:
+    """Return how long ago, as a map label says it: ``just now``, ``40 s``, ``3 min``, ``2 h``."""
+    if seconds < 2:
+        return 'just now'
+    if seconds < 90:
+        return f'{int(round(seconds))} s ago'
+    if seconds < 90 * 60:
+        return f'{int(round(seconds / 60))} min ago'
+    return f'{int(round(seconds / 3600))} h ago'
+
+
+def _stamp_ns(stamp: Any) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 
 class Geometry:
@@ -74,7 +95,12 @@ class SceneState:
         self._room_names: Optional[dict[str, str]] = None  # of the last section map
         self.boundary_points: Optional[list[Cell]] = None
         self.section_edges: list[tuple[str, str]] = []
-        self.objects: Optional[list[tuple[str, Cell, bool]]] = None
+        # (name, cell, movable, note): note is '' or 'gone' for furniture and objects the
+        # memory says nothing of, else how long ago it was last seen (``object_notes``).
+        self.objects: Optional[list[tuple[str, Cell, bool, str]]] = None
+        self._last_seen: list[tuple[int, bool]] = []  # (stamp [ns], gone) per object
+        self.closed_doors: dict[str, list[Cell]] = {}  # door name -> its cells, now closed
+        self.latest_ns = 0  # the newest stamp of any message taken in [ns]
         self.pose: Optional[tuple[float, float]] = None  # [m], frame map
         self.plan_points: Optional[list[tuple[float, float]]] = None  # [m]
         self.trajectory_points: list[tuple[float, float]] = []  # [m], one per pose message
@@ -91,7 +117,7 @@ class SceneState:
         """
         handler = {MAP: self._on_map, TRUTH_MAP: self._on_truth, SECTIONS: self._on_sections,
                    GRAPH: self._on_graph, OBJECTS: self._on_objects, POSE: self._on_pose,
-                   PLAN: self._on_plan}.get(topic)
+                   PLAN: self._on_plan, EVENTS: self._on_event}.get(topic)
         if handler is None:
             return False
         try:
@@ -100,6 +126,9 @@ class SceneState:
             self.errors.append(f'{topic}: {error}')
             return True
         self.counts[topic] = self.counts.get(topic, 0) + 1
+        header = getattr(msg, 'header', None)
+        if header is not None:
+            self.latest_ns = max(self.latest_ns, _stamp_ns(header.stamp))
         return True
 
     def _on_map(self, msg: OccupancyGrid) -> None:
@@ -128,7 +157,33 @@ class SceneState:
         self.section_edges = [(edge.section_a, edge.section_b) for edge in msg.edges]
 
     def _on_objects(self, msg: ObjectArray) -> None:
-        self.objects = [(o.name, from_cell_msg(o.cell), bool(o.movable)) for o in msg.objects]
+        self.objects = [(o.name, from_cell_msg(o.cell), bool(o.movable), '')
+                        for o in msg.objects]
+        self._last_seen = [(_stamp_ns(o.last_seen), bool(o.gone)) for o in msg.objects]
+
+    def _on_event(self, msg: WorldEvent) -> None:
+        if msg.kind == WorldEvent.CLOSED:
+            self.closed_doors[msg.door] = [from_cell_msg(cell) for cell in msg.door_cells]
+        elif msg.kind == WorldEvent.OPENED:
+            self.closed_doors.pop(msg.door, None)
+
+    def object_notes(self, now_ns: Optional[int] = None) -> list[tuple[str, Cell, bool, str]]:
+        """
+        Return the objects with their notes: ``gone``, or how long ago each was last seen.
+
+        :param now_ns: the time to count from [ns]; default the newest stamp taken in.
+        """
+        now = self.latest_ns if now_ns is None else int(now_ns)
+        notes = []
+        for (name, cell, movable, _), (seen, gone) in zip(self.objects or (), self._last_seen):
+            if gone:
+                note = 'gone'
+            elif movable and seen:
+                note = age_phrase(max(now - seen, 0) / 1e9)
+            else:
+                note = ''
+            notes.append((name, cell, movable, note))
+        return notes
 
     def _on_pose(self, msg: PoseStamped) -> None:
         self.pose = (msg.pose.position.x, msg.pose.position.y)
@@ -185,13 +240,14 @@ class SceneState:
         """Return whether a picture can be drawn (a grid geometry is known)."""
         return self.geometry is not None and (not truth or self.truth is not None)
 
-    def scene(self, truth: bool = False, title: str = '') -> dict:
+    def scene(self, truth: bool = False, title: str = '', now_ns: Optional[int] = None) -> dict:
         """
         Return keyword arguments for ``render.render_scene`` (all but ``path``).
 
         Without a map, the grid is all unknown (the geometry of the section map is used).
 
         :param truth: draw the ground truth ``/esni/sim/map`` instead of ``/map``.
+        :param now_ns: the time the objects' ages count from [ns]; default the newest stamp.
         :raises LookupError: if no map (or, with ``truth``, no true map) was received.
         """
         if not self.has_grid(truth):
@@ -207,7 +263,8 @@ class SceneState:
             'labels': labels,
             'section_names': tuple(self.section_names) if labels is not None else (),
             'boundary_points': self.boundary_points,
-            'objects': self.objects or (),
+            'objects': self.object_notes(now_ns),
+            'closed_doors': [cell for cells in self.closed_doors.values() for cell in cells],
             'robot': self.robot_cell(),
             'plan': self.plan(),
             'trajectory': trajectory if len(trajectory) > 1 else None,
@@ -229,6 +286,8 @@ class SceneState:
             parts.append(f'{len(self.boundary_points)} boundary points')
         if self.objects is not None:
             parts.append(f'{len(self.objects)} objects')
+        if self.closed_doors:
+            parts.append(f'{len(self.closed_doors)} closed doors')
         robot = self.robot_cell()
         if robot is not None:
             parts.append(f'robot at {robot}')
@@ -259,7 +318,8 @@ class TopicSnapshot:
         self.received: dict[str, float] = {}  # topic -> monotonic time of its last message
         self._on_message = on_message
         self._subscriptions = [
-            node.create_subscription(msg_type, topic, self._callback(topic), LATCHED)
+            node.create_subscription(msg_type, topic, self._callback(topic),
+                                     QOS.get(topic, LATCHED))
             for topic, msg_type in self.topics.items()]
 
     def _callback(self, topic: str) -> Callable[[Any], None]:
@@ -271,8 +331,14 @@ class TopicSnapshot:
         return _on_topic
 
     def published(self) -> set[str]:
-        """Return the snapshot topics that have at least one publisher now."""
-        return {topic for topic in self.topics if self.node.count_publishers(topic) > 0}
+        """
+        Return the latched snapshot topics that have at least one publisher now.
+
+        The events are left out: a sim publishes none until the home changes, so there is
+        nothing to wait for.
+        """
+        return {topic for topic in self.topics
+                if topic not in QOS and self.node.count_publishers(topic) > 0}
 
     def wait(self, spin: Callable[[], None], timeout: float, settle: float = 0.5) -> bool:
         """

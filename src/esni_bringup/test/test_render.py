@@ -112,3 +112,33 @@ def test_render_rejects_bad_arrays(tmp_path):
         render_scene(str(tmp_path / 'x.png'), occupancy, labels, NAMES[:2])
     with pytest.raises(ValueError, match='2-D'):
         render_scene(str(tmp_path / 'x.png'), occupancy.ravel())
+
+
+def test_closed_doors_are_drawn_in_their_own_colour(tmp_path):
+    from esni_bringup.render import CLOSED_DOOR_COLOUR
+    from matplotlib import colors
+    occupancy, labels = two_room_home()
+    door = (20, 10)
+    occupancy[door[1], door[0]] = 100  # the robot sees the shut door as a wall
+    open_image = render_scene(str(tmp_path / 'open.png'), occupancy, labels, NAMES)
+    shut = render_scene(str(tmp_path / 'shut.png'), occupancy, labels, NAMES,
+                        closed_doors=[door])
+    image = matplotlib.image.imread(str(tmp_path / 'shut.png'))
+    assert pixel(image, shut.cell_pixel(door)) == pytest.approx(
+        colors.to_rgb(CLOSED_DOOR_COLOUR), abs=0.02)
+    before = matplotlib.image.imread(str(tmp_path / 'open.png'))
+    assert pixel(before, open_image.cell_pixel(door)) == pytest.approx(WALL_COLOUR, abs=0.02)
+
+
+def test_gone_objects_are_hollow_and_ages_are_written(tmp_path):
+    from esni_bringup.render import MOVABLE_COLOUR
+    from matplotlib import colors
+    occupancy, labels = two_room_home()
+    result = render_scene(str(tmp_path / 'notes.png'), occupancy, labels, NAMES,
+                          objects=[('cup', (6, 6), True, 'gone'),
+                                   ('banana', (12, 6), True, '3 min ago')])
+    image = matplotlib.image.imread(str(tmp_path / 'notes.png'))
+    # A gone object's marker is white inside; a present one is filled red.
+    assert pixel(image, result.cell_pixel((6, 6))) == pytest.approx((1, 1, 1), abs=0.05)
+    assert pixel(image, result.cell_pixel((12, 6))) == pytest.approx(
+        colors.to_rgb(MOVABLE_COLOUR), abs=0.05)

@@ -31,6 +31,7 @@ def run(args: argparse.Namespace) -> int:
         snapshot = TopicSnapshot(session.node)
         snapshot.wait(lambda: session.spin_once(0.05), args.timeout)
         state = snapshot.state
+        now_ns = session.node.get_clock().now().nanoseconds  # the objects' ages count from now
     if not state.has_grid(args.truth):
         waited = ', '.join(sorted(snapshot.topics))
         need = TRUTH_MAP if args.truth else f'{MAP} or {SECTIONS}'
@@ -43,7 +44,8 @@ def run(args: argparse.Namespace) -> int:
     if robot is not None:
         room = state.room_at(robot)
         title += f': robot at {robot}' + (f' in {room}' if room else '')
-    result = render_scene(args.output, **state.scene(truth=args.truth, title=title))
+    result = render_scene(args.output, **state.scene(truth=args.truth, title=title,
+                                                     now_ns=now_ns))
     print(f'wrote {result.path} ({result.width_px}x{result.height_px}): {state.describe()}')
     for error in state.errors:
         print(f'esni render: ignored a message: {error}', file=sys.stderr)
