@@ -15,6 +15,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>esni_core</exec_depend>
   <exec_depend>esni_interfaces</exec_depend>
   <exec_depend>esni_ros</exec_depend>

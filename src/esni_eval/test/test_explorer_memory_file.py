@@ -1,5 +1,7 @@
 """The agent's memory on disk: what is saved comes back, and only for its own world."""
 
+from dataclasses import replace
+
 from esni_explorer.exploration import explore
 from esni_explorer.memory import AgentMemory
 from esni_explorer.memory_file import (load_memory, MemoryFileError, save_memory,
@@ -28,6 +30,39 @@ def test_a_saved_memory_comes_back_whole(tmp_path):
     assert loaded.objects == memory.objects
     assert (loaded.robot, loaded.last_step, loaded.observations) == \
         (memory.robot, memory.last_step, memory.observations)
+    assert loaded.seen_step.dtype == np.int32 and (loaded.seen_step == memory.seen_step).all()
+
+
+def test_the_memory_of_change_comes_back(tmp_path):
+    memory = explored()
+    first = min(memory.objects)
+    memory.objects[first] = replace(memory.objects[first], gone=True, last_seen_step=17,
+                                    last_seen_ns=1_797_000_000_123_456_789)
+    save_memory(memory, tmp_path / 'memory.npz', WORLD)
+    loaded = load_memory(tmp_path / 'memory.npz', WORLD)
+    assert loaded.objects == memory.objects
+    assert loaded.objects[first].gone and loaded.objects[first].last_seen_step == 17
+    assert loaded.objects[first].last_seen_ns == 1_797_000_000_123_456_789
+
+
+def test_a_file_written_before_the_memory_of_change_still_loads(tmp_path):
+    path = tmp_path / 'memory.npz'
+    memory = explored()
+    save_memory(memory, path, WORLD)
+    with np.load(path) as data:
+        fields = {name: data[name] for name in data.files
+                  if name not in ('seen_step', 'object_last_seen_steps', 'object_last_seen_ns',
+                                  'object_gone')}
+    np.savez(path, **fields)
+    loaded = load_memory(path, WORLD)
+    assert (loaded.occupancy == memory.occupancy).all()
+    assert {o.id: (o.name, o.cell) for o in loaded.objects.values()} == \
+        {o.id: (o.name, o.cell) for o in memory.objects.values()}
+    assert not any(o.gone or o.last_seen_step or o.last_seen_ns
+                   for o in loaded.objects.values())
+    # Known cells were seen at some step before: 0; unknown ones never.
+    assert ((loaded.seen_step == 0) == memory.known()).all()
+    assert ((loaded.seen_step == -1) == ~memory.known()).all()
 
 
 def test_a_loaded_memory_explores_on_exactly_as_the_one_kept_in_memory(tmp_path):
@@ -98,6 +133,8 @@ def test_saving_leaves_no_temporary_file_and_replaces_the_old_one(tmp_path):
     ('format', np.array('one'), 'malformed field'),
     ('object_names', np.array(['apple', 'pear', 'plum']), 'object fields differ in length'),
     ('visits', np.zeros((2, 2), dtype=np.int32), 'differ in shape'),
+    ('seen_step', np.zeros((2, 2), dtype=np.int32), 'seen_step .* differ in shape'),
+    ('object_gone', np.zeros(99, dtype=bool), 'object fields differ in length'),
     ('occupancy', np.zeros(5, dtype=np.int8), 'is not a grid'),
 ])
 def test_a_malformed_field_is_a_memory_file_error_naming_it(tmp_path, field, value, words):

@@ -195,3 +195,21 @@ def test_no_sim_aborts_with_sim_unavailable_naming_the_service(client):
         assert 'esni/sim/move' in response.result.error_msg, response.result.error_msg
     finally:
         lonely.stop()
+
+
+def test_published_objects_say_when_they_were_last_seen(client):
+    node, action, spin = client
+    reset(node, spin)
+    handle, response, feedback = run_goal(action, spin, Explore.Goal(max_steps=60))
+    assert response.result.steps == 60
+    objects = []
+    node.create_subscription(ObjectArray, 'esni/objects', objects.append, LATCHED)
+    wait_for(lambda: objects and objects[-1].objects, 30, spin, '/esni/objects')
+    seen = objects[-1].objects
+    assert all(0 <= o.last_seen_step <= 60 and not o.gone for o in seen)
+    assert any(o.last_seen_step > 0 for o in seen)
+    assert all(o.last_seen.sec > 0 for o in seen)  # the stamp of the observation
+    latest = max(seen, key=lambda o: o.last_seen_step)
+    earliest = min(seen, key=lambda o: o.last_seen_step)
+    assert (latest.last_seen.sec, latest.last_seen.nanosec) >= \
+        (earliest.last_seen.sec, earliest.last_seen.nanosec)

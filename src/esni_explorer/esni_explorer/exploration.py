@@ -42,12 +42,15 @@ def stop_when_seen(names: Iterable[str]) -> Optional[Callable[[AgentMemory], boo
     """
     Return a stop test: true once an object of one of these names or categories is known.
 
+    An object marked gone (seen missing from where it was) does not count: the robot does
+    not know where it is.
+
     :returns: None when ``names`` holds no name (no early stop).
     """
     wanted = [n for n in names if str(n).strip()]
     if not wanted:
         return None
-    return lambda memory: bool(memory.objects_named(wanted))
+    return lambda memory: bool(memory.objects_named(wanted, include_gone=False))
 
 
 def explore(world: Any, strategy: Strategy, max_steps: int,

@@ -17,6 +17,7 @@ import threading
 import time
 from typing import Any, Optional
 
+from builtin_interfaces.msg import Time
 from esni_explorer.exploration import explore, stop_when_seen
 from esni_explorer.memory import AgentMemory
 from esni_explorer.memory_file import (load_memory, MemoryFileError, save_memory,
@@ -63,6 +64,11 @@ PARAMETERS = [
 ]
 
 
+def _time_msg(stamp_ns: int) -> Time:
+    """Return a builtin_interfaces/Time of a stamp [ns] (zero for 0: not said)."""
+    return Time(sec=int(stamp_ns) // 10**9, nanosec=int(stamp_ns) % 10**9)
+
+
 class ExplorerNode(Node):
     """Explores on request and keeps the agent's map and object memory published."""
 
@@ -75,6 +81,7 @@ class ExplorerNode(Node):
         self._busy = False        # a goal is accepted or running: one at a time
         self._exploring = False   # the goal's loop owns the memory
         self._published = (None, None)  # (map_version, objects) last published
+        self._published_at = -math.inf  # when [monotonic s]
         self._saved_state = None       # (map_version, objects, last step) last saved
         self._saved_at = -math.inf     # when [monotonic s]
         self._unsaved = 0              # observations merged since
@@ -226,13 +233,27 @@ class ExplorerNode(Node):
         state = (memory.map_version, dict(memory.objects))
         if not force and state == self._published:
             return
-        self._published = state
+        now = time.monotonic()
+        if not force and self._only_sightings(state) \
+                and now - self._published_at < 1.0 / self._params['publish_rate']:
+            return  # only sightings refreshed (last_seen): at most publish_rate Hz
+        self._published, self._published_at = state, now
         stamp = self.get_clock().now().to_msg()
         resolution, origin = self._geometry
         self._map_pub.publish(grid_to_occupancy(memory.occupancy, resolution, origin, stamp))
-        objects = [to_object_msg(o.id, o.name, o.cell, o.movable, o.category)
+        objects = [to_object_msg(o.id, o.name, o.cell, o.movable, o.category,
+                                 last_seen_step=o.last_seen_step, gone=o.gone,
+                                 last_seen=_time_msg(o.last_seen_ns))
                    for o in sorted(memory.objects.values(), key=lambda o: o.id)]
         self._objects_pub.publish(ObjectArray(header=header(stamp), objects=objects))
+
+    def _only_sightings(self, state: tuple) -> bool:
+        """Return whether ``state`` differs from the one published only in last sightings."""
+        version, objects = state
+        published_version, published = self._published
+        return version == published_version and published is not None \
+            and objects.keys() == published.keys() \
+            and all(obj.same_place(published[key]) for key, obj in objects.items())
 
     # --- the action -------------------------------------------------------------------------
 

@@ -5,10 +5,22 @@ Pure Python (numpy), no rclpy. An observation is anything with the attributes of
 ``esni_sim.world.Observation``: ``step``, ``robot``, ``shape``, ``free_cells`` and
 ``occupied_cells`` ((N, 2) arrays of x, y) and ``objects`` (with ``id``, ``name``, ``cell``,
 ``movable``, ``category``), and optionally ``world_began`` (when the sim's world began [ns];
-0 or absent when the sim does not say).
+0 or absent when the sim does not say) and ``stamp_ns`` (when the observation was made [ns];
+0 or absent when not said).
+
+The memory notices change (a home where people move things and close doors):
+
+- an object seen anywhere is remembered there, not gone, last seen now;
+- a remembered movable object whose cell the observation shows free but that it does not
+  report is marked ``gone`` (negative evidence: its cell and last sighting are kept, never
+  deleted silently); furniture is never gone (its cell is occupied), and a cell the robot
+  does not see (behind a wall) says nothing;
+- map cells take what the last observation of them says, both ways (a free cell seen
+  occupied: a closed door; and back when it opens), and ``seen_step`` keeps the step at
+  which each cell was last seen (-1: never), which the search strategies build on.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import itertools
 from typing import Any, Callable, Optional
 
@@ -34,6 +46,15 @@ class RememberedObject:
     cell: Cell
     movable: bool
     category: str = ''
+    last_seen_step: int = 0  # the step of the last observation that showed it [steps]
+    last_seen_ns: int = 0    # that observation's stamp [ns]; 0 when it had none
+    gone: bool = False       # seen missing from ``cell`` since: negative evidence
+
+    def same_place(self, other: Optional['RememberedObject']) -> bool:
+        """Return whether ``other`` is this object in the same place and state (any sighting)."""
+        return other is not None and (self.id, self.name, self.cell, self.movable,
+                                      self.category, self.gone) == (
+            other.id, other.name, other.cell, other.movable, other.category, other.gone)
 
 
 class AgentMemory:
@@ -47,6 +68,9 @@ class AgentMemory:
     differs from the memory's) means the world was reset, and so does one whose ``step`` is
     lower than the last one from a sim that does not say: the memory is cleared first
     (``resets`` counts these). An older step of the memory's own world is ignored.
+
+    ``seen_step`` (int32 [H, W]) is the step at which each cell was last seen, -1 never.
+    Objects follow the rules of the module docstring (``gone``, ``last_seen_step``).
 
     :param shape: ``(height, width)`` of the grid [cells], known to the agent from the
         observation's map metadata (never from the true map).
@@ -64,6 +88,7 @@ class AgentMemory:
         """Forget everything (a new world)."""
         self.occupancy = np.full(self.shape, UNKNOWN, dtype=np.int8)
         self.visits = np.zeros(self.shape, dtype=np.int32)
+        self.seen_step = np.full(self.shape, -1, dtype=np.int32)
         self.objects: dict[int, RememberedObject] = {}
         self.robot: Optional[Cell] = None
         self.last_step: Optional[int] = None
@@ -77,6 +102,10 @@ class AgentMemory:
     def update(self, observation: Any) -> bool:
         """
         Merge one observation; return True if the map or the objects changed.
+
+        An object changes when it is new, moves, or becomes gone or not gone; a sighting
+        that only refreshes ``last_seen_step`` / ``last_seen_ns`` is no change (the robot
+        sees the same objects at nearly every step).
 
         :raises ValueError: if the observation's grid shape is not this memory's.
         """
@@ -104,15 +133,45 @@ class AgentMemory:
         self.last_step = step
         self.robot = robot
         self.observations += 1
-        changed |= self._set(observation.free_cells, FREE)
-        changed |= self._set(observation.occupied_cells, OCCUPIED)
+        free_cells = np.asarray(observation.free_cells, dtype=np.intp).reshape(-1, 2)
+        occupied_cells = np.asarray(observation.occupied_cells, dtype=np.intp).reshape(-1, 2)
+        changed |= self._set(free_cells, FREE)
+        changed |= self._set(occupied_cells, OCCUPIED)
         changed |= self._set(np.array([robot]), FREE)
+        for cells in (free_cells, occupied_cells, np.array([robot])):
+            if len(cells):
+                self.seen_step[cells[:, 1], cells[:, 0]] = step
+        stamp = int(getattr(observation, 'stamp_ns', 0) or 0)
+        reported = set()
         for obj in observation.objects:
             remembered = RememberedObject(int(obj.id), str(obj.name),
                                           (int(obj.cell[0]), int(obj.cell[1])),
-                                          bool(obj.movable), str(obj.category or ''))
-            if self.objects.get(remembered.id) != remembered:
-                self.objects[remembered.id] = remembered
+                                          bool(obj.movable), str(obj.category or ''),
+                                          step, stamp, False)
+            reported.add(remembered.id)
+            if not remembered.same_place(self.objects.get(remembered.id)):
+                changed = True
+            self.objects[remembered.id] = remembered
+        changed |= self._mark_gone(free_cells, reported)
+        return changed
+
+    def _mark_gone(self, free_cells: np.ndarray, reported: set[int]) -> bool:
+        """
+        Mark remembered movable objects gone whose cell is seen free without them.
+
+        Only cells of this observation's free cells count: a cell out of sight (behind a
+        wall, beyond the radius) says nothing, and furniture is never on a free cell.
+        """
+        candidates = [o for o in self.objects.values()
+                      if o.movable and not o.gone and o.id not in reported]
+        if not candidates or not len(free_cells):
+            return False
+        width = self.shape[1]
+        seen_free = set((free_cells[:, 1] * width + free_cells[:, 0]).tolist())
+        changed = False
+        for obj in candidates:
+            if obj.cell[1] * width + obj.cell[0] in seen_free:
+                self.objects[obj.id] = replace(obj, gone=True)
                 changed = True
         return changed
 
@@ -206,7 +265,12 @@ class AgentMemory:
         ys, xs = np.nonzero(self.frontier())
         return [(int(x), int(y)) for x, y in zip(xs, ys)]
 
-    def objects_named(self, names: Any) -> list[RememberedObject]:
-        """Return the remembered objects whose name or category is in ``names``."""
+    def objects_named(self, names: Any, include_gone: bool = True) -> list[RememberedObject]:
+        """
+        Return the remembered objects whose name or category is in ``names``.
+
+        :param include_gone: False to leave out the objects marked gone (seen missing).
+        """
         wanted = {str(n).strip().lower() for n in names}
-        return [o for o in self.objects.values() if o.name in wanted or o.category in wanted]
+        return [o for o in self.objects.values() if (o.name in wanted or o.category in wanted)
+                and (include_gone or not o.gone)]

@@ -2,10 +2,13 @@
 The agent's memory on disk, so that a restarted explorer keeps what the robot has seen.
 
 Pure Python (numpy), no rclpy. One ``.npz`` file holds the occupancy, the walking values,
-the remembered objects and the last step, with the identity of the world they belong to
+the remembered objects (with their last sighting and ``gone``), ``seen_step`` and the last
+step, with the identity of the world they belong to
 (``world``: the grid's size and the time that world began, ``AgentMemory.world_began``). A
 file of another world is never loaded: after a sim reset or restart the robot starts from
 nothing, as it must.
+Files written before ``seen_step`` and the objects' memory fields existed still load: a
+missing one takes its default (never seen, last seen at step 0, not gone).
 Files are written to a temporary name and renamed, so a crash mid-write leaves the last
 complete file.
 """
@@ -54,7 +57,13 @@ def save_memory(memory: AgentMemory, path: PathLike, world: str) -> None:
                  object_cells=np.array([obj.cell for obj in objects],
                                        dtype=np.int64).reshape(-1, 2),
                  object_movable=np.array([obj.movable for obj in objects], dtype=bool),
-                 object_categories=np.array([obj.category for obj in objects], dtype=str))
+                 object_categories=np.array([obj.category for obj in objects], dtype=str),
+                 object_last_seen_steps=np.array([obj.last_seen_step for obj in objects],
+                                                 dtype=np.int64),
+                 object_last_seen_ns=np.array([obj.last_seen_ns for obj in objects],
+                                              dtype=np.int64),
+                 object_gone=np.array([obj.gone for obj in objects], dtype=bool),
+                 seen_step=memory.seen_step)
     os.replace(temporary, path)
 
 
@@ -105,15 +114,28 @@ def load_memory(path: PathLike, world: str) -> AgentMemory:
         memory.last_step = last_step if last_step >= 0 else None
         memory.observations = int(fields['observations'])
         memory.world_began = int(fields['world_began'])
-        columns = [fields[name] for name in ('object_ids', 'object_names', 'object_cells',
-                                             'object_movable', 'object_categories')]
+        count = len(fields['object_ids'])
+        optional = {'object_last_seen_steps': np.zeros(count, dtype=np.int64),
+                    'object_last_seen_ns': np.zeros(count, dtype=np.int64),
+                    'object_gone': np.zeros(count, dtype=bool)}
+        columns = [fields[name] if name in fields else optional[name]
+                   for name in ('object_ids', 'object_names', 'object_cells', 'object_movable',
+                                'object_categories', *optional)]
         if len({len(column) for column in columns}) != 1:
             raise MemoryFileError(f'{path}: the object fields differ in length '
                                   f'({", ".join(str(len(column)) for column in columns)})')
-        for object_id, name, cell, movable, category in zip(*columns):
+        for object_id, name, cell, movable, category, step, stamp, gone in zip(*columns):
             memory.objects[int(object_id)] = RememberedObject(
                 int(object_id), str(name), (int(cell[0]), int(cell[1])), bool(movable),
-                str(category))
+                str(category), int(step), int(stamp), bool(gone))
+        if 'seen_step' in fields:
+            seen_step = fields['seen_step'].astype(np.int32)
+            if seen_step.shape != occupancy.shape:
+                raise MemoryFileError(f'{path}: seen_step {seen_step.shape} and occupancy '
+                                      f'{occupancy.shape} differ in shape')
+            memory.seen_step = seen_step
+        else:  # a file written before seen_step: known cells were seen, at an unknown step
+            memory.seen_step = np.where(occupancy != -1, 0, -1).astype(np.int32)
     except MemoryFileError:
         raise
     except KeyError as error:

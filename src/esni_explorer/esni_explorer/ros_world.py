@@ -36,6 +36,7 @@ class PerceivedObservation:
     occupied_cells: np.ndarray   # (M, 2) of x, y
     objects: list[RememberedObject]
     world_began: int = 0         # when the sim's world began [ns]; 0: the sim does not say
+    stamp_ns: int = 0            # when the view was made (header.stamp) [ns]; 0: not said
 
 
 @dataclass
@@ -59,7 +60,8 @@ def observation_from_msg(msg: ObservationMsg) -> PerceivedObservation:
         occupied_cells=cells(msg.occupied_cells),
         objects=[RememberedObject(int(o.id), o.name, from_cell_msg(o.cell), bool(o.movable),
                                   o.category) for o in msg.objects],
-        world_began=msg.info.map_load_time.sec * 10**9 + msg.info.map_load_time.nanosec)
+        world_began=msg.info.map_load_time.sec * 10**9 + msg.info.map_load_time.nanosec,
+        stamp_ns=msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
 
 
 class RosWorld:
