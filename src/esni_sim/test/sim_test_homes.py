@@ -57,3 +57,22 @@ def random_home(seed: int, width: int = 24, height: int = 20) -> Home:
     objects = [PlacedObject(kind, cell) for kind, cell in zip(kinds, cells[1:])]
     sections = np.where(walls, NO_SECTION, 0).astype(np.int16)
     return Home(f'random{seed}', walls, sections, ['kitchen'], objects, spawn=spawn)
+
+
+def ascii_home(rows: list[str], spawn=None, objects=(), name: str = 'test') -> Home:
+    """
+    Return a home from ASCII rows (top row first; # wall, . unlabelled, K L B S W Y sections).
+
+    :param spawn: the robot's cell; None for the first free cell from the bottom left.
+    :param objects: ``(name, (x, y))`` pairs.
+    """
+    from esni_core.home_io import parse_ascii_home
+    if spawn is None:
+        spawn = next((x, len(rows) - 1 - row) for row in range(len(rows) - 1, -1, -1)
+                     for x, char in enumerate(rows[row]) if char != '#')
+    text = f'name: {name}\nlayout: |\n' + ''.join(f'  {row}\n' for row in rows)
+    text += f'spawn: [{spawn[0]}, {spawn[1]}]\n'
+    if objects:
+        text += 'objects:\n' + ''.join(f'  - {{name: {kind}, cell: [{cell[0]}, {cell[1]}]}}\n'
+                                       for kind, cell in objects)
+    return parse_ascii_home(text, source=f'{name}.yaml')
