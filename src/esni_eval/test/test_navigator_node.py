@@ -4,7 +4,9 @@ The Navigate action over real DDS: sim_node and navigator_node run as their own 
 This test process plays the explorer and the segmentation: it publishes a latched /map,
 /esni/sections, /esni/section_graph and /esni/objects built from the paper home's ground
 truth, and it is the action client. For the replan case it publishes a map that claims a
-wall cell is free, so the sim refuses the move and the navigator replans.
+wall cell is free, so the sim refuses the move and the navigator replans. For a home that
+changes it plays the explorer seeing it change: a map with a door closed (the cells of the
+doorway occupied), and objects that memory moves or marks gone while the robot drives.
 """
 
 import contextlib
@@ -95,6 +97,14 @@ class Client(ClientNode):
         super().close()
 
 
+def objects_msg(obj, changed: dict):
+    """Return the Object message of ``obj``; ``changed``: id -> a cell, or 'gone'."""
+    change = changed.get(obj.id)
+    cell = obj.cell if change in (None, 'gone') else change
+    return to_object_msg(obj.id, obj.name, cell, obj.movable, obj.category,
+                         gone=change == 'gone')
+
+
 def section_goal(name: str, planner: str = '') -> Navigate.Goal:
     return Navigate.Goal(target_type=Navigate.Goal.TARGET_SECTION, target_name=name,
                          planner=planner)
@@ -137,9 +147,9 @@ def system(paper):
                                                  LATCHED)
         graph_pub.publish(graph_msg)
         objects_pub = client.node.create_publisher(ObjectArray, 'esni/objects', LATCHED)
-        objects_pub.publish(ObjectArray(header=header(), objects=[
-            to_object_msg(obj.id, obj.name, obj.cell, obj.movable, obj.category)
-            for obj in known.objects]))
+        client.publish_objects = lambda changed={}: objects_pub.publish(ObjectArray(
+            header=header(), objects=[objects_msg(obj, changed) for obj in known.objects]))
+        client.publish_objects()
         if not client.action.wait_for_server(timeout_sec=TIMEOUT):
             raise AssertionError(f'esni/navigate never appeared:\n{navigator.output()}')
         client.wait(lambda: client.poses, 'the latched pose of the sim')
@@ -200,20 +210,126 @@ def test_unknown_and_unreachable_targets_abort_naming_them(system, client):
     assert result.error_code == Navigate.Result.INVALID_GOAL and '(0, 0)' in result.error_msg
     status, result, _ = client.navigate(section_goal('kitchen', planner='dijkstra'))
     assert result.error_code == Navigate.Result.UNKNOWN_PLANNER
-    # A map that walls in the free cell (30, 5): known, free, but no path to it.
+    # A map that shows the corner (0, 39) free: known, free, but no path to it, and no cell
+    # around it was ever free (that would be a closed door: DOOR_CLOSED).
     grid = known.occupancy.copy()
-    for x, y in ((30, 6), (30, 4), (29, 5), (31, 5)):
-        grid[y, x] = 100
+    grid[39, 0] = 0
     client.publish_map(grid)
     client.settle(MAP_SETTLE)
     try:
-        status, result, _ = client.navigate(cell_goal(30, 5))
+        status, result, _ = client.navigate(cell_goal(0, 39))
         assert status == GoalStatus.STATUS_ABORTED
         assert result.error_code == Navigate.Result.UNREACHABLE
-        assert '(30, 5)' in result.error_msg
+        assert '(0, 39)' in result.error_msg
         assert result.steps == 0
     finally:
         client.publish_map(known.occupancy)
+        client.settle(MAP_SETTLE)
+
+
+def plan_cells(path) -> list:
+    return [pose_to_cell(pose, 0.25) for pose in path.poses]
+
+
+BATHROOM_DOOR = [(6, 12)]               # the bathroom's only doorway, from the bedroom
+KITCHEN_BEDROOM_DOOR = [(12, 20), (12, 21)]
+
+
+def doors_closed(known, *doors):
+    """Return the known map with these doorways closed (their cells occupied)."""
+    grid = known.occupancy.copy()
+    for door in doors:
+        for x, y in door:
+            assert grid[y, x] == 0
+            grid[y, x] = 100
+    return grid
+
+
+def test_a_closed_door_that_is_the_only_way_ends_door_closed_naming_the_rooms(system, client):
+    _, known, _ = system
+    status, result, _ = client.navigate(section_goal('kitchen'))
+    assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+    client.publish_map(doors_closed(known, BATHROOM_DOOR))
+    client.settle(MAP_SETTLE)
+    try:
+        status, result, _ = client.navigate(section_goal('bathroom'))
+        assert status == GoalStatus.STATUS_ABORTED
+        assert result.error_code == Navigate.Result.DOOR_CLOSED, result.error_msg
+        assert result.error_msg == 'the door between the bathroom and the bedroom is closed'
+        assert result.steps == 0
+    finally:
+        client.publish_map(known.occupancy)  # the door opens again
+        client.settle(MAP_SETTLE)
+    status, result, _ = client.navigate(section_goal('bathroom'))
+    assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+
+
+def test_a_map_that_closes_the_door_on_the_way_makes_the_navigator_go_round(system, client):
+    _, known, _ = system
+    status, result, _ = client.navigate(cell_goal(17, 12, planner='astar'))  # in the kitchen
+    assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+    client.set_parameter('navigator', 'step_delay', 0.1)  # the door is 1 s away, not 0.3 s
+    plans_before = len(client.plans)
+    try:
+        feedback: list = []
+        handle = client.send(section_goal('bedroom'), feedback)
+        client.wait(lambda: feedback and len(client.plans) > plans_before, 'the first plan')
+        first = plan_cells(client.plans[plans_before])
+        assert set(first) & set(KITCHEN_BEDROOM_DOOR), first  # straight through that door
+        client.publish_map(doors_closed(known, KITCHEN_BEDROOM_DOOR))
+        status, result = client.result(handle)
+        assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+        # Round through the studio and the balcony, the other way into the bedroom.
+        assert result.section_path[-3:] == ['studio', 'balcony', 'bedroom']
+        later = [plan_cells(p) for p in client.plans[plans_before + 1:] if p.poses]
+        assert later and not set(later[0]) & set(KITCHEN_BEDROOM_DOOR)
+    finally:
+        client.set_parameter('navigator', 'step_delay', STEP_DELAY)
+        client.publish_map(known.occupancy)
+        client.settle(MAP_SETTLE)
+
+
+def object_goal(object_id: int = 0, name: str = '') -> Navigate.Goal:
+    return Navigate.Goal(target_type=Navigate.Goal.TARGET_OBJECT, object_id=object_id,
+                         target_name=name)
+
+
+def test_an_object_moved_on_the_way_is_followed_and_one_gone_ends_object_gone(system, client):
+    _, known, _ = system
+    keys = next(obj for obj in known.objects if obj.name == 'keys')
+    book = next(obj for obj in known.objects if obj.name == 'book')
+    status, result, _ = client.navigate(cell_goal(17, 12, planner='astar'))  # in the kitchen
+    assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+    client.set_parameter('navigator', 'step_delay', 0.1)
+    try:
+        # The keys are moved (memory saw them elsewhere) while the robot drives to them.
+        plans_before = len(client.plans)
+        feedback: list = []
+        handle = client.send(object_goal(keys.id), feedback)
+        client.wait(lambda: feedback and len(client.plans) > plans_before, 'the first plan')
+        assert plan_cells(client.plans[plans_before])[-1] == keys.cell
+        client.publish_objects({keys.id: (30, 10)})
+        status, result = client.result(handle)
+        assert status == GoalStatus.STATUS_SUCCEEDED, result.error_msg
+        assert (result.final_cell.x, result.final_cell.y) == (30, 10)
+        # The book is gone from its shelf (memory saw the cell without it) on the way there.
+        feedback = []
+        handle = client.send(object_goal(book.id), feedback)
+        client.wait(lambda: len(feedback) >= 2, 'feedback on the way to the book')
+        client.publish_objects({keys.id: (30, 10), book.id: 'gone'})
+        status, result = client.result(handle)
+        assert status == GoalStatus.STATUS_ABORTED
+        assert result.error_code == Navigate.Result.OBJECT_GONE, result.error_msg
+        assert result.error_msg == 'the book is not where I last saw it, in the studio'
+        assert 0 < result.steps
+        # Asked for again, by id or by name, it is gone at once.
+        for goal in (object_goal(book.id), object_goal(name='book')):
+            status, result, _ = client.navigate(goal)
+            assert result.error_code == Navigate.Result.OBJECT_GONE, result.error_msg
+            assert result.steps == 0
+    finally:
+        client.set_parameter('navigator', 'step_delay', STEP_DELAY)
+        client.publish_objects()
         client.settle(MAP_SETTLE)
 
 

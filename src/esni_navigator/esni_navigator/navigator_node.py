@@ -14,15 +14,29 @@ One goal runs at a time. A new goal **preempts** the running one: the old goal e
 aborted with ``PREEMPTED`` after its move in flight, then the new one plans from where the
 robot is. **Cancel** is checked before every move (and during ``step_delay``): the goal
 ends canceled with ``CANCELED``. A **refused move** (the sim says a wall or furniture is
-in the way: the known map was wrong) marks that cell blocked in the navigator's working
-map and replans from the robot's cell, at most ``max_replans`` times (then ``BLOCKED``).
-Blocked marks last until a new map of another size arrives, or the map itself marks the
-cell occupied. Errors come back in the result: ``NO_MAP`` (no map, or no section map for
-the esni planner or a section target), ``UNKNOWN_TARGET``, ``UNREACHABLE``,
-``INVALID_GOAL``, ``UNKNOWN_PLANNER``, ``SIM_UNAVAILABLE``, each with a message naming
-the target, the cell or the service. A goal **waits for its inputs** up to ``input_wait``
-first: a map, a pose on it, and (the memory of each node lags on its own) the section map
-and the target, so ``NO_MAP`` and ``UNKNOWN_TARGET`` are final answers.
+in the way: the known map was wrong, or a door closed) marks that cell blocked in the
+navigator's working map and replans from the robot's cell. So does a new ``map`` that
+blocks a cell of the rest of the path (a door the explorer saw close), and, for an object
+target, a new ``esni/objects`` that puts the object on another cell (people move things).
+At most ``max_replans`` replans (then ``BLOCKED``). Blocked marks last until a new map of
+another size arrives, or a map shows the cell free after one showed it not free (a door
+that opened again).
+
+**A home that changes.** The navigator keeps every cell any map showed free; one that was
+free and is blocked now is a closed opening (``esni_navigator.doors``). A goal that is
+UNREACHABLE on the known map but reachable with the closed openings open ends
+``DOOR_CLOSED`` with a sentence a person understands: "the door between the kitchen and
+the hall is closed". An object goal whose object the memory marks ``gone`` (seen missing
+from its cell), at the start or on the way, ends ``OBJECT_GONE``: "the cup is not where I
+last saw it, in the kitchen" (by name: the nearest one that is not gone is taken, and
+OBJECT_GONE only when every one is).
+
+Errors come back in the result: ``NO_MAP`` (no map, or no section map for the esni
+planner or a section target), ``UNKNOWN_TARGET``, ``UNREACHABLE``, ``DOOR_CLOSED``,
+``OBJECT_GONE``, ``INVALID_GOAL``, ``UNKNOWN_PLANNER``, ``SIM_UNAVAILABLE``, each with a
+message naming the target, the cell or the service. A goal **waits for its inputs** up to
+``input_wait`` first: a map, a pose on it, and (the memory of each node lags on its own)
+the section map and the target, so ``NO_MAP`` and ``UNKNOWN_TARGET`` are final answers.
 """
 
 from dataclasses import dataclass
@@ -31,15 +45,17 @@ import time
 from typing import Any, Callable, Optional
 
 from esni_core.codes import MoveError
-from esni_core.grid import Cell, direction_between, in_bounds
+from esni_core.grid import bfs_distances, Cell, direction_between, in_bounds
+from esni_core.room_names import person_names, Rooms
 from esni_interfaces.action import Navigate
 from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_interfaces.srv import Move
 from esni_navigator.conversions import path_to_msg
+from esni_navigator.doors import closed_openings, explain_unreachable
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.planners import DEFAULT_PLANNER, plan_on, PLANNERS
 from esni_navigator.sections import SectionLayout, sections_along
-from esni_navigator.targets import resolve, SECTION_GOALS
+from esni_navigator.targets import gone_sentence, is_gone, resolve, SECTION_GOALS, Target
 from esni_ros.conversions import (from_cell_msg, graph_from_msg, map_origin, object_from_msg,
                                   occupancy_to_grid, pose_to_cell, section_map_to_labels,
                                   to_cell_msg)
@@ -64,7 +80,8 @@ PARAMETERS = [
           choices=SECTION_GOALS),
     Param('move_timeout', 5.0, 'longest wait for the esni/sim/move service to appear or '
           'answer [s]', bounds=(0.1, 300.0)),
-    Param('max_replans', 10, 'replans after refused moves before a goal ends BLOCKED',
+    Param('max_replans', 10, 'replans (after refused moves, maps that block the rest of the '
+          'path, objects memory moved) before a goal ends BLOCKED',
           bounds=(0, 1000)),
     Param('feedback_rate', 10.0, 'highest rate of action feedback [Hz]', bounds=(0.1, 1000.0)),
     Param('input_wait', 2.0, 'how long a goal waits for its inputs: a map and a robot pose on '
@@ -104,6 +121,7 @@ class _Snapshot:
     layout: Optional[SectionLayout]
     objects: list
     info: Any
+    ever_free: np.ndarray  # every cell a map showed free (closed doors: esni_navigator.doors)
 
 
 class NavigatorNode(Node):
@@ -123,6 +141,7 @@ class NavigatorNode(Node):
         self._objects: list = []
         self._pose: Optional[PoseStamped] = None
         self._blocked: set[Cell] = set()
+        self._ever_free: Optional[np.ndarray] = None  # every cell a map has shown free
         self._version = 0           # bumped by every input change; keys the layout cache
         self._layout_cache: tuple[int, Optional[SectionLayout]] = (-1, None)
         # The goal that owns the robot. A new goal replaces it (preemption); the motion lock
@@ -175,9 +194,21 @@ class NavigatorNode(Node):
         with self._state_lock:
             if self._map is None or self._map.shape != grid.shape:
                 self._blocked.clear()
-            self._blocked = {c for c in self._blocked if grid[c[1], c[0]] == 0}
+                self._ever_free = np.zeros(grid.shape, dtype=bool)
+                before = grid
+            else:
+                before = self._map
+            # A blocked cell the map shows free after showing it not free: a door that was
+            # closed has opened again, and the robot may try it.
+            reopened = sorted(c for c in self._blocked
+                              if grid[c[1], c[0]] == 0 and before[c[1], c[0]] != 0)
+            self._blocked.difference_update(reopened)
+            self._ever_free |= grid == 0
             self._map, self._info = grid, msg.info
             self._version += 1
+        if reopened:
+            self.get_logger().info(f'the map shows {", ".join(map(str, reopened))} free again '
+                                   '(a door opened?): no longer blocked')
 
     def _on_sections(self, msg: SectionMap) -> None:
         try:
@@ -267,7 +298,8 @@ class NavigatorNode(Node):
                                        'yet')
                 raise PlanningError(ErrorCode.NO_MAP, f'{missing} (the astar planner needs '
                                     'only /map, and a cell or object target)')
-            return _Snapshot(walkable, layout, list(self._objects), self._info)
+            return _Snapshot(walkable, layout, list(self._objects), self._info,
+                             self._ever_free.copy())
 
     # --- action ---------------------------------------------------------------------------
 
@@ -334,7 +366,9 @@ class NavigatorNode(Node):
             self._feedback(run, force=True)
             while run.index < len(run.path) - 1:
                 self._check(goal_handle)
-                self._step(run, planner, kind, goal)
+                self._watch(run, planner, kind, goal)
+                if run.index < len(run.path) - 1:
+                    self._step(run, planner, kind, goal)
             return self._finish(run, ErrorCode.NONE, '')
         except _Stop as stop:
             return self._finish(run, stop.code, stop.message)
@@ -401,22 +435,26 @@ class NavigatorNode(Node):
         """Resolve the target and plan from the robot's cell; publish the plan."""
         robot = self._robot
         needs_sections = planner == 'esni' or kind == 'section'
+        with self._state_lock:
+            heard = (self._version, self._objects)
         snapshot = self._snapshot(robot, needs_sections)
         if not in_bounds(robot, snapshot.walkable.shape):
             raise PlanningError(ErrorCode.UNREACHABLE, f'the robot cell {robot} is outside the '
                                 f'{snapshot.walkable.shape[1]}x{snapshot.walkable.shape[0]} '
                                 'map')
-        target = resolve(kind, snapshot.walkable, snapshot.layout, snapshot.objects, robot,
-                         name=goal.target_name, object_id=int(goal.object_id),
-                         cell=from_cell_msg(goal.target_cell),
-                         section_goal=self._values['section_goal'])
+        target = None
         try:
+            target = self._resolve(snapshot, snapshot.walkable, robot, kind, goal)
             result = plan_on(planner, snapshot.walkable, snapshot.layout, robot, target.cell)
         except PlanningError as error:
-            if error.code == ErrorCode.UNREACHABLE:
+            if error.code != ErrorCode.UNREACHABLE:
+                raise
+            self._raise_if_doors_closed(snapshot, robot, kind, goal, target)
+            if target is not None:
                 raise PlanningError(error.code, f'{target.description}: {error.message}')
             raise
         run.target, run.plan, run.layout = target, result, snapshot.layout
+        run.heard = heard  # what this plan knew: _watch looks at what came after
         run.path, run.index = result.path, 0
         run.planned_total = run.steps + result.length
         self._plan_pub.publish(path_to_msg(result.path, snapshot.info,
@@ -426,6 +464,92 @@ class NavigatorNode(Node):
             f'{result.length} moves'
             + (f' through {" -> ".join(result.section_path)}' if result.section_path else '')
             + (f' ({"; ".join(result.notes)})' if result.notes else ''))
+
+    def _resolve(self, snapshot: _Snapshot, walkable: np.ndarray, robot: Cell, kind: str,
+                 goal: Navigate.Goal) -> Target:
+        """Resolve the goal's target on ``walkable`` (the known map, or it with doors open)."""
+        return resolve(kind, walkable, snapshot.layout, snapshot.objects, robot,
+                       name=goal.target_name, object_id=int(goal.object_id),
+                       cell=from_cell_msg(goal.target_cell),
+                       distances=bfs_distances(walkable, robot),
+                       section_goal=self._values['section_goal'],
+                       place=self._place(snapshot.layout))
+
+    def _place(self, layout: Optional[SectionLayout]) -> Callable[[Cell], str]:
+        """Return place(cell): ``in the kitchen``, the room as people call it ('' if none)."""
+        said: dict[str, str] = {}
+
+        def place(cell: Cell) -> str:
+            if layout is None:
+                return ''
+            section = layout.section_of(cell)
+            if not section:
+                return ''
+            if not said:
+                said.update(person_names(Rooms.from_labels(layout.labels, layout.names)))
+            return f'in {said.get(section, section.replace("_", " "))}'
+        return place
+
+    def _raise_if_doors_closed(self, snapshot: _Snapshot, robot: Cell, kind: str,
+                               goal: Navigate.Goal, target: Optional[Target]) -> None:
+        """
+        Raise DOOR_CLOSED if only closed openings keep the robot from the target.
+
+        The target is resolved again on the map with every closed opening open when it
+        could not be resolved on the known map (a section or an object behind the door).
+        """
+        closed = closed_openings(snapshot.ever_free, snapshot.walkable)
+        if not closed.any():
+            return
+        if target is None:
+            try:
+                target = self._resolve(snapshot, snapshot.walkable | closed, robot, kind, goal)
+            except PlanningError:
+                return
+        layout = snapshot.layout
+        found = explain_unreachable(snapshot.walkable, snapshot.ever_free, robot,
+                                    [target.cell], layout.labels if layout else None,
+                                    layout.names if layout else None)
+        if found is None:
+            return
+        cells = [cell for door in found.doors for cell in door.cells]
+        self.get_logger().info(f'{target.description} is out of reach only because of closed '
+                               f'openings at {", ".join(map(str, cells))}: {found.sentence}')
+        raise PlanningError(ErrorCode.DOOR_CLOSED, found.sentence)
+
+    def _watch(self, run: '_Run', planner: str, kind: str, goal: Navigate.Goal) -> None:
+        """
+        Before a move, look at what changed since the plan; replan or end if it matters.
+
+        A map that blocks a cell of the rest of the path (a door closed) and an object
+        target that memory moved are replanned; an object target that memory marks gone
+        ends OBJECT_GONE (by name: the nearest one not gone is taken instead).
+        """
+        with self._state_lock:
+            heard = (self._version, self._objects)
+            if heard[0] == run.heard[0] and heard[1] is run.heard[1]:
+                return
+            run.heard = heard
+            rest = run.path[run.index + 1:]
+            shut = next((cell for cell in rest if cell in self._blocked or
+                         not in_bounds(cell, self._map.shape) or
+                         self._map[cell[1], cell[0]] != 0), None)
+            target = run.target
+            obj = None
+            if kind == 'object' and target is not None:
+                obj = next((o for o in self._objects if int(o.id) == target.object_id), None)
+        if obj is not None and is_gone(obj):
+            sentence = gone_sentence(obj.name, obj.cell, self._place(run.layout))
+            self.get_logger().info(f'{target.description} is gone from there: {sentence}')
+            if goal.object_id:
+                raise PlanningError(ErrorCode.OBJECT_GONE, sentence)
+            self._replan(run, planner, kind, goal, f'{target.description} is gone')
+        elif obj is not None and tuple(obj.cell) != target.object_cell:
+            self._replan(run, planner, kind, goal, f'{target.description} has moved to '
+                         f'{tuple(obj.cell)}')
+        elif shut is not None:
+            self._replan(run, planner, kind, goal, f'the map now shows {shut} on the path '
+                         'blocked (a door closed?)')
 
     def _step(self, run: '_Run', planner: str, kind: str, goal: Navigate.Goal) -> None:
         """Make one move along the plan; on a refusal mark the cell blocked and replan."""
@@ -541,6 +665,7 @@ class _Run:
         self.planned_total = 0
         self.sections: list[str] = []
         self.last_feedback = 0.0
+        self.heard: tuple = (-1, None)  # (input version, objects) the plan was made on
 
     def visit(self, cell: Cell, layout: Optional[SectionLayout]) -> None:
         """Record the section of a cell the robot stood on."""

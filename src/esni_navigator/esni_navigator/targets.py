@@ -26,7 +26,11 @@ A name with no exact match also matches the numbered sections of that kind (``be
 ``bedroom_1``, ``bedroom_2``); the one nearest to the robot by path distance wins.
 
 **Object**: by ``object_id`` that object, else by name the remembered object of that
-name nearest to the robot by path distance (ties: lowest id). The goal is the object's
+name nearest to the robot by path distance (ties: lowest id) among those not ``gone``
+(the memory's negative evidence: the robot has since seen its cell without it). An object
+asked for by id that is gone, or a name whose every remembered object is gone (the one
+seen last is named), is OBJECT_GONE: "the cup is not where I last saw it, in the
+kitchen" (``place`` says where the cell is, as a person would). The goal is the object's
 approach cell (``esni_core.reach``, the rule the commander ranks objects by: its own cell
 if it is movable and walkable, else a walkable 4-neighbour) nearest to the robot by path
 distance (ties: Direction order).
@@ -34,13 +38,14 @@ distance (ties: Direction order).
 **Cell**: the cell itself; it must be on the map and walkable.
 
 Errors (``PlanningError``): UNKNOWN_TARGET for an unknown section or object (the message
-names the target and the known ones), INVALID_GOAL for a cell off the map or not free,
-UNREACHABLE for a known target the robot cannot reach on the known map.
+names the target and the known ones), OBJECT_GONE for an object no longer where it was
+seen, INVALID_GOAL for a cell off the map or not free, UNREACHABLE for a known target the
+robot cannot reach on the known map.
 """
 
 from dataclasses import dataclass
 import re
-from typing import Iterable, Optional, Protocol
+from typing import Callable, Iterable, Optional, Protocol
 
 from esni_core.grid import bfs_distances, Cell
 from esni_core.reach import approach_cells
@@ -60,6 +65,8 @@ class KnownObject(Protocol):
     name: str
     cell: Cell
     movable: bool
+    # and, optionally (esni_core.agent_view.KnownObject has them, WorldObject not):
+    # gone: bool, last_seen_step: int
 
 
 @dataclass(frozen=True)
@@ -71,6 +78,22 @@ class Target:
     name: str = ''         # section or object name
     object_id: int = 0
     description: str = ''  # e.g. "section bedroom", "object banana #4 at (3, 5)"
+    object_cell: Optional[Cell] = None  # an object target: where the object lies
+
+
+# place(cell) -> where a cell is as a person says it: "in the kitchen" ('' if not known).
+Place = Callable[[Cell], str]
+
+
+def is_gone(obj: KnownObject) -> bool:
+    """Return whether memory says the object is no longer where it was seen."""
+    return bool(getattr(obj, 'gone', False))
+
+
+def gone_sentence(name: str, cell: Cell, place: Optional[Place] = None) -> str:
+    """Return ``the cup is not where I last saw it, in the kitchen`` (else ``at (x, y)``)."""
+    where = (place(cell) if place is not None else '') or f'at ({cell[0]}, {cell[1]})'
+    return f'the {name.replace("_", " ")} is not where I last saw it, {where}'
 
 
 def robot_distances(walkable: np.ndarray, robot: Optional[Cell]) -> Optional[np.ndarray]:
@@ -83,7 +106,8 @@ def robot_distances(walkable: np.ndarray, robot: Optional[Cell]) -> Optional[np.
 def resolve(kind: str, walkable: np.ndarray, layout: Optional[SectionLayout] = None,
             objects: Iterable[KnownObject] = (), robot: Optional[Cell] = None, name: str = '',
             object_id: int = 0, cell: Optional[Cell] = None,
-            distances: Optional[np.ndarray] = None, section_goal: str = 'inside') -> Target:
+            distances: Optional[np.ndarray] = None, section_goal: str = 'inside',
+            place: Optional[Place] = None) -> Target:
     """
     Resolve a goal of ``kind`` (one of ``TARGET_KINDS``) to a goal cell.
 
@@ -93,6 +117,7 @@ def resolve(kind: str, walkable: np.ndarray, layout: Optional[SectionLayout] = N
     :param robot: the robot's cell; None to resolve without path distances.
     :param distances: BFS distances from the robot, if already computed.
     :param section_goal: ``inside`` or ``nearest`` (module docstring).
+    :param place: says where a gone object was (``gone_sentence``).
     :raises PlanningError: see the module docstring; NO_MAP for a section without a
         section map, INVALID_GOAL for an unknown kind.
     """
@@ -104,7 +129,7 @@ def resolve(kind: str, walkable: np.ndarray, layout: Optional[SectionLayout] = N
                                 f'{name!r}')
         return resolve_section(layout, name, distances, section_goal)
     if kind == 'object':
-        return resolve_object(walkable, list(objects), name, object_id, distances)
+        return resolve_object(walkable, list(objects), name, object_id, distances, place)
     if kind == 'cell':
         if cell is None:
             raise PlanningError(ErrorCode.INVALID_GOAL, 'a cell target needs a cell')
@@ -181,11 +206,13 @@ def matching_sections(names: list[str], name: str) -> list[str]:
 
 
 def resolve_object(walkable: np.ndarray, objects: list[KnownObject], name: str = '',
-                   object_id: int = 0, distances: Optional[np.ndarray] = None) -> Target:
+                   object_id: int = 0, distances: Optional[np.ndarray] = None,
+                   place: Optional[Place] = None) -> Target:
     """
-    Resolve a remembered object (by id, else nearest by name) to a cell next to it.
+    Resolve a remembered object (by id, else nearest by name, not gone) to a cell next to it.
 
-    :raises PlanningError: UNKNOWN_TARGET naming the remembered objects, UNREACHABLE.
+    :raises PlanningError: UNKNOWN_TARGET naming the remembered objects, OBJECT_GONE
+        (module docstring), UNREACHABLE.
     """
     if object_id:
         matches = [obj for obj in objects if int(obj.id) == int(object_id)]
@@ -195,12 +222,21 @@ def resolve_object(walkable: np.ndarray, objects: list[KnownObject], name: str =
             raise PlanningError(ErrorCode.UNKNOWN_TARGET, f'no remembered object with id '
                                 f'{object_id} (remembered: {known})')
         what = f'object #{object_id}'
+        if is_gone(matches[0]):
+            raise PlanningError(ErrorCode.OBJECT_GONE, gone_sentence(
+                matches[0].name, matches[0].cell, place))
     else:
         matches = [obj for obj in objects if obj.name == name]
         if not matches:
             known = ', '.join(sorted({obj.name for obj in objects})) or 'none'
             raise PlanningError(ErrorCode.UNKNOWN_TARGET, f'no remembered object named '
                                 f'{name!r} (remembered: {known})')
+        here = [obj for obj in matches if not is_gone(obj)]
+        if not here:
+            last = max(matches, key=lambda o: (getattr(o, 'last_seen_step', 0), -o.id))
+            raise PlanningError(ErrorCode.OBJECT_GONE, gone_sentence(last.name, last.cell,
+                                                                     place))
+        matches = here
         what = f'object {name!r}'
     best: Optional[tuple[int, int, Cell, KnownObject]] = None
     for obj in sorted(matches, key=lambda o: o.id):
@@ -219,7 +255,8 @@ def resolve_object(walkable: np.ndarray, objects: list[KnownObject], name: str =
                             'it that the robot can reach on the known map')
     _, _, cell, obj = best
     return Target(cell=cell, kind='object', name=obj.name, object_id=int(obj.id),
-                  description=f'object {obj.name} #{obj.id} at {tuple(obj.cell)}')
+                  description=f'object {obj.name} #{obj.id} at {tuple(obj.cell)}',
+                  object_cell=(int(obj.cell[0]), int(obj.cell[1])))
 
 
 def resolve_cell(walkable: np.ndarray, cell: Cell,

@@ -5,22 +5,7 @@ The checks themselves (range, type, read-only, choices) are esni_ros.parameters'
 for every node from its descriptors in esni_bringup/test/test_bad_input_params.py.
 """
 
-from esni_navigator.navigator_node import NavigatorNode
-import pytest
-import rclpy
 from rclpy.parameter import Parameter
-
-
-@pytest.fixture
-def node():
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    navigator = NavigatorNode(context=context)
-    try:
-        yield navigator
-    finally:
-        navigator.destroy_node()
-        rclpy.shutdown(context=context)
 
 
 def test_good_live_values_reach_the_goals(node):

@@ -139,3 +139,33 @@ def test_cells():
     with pytest.raises(PlanningError) as error:
         resolve('room', walkable, cell=(8, 2))
     assert error.value.code == ErrorCode.INVALID_GOAL
+
+
+@dataclass
+class Remembered(Obj):
+    gone: bool = False
+    last_seen_step: int = 0
+
+
+def test_by_name_the_nearest_object_that_is_not_gone_wins():
+    walkable, _ = rooms()
+    near = Remembered(1, 'cup', (2, 2), True, gone=True)
+    far = Remembered(2, 'cup', (8, 4), True)
+    target = resolve_object(walkable, [near, far], 'cup', distances=robot_distances(
+        walkable, (1, 1)))
+    assert target.object_id == 2 and target.object_cell == (8, 4)
+
+
+def test_a_gone_object_is_object_gone_naming_where_it_was_last_seen():
+    walkable, _ = rooms()
+    cups = [Remembered(1, 'toy_car', (2, 2), True, gone=True, last_seen_step=5),
+            Remembered(2, 'toy_car', (8, 4), True, gone=True, last_seen_step=9)]
+    place = {(8, 4): 'in the kitchen'}.get
+    with pytest.raises(PlanningError) as by_name:
+        resolve_object(walkable, cups, 'toy_car', place=lambda cell: place(cell, ''))
+    assert by_name.value.code == ErrorCode.OBJECT_GONE
+    assert by_name.value.message == 'the toy car is not where I last saw it, in the kitchen'
+    with pytest.raises(PlanningError) as by_id:
+        resolve('object', walkable, objects=cups, object_id=1)
+    assert by_id.value.code == ErrorCode.OBJECT_GONE
+    assert by_id.value.message == 'the toy car is not where I last saw it, at (2, 2)'
