@@ -19,12 +19,18 @@ Rules:
 - It drops the held object on its own cell or a 4-neighbour that is in the map, not a wall,
   not furniture and holds no other object (one movable object per cell at drop time).
 
+- Doors (``esni_sim.doors``) open and close (``set_door``); a closed door's cells are walls
+  for motion (``MoveError.WALL``), drops and sight, and 100 in the ground truth's occupancy.
+  ``reset`` opens every door. People move objects (``move_object``): never the held one,
+  never furniture.
+
 Refusals return ``success=False``, an error code saying why (``esni_core.codes``:
 ``MoveError``, ``PickupError``, ``DropError``; the codes of the Move, Pickup and Drop
 services) and a message naming the cell or the object.
 """
 
 from dataclasses import dataclass, replace
+import math
 from typing import Optional, Union
 
 from esni_core.codes import DropError, MoveError, PickupError
@@ -32,9 +38,12 @@ from esni_core.grid import Cell, Direction, disc_offsets, in_bounds, line_cells
 from esni_core.home import Home, PlacedObject
 from esni_core.home_io import load_home_cached
 from esni_core.knowledge import KnowledgeBase
+from esni_sim.doors import Door, find_doors, room_said, section_name
 import numpy as np
 
 OBJECT_MODES = ('home', 'sampled')
+CHANGE_KINDS = ('moved', 'closed', 'opened')
+DOOR_VIEWS_KEPT = 8  # visibility tables kept for sets of closed doors (LRU)
 
 
 @dataclass(frozen=True, slots=True)
@@ -101,6 +110,29 @@ class GroundTruth:
     origin: tuple[float, float]   # [m]
 
 
+@dataclass(frozen=True, slots=True)
+class WorldChange:
+    """A change people made to the world: an object moved, a door closed or opened."""
+
+    step: int                      # the world's step when it happened [steps]
+    kind: str                      # 'moved', 'closed' or 'opened'
+    object: Optional[WorldObject]  # noqa: A003 ('moved': the object as it lies now)
+    from_cell: Optional[Cell]      # 'moved': where it lay before
+    to_cell: Optional[Cell]        # 'moved': where it lies now
+    door: Optional[Door]           # 'closed' / 'opened': the door
+    scripted: bool                 # from a script or the change service, not the household
+    text: str                      # for people: 'the door between the hall and the kitchen closed'
+
+
+@dataclass(frozen=True, slots=True)
+class ChangeResult:
+    """The outcome of ``set_door`` or ``move_object``."""
+
+    success: bool
+    message: str                   # why it was refused, or a note ('already closed'); '' else
+    change: Optional[WorldChange]  # what changed; None when refused or nothing changed
+
+
 class _Visibility:
     """
     Visible cells per robot cell for fixed walls and radius, computed once, looked up.
@@ -149,6 +181,30 @@ class _Visibility:
             return self
         # Same walls, other furniture (sampled objects): sight holds, the split does not.
         return _Visibility(walls, walkable, self.radius, self._visible)
+
+    def patched(self, walls: np.ndarray, walkable: np.ndarray,
+                blocks: list[tuple[Cell, ...]]) -> '_Visibility':
+        """
+        Return the table for new ``walls`` that differ from these only in ``blocks`` of cells.
+
+        Only robot cells near a block can see differently: the table is copied and the window
+        around each block recomputed from the new walls (a door that closed or opened).
+        """
+        visible = self._visible.copy()
+        height, width = walls.shape
+        offsets = [tuple(o) for o in self.offsets.tolist()]
+        reach = int(math.ceil(self.radius))
+        for cells in blocks:
+            xs, ys = [c[0] for c in cells], [c[1] for c in cells]
+            # Robot cells within reach of the block, and every cell they can see.
+            rx0, rx1 = max(min(xs) - reach, 0), min(max(xs) + reach, width - 1)
+            ry0, ry1 = max(min(ys) - reach, 0), min(max(ys) + reach, height - 1)
+            wx0, wx1 = max(rx0 - reach, 0), min(rx1 + reach, width - 1)
+            wy0, wy1 = max(ry0 - reach, 0), min(ry1 + reach, height - 1)
+            window = self._compute(walls[wy0:wy1 + 1, wx0:wx1 + 1], offsets)
+            visible[ry0:ry1 + 1, rx0:rx1 + 1] = window[ry0 - wy0:ry1 - wy0 + 1,
+                                                       rx0 - wx0:rx1 - wx0 + 1]
+        return _Visibility(walls, walkable, self.radius, visible)
 
     def lookup(self, cell: Cell) -> tuple[np.ndarray, np.ndarray, int]:
         """
@@ -212,6 +268,7 @@ class World:
         self.source = source
         self._spawn_override = None if spawn is None else (int(spawn[0]), int(spawn[1]))
         self._visibility: Optional[_Visibility] = None
+        self._open_visibility: Optional[_Visibility] = None  # every door open
         self._base_home = home  # what reset() restores or resamples when there is no source
         self._setup(home)
 
@@ -287,10 +344,22 @@ class World:
         self._robot = spawn
         self._held: Optional[int] = None
         self._step = 0
-        if self._visibility is None:
-            self._visibility = _Visibility(walls, walkable, self.sensor_radius)
+        previous = self._open_visibility
+        if previous is None:
+            self._open_visibility = _Visibility(walls, walkable, self.sensor_radius)
         else:
-            self._visibility = self._visibility.for_world(walls, walkable)
+            self._open_visibility = previous.for_world(walls, walkable)
+        if self._open_visibility is not previous:
+            self._door_views: dict[frozenset, _Visibility] = {}
+        self._visibility = self._open_visibility
+        self._furniture_mask = ~walls & ~walkable
+        if previous is None or not (np.array_equal(walls, previous._walls)
+                                    and np.array_equal(home.sections, self._door_sections)):
+            self._doors = find_doors(home)
+            self._door_sections = np.array(home.sections)
+        self._door_by_name = {door.name: door for door in self._doors}
+        self._door_at = {cell: door for door in self._doors for cell in door.cells}
+        self._closed: set[str] = set()  # reset opens every door
 
     @staticmethod
     def _check_spawn(spawn: Cell, shape: tuple[int, int], walls: np.ndarray,
@@ -343,8 +412,37 @@ class World:
 
     @property
     def walkable(self) -> np.ndarray:
-        """Return the read-only bool (height, width) mask: not wall, not furniture."""
+        """Return the read-only bool (height, width) mask: not wall, closed door, furniture."""
         return self._walkable
+
+    @property
+    def doors(self) -> list[Door]:
+        """Return the doors of the home, sorted by name (found by ``find_doors``)."""
+        return list(self._doors)
+
+    @property
+    def closed_doors(self) -> set[str]:
+        """Return a new set of the names of the doors closed now."""
+        return set(self._closed)
+
+    def door(self, name: str) -> Optional[Door]:
+        """Return the door named ``name`` (``kitchen|hall``, either order), or None."""
+        name = ' '.join(name.split())
+        if name in self._door_by_name:
+            return self._door_by_name[name]
+        pair, _, number = name.partition(' ')
+        first, _, second = pair.partition('|')
+        swapped = f'{second}|{first}' + (f' {number}' if number else '')
+        return self._door_by_name.get(swapped)
+
+    def door_at(self, cell: Cell) -> Optional[Door]:
+        """Return the door whose opening holds ``cell``, or None."""
+        return self._door_at.get((int(cell[0]), int(cell[1])))
+
+    def section_of(self, cell: Cell) -> str:
+        """Return the true section of ``cell``: its name, ``corridor`` where unlabelled."""
+        x, y = int(cell[0]), int(cell[1])
+        return section_name(self.home, int(self.home.sections[y, x]))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -385,9 +483,12 @@ class World:
             return MoveResult(True, '', target, self.observe())
         elif self._walls[target[1], target[0]]:
             reason, code = 'is a wall', MoveError.WALL
-        else:
+        elif target in self._furniture:
             reason = f'is occupied by {self._furniture[target].label()}'
             code = MoveError.FURNITURE
+        else:
+            reason = f'is in {self._door_at[target].said()}, which is closed'
+            code = MoveError.WALL
         return MoveResult(False, f'cannot move {direction.name} from {_fmt(self._robot)}: '
                           f'{_fmt(target)} {reason}', self._robot, self.observe(), code)
 
@@ -536,6 +637,9 @@ class World:
         if target in self._furniture:
             return ActionResult(False, f'{where}: it is occupied by '
                                 f'{self._furniture[target].label()}', None, DropError.FURNITURE)
+        if not self._walkable[target[1], target[0]]:
+            return ActionResult(False, f'{where}: it is in {self._door_at[target].said()}, '
+                                'which is closed', None, DropError.WALL)
         others = [i for i in self._at.get(target, ()) if i != self._held]
         if others:
             return ActionResult(False, f'{where}: it already holds '
@@ -548,11 +652,125 @@ class World:
         self._held = None
         return ActionResult(True, '', dropped, DropError.NONE)
 
+    # --- changes people make: doors and objects ------------------------------------------
+
+    def set_door(self, name: str, closed: bool) -> ChangeResult:
+        """
+        Close or open a door; a closed door is a wall for motion, drops and sight.
+
+        Refused for an unknown door (the message lists the home's doors) and, to close it,
+        while the robot or any object stands in its opening. A door already in that state is
+        no error: success with a note and no change.
+        """
+        door = self.door(str(name))
+        verb = 'close' if closed else 'open'
+        if door is None:
+            known = ', '.join(self._door_by_name) or 'none: this home has no doors'
+            return ChangeResult(False, f'cannot {verb} door {name!r}: there is no such door; '
+                                f'the doors are {known}', None)
+        if (door.name in self._closed) == bool(closed):
+            state = 'closed' if closed else 'open'
+            return ChangeResult(True, f'{door.said()} is already {state}', None)
+        if closed:
+            if self._robot in door.cells:
+                return ChangeResult(False, f'cannot close {door.said()}: the robot stands in it '
+                                    f'at {_fmt(self._robot)}', None)
+            for cell in door.cells:
+                if cell in self._at:
+                    obj = self._objects[min(self._at[cell])]
+                    return ChangeResult(False, f'cannot close {door.said()}: {obj.label()} '
+                                        f'lies in it at {_fmt(cell)}', None)
+            self._closed.add(door.name)
+        else:
+            self._closed.discard(door.name)
+        self._doors_changed(door)
+        kind = 'closed' if closed else 'opened'
+        return ChangeResult(True, '', WorldChange(self._step, kind, None, None, None, door, False,
+                                                  f'{door.said()} {kind}'))
+
+    def _doors_changed(self, door: Door) -> None:
+        """Rebuild the masks and the visibility table for the set of closed doors."""
+        key = frozenset(self._closed)
+        closed_cells = [door.cells for door in self._doors if door.name in key]
+        solid = self._walls.copy()
+        for cells in closed_cells:
+            for x, y in cells:
+                solid[y, x] = True
+        walkable = ~solid & ~self._furniture_mask
+        walkable.setflags(write=False)
+        self._walkable = walkable
+        if not key:
+            self._visibility = self._open_visibility
+            return
+        view = self._door_views.pop(key, None)
+        if view is None:
+            solid.setflags(write=False)
+            view = self._visibility.patched(solid, walkable, [door.cells])
+        self._door_views[key] = view  # most recently used last
+        while len(self._door_views) > DOOR_VIEWS_KEPT:
+            del self._door_views[next(iter(self._door_views))]
+        self._visibility = view
+
+    def move_object(self, object_id: int, cell: Cell) -> ChangeResult:
+        """
+        Move an object as a person would: pick it up anywhere, put it on ``cell``.
+
+        Refused for an unknown id, furniture, the held object, and a cell outside the map, on
+        a wall, a closed door or furniture, holding another object, or the robot's cell
+        (people do not put things under the robot; the held object lies there). An open
+        doorway is allowed (the door then cannot close until it is moved away).
+        """
+        try:
+            object_id = int(object_id)
+            target = (int(cell[0]), int(cell[1]))
+        except (TypeError, ValueError, IndexError):
+            return ChangeResult(False, f'cannot move object {object_id!r} to {cell!r}: give an '
+                                'object id and a cell (x, y)', None)
+        if object_id not in self._objects:
+            return ChangeResult(False, f'cannot move object {object_id}: no object with that '
+                                f'id; ids are 1..{len(self._objects)}', None)
+        obj = self._objects[object_id]
+        where = f'cannot move {obj.label()} to {_fmt(target)}'
+        if not obj.movable:
+            return ChangeResult(False, f'cannot move {obj.label()}: it is furniture', None)
+        if object_id == self._held:
+            return ChangeResult(False, f'cannot move {obj.label()}: the robot holds it', None)
+        height, width = self._walls.shape
+        if not in_bounds(target, self._walls.shape):
+            return ChangeResult(False, f'{where}: it is outside the {width}x{height} map', None)
+        if target == obj.cell:
+            return ChangeResult(True, f'{obj.label()} is already at {_fmt(target)}', None)
+        if self._walls[target[1], target[0]]:
+            return ChangeResult(False, f'{where}: it is a wall', None)
+        if target in self._furniture:
+            return ChangeResult(False, f'{where}: it is occupied by '
+                                f'{self._furniture[target].label()}', None)
+        if not self._walkable[target[1], target[0]]:
+            return ChangeResult(False, f'{where}: it is in {self._door_at[target].said()}, '
+                                'which is closed', None)
+        if target == self._robot:
+            return ChangeResult(False, f"{where}: it is the robot's cell", None)
+        if target in self._at:
+            other = self._objects[min(self._at[target])]
+            return ChangeResult(False, f'{where}: it already holds {other.label()}', None)
+        origin = obj.cell
+        self._unplace(object_id, origin)
+        moved = replace(obj, cell=target)
+        self._objects[object_id] = moved
+        self._place(object_id, target)
+        before, after = self.section_of(origin), self.section_of(target)
+        if before == after:
+            text = f'{moved.label()} was moved within {room_said(before)}'
+        else:
+            text = f'{moved.label()} was moved from {room_said(before)} to {room_said(after)}'
+        return ChangeResult(True, '', WorldChange(self._step, 'moved', moved, origin, target, None,
+                                                  False, text))
+
     # --- reset and truth ------------------------------------------------------------------
 
     def reset(self, home: Union[Home, str, None] = None, seed: Optional[int] = None) -> None:
         """
-        Start again: robot at spawn, nothing held, step 0, objects placed anew.
+        Start again: robot at spawn, nothing held, step 0, objects placed anew, doors open.
 
         :param home: a Home, a built-in name or a file; None keeps the current home. The
             ``spawn`` override is kept only when the home is kept.
@@ -591,7 +809,7 @@ class World:
         return replace(home, objects=[PlacedObject(o.name, o.cell) for o in placed])
 
     def ground_truth(self) -> GroundTruth:
-        """Return the truth: occupancy, sections, every object, robot, held id, step."""
+        """Return the truth: occupancy (closed doors 100), sections, objects, robot, step."""
         occupancy = np.where(self._walkable, 0, 100).astype(np.int8)
         return GroundTruth(occupancy, np.array(self.home.sections, dtype=np.int16),
                            list(self.home.section_names),
