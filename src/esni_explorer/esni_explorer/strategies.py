@@ -414,13 +414,23 @@ STRATEGIES = tuple(_CLASSES)
 DEFAULT_STRATEGY = 'nearest_unvisited'
 
 
-def make_strategy(name: str, seed: int = 0) -> Strategy:
+def make_strategy(name: str, seed: int = 0, **context: Any) -> Strategy:
     """
     Return a new strategy by name, seeded.
 
-    :raises ValueError: naming the strategy and the known ones.
+    An exploration strategy, or a search (``semantic``, ``rescan``: ``esni_explorer.search``,
+    which takes ``context``).
+
+    :param context: for a search, ``wanted`` (names or categories), ``knowledge_base``,
+        ``sensor_radius`` [cells] and ``sections`` (a callable returning the current section
+        map or None); see ``search.make_search``. Ignored by the exploration strategies.
+    :raises ValueError: naming the strategy and the known ones, or what a search lacks.
     """
     key = (name or '').strip()
+    from esni_explorer.search import make_search, SEARCH_STRATEGIES  # it imports this module
+    if key in SEARCH_STRATEGIES:
+        return make_search(key, seed, **context)
     if key not in _CLASSES:
-        raise ValueError(f'unknown strategy {name!r}: use one of {", ".join(STRATEGIES)}')
+        raise ValueError(f'unknown strategy {name!r}: use one of '
+                         f'{", ".join(STRATEGIES + SEARCH_STRATEGIES)}')
     return _CLASSES[key](seed)
