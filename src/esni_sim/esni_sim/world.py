@@ -270,6 +270,7 @@ class World:
         self._visibility: Optional[_Visibility] = None
         self._open_visibility: Optional[_Visibility] = None  # every door open
         self._base_home = home  # what reset() restores or resamples when there is no source
+        self.resets = 0  # successful resets so far: a household restarts its script on one
         self._setup(home)
 
     @classmethod
@@ -798,6 +799,7 @@ class World:
         except ValueError:
             self._spawn_override = previous
             raise
+        self.resets += 1
         self.seed, self.source, self._base_home = seed, source, base
 
     def _load(self, source: str, seed: int) -> Home:
