@@ -18,17 +18,20 @@ import time
 from typing import Any, Optional
 
 from builtin_interfaces.msg import Time
+from esni_core.knowledge import load_knowledge_base
 from esni_explorer.exploration import explore, stop_when_seen
 from esni_explorer.memory import AgentMemory
 from esni_explorer.memory_file import (load_memory, MemoryFileError, save_memory,
                                        saved_world_began, world_identity)
 from esni_explorer.ros_world import observation_from_msg, PerceivedObservation, RosWorld, \
     SimUnavailable
+from esni_explorer.search import SEARCH_STRATEGIES
 from esni_explorer.strategies import DEFAULT_STRATEGY, make_strategy, STRATEGIES
 from esni_interfaces.action import Explore
-from esni_interfaces.msg import ObjectArray
+from esni_interfaces.msg import ObjectArray, SectionMap
 from esni_interfaces.msg import Observation as ObservationMsg
-from esni_ros.conversions import grid_to_occupancy, header, to_object_msg
+from esni_ros.conversions import grid_to_occupancy, header, section_map_to_labels, \
+    to_object_msg
 from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import LATCHED, OBSERVATIONS
@@ -58,6 +61,8 @@ PARAMETERS = [
           read_only=True),
     Param('memory_file', '', 'where the memory is kept across restarts (.npz, taken back '
           'only for the same sim world); empty: not kept', read_only=True),
+    Param('knowledge_base', '', 'knowledge base YAML file for the semantic search; empty: the '
+          'one shipped with esni_core', read_only=True),
     Param('memory_save_period', 1.0, 'time between two timed saves of memory_file [s] '
           f'(also saved after {SAVE_EVERY} observations)',
           bounds=(0.01, 3600.0), read_only=True),
@@ -89,6 +94,9 @@ class ExplorerNode(Node):
         # (the sim's latched history replayed at start) never replaces it in the file.
         self._newest_world = saved_world_began(self._params['memory_file']) \
             if self._params['memory_file'] else 0
+        self._knowledge_base = load_knowledge_base(self._params['knowledge_base'] or None)
+        self._sections_msg: Optional[SectionMap] = None  # the latest esni/sections
+        self._sections: Optional[tuple[SectionMap, Any]] = None  # it, converted
         group = ReentrantCallbackGroup()
         self._world = RosWorld(self, self._params['move_service'], self._params['move_timeout'],
                                group)
@@ -103,12 +111,15 @@ class ExplorerNode(Node):
         # cells are lost. Their own mutually exclusive group keeps the order.
         self.create_subscription(ObservationMsg, 'esni/observation', self._on_observation,
                                  OBSERVATIONS, callback_group=MutuallyExclusiveCallbackGroup())
+        self.create_subscription(SectionMap, 'esni/sections', self._on_sections, LATCHED,
+                                 callback_group=group)
         self._server = ActionServer(self, Explore, 'esni/explore',
                                     execute_callback=self._execute,
                                     goal_callback=self._on_goal,
                                     cancel_callback=self._on_cancel, callback_group=group)
         self.get_logger().info(f'ready: strategies {", ".join(STRATEGIES)} (default '
-                               f'{self._params["default_strategy"]})')
+                               f'{self._params["default_strategy"]}), searches '
+                               f'{", ".join(SEARCH_STRATEGIES)}')
 
     # --- memory ---------------------------------------------------------------------------
 
@@ -255,6 +266,24 @@ class ExplorerNode(Node):
             and objects.keys() == published.keys() \
             and all(obj.same_place(published[key]) for key, obj in objects.items())
 
+    def _on_sections(self, msg: SectionMap) -> None:
+        with self._lock:
+            self._sections_msg = msg  # converted when a search reads it
+
+    def _current_sections(self) -> Optional[tuple[Any, list[str]]]:
+        """Return the latest section map (labels, names), or None (for the semantic search)."""
+        with self._lock:
+            msg = self._sections_msg
+            if msg is None or (self._sections is not None and self._sections[0] is msg):
+                return None if msg is None else self._sections[1]
+            try:
+                value = (section_map_to_labels(msg), list(msg.names))
+            except ValueError as error:
+                self.get_logger().warning(f'ignored a section map: {error}')
+                value = None
+            self._sections = (msg, value)
+            return value
+
     # --- the action -------------------------------------------------------------------------
 
     def _on_goal(self, goal: Explore.Goal) -> GoalResponse:
@@ -282,17 +311,27 @@ class ExplorerNode(Node):
         if goal.max_steps == 0:
             return self._abort(goal_handle, Explore.Result.INVALID_GOAL,
                                'max_steps is 0: give the maximum allowed steps (MAS), > 0')
-        try:
-            strategy = make_strategy(name, self._params['seed'])
-        except ValueError as error:
-            return self._abort(goal_handle, Explore.Result.UNKNOWN_STRATEGY, str(error))
+        targets = [word for word in goal.stop_when_seen if word.strip()]
+        if name in SEARCH_STRATEGIES and not targets:
+            return self._abort(goal_handle, Explore.Result.INVALID_GOAL,
+                               f'strategy {name} searches for objects: give their names or '
+                               'categories in stop_when_seen')
+        if name not in SEARCH_STRATEGIES:
+            try:
+                strategy = make_strategy(name, self._params['seed'])
+            except ValueError as error:
+                return self._abort(goal_handle, Explore.Result.UNKNOWN_STRATEGY, str(error))
         service = self._params['move_service']
         wait = self._params['sim_wait']
         if not self._world.wait_for_sim(wait):
             return self._abort(goal_handle, Explore.Result.SIM_UNAVAILABLE,
                                f'no answer from {service} within {wait:g} s: is sim_node '
                                'running?')
-        targets = [word for word in goal.stop_when_seen if word.strip()]
+        if name in SEARCH_STRATEGIES:
+            radius = self._world.last.sensor_radius or 3.0
+            strategy = make_strategy(name, self._params['seed'], wanted=targets,
+                                     knowledge_base=self._knowledge_base,
+                                     sensor_radius=radius, sections=self._current_sections)
         self.get_logger().info(f'exploring with {name} for at most {goal.max_steps} steps'
                                + (f' or until a {", ".join(targets)} is seen' if targets else ''))
         with self._lock:
@@ -326,9 +365,12 @@ class ExplorerNode(Node):
             result.error_msg = f'canceled after {outcome.steps} steps'
             self.get_logger().info(f'canceled: {summary}')
             return result
+        for note in getattr(strategy, 'notes', []):
+            self.get_logger().info(note)
         goal_handle.succeed()
         self.get_logger().info(f'done: {summary}'
-                               + (' (complete)' if outcome.complete else ''))
+                               + (' (complete)' if outcome.complete else '')
+                               + (' (target seen)' if outcome.target_seen else ''))
         return result
 
     def _step_callback(self, goal_handle):

@@ -37,6 +37,7 @@ class PerceivedObservation:
     objects: list[RememberedObject]
     world_began: int = 0         # when the sim's world began [ns]; 0: the sim does not say
     stamp_ns: int = 0            # when the view was made (header.stamp) [ns]; 0: not said
+    sensor_radius: float = 0.0   # the robot's sensing radius [cells]; 0: not said
 
 
 @dataclass
@@ -61,7 +62,8 @@ def observation_from_msg(msg: ObservationMsg) -> PerceivedObservation:
         objects=[RememberedObject(int(o.id), o.name, from_cell_msg(o.cell), bool(o.movable),
                                   o.category) for o in msg.objects],
         world_began=msg.info.map_load_time.sec * 10**9 + msg.info.map_load_time.nanosec,
-        stamp_ns=msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
+        stamp_ns=msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec,
+        sensor_radius=float(msg.sensor_radius))
 
 
 class RosWorld:

@@ -192,10 +192,10 @@ class Rescan(_Search, _GoalSeeking):
         return memory.frontier() & component
 
     def is_complete(self, memory: AgentMemory, robot: Cell) -> bool:
-        """Return whether nothing is left to look at (or a wanted object is seen)."""
+        """Return whether nothing is left to look at: searched everywhere (found or not)."""
         self._robot = robot
         self.begin(memory)
-        return self.found(memory) or not self.targets(memory).any()
+        return not self.targets(memory).any()
 
     def next_move(self, memory: AgentMemory, robot: Cell) -> Optional[Direction]:
         """Return the next move of the search, or None once found or nothing is left."""
@@ -482,7 +482,7 @@ class Semantic(_Search, Strategy):
         return self.rescan.next_move(memory, robot)
 
     def is_complete(self, memory: AgentMemory, robot: Cell) -> bool:
-        """Return whether nothing is left to look at (or a wanted object is seen)."""
+        """Return whether nothing is left to look at: searched everywhere (found or not)."""
         return self.rescan.is_complete(memory, robot)
 
 
