@@ -8,7 +8,11 @@ from esni_interfaces.srv import GetGroundTruth
 from esni_ros.qos import LATCHED
 from esni_ros.testing import NodeProcess, wait_for
 import pytest
-from test_explorer_node import call, client, reset, run_goal  # noqa: F401 (a fixture)
+import test_explorer_node
+from test_explorer_node import call, reset, run_goal
+
+
+client = test_explorer_node.client  # the client of this module's graph
 
 
 @pytest.fixture(scope='module')
