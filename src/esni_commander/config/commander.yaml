@@ -6,8 +6,14 @@ commander:
     planner: ''                     # navigate goals: esni or astar; empty: the navigator's default
     explore:
       max_steps: 2000               # step budget of a find's exploration [steps]
-      strategy: frontier            # explore goals' strategy (frontier sees most per step); '': the explorer's default
+      strategy: frontier            # a find's strategy when the explorer does not know find.strategy; '': the explorer's default
       memory_wait: 2.0              # wait for an object the exploration saw to reach esni/objects [s]
+    find:
+      strategy: semantic            # explore strategy of a find's search: semantic (likeliest places first), rescan, frontier; '': the explorer's default
+      max_searches: 3               # searches again for an object found gone on the way (someone moved it) before the step fails
+    doors:
+      wait: 30.0                    # a goal behind a closed door (DOOR_CLOSED) is tried again this long; cancel ends the wait at once [s]
+      retry_period: 5.0             # between those tries [s]
     min_confidence: 0.75            # least segmentation confidence in a room to go there; below: refused [1]
     hands_wait: 1.0                 # longest lag of the gripper's report (esni/held); longer disagreement: believed [s]
     timeouts:

@@ -65,8 +65,18 @@ PARAMETERS = [
           "astar); empty: the navigator's default", choices=PLANNERS),
     Param('explore.max_steps', 2000, 'step budget of the exploration a find starts when no '
           'matching object is remembered [steps]', bounds=(1, 1000000)),
-    Param('explore.strategy', 'frontier', 'strategy of those explorations (frontier sees '
-          "the most per step); empty: the explorer's default"),
+    Param('explore.strategy', 'frontier', 'strategy of a find whose find.strategy the '
+          "explorer does not know (frontier sees the most per step); empty: the explorer's "
+          'default'),
+    Param('find.strategy', 'semantic', "explore strategy of a find's search (semantic: the "
+          'places where the object most likely is first, by the knowledge base and where it '
+          "was last seen; rescan: blind re-exploration); empty: the explorer's default"),
+    Param('find.max_searches', 3, 'searches again for an object the navigator finds gone on '
+          'the way (someone moved it) before the step fails', bounds=(0, 100)),
+    Param('doors.wait', 30.0, 'how long a navigate goal behind a closed door (DOOR_CLOSED) '
+          'is tried again before the step fails; a cancel ends the wait at once [s]',
+          bounds=(0.0, 3600.0)),
+    Param('doors.retry_period', 5.0, 'time between those tries [s]', bounds=(0.01, 600.0)),
     Param('explore.memory_wait', 2.0, 'longest wait for an object an exploration saw to '
           "reach esni/objects (navigate goals are sent once: the navigator's input_wait "
           'waits for their targets) [s]', bounds=(0.0, 60.0)),
@@ -212,6 +222,10 @@ class CommanderNode(Node):
         config.memory_wait = values.get('explore.memory_wait', config.memory_wait)
         config.hands_wait = values.get('hands_wait', config.hands_wait)
         config.min_confidence = values.get('min_confidence', config.min_confidence)
+        config.find_strategy = values.get('find.strategy', config.find_strategy)
+        config.max_searches = values.get('find.max_searches', config.max_searches)
+        config.door_wait = values.get('doors.wait', config.door_wait)
+        config.door_retry_period = values.get('doors.retry_period', config.door_retry_period)
         settings = self.robot.settings
         settings.planner = values.get('planner', settings.planner)
         settings.explore_strategy = values.get('explore.strategy', settings.explore_strategy)

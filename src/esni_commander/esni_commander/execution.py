@@ -11,12 +11,23 @@ What each basic task does (the paper's four, ``esni_language.plans``):
 
 - ``find(o)``: the remembered object named ``o`` (or of category ``o``: ``fruit`` is any
   apple, banana or orange) nearest to the robot by path distance on the known map; objects
-  this commander already delivered somewhere come last for a category. None known: explore
-  with ``stop_when_seen=[o]`` for at most ``explore_max_steps``, then look again; still
-  none: the task fails with "I could not find a computer: I have not seen one."
+  this commander already delivered somewhere come last for a category, objects memory
+  marks ``gone`` (the robot has since seen their cell without them) are never chosen. None
+  known: explore with the ``find_strategy`` (``semantic``: the likeliest places first) and
+  ``stop_when_seen=[o]`` for at most ``explore_max_steps``, then look again; still none:
+  the task fails with "I could not find a computer: I have not seen one." When the only
+  matches remembered are gone, the reply says so first: "I last saw the cup in the
+  kitchen; it is not there any more, so I looked for it." An explorer that does not know
+  the strategy (``UNKNOWN_STRATEGY``) is asked again with its default one.
 - ``navigate(target)``: an object (the one ``find`` chose, else found now), a section,
   the user (the section the user last said they were in, else ``default_user_place``) or
-  ``o origin`` (the cell ``o`` was picked up from).
+  ``o origin`` (the cell ``o`` was picked up from). An object the navigator finds gone on
+  the way (``OBJECT_GONE``: someone moved it) is searched for again from what the robot
+  knows now, and driven to, at most ``max_searches`` times; then the step fails saying
+  where it looked. A goal behind a closed door (``DOOR_CLOSED``) is tried again every
+  ``door_retry_period`` for ``door_wait`` (a cancel ends the wait at once); then the step
+  fails with the navigator's sentence: "the door between the kitchen and the hall is
+  closed".
 - ``pickup(o)``: the object ``find`` chose, by id; where it lay becomes ``o``'s origin.
 - ``drop(o)``: on the robot's cell, or when that holds another object, on a free
   4-neighbour (same section first).
@@ -54,7 +65,7 @@ from esni_commander import replies
 from esni_commander.replies import clause, could_not
 from esni_core import room_names
 from esni_core.agent_view import KnownObject
-from esni_core.codes import DropError, TaskState
+from esni_core.codes import DropError, ExploreError, NavigateError, TaskState
 from esni_core.grid import bfs_distances, Cell, neighbours4
 from esni_core.knowledge import KnowledgeBase
 from esni_core.reach import approach_distance
@@ -133,9 +144,14 @@ class Robot(abc.ABC):
         """Drive to ``goal``; stop after the current move once ``cancel`` is set."""
 
     @abc.abstractmethod
-    def explore(self, names: Sequence[str], max_steps: int,
-                cancel: threading.Event) -> Outcome:
-        """Explore until an object of ``names`` is remembered or ``max_steps`` moves."""
+    def explore(self, names: Sequence[str], max_steps: int, cancel: threading.Event,
+                strategy: str = '') -> Outcome:
+        """
+        Explore until an object of ``names`` is remembered or ``max_steps`` moves.
+
+        :param strategy: the explorer's search strategy (``semantic``, ``frontier``, …);
+            empty: the robot's default.
+        """
 
     @abc.abstractmethod
     def pickup(self, object_id: int) -> Outcome:
@@ -155,6 +171,10 @@ class ExecutorConfig:
     memory_wait: float = 2.0                  # wait for a seen object to reach objects() [s]
     hands_wait: float = 1.0                   # longest lag of the gripper's report [s]
     min_confidence: float = 0.75  # least segmentation confidence to go to a room on [1]
+    find_strategy: str = 'semantic'  # the explore strategy of a find's search ('': default)
+    max_searches: int = 3         # searches again for an object found gone on the way
+    door_wait: float = 30.0       # how long a goal behind a closed door is retried [s]
+    door_retry_period: float = 5.0  # between those retries [s]
 
 
 @dataclass(frozen=True)
@@ -204,6 +224,9 @@ class _Run:
     steps: int = 0
     user_section: str = ''
     rooms: dict[str, str] = field(default_factory=dict)  # room reference -> its section id
+    # (id, cell) of objects found gone there during this task (memory may lag behind)
+    gone_at: set[tuple[int, Cell]] = field(default_factory=set)
+    gone_noted: set[str] = field(default_factory=set)  # targets whose gone note was made
 
 
 class Executor:
@@ -326,18 +349,23 @@ class Executor:
         # An object the plan picks up must be movable ("electronics": not the tv).
         movable = any(step.action == PICKUP and step.target == target
                       for step in run.plan.steps)
-        found = self._nearest(target, movable)
+        found = self._nearest(target, movable, run.gone_at)
         if found is not None:
             return found
-        outcome = self.robot.explore([target], int(self.config.explore_max_steps), run.cancel)
-        run.steps += outcome.steps
-        if outcome.canceled or run.cancel.is_set():
-            raise _Canceled()
-        found = self._wait_for(target, movable, run.cancel,
+        gone = self._gone_matches(target, movable, run.gone_at)
+        if gone and target not in run.gone_noted:
+            last = max(gone, key=lambda obj: (obj.last_seen_step, -obj.id))
+            run.gone_noted.add(target)
+            run.notes.append(replies.gone_so_looked(last.name, self._where(last.cell)))
+        outcome = self._search(run, target)
+        found = self._wait_for(target, movable, run,
                                self.config.memory_wait if outcome.seen else 0.0)
         if found is not None:
             return found
         kb = self.knowledge_base
+        if gone:
+            raise StepFailed(replies.not_found_again(gone[0].name, outcome.steps),
+                             'gone and not seen again')
         if not outcome.success:
             why = clause(outcome.message)
             raise StepFailed(replies.not_found(target, kb, explore_error=why), why)
@@ -346,15 +374,28 @@ class Executor:
                              'not seen within the exploration budget')
         raise StepFailed(replies.not_found(target, kb), 'not seen')
 
-    def _wait_for(self, target: str, movable: bool, cancel: threading.Event,
+    def _search(self, run: _Run, target: str) -> Outcome:
+        """Explore for ``target`` with the find strategy (the default one if unknown)."""
+        strategy = self.config.find_strategy
+        budget = int(self.config.explore_max_steps)
+        outcome = self.robot.explore([target], budget, run.cancel, strategy)
+        if outcome.code is ExploreError.UNKNOWN_STRATEGY and strategy:
+            run.steps += outcome.steps
+            outcome = self.robot.explore([target], budget, run.cancel)  # an older explorer
+        run.steps += outcome.steps
+        if outcome.canceled or run.cancel.is_set():
+            raise _Canceled()
+        return outcome
+
+    def _wait_for(self, target: str, movable: bool, run: _Run,
                   timeout: float) -> Optional[KnownObject]:
         """Look for ``target`` in memory until found or ``timeout`` [s] (memory may lag)."""
         waited = 0.0
         while True:
-            found = self._nearest(target, movable)
+            found = self._nearest(target, movable, run.gone_at)
             if found is not None or waited >= timeout:
                 return found
-            if cancel.wait(_POLL):
+            if run.cancel.wait(_POLL):
                 raise _Canceled()
             waited += _POLL
 
@@ -364,12 +405,23 @@ class Executor:
         return target in self.knowledge_base.categories and \
             obj.name in self.knowledge_base.objects_in_category(target)
 
-    def _nearest(self, target: str, movable: bool = False) -> Optional[KnownObject]:
-        """Return the remembered match of ``target`` nearest by path, or None."""
+    def _candidates(self, target: str, movable: bool) -> list[KnownObject]:
+        """Return the remembered matches of ``target`` (movable ones only if asked), unheld."""
         held = self.held.id if self.held is not None else None
-        candidates = [obj for obj in self.robot.objects()
-                      if obj.id != held and self._matches(obj, target)
-                      and (obj.movable or not movable)]
+        return [obj for obj in self.robot.objects()
+                if obj.id != held and self._matches(obj, target) and (obj.movable or not movable)]
+
+    def _gone_matches(self, target: str, movable: bool,
+                      gone_at: set[tuple[int, Cell]]) -> list[KnownObject]:
+        """Return the matches of ``target`` that are gone from where memory has them."""
+        return [obj for obj in self._candidates(target, movable)
+                if obj.gone or (obj.id, tuple(obj.cell)) in gone_at]
+
+    def _nearest(self, target: str, movable: bool = False,
+                 gone_at: frozenset = frozenset()) -> Optional[KnownObject]:
+        """Return the remembered match of ``target`` nearest by path, or None; never gone."""
+        candidates = [obj for obj in self._candidates(target, movable)
+                      if not obj.gone and (obj.id, tuple(obj.cell)) not in gone_at]
         if not candidates:
             return None
         robot = self.robot.cell()
@@ -399,10 +451,9 @@ class Executor:
 
     def _navigate(self, run: _Run, step: BasicTask) -> None:
         if step.target_type == TARGET_OBJECT:
-            obj = run.bindings.get(step.target) or self._locate(run, step.target)
-            run.bindings[step.target] = obj
-            goal, where = NavGoal('object', obj.name, obj.id), replies.the(obj.name)
-        elif step.target_type == TARGET_SECTION:
+            self._navigate_to_object(run, step)
+            return
+        if step.target_type == TARGET_SECTION:
             section = self._room(run, step.target)
             goal, where = NavGoal('section', section), self._said(section)
         elif step.target_type == TARGET_USER:
@@ -420,14 +471,54 @@ class Executor:
             raise StepFailed(replies.cannot_do(step.text,
                                                f'unknown target type {step.target_type}'),
                              f'unknown target type {step.target_type}')
-        # Sent once: the navigator waits for a target it has not heard of yet (input_wait).
-        outcome = self.robot.navigate(goal, run.cancel)
-        run.steps += outcome.steps
-        if outcome.canceled or run.cancel.is_set():
-            raise _Canceled()
+        outcome = self._drive(run, goal)
         if not outcome.success:
             why = clause(outcome.message)
             raise StepFailed(could_not(f'go to {where}', step.text, why), why)
+
+    def _navigate_to_object(self, run: _Run, step: BasicTask) -> None:
+        """Drive to the object; search again when it is gone from there (module docstring)."""
+        looked: list[str] = []  # where it was found gone, as said
+        while True:
+            obj = run.bindings.get(step.target)
+            if obj is None or (obj.id, tuple(obj.cell)) in run.gone_at:
+                obj = self._locate(run, step.target)
+            run.bindings[step.target] = obj
+            outcome = self._drive(run, NavGoal('object', obj.name, obj.id))
+            if outcome.success:
+                return
+            if outcome.code is not NavigateError.OBJECT_GONE:
+                why = clause(outcome.message)
+                raise StepFailed(could_not(f'go to {replies.the(obj.name)}', step.text, why),
+                                 why)
+            # Someone moved it: memory has seen its cell empty. Search from what is known now.
+            run.gone_at.add((obj.id, tuple(obj.cell)))
+            looked.append(self._where(obj.cell))
+            del run.bindings[step.target]
+            if len(looked) > self.config.max_searches:
+                why = replies.kept_moving(obj.name, looked)
+                raise StepFailed(could_not(f'go to {replies.the(obj.name)}', step.text, why),
+                                 'gone again after every search')
+
+    def _drive(self, run: _Run, goal: NavGoal) -> Outcome:
+        """Navigate; behind a closed door try again for ``door_wait`` (cancel: at once)."""
+        deadline = time.monotonic() + self.config.door_wait
+        waited = False
+        while True:
+            # Sent once: the navigator waits for a target it has not heard of yet.
+            outcome = self.robot.navigate(goal, run.cancel)
+            run.steps += outcome.steps
+            if outcome.canceled or run.cancel.is_set():
+                raise _Canceled()
+            left = deadline - time.monotonic()
+            if outcome.code is not NavigateError.DOOR_CLOSED or left <= 0:
+                if waited and outcome.code is NavigateError.DOOR_CLOSED:
+                    return replace(outcome, message=replies.door_waited(
+                        clause(outcome.message), self.config.door_wait))
+                return outcome
+            waited = True
+            if run.cancel.wait(min(self.config.door_retry_period, left)):
+                raise _Canceled()
 
     def _pickup(self, run: _Run, step: BasicTask) -> None:
         obj = run.bindings.get(step.target) or self._nearest(step.target, movable=True)

@@ -12,6 +12,13 @@ Navigation walks a BFS path cell by cell and stops at once when the cancel event
 Refusals carry the error codes of the real nodes (``esni_core.codes``); faults are injected
 per call kind (``fail``: the message, ``fail_codes``: its code) and observed through
 ``calls``.
+
+A home that changes: ``move_object`` moves an object behind the robot's back (from
+``on_move`` too, mid-task); memory keeps it where it was seen, marked ``gone`` when the
+change was noticed, and an object goal to a cell that turns out empty ends
+``OBJECT_GONE``. An exploration sees the moved object again (memory follows it). Cells in
+``closed`` are a closed door: a goal that only they keep out of reach ends
+``DOOR_CLOSED`` with ``door_sentence`` until the test opens the door (clears ``closed``).
 """
 
 from dataclasses import dataclass, replace
@@ -37,9 +44,9 @@ class FakeObject:
     movable: bool = True
     category: str = ''
 
-    def known(self, cell: Cell) -> KnownObject:
+    def known(self, cell: Cell, gone: bool = False) -> KnownObject:
         """Return the object as the robot would remember it, lying at ``cell``."""
-        return KnownObject(self.name, cell, self.movable, self.id, self.category)
+        return KnownObject(self.name, cell, self.movable, self.id, self.category, gone=gone)
 
 
 class FakeRobot(Robot):
@@ -74,14 +81,39 @@ class FakeRobot(Robot):
         self.fail_once: set[str] = set()     # kinds in ``fail`` that fail only once
         self.fail_codes: dict[str, IntEnum] = {}  # call kind -> the code of its ``fail``
         self.on_move: Optional[Callable[[int], None]] = None  # called after every move
+        self.remembered: dict[int, Cell] = {}  # id -> where memory has it, if not its cell
+        self.gone: set[int] = set()          # ids memory marks gone from ``remembered``
+        self.closed: set[Cell] = set()       # the cells of a closed door
+        self.door_sentence = 'the door between the kitchen and the bedroom is closed'
         self.steps = 0                       # moves made in total [steps]
         self._lock = threading.Lock()
 
     # --- the world ------------------------------------------------------------------------
 
+    def move_object(self, object_id: int, cell: Cell, noticed: bool = True) -> None:
+        """
+        Move an object behind the robot's back; memory keeps it where it was seen.
+
+        :param noticed: memory has seen the old cell empty (``gone``); False: memory does
+            not know yet, and a goal there finds out on arrival.
+        """
+        with self._lock:
+            obj = self.world[object_id]
+            self.remembered.setdefault(object_id, obj.cell)
+            obj.cell = cell
+            if noticed:
+                self.gone.add(object_id)
+
+    def _see(self, object_id: int) -> None:
+        """Memory sees the object where it truly is (call with the lock held)."""
+        self.remembered.pop(object_id, None)
+        self.gone.discard(object_id)
+
     def blocked(self) -> np.ndarray:
-        """Return walls and immovable objects as a bool [y, x] array."""
+        """Return walls, immovable objects and closed door cells as a bool [y, x] array."""
         blocked = self.walls.copy()
+        for x, y in self.closed:
+            blocked[y, x] = True
         for obj in self.world.values():
             if not obj.movable:
                 blocked[obj.cell[1], obj.cell[0]] = True
@@ -116,7 +148,8 @@ class FakeRobot(Robot):
     def objects(self) -> list[KnownObject]:
         """Return the remembered objects where they are now."""
         with self._lock:
-            return [obj.known(self.robot if obj.id == self.held else obj.cell)
+            return [obj.known(self.robot if obj.id == self.held else
+                              self.remembered.get(obj.id, obj.cell), obj.id in self.gone)
                     for obj in self.world.values() if obj.id in self.known]
 
     def hands(self) -> Hands:
@@ -164,8 +197,15 @@ class FakeRobot(Robot):
         if target is None:
             return Outcome(False, f'unknown target {goal} (UNKNOWN_TARGET)',
                            code=NavigateError.UNKNOWN_TARGET)
+        if goal.kind == 'object' and goal.object_id in self.gone:
+            return self._gone(goal.object_id, 0)
         path = bfs_path(walkable, self.robot, target)
         if path is None:
+            opened = walkable.copy()
+            for x, y in self.closed:
+                opened[y, x] = True
+            if self.closed and bfs_path(opened, self.robot, target) is not None:
+                return Outcome(False, self.door_sentence, code=NavigateError.DOOR_CLOSED)
             return Outcome(False, f'no path from {self.robot} to {target} (UNREACHABLE)',
                            code=NavigateError.UNREACHABLE)
         steps = 0
@@ -178,7 +218,24 @@ class FakeRobot(Robot):
             self.steps += 1
             if self.on_move is not None:
                 self.on_move(self.steps)
+            if goal.kind == 'object' and goal.object_id in self.gone:
+                return self._gone(goal.object_id, steps)
+        if goal.kind == 'object' and goal.object_id in self.remembered:
+            with self._lock:
+                self.gone.add(goal.object_id)  # it is not on the cell memory has it on
+            return self._gone(goal.object_id, steps)
         return Outcome(True, '', steps)
+
+    def _here(self) -> np.ndarray:
+        here = np.zeros((self.height, self.width), dtype=bool)
+        here[self.robot[1], self.robot[0]] = True
+        return here
+
+    def _gone(self, object_id: int, steps: int) -> Outcome:
+        obj = self.world[object_id]
+        cell = self.remembered.get(object_id, obj.cell)
+        return Outcome(False, f'the {obj.name} is not where I last saw it, at {cell}', steps,
+                       code=NavigateError.OBJECT_GONE)
 
     def _goal_cell(self, goal: NavGoal, walkable: np.ndarray) -> Optional[Cell]:
         if goal.kind == 'cell':
@@ -189,17 +246,17 @@ class FakeRobot(Robot):
         obj = self.world.get(goal.object_id)
         if obj is None or obj.id not in self.known:
             return None
-        cell = self.robot if obj.id == self.held else obj.cell
+        cell = self.robot if obj.id == self.held else self.remembered.get(obj.id, obj.cell)
         if walkable[cell[1], cell[0]]:
             return cell
         distances = bfs_distances(walkable, self.robot)
         near = [n for n in neighbours4(cell, walkable.shape) if distances[n[1], n[0]] >= 0]
         return min(near, key=lambda n: distances[n[1], n[0]]) if near else None
 
-    def explore(self, names: Sequence[str], max_steps: int,
-                cancel: threading.Event) -> Outcome:
-        """Reveal the first hidden object matching ``names``, or every hidden one."""
-        self.calls.append(('explore', tuple(names)))
+    def explore(self, names: Sequence[str], max_steps: int, cancel: threading.Event,
+                strategy: str = '') -> Outcome:
+        """Reveal the first hidden or moved object matching ``names``, or every hidden one."""
+        self.calls.append(('explore', tuple(names), strategy))
         refused = self._fails('explore')
         if refused is not None:
             return refused
@@ -208,9 +265,15 @@ class FakeRobot(Robot):
         steps = min(self.explore_cost, max_steps)
         self.steps += steps
         hidden = [obj for obj in self.world.values() if obj.id not in self.known]
-        for obj in hidden:
+        # A moved object is seen again where the robot can reach it (not behind walls).
+        reach = bfs_distances(~self.blocked() | self._here(), self.robot)
+        moved = [obj for obj in self.world.values() if obj.id in self.remembered and any(
+            reach[y, x] >= 0 for x, y in [obj.cell, *neighbours4(obj.cell, reach.shape)])]
+        for obj in hidden + moved:
             if obj.name in names or obj.category in names:
-                self.known.add(obj.id)
+                with self._lock:
+                    self.known.add(obj.id)
+                    self._see(obj.id)
                 return Outcome(True, '', steps, seen=True)
         complete = steps < max_steps or not hidden
         if complete:

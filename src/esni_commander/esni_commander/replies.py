@@ -125,6 +125,31 @@ def not_found(target: str, knowledge_base: KnowledgeBase, explore_error: str = '
     return f'{not_seen}.'
 
 
+def gone_so_looked(name: str, where: str) -> str:
+    """Return the note of a find whose remembered object is gone from ``where`` (a place)."""
+    return f'I last saw the {spoken(name)} {where}; it is not there any more, so I looked ' \
+        'for it.'
+
+
+def not_found_again(name: str, steps: int) -> str:
+    """Return the sentence of a search for a gone object that did not see it [steps]."""
+    return f'I could not find the {spoken(name)}: it is not where I last saw it, and I did ' \
+        f'not see it while I looked ({steps} steps).'
+
+
+def kept_moving(name: str, places: Sequence[str]) -> str:
+    """Return why the robot gave up on an object gone from every place it went to."""
+    searches = len(places) - 1
+    return f'the {spoken(name)} was gone from each place I went to for it ' \
+        f'({_joined(list(dict.fromkeys(places)), "and")}), and I stopped after {searches} ' \
+        f'search{"es" if searches != 1 else ""}'
+
+
+def door_waited(why: str, seconds: float) -> str:
+    """Return a closed door's reason after the wait: ``…, and it stayed closed for 30 s``."""
+    return f'{why}, and it stayed closed for {seconds:g} s'
+
+
 def leftover_kept(name: str, reason: str) -> str:
     """Return why nothing can be picked up: the robot still holds ``name``."""
     return (f'I am still holding the {spoken(name)} and could not put it down ({reason}), so '

@@ -80,7 +80,7 @@ class RobotSettings:
     navigate_timeout: float = 300.0  # longest navigate goal [s]
     explore_timeout: float = 600.0  # longest explore goal [s]
     planner: str = ''               # navigate goals' planner; empty: the navigator's default
-    explore_strategy: str = ''      # explore goals' strategy; empty: the explorer's default
+    explore_strategy: str = ''      # explore goals naming none; empty: the explorer's default
 
 
 class RosRobot(Robot):
@@ -223,10 +223,11 @@ class RosRobot(Robot):
         return Outcome(success, '' if success else _said(result.error_msg, code, unknown),
                        int(result.steps), canceled=canceled, code=code)
 
-    def explore(self, names: Sequence[str], max_steps: int,
-                cancel: threading.Event) -> Outcome:
-        """Send an esni/explore goal that stops once one of ``names`` is seen."""
-        request = Explore.Goal(max_steps=int(max_steps), strategy=self.settings.explore_strategy,
+    def explore(self, names: Sequence[str], max_steps: int, cancel: threading.Event,
+                strategy: str = '') -> Outcome:
+        """Send an esni/explore goal with ``strategy`` that stops once one of ``names`` is seen."""
+        request = Explore.Goal(max_steps=int(max_steps),
+                               strategy=strategy or self.settings.explore_strategy,
                                stop_when_seen=list(names))
         moves = self.pose_moves
         result, status, failure = self._run_goal(
@@ -357,8 +358,15 @@ def _code(msg: Any) -> tuple[Optional[enum.IntEnum], str]:
         return None, str(error)
 
 
+# Codes whose error_msg is a sentence for a person ("the door between the kitchen and the
+# hall is closed"): said as it is, without the code's name.
+_SENTENCES = (NavigateError.DOOR_CLOSED, NavigateError.OBJECT_GONE)
+
+
 def _said(error_msg: str, code: Optional[enum.IntEnum], unknown: str) -> str:
     """Return a failed goal's message, naming its code (``no path ... (UNREACHABLE)``)."""
+    if code in _SENTENCES and error_msg:
+        return error_msg
     return f'{error_msg} ({code.name if code is not None else unknown})'
 
 

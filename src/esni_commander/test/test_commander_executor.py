@@ -145,7 +145,7 @@ def test_find_explores_when_nothing_is_remembered(kb):
     robot, executor = make(kb, known=[1, 2, 3])
     result = executor.execute(plan_of(kb, 'Find', 'computer'))
     assert result.success, result.message
-    assert robot.calls[0] == ('explore', ('computer',))
+    assert robot.calls[0] == ('explore', ('computer',), 'semantic')
     assert result.robot_steps == robot.steps and robot.steps >= robot.explore_cost
 
 
@@ -156,7 +156,7 @@ def test_find_says_when_it_has_not_seen_one(kb):
     assert result.state == TaskState.FAILED
     assert result.message == 'I could not find a computer: I have not seen one.'
     assert result.failed_step == 0
-    assert ('explore', ('computer',)) in robot.calls
+    assert ('explore', ('computer',), 'semantic') in robot.calls
     category = executor.execute(plan_of(kb, 'Find', 'drink'))
     assert category.message == 'I could not find any drink: I have not seen one.'
 

@@ -1,0 +1,171 @@
+"""The executor in a home that changes: gone objects, objects moved mid-task, closed doors."""
+
+import threading
+import time
+
+from esni_commander.execution import ExecutorConfig
+from esni_core.codes import ExploreError, TaskState
+from esni_core.knowledge import load_knowledge_base
+import pytest
+from test_commander_executor import make, plan_of
+
+BANANA, CLOTH, TOOTHBRUSH = 1, 4, 5
+BEDROOM_CELL = (8, 5)
+BALCONY_CELL = (7, 1)  # walled off: nothing there can be seen
+KITCHEN_DOOR = (5, 4)
+
+
+@pytest.fixture(scope='module')
+def kb():
+    return load_knowledge_base()
+
+
+def navigations(robot, object_id=None):
+    return [goal for kind, goal in ((c[0], c[1]) for c in robot.calls)
+            if kind == 'navigate' and (object_id is None or goal.object_id == object_id)]
+
+
+def explorations(robot):
+    return [call for call in robot.calls if call[0] == 'explore']
+
+
+def test_find_says_the_object_is_gone_and_searches_with_the_semantic_strategy(kb):
+    robot, executor = make(kb)
+    robot.move_object(BANANA, BEDROOM_CELL)  # memory saw the kitchen cell without it
+    result = executor.execute(plan_of(kb, 'Find', 'banana'))
+    assert result.success, result.message
+    assert result.message == ('I last saw the banana in the kitchen; it is not there any '
+                              'more, so I looked for it. I found the banana in the bedroom: '
+                              'I am next to it.')
+    assert explorations(robot) == [('explore', ('banana',), 'semantic')]
+
+
+def test_a_gone_object_is_never_chosen_when_another_match_is_remembered(kb):
+    robot, executor = make(kb)
+    robot.move_object(BANANA, BEDROOM_CELL)
+    result = executor.execute(plan_of(kb, 'Find', 'fruit'))
+    assert result.success, result.message
+    assert result.message.startswith('I found the apple')
+    assert not explorations(robot)
+
+
+def test_the_find_strategy_is_a_setting_and_an_explorer_without_it_gets_its_default(kb):
+    robot, executor = make(kb, find_strategy='rescan')
+    robot.move_object(BANANA, BEDROOM_CELL)
+    robot.fail['explore'] = "unknown strategy 'rescan' (UNKNOWN_STRATEGY)"
+    robot.fail_codes['explore'] = ExploreError.UNKNOWN_STRATEGY
+    robot.fail_once.add('explore')
+    result = executor.execute(plan_of(kb, 'Find', 'banana'))
+    assert result.success, result.message
+    assert explorations(robot) == [('explore', ('banana',), 'rescan'),
+                                   ('explore', ('banana',), '')]
+
+
+@pytest.mark.parametrize('noticed', [True, False])
+def test_a_bring_whose_object_is_moved_on_the_way_searches_again_and_brings_it(kb, noticed):
+    # noticed: memory marks it gone while the robot drives (the navigator ends OBJECT_GONE
+    # at once); else the robot finds the cell empty on arrival.
+    robot, executor = make(kb)
+    moves = []
+
+    def on_move(step):
+        if not moves:
+            moves.append(step)
+            robot.move_object(BANANA, BEDROOM_CELL, noticed=noticed)
+
+    robot.on_move = on_move
+    result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    assert result.success, result.message
+    assert result.message == ('I last saw the banana in the kitchen; it is not there any '
+                              'more, so I looked for it. I brought the banana to the bedroom.')
+    assert len(navigations(robot, BANANA)) == 2 and len(explorations(robot)) == 1
+    assert robot.world[BANANA].cell == robot.robot  # dropped in the bedroom, where it is
+    assert robot.section_at(robot.robot) == 'bedroom'
+
+
+def test_an_object_that_keeps_moving_is_given_up_after_max_searches(kb):
+    robot, executor = make(kb, max_searches=2)
+    places = iter([BEDROOM_CELL, (3, 5), (8, 3), (2, 1)] * 3)
+
+    def on_move(step):
+        if robot.calls[-1][0] == 'navigate' and BANANA not in robot.gone:
+            robot.move_object(BANANA, next(places))
+
+    robot.on_move = on_move
+    result = executor.execute(plan_of(kb, 'Bring', 'banana', 'bedroom'))
+    assert result.state is TaskState.FAILED and result.failed_step == 1
+    # Kitchen, bedroom, kitchen again: each place is said once.
+    assert result.message == (
+        'I last saw the banana in the kitchen; it is not there any more, so I looked for it. '
+        'I could not go to the banana (navigate(banana)): the banana was gone from each place '
+        'I went to for it (in the kitchen and in the bedroom), and I stopped after 2 searches.')
+    assert len(navigations(robot, BANANA)) == 3
+
+
+def test_a_swap_whose_second_object_is_gone_says_where_it_put_the_first(kb):
+    robot, executor = make(kb)
+    robot.move_object(TOOTHBRUSH, BALCONY_CELL)  # taken where the robot cannot see
+    result = executor.execute(plan_of(kb, 'Swap', 'cloth', 'toothbrush'))
+    assert result.state is TaskState.FAILED and result.failed_step == 3  # find(toothbrush)
+    assert result.message == (
+        'I last saw the toothbrush in the bathroom; it is not there any more, so I looked for '
+        'it. I could not find the toothbrush: it is not where I last saw it, and I did not see '
+        'it while I looked (10 steps). I put the cloth down in the bedroom.')
+    assert robot.held is None and robot.section_at(robot.world[CLOTH].cell) == 'bedroom'
+
+
+def test_a_closed_door_fails_with_the_navigators_sentence_after_the_wait(kb):
+    robot, executor = make(kb, door_wait=0.0)
+    robot.closed.add(KITCHEN_DOOR)
+    result = executor.execute(plan_of(kb, 'Navigate', 'bedroom', text='come'))
+    assert result.state is TaskState.FAILED
+    assert result.message == ('I could not go to the bedroom (navigate(bedroom)): the door '
+                              'between the kitchen and the bedroom is closed.')
+    robot, executor = make(kb, door_wait=0.2, door_retry_period=0.05)
+    robot.closed.add(KITCHEN_DOOR)
+    result = executor.execute(plan_of(kb, 'Navigate', 'bedroom'))
+    assert result.message.endswith('the door between the kitchen and the bedroom is closed, '
+                                   'and it stayed closed for 0.2 s.')
+    assert len(navigations(robot)) >= 3  # tried again while it waited
+
+
+def test_a_door_that_opens_during_the_wait_lets_the_task_succeed(kb):
+    robot, executor = make(kb, door_wait=30.0, door_retry_period=0.05)
+    robot.closed.add(KITCHEN_DOOR)
+
+    def open_when_tried():
+        while not navigations(robot):
+            time.sleep(0.01)
+        robot.closed.clear()
+
+    opener = threading.Thread(target=open_when_tried)
+    opener.start()
+    result = executor.execute(plan_of(kb, 'Navigate', 'bedroom'))
+    opener.join()
+    assert result.success, result.message
+    assert len(navigations(robot)) >= 2
+
+
+def test_cancel_ends_the_wait_for_a_door_at_once(kb):
+    robot, executor = make(kb, door_wait=600.0, door_retry_period=600.0)
+    robot.closed.add(KITCHEN_DOOR)
+    cancel = threading.Event()
+
+    def cancel_when_tried():
+        while not navigations(robot):
+            time.sleep(0.01)
+        cancel.set()
+
+    canceller = threading.Thread(target=cancel_when_tried)
+    canceller.start()
+    started = time.monotonic()
+    result = executor.execute(plan_of(kb, 'Navigate', 'bedroom'), cancel)
+    canceller.join()
+    assert result.state is TaskState.CANCELED
+    assert time.monotonic() - started < 600.0 and len(navigations(robot)) == 1
+
+
+def test_the_defaults_search_semantically_and_wait_for_doors():
+    config = ExecutorConfig()
+    assert (config.find_strategy, config.max_searches) == ('semantic', 3)
+    assert config.door_wait == 30.0 and config.door_retry_period == 5.0
