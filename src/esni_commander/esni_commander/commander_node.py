@@ -10,8 +10,9 @@ both EVENTS QoS. Publishes ``esni/task_plan``
 RUNNING per basic task, then one of SUCCEEDED / FAILED / CANCELED / REFUSED: not
 understood, queue full, or a room in doubt, before any move; ASKING while a command waits
 for the user to confirm it, ``confirm.*``) and
-``esni/reply`` (std_msgs/String: the final status's message, and the question of an
-ASKING one, which people must hear), all with EVENTS QoS. Serves
+``esni/reply`` (std_msgs/String: the final status's message, the question of an
+ASKING one, and what the robot must say mid-task: it waits at a closed door, an object is
+not where it was last seen; people must hear these), all with EVENTS QoS. Serves
 the ``esni/execute`` action (ExecuteTask: goals share the command queue; feedback per
 basic task) and ``esni/parse_command`` (the parser node's service, without executing).
 
@@ -259,7 +260,7 @@ class CommanderNode(Node):
             state=status.state, step_index=status.step_index, step_count=status.step_count,
             current_step=status.current_step, message=status.message,
             robot_steps=status.robot_steps))
-        if status.final or status.state is TaskState.ASKING:
+        if status.final or status.spoken or status.state is TaskState.ASKING:
             self._reply_pub.publish(String(data=status.message))
             steps = '' if status.state is TaskState.ASKING else f' ({status.robot_steps} steps)'
             self.get_logger().info(f'task {status.task_id} {status.state.name}{steps}: '

@@ -153,6 +153,14 @@ class Robot(abc.ABC):
             empty: the robot's default.
         """
 
+    def clock(self) -> float:
+        """Return the robot's time [s]: what the executor's bounded waits count in."""
+        return time.monotonic()
+
+    def wait(self, seconds: float, cancel: threading.Event) -> bool:
+        """Stand still for ``seconds`` while the home goes on; return True if canceled."""
+        return cancel.wait(seconds)
+
     @abc.abstractmethod
     def pickup(self, object_id: int) -> Outcome:
         """Pick up the object ``object_id`` (on or next to the robot)."""
@@ -216,6 +224,7 @@ class _Run:
 
     plan: TaskPlan
     cancel: threading.Event
+    say: Callable[[str], None] = lambda sentence: None  # tell the user now, mid-task
     bindings: dict[str, KnownObject] = field(default_factory=dict)  # plan target -> object
     origins: dict[str, Cell] = field(default_factory=dict)          # where it was picked up
     picked: set[int] = field(default_factory=set)  # ids picked up for this task, still held
@@ -263,16 +272,19 @@ class Executor:
     # --- execution ----------------------------------------------------------------------
 
     def execute(self, plan: TaskPlan, cancel: Optional[threading.Event] = None,
-                on_step: Optional[StepListener] = None) -> ExecutionResult:
+                on_step: Optional[StepListener] = None,
+                on_say: Optional[Callable[[str], None]] = None) -> ExecutionResult:
         """
         Run every basic task of ``plan`` in order; never raises for robot failures.
 
         :param cancel: set from another thread to stop the plan after the current move.
         :param on_step: called as each basic task begins.
+        :param on_say: called with a sentence the user should hear before the task ends
+            (the robot waits at a closed door; an object is not where it was last seen).
         :returns: SUCCEEDED, FAILED (naming the step and why), CANCELED, or REFUSED before
             any move (a room in doubt), with the reply.
         """
-        run = _Run(plan, cancel or threading.Event())
+        run = _Run(plan, cancel or threading.Event(), on_say or (lambda sentence: None))
         try:
             self._check_rooms(run)
         except StepFailed as doubt:
@@ -357,6 +369,7 @@ class Executor:
             last = max(gone, key=lambda obj: (obj.last_seen_step, -obj.id))
             run.gone_noted.add(target)
             run.notes.append(replies.gone_so_looked(last.name, self._where(last.cell)))
+            run.say(replies.gone_let_me_look(last.name, self._where(last.cell)))
         outcome = self._search(run, target)
         found = self._wait_for(target, movable, run,
                                self.config.memory_wait if outcome.seen else 0.0)
@@ -502,7 +515,7 @@ class Executor:
 
     def _drive(self, run: _Run, goal: NavGoal) -> Outcome:
         """Navigate; behind a closed door try again for ``door_wait`` (cancel: at once)."""
-        deadline = time.monotonic() + self.config.door_wait
+        deadline = self.robot.clock() + self.config.door_wait
         waited = False
         while True:
             # Sent once: the navigator waits for a target it has not heard of yet.
@@ -510,14 +523,16 @@ class Executor:
             run.steps += outcome.steps
             if outcome.canceled or run.cancel.is_set():
                 raise _Canceled()
-            left = deadline - time.monotonic()
+            left = deadline - self.robot.clock()
             if outcome.code is not NavigateError.DOOR_CLOSED or left <= 0:
                 if waited and outcome.code is NavigateError.DOOR_CLOSED:
                     return replace(outcome, message=replies.door_waited(
                         clause(outcome.message), self.config.door_wait))
                 return outcome
+            if not waited:
+                run.say(replies.waiting_at_door(clause(outcome.message), self.config.door_wait))
             waited = True
-            if run.cancel.wait(min(self.config.door_retry_period, left)):
+            if self.robot.wait(min(self.config.door_retry_period, left), run.cancel):
                 raise _Canceled()
 
     def _pickup(self, run: _Run, step: BasicTask) -> None:

@@ -145,6 +145,18 @@ def kept_moving(name: str, places: Sequence[str]) -> str:
         f'search{"es" if searches != 1 else ""}'
 
 
+def gone_let_me_look(name: str, where: str) -> str:
+    """Return what the robot says as it starts to search for an object gone from ``where``."""
+    return f'I last saw the {spoken(name)} {where}; it is not there any more. Let me look ' \
+        'for it.'
+
+
+def waiting_at_door(why: str, seconds: float) -> str:
+    """Return what the robot says as it begins to wait at a closed door."""
+    sentence = why[:1].upper() + why[1:]
+    return f'{sentence}. I will wait up to {seconds:g} seconds for it to open.'
+
+
 def door_waited(why: str, seconds: float) -> str:
     """Return a closed door's reason after the wait: ``…, and it stayed closed for 30 s``."""
     return f'{why}, and it stayed closed for {seconds:g} s'

@@ -80,6 +80,7 @@ class Status:
     current_step: str = ''
     message: str = ''
     robot_steps: int = 0
+    spoken: bool = False  # a RUNNING status whose message the user must hear now
 
     @property
     def final(self) -> bool:
@@ -481,12 +482,20 @@ class Commander:
                                 message=f'Starting {plan.query}[{", ".join(plan.args)}]: '
                                 f'{count} basic task{"s" if count != 1 else ""}.'))
 
+        current = [0, '', 0]  # the step running: index, text, robot steps at its start
+
         def on_step(index: int, total: int, step: BasicTask, steps: int) -> None:
+            current[:] = [index, step.text, steps]
             self._emit(task, Status(task.id, task.command, TaskState.RUNNING, index, total,
                                     step.text, f'{step.text} ({index + 1} of {total})', steps))
 
+        def on_say(sentence: str) -> None:
+            index, text, steps = current
+            self._emit(task, Status(task.id, task.command, TaskState.RUNNING, index, count,
+                                    text, sentence, steps, spoken=True))
+
         try:
-            result = self.executor.execute(plan, task.cancel, on_step)
+            result = self.executor.execute(plan, task.cancel, on_step, on_say)
         except Exception as error:  # noqa: B902 - a bug must still end the task
             result = ExecutionResult(TaskState.FAILED, f'Sorry, something went wrong: '
                                      f'{type(error).__name__}: {error}.', 0,

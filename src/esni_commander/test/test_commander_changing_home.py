@@ -169,3 +169,49 @@ def test_the_defaults_search_semantically_and_wait_for_doors():
     config = ExecutorConfig()
     assert (config.find_strategy, config.max_searches) == ('semantic', 3)
     assert config.door_wait == 30.0 and config.door_retry_period == 5.0
+
+
+def test_the_robot_says_at_once_that_it_waits_at_a_door_and_that_an_object_is_gone(kb):
+    said = []
+    robot, executor = make(kb, door_wait=0.1, door_retry_period=0.05)
+    robot.closed.add(KITCHEN_DOOR)
+    executor.execute(plan_of(kb, 'Navigate', 'bedroom'), on_say=said.append)
+    assert said == ['The door between the kitchen and the bedroom is closed. I will wait up to '
+                    '0.1 seconds for it to open.']
+    said.clear()
+    robot, executor = make(kb)
+    robot.move_object(BANANA, BEDROOM_CELL)
+    executor.execute(plan_of(kb, 'Find', 'banana'), on_say=said.append)
+    assert said == ['I last saw the banana in the kitchen; it is not there any more. Let me '
+                    'look for it.']
+
+
+class SteppedRobot:
+    """Wraps a robot whose clock moves only when it waits: the world's own time."""
+
+    def __init__(self, robot):
+        self.robot, self.now, self.waits = robot, 0.0, []
+
+    def __getattr__(self, name):
+        return getattr(self.robot, name)
+
+    def clock(self):
+        return self.now
+
+    def wait(self, seconds, cancel):
+        self.waits.append(seconds)
+        self.now += seconds
+        return cancel.is_set()
+
+
+def test_the_door_wait_counts_in_the_robots_clock(kb):
+    from esni_commander.execution import Executor
+    robot, executor = make(kb)
+    robot.closed.add(KITCHEN_DOOR)
+    stepped = SteppedRobot(robot)
+    config = ExecutorConfig(default_user_place='bedroom', door_wait=30.0, door_retry_period=5.0)
+    started = time.monotonic()
+    result = Executor(stepped, kb, config).execute(plan_of(kb, 'Navigate', 'bedroom'))
+    assert result.state is TaskState.FAILED
+    assert stepped.waits == [5.0] * 6  # 30 s of the robot's time, in retry periods
+    assert time.monotonic() - started < 30.0  # none of it spent asleep
