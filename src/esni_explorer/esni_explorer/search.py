@@ -18,15 +18,22 @@ Both stop (``None``) once a wanted object is seen since the search began and not
   a category's objects averaged), split over the sections of that kind, times the share of
   its cells not looked at yet; raised (``LAST_SEEN_RAISE``) for the section where a wanted
   object was last seen, lowered (``GONE_FACTOR``) where it was seen missing. The unknown's
-  share of the total is the unknown fraction of the map's known-free-or-unknown area. Places
-  are visited by the p/c rule: the highest P / (path distance to the place + cost to look at
-  it), re-evaluated each time a place is done. In a section the robot looks from a few
-  viewpoints chosen greedily to see the most of its cells not yet looked at (line of sight on
-  the known map within the sensor radius; walls block, furniture does not, as in the sim),
-  not by walking every cell; a section is done when its viewpoints are visited or its cells
-  all looked at; the unknown is visited one frontier at a time. When every place is done the
-  strategy falls back to ``rescan``. Without a section map (None, or one of another grid
-  size) ``semantic`` is ``rescan`` and says so in ``notes``.
+  share of the total is the unknown fraction of the map's known-free-or-unknown area; the
+  known free cells of no section (corridors, halls) are a place with the knowledge base's
+  ``object_in_no_section``. Each section gets a few viewpoints, chosen greedily (once per
+  map and section map) to see the most of its cells not yet looked at (line of sight on the
+  known map within the sensor radius; walls block, furniture does not, as in the sim; until
+  ``COVERAGE`` of it or a viewpoint would add fewer than ``MIN_GAIN`` cells), so a room is
+  looked at, not walked. The robot goes where the classic p/c rule says, at the grain of
+  viewpoints: the highest P / (path distance + ``VIEW_COST``), where a viewpoint's P is its
+  place's P times the share of the place's cells not looked at that it still shows, and the
+  unknown's cost is the distance to its nearest frontier plus ``UNKNOWN_LOOK`` radii;
+  re-evaluated at each viewpoint reached (or frontier seen). A viewpoint is dropped once it
+  shows nothing new; a place is done when its viewpoints are visited or its cells all
+  looked at. When every place is done the strategy falls back to ``rescan``. Without a
+  section map (None, or one of another grid size) ``semantic`` is ``rescan`` and says so in
+  ``notes``. (Choosing whole places by p/c with the tour of their viewpoints as the cost
+  was measured too: a little worse on the bench, median 2.7 x the oracle against 2.4.)
 
 Deterministic given the seed and the observations.
 """
@@ -45,8 +52,9 @@ SEARCH_STRATEGIES = ('semantic', 'rescan')
 LAST_SEEN_RAISE = 2.0   # P of the section where a wanted object was last seen, times this
 GONE_FACTOR = 0.5       # and where it was seen missing (gone), times this
 MIN_GAIN = 3            # a viewpoint must show at least this many cells not looked at
-COVERAGE = 0.95         # viewpoints are chosen until they show this share of a section
+COVERAGE = 0.85         # viewpoints are chosen until they show this share of a section
 MAX_VIEWPOINTS = 100    # at most this many per section (a bound, not a tuning)
+VIEW_COST = 1.0         # the cost of looking from a viewpoint, besides getting there [steps]
 UNKNOWN_LOOK = 2.0      # cost of looking at the unknown from a frontier [sensor radii]
 
 SectionsSource = Callable[[], Optional[tuple[np.ndarray, list[str]]]]
@@ -229,6 +237,7 @@ class Semantic(_Search, Strategy):
         self._route: tuple[Any, Optional[np.ndarray]] = (None, None)
         self._degraded = False
         self._exhausted: Any = None  # (map version, sections) when no place was left
+        self._plans: tuple[Any, dict[str, list[Cell]]] = (None, {})
 
     # --- places ---------------------------------------------------------------------------
 
@@ -353,49 +362,71 @@ class Semantic(_Search, Strategy):
         label = NO_SECTION if name == NO_SECTION_PLACE else names.index(name)
         return (labels == label) & memory.walkable()
 
-    @staticmethod
-    def _tour(start: Cell, points: list[Cell]) -> float:
-        """Return the length of a nearest-neighbour tour through ``points`` (Manhattan)."""
-        length, here, left = 0.0, start, list(points)
-        while left:
-            nearest = min(left, key=lambda p: abs(p[0] - here[0]) + abs(p[1] - here[1]))
-            length += abs(nearest[0] - here[0]) + abs(nearest[1] - here[1])
-            here = nearest
-            left.remove(nearest)
-        return length
+    def _plan(self, memory: AgentMemory, section_map: Optional[tuple[np.ndarray, list[str]]],
+              distances: np.ndarray) -> dict[str, list[Cell]]:
+        """Return the viewpoints of every section place, chosen once per map and sections."""
+        key = (memory.map_version, id(section_map[0]) if section_map is not None else None)
+        if self._plans[0] != key:
+            plans: dict[str, list[Cell]] = {}
+            if section_map is not None:
+                looked = self.looked(memory)
+                for name in [*section_map[1], NO_SECTION_PLACE]:
+                    if name not in self.done:
+                        targets = self._place_cells(section_map, name, memory) & ~looked
+                        plans[name] = self._viewpoints(memory, targets, distances)
+            self._plans = (key, plans)
+        return self._plans[1]
 
-    def _choose_place(self, memory: AgentMemory, robot: Cell) -> bool:
-        """Take the place of the highest P / (distance + cost); return False if none."""
+    def _choose_viewpoint(self, memory: AgentMemory, robot: Cell) -> bool:
+        """
+        Take the viewpoint (or frontier) of the highest P / (distance + 1); False if none.
+
+        The p/c rule at the grain of viewpoints: a viewpoint's P is its place's P times the
+        share of the place's cells not looked at that it shows.
+        """
         probabilities = self.probabilities(memory, robot)
         if not probabilities:
             return False
-        distances = bfs_distances(memory.walkable(), robot)
-        looked = self.looked(memory)
+        walkable = memory.walkable()
+        distances = bfs_distances(walkable, robot)
         section_map = self._section_map(memory)
-        best: Optional[tuple[float, str, list[Cell], Cell]] = None
+        plans = self._plan(memory, section_map, distances)
+        looked = self.looked(memory)
+        offsets, visible = sight_table(memory, self.sensor_radius)
+        best: Optional[tuple[float, str, Cell]] = None
         for name in sorted(probabilities):
             if name == UNKNOWN_PLACE:
-                frontier = memory.frontier() & (distances >= 0)
-                ys, xs = np.nonzero(frontier)
+                ys, xs = np.nonzero(memory.frontier() & (distances >= 0))
                 near = distances[ys, xs]
                 index = int(np.argmin(near))
-                cost = float(near[index]) + UNKNOWN_LOOK * self.sensor_radius
-                points, goal = [], (int(xs[index]), int(ys[index]))
-            else:
-                targets = self._place_cells(section_map, name, memory) & ~looked
-                points = self._viewpoints(memory, targets, distances)
-                if not points:
-                    self.done.add(name)
+                cost = float(near[index]) + UNKNOWN_LOOK * self.sensor_radius + 1.0
+                choice = (probabilities[name] / cost, name, (int(xs[index]), int(ys[index])))
+                best = choice if best is None or choice[0] > best[0] else best
+                continue
+            targets = self._place_cells(section_map, name, memory) & ~looked
+            left = int(targets.sum())
+            kept = []
+            for point in plans.get(name, []):
+                distance = int(distances[point[1], point[0]])
+                if distance < 0:
                     continue
-                goal = min(points, key=lambda p: (int(distances[p[1], p[0]]), p))
-                cost = float(distances[goal[1], goal[0]]) + self._tour(goal, points)
-            score = probabilities[name] / (cost + 1.0)
-            if best is None or score > best[0]:
-                best = (score, name, points, goal)
+                seen = seen_from(offsets, visible, point)
+                gain = int(targets[seen[:, 1], seen[:, 0]].sum())
+                if gain == 0 or gain < min(MIN_GAIN, left):
+                    continue
+                kept.append(point)
+                choice = (probabilities[name] * gain / left / (distance + VIEW_COST), name,
+                          point)
+                best = choice if best is None or choice[0] > best[0] else best
+            plans[name] = kept
+            if not kept:
+                self.done.add(name)
         if best is None:
             return False
-        _, self.place, self.viewpoints, self.goal = best
-        self.visited.append(self.place)
+        _, self.place, self.goal = best
+        self.viewpoints = [] if self.place == UNKNOWN_PLACE else [self.goal]
+        if not self.visited or self.visited[-1] != self.place:
+            self.visited.append(self.place)
         return True
 
     # --- moving ---------------------------------------------------------------------------
@@ -460,12 +491,10 @@ class Semantic(_Search, Strategy):
             return None
         for _ in range(64):  # a place chosen, then done at once (a bounded number of times)
             if self.place is not None and self._place_done(memory, robot):
-                if self.place != UNKNOWN_PLACE:  # the unknown stays a place while it lasts
-                    self.done.add(self.place)
                 self.place, self.goal = None, None
             if self.place is None:
                 key = (memory.map_version, id(self.sections()))
-                if self._exhausted == key or not self._choose_place(memory, robot):
+                if self._exhausted == key or not self._choose_viewpoint(memory, robot):
                     self._exhausted = key  # until the map or the sections change
                     return self.rescan.next_move(memory, robot)
             if self.place != UNKNOWN_PLACE:

@@ -209,13 +209,13 @@ def parse_script_line(line: str, world: World, knowledge_base: KnowledgeBase
     return int(step_text), parse_event(match.group('event'), world, knowledge_base)
 
 
-def _unit(seed: int, step: int, draw: int) -> float:
-    """Return a uniform number in [0, 1) that depends only on its arguments (splitmix64)."""
-    z = (seed * 0x9E3779B97F4A7C15 + step * 0xD1B54A32D192ED03 + draw * 0x94D049BB133111EB) \
-        & _MASK
+def _units(seed: int, step: int) -> tuple[float, float]:
+    """Return two uniform numbers in [0, 1) that depend only on seed and step (splitmix64)."""
+    z = (seed * 0x9E3779B97F4A7C15 + step * 0xD1B54A32D192ED03 + 0x94D049BB133111EB) & _MASK
     z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _MASK
     z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _MASK
-    return ((z ^ (z >> 31)) >> 11) / float(1 << 53)
+    z ^= z >> 31
+    return (z >> 32) / 4294967296.0, (z & 0xFFFFFFFF) / 4294967296.0
 
 
 class Household:
@@ -323,8 +323,9 @@ class Household:
     def _random(self, step: int) -> list[WorldChange]:
         seed = self.config.seed
         changes = []
-        moves = _unit(seed, step, 0) < self.config.move_rate
-        doors = _unit(seed, step, 1) < self.config.door_rate and self._random_doors
+        move_draw, door_draw = _units(seed, step)
+        moves = move_draw < self.config.move_rate
+        doors = door_draw < self.config.door_rate and self._random_doors
         if not (moves or doors):
             return changes
         rng = random.Random(f'household:{seed}:{step}')

@@ -3,12 +3,16 @@ The simulator node: the true world behind topics and services.
 
 ``ros2 run esni_sim sim_node --ros-args --params-file config/sim.yaml``
 
-Publishes ``esni/sim/map`` (true occupancy, latched), ``esni/pose`` (robot cell centre,
-latched), ``esni/held`` (what the gripper holds, id 0 for nothing; latched, after start,
-each pickup, drop and reset) and ``esni/observation`` (after every step, pickup and drop,
-and once after start and each reset). Serves ``esni/sim/move``, ``esni/sim/pickup``,
-``esni/sim/drop``, ``esni/sim/reset`` and ``esni/sim/ground_truth`` (viewers and
-evaluation only). A refused move, pickup or drop answers ``success = false`` with the
+Publishes ``esni/sim/map`` (true occupancy, latched; again when a door closes or opens),
+``esni/pose`` (robot cell centre, latched), ``esni/held`` (what the gripper holds, id 0 for
+nothing; latched, after start, each pickup, drop and reset), ``esni/observation`` (after
+every step, pickup, drop and change, and once after start and each reset) and
+``esni/sim/events`` (what the household changed: ground truth, for viewers and evaluation).
+Serves ``esni/sim/move``, ``esni/sim/pickup``, ``esni/sim/drop``, ``esni/sim/reset``,
+``esni/sim/change`` (one household event now) and ``esni/sim/ground_truth`` (viewers and
+evaluation only). The household (``esni_sim.household``, ``changes.*`` parameters) acts
+after every successful move, before the move's observation is taken: the robot sees a
+change in view at once. A refused move, pickup or drop answers ``success = false`` with the
 world's error code (``esni_core.codes``) and message; an unexpected exception in a service
 answers ``INTERNAL`` (ground truth: ``success = false``), never an empty response.
 """
@@ -21,14 +25,16 @@ from esni_core.codes import DropError, MoveError, PickupError
 from esni_core.home_io import load_home_cached
 from esni_core.knowledge import load_knowledge_base
 from esni_interfaces.msg import Object as ObjectMsg, Observation as ObservationMsg
-from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
+from esni_interfaces.msg import WorldEvent
+from esni_interfaces.srv import Change, Drop, GetGroundTruth, Move, Pickup, Reset
 from esni_ros.conversions import (cell_to_pose, grid_to_occupancy, map_info, object_to_msg,
                                   to_cell_msg)
 from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
-from esni_ros.qos import LATCHED, OBSERVATIONS
-from esni_sim.conversions import ground_truth_to_response, observation_to_msg
-from esni_sim.world import OBJECT_MODES, World
+from esni_ros.qos import LATCHED, OBSERVATIONS, WORLD_EVENTS
+from esni_sim.conversions import change_to_msg, ground_truth_to_response, observation_to_msg
+from esni_sim.household import ChangeConfig, Household
+from esni_sim.world import OBJECT_MODES, World, WorldChange
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -46,6 +52,22 @@ PARAMETERS = [
           "home's spawn", read_only=True),
     Param('objects', 'home', 'object placement: from the home file, or sampled from the '
           'knowledge base with `seed`', read_only=True, choices=OBJECT_MODES),
+    Param('changes.enabled', False, 'the random household: people move objects and open and '
+          'close doors (a changes.script runs whenever given)', read_only=True),
+    Param('changes.seed', 0, 'seed of the random household (per step: the same seed and '
+          'steps give the same changes)', bounds=(0, 2 ** 31 - 1), read_only=True),
+    Param('changes.move_rate', 0.002, 'probability per step that a person moves one random '
+          'movable object the robot does not hold', bounds=(0.0, 1.0), read_only=True),
+    Param('changes.door_rate', 0.001, 'probability per step that a random door closes or '
+          'opens', bounds=(0.0, 1.0), read_only=True),
+    Param('changes.anywhere', 0.1, 'probability that a moved object goes to a uniformly '
+          'drawn room instead of one drawn by the knowledge-base weights', bounds=(0.0, 1.0),
+          read_only=True),
+    Param('changes.doors', Parameter.Type.STRING_ARRAY, 'the doors that may change at random '
+          '(names as on esni/sim/events, e.g. bedroom|kitchen); empty: all', read_only=True),
+    Param('changes.script', Parameter.Type.STRING_ARRAY, "scripted events: 'at step S: move "
+          "cup to bedroom', 'at step S: move 4 to 12 7', 'at step S: close door "
+          "bedroom|kitchen', 'at step S: open door bedroom|kitchen'", read_only=True),
 ]
 
 
@@ -71,6 +93,13 @@ class SimNode(Node):
         self._world = World(home, self._knowledge_base, float(radius),
                             tuple(spawn) if spawn else None, objects=values['objects'],
                             seed=values['seed'], source=values['home'])
+        self._changes = ChangeConfig(
+            enabled=values['changes.enabled'], seed=values['changes.seed'],
+            move_rate=values['changes.move_rate'], door_rate=values['changes.door_rate'],
+            anywhere=values['changes.anywhere'], doors=tuple(values['changes.doors'] or ()),
+            script=tuple(values['changes.script'] or ()))
+        # A bad script line or door name stops the node here, naming it.
+        self._household = Household(self._world, self._knowledge_base, self._changes)
         # Services may run on several executor threads at once: one lock for the world,
         # held while a call changes it and publishes the result, so topics stay in order.
         self._lock = threading.Lock()
@@ -83,12 +112,15 @@ class SimNode(Node):
         # The gripper's report: latched, so that a commander started (or restarted) while
         # the robot carries something knows it at once.
         self._held_pub = self.create_publisher(ObjectMsg, 'esni/held', LATCHED)
+        # Ground truth of the household's changes: a late viewer still gets the recent ones.
+        self._event_pub = self.create_publisher(WorldEvent, 'esni/sim/events', WORLD_EVENTS)
         self.create_service(Move, 'esni/sim/move', self._on_move, callback_group=group)
         self.create_service(Pickup, 'esni/sim/pickup', self._on_pickup, callback_group=group)
         self.create_service(Drop, 'esni/sim/drop', self._on_drop, callback_group=group)
         self.create_service(Reset, 'esni/sim/reset', self._on_reset, callback_group=group)
         self.create_service(GetGroundTruth, 'esni/sim/ground_truth', self._on_ground_truth,
                             callback_group=group)
+        self.create_service(Change, 'esni/sim/change', self._on_change, callback_group=group)
         with self._lock:
             self._publish_world()
         self.get_logger().info(f'started: {self._summary()}')
@@ -116,9 +148,7 @@ class SimNode(Node):
         self._map_info = map_info(home.shape, home.resolution, home.origin)
         # When this world began: a restarted node tells its saved memory's world from a new one.
         self._map_info.map_load_time = self._stamp()
-        truth = self._world.ground_truth()
-        self._map_pub.publish(grid_to_occupancy(truth.occupancy, truth.resolution, truth.origin,
-                                                self._stamp()))
+        self._publish_map()
         self._publish_pose()
         self._publish_held()
         self._observation_pub.publish(self._observation_msg(self._world.observe()))
@@ -126,12 +156,38 @@ class SimNode(Node):
     def _publish_held(self) -> None:
         self._held_pub.publish(object_to_msg(self._world.held))
 
+    def _publish_map(self) -> None:
+        truth = self._world.ground_truth()
+        self._map_pub.publish(grid_to_occupancy(truth.occupancy, truth.resolution, truth.origin,
+                                                self._stamp()))
+
+    def _publish_changes(self, changes: list[WorldChange]) -> None:
+        """Publish and log the household's changes (call with the lock held)."""
+        for change in changes:
+            self._event_pub.publish(change_to_msg(change, self._stamp()))
+            how = 'scripted' if change.scripted else 'household'
+            self.get_logger().info(f'step {change.step}: {change.text} ({how})')
+        if any(change.door is not None for change in changes):
+            self._publish_map()
+        self._log_notes()
+
+    def _log_notes(self) -> None:
+        for note in self._household.take_notes():
+            if 'given up' in note:
+                self.get_logger().warning(note)
+            else:
+                self.get_logger().info(note)
+
     def _summary(self) -> str:
         world = self._world
+        changes = self._changes
+        household = (f'household on (seed {changes.seed}, move rate {changes.move_rate:g}, '
+                     f'door rate {changes.door_rate:g})' if changes.enabled else 'household off')
         return (f'home {world.source or world.home.name} ({world.home.width}x'
                 f'{world.home.height}, {len(world.objects)} objects {world.objects_mode}, '
-                f'seed {world.seed}), sensor radius {world.sensor_radius:g} cells, robot at '
-                f'({world.robot[0]}, {world.robot[1]})')
+                f'seed {world.seed}, {len(world.doors)} doors), sensor radius '
+                f'{world.sensor_radius:g} cells, robot at ({world.robot[0]}, {world.robot[1]}), '
+                f'{household}, {len(changes.script)} scripted events')
 
     def _refused(self, what: str, message: str) -> None:
         if what == 'move':
@@ -163,14 +219,18 @@ class SimNode(Node):
                     self._refused('move', response.message)
                     return response
                 result = self._world.move(int(request.direction))
+                changes = self._household.after_step() if result.success else []
                 response.success = result.success
                 response.error_code = result.code
                 response.message = result.message
                 response.cell = to_cell_msg(result.cell)
-                response.observation = self._observation_msg(result.observation)
+                # After the household's changes: the robot sees at once what changed in view.
+                observation = self._world.observe() if changes else result.observation
+                response.observation = self._observation_msg(observation)
                 if result.success:
                     self._publish_pose()
                     self._observation_pub.publish(response.observation)
+                    self._publish_changes(changes)
                     self.get_logger().debug(f'step {result.observation.step}: robot at '
                                             f'{result.cell}', throttle_duration_sec=1.0)
             if not result.success:
@@ -224,9 +284,16 @@ class SimNode(Node):
             home: Optional[str] = request.home.strip() or None
             with self._lock:
                 self._world.reset(home, seed)
+                response.message = f'reset: {self._summary()}'
+                try:  # the script starts again (it may not fit another home)
+                    self._household = Household(self._world, self._knowledge_base,
+                                                self._changes)
+                except ValueError as error:
+                    self._household = Household(self._world, self._knowledge_base)
+                    response.message += f'; the changes do not fit this home, none will ' \
+                        f'happen: {error}'
                 self._publish_world()
                 response.success = True
-                response.message = f'reset: {self._summary()}'
             self.get_logger().info(response.message)
         except ValueError as error:
             response.success = False
@@ -235,6 +302,26 @@ class SimNode(Node):
         except Exception as error:  # noqa: B902
             response.success = False
             response.message = self._failed('reset', error)
+        return response
+
+    def _on_change(self, request: Change.Request, response: Change.Response) -> Change.Response:
+        try:
+            with self._lock:
+                result = self._household.apply_result(request.event)
+                response.success = result.success
+                response.message = result.change.text if result.change else result.message
+                if result.change is not None:
+                    self._observation_pub.publish(self._observation_msg(self._world.observe()))
+                    self._publish_changes([result.change])
+            if not result.success:
+                self._refused('change', result.message)
+        except ValueError as error:
+            response.success = False
+            response.message = f'change refused: {error}'
+            self._refused('change', str(error))
+        except Exception as error:  # noqa: B902 (the node must survive any request)
+            response.success = False
+            response.message = self._failed('change', error)
         return response
 
     def _on_ground_truth(self, request: GetGroundTruth.Request,

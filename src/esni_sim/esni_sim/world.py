@@ -194,6 +194,7 @@ class _Visibility:
         height, width = walls.shape
         offsets = [tuple(o) for o in self.offsets.tolist()]
         reach = int(math.ceil(self.radius))
+        windows = []
         for cells in blocks:
             xs, ys = [c[0] for c in cells], [c[1] for c in cells]
             # Robot cells within reach of the block, and every cell they can see.
@@ -204,7 +205,15 @@ class _Visibility:
             window = self._compute(walls[wy0:wy1 + 1, wx0:wx1 + 1], offsets)
             visible[ry0:ry1 + 1, rx0:rx1 + 1] = window[ry0 - wy0:ry1 - wy0 + 1,
                                                        rx0 - wx0:rx1 - wx0 + 1]
-        return _Visibility(walls, walkable, self.radius, visible)
+            windows.append((rx0, rx1, ry0, ry1))
+        table = _Visibility(walls, walkable, self.radius, visible)
+        # What a robot cell outside every window sees is unchanged: keep its lookups.
+        kept = self._cache
+        for x0, x1, y0, y1 in windows:
+            kept = {cell: entry for cell, entry in kept.items()
+                    if not (x0 <= cell[0] <= x1 and y0 <= cell[1] <= y1)}
+        table._cache = dict(kept)
+        return table
 
     def lookup(self, cell: Cell) -> tuple[np.ndarray, np.ndarray, int]:
         """

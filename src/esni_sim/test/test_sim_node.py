@@ -49,12 +49,10 @@ def home_file():
         yield path
 
 
-@pytest.fixture(scope='module')
-def sim(home_file):
-    command = [sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p',
-               f'home:={home_file}', '-p', 'sensor_radius:=3.0']
+def serve(command: list[str], make_client=None):
+    """Start the sim node, wait for its services; yield ``(client, process)``."""
     with NodeProcess(command) as process:
-        client = Client()
+        client = (make_client or Client)()
         try:
             for name, service in client.clients.items():
                 if not service.wait_for_service(timeout_sec=TIMEOUT):
@@ -64,13 +62,24 @@ def sim(home_file):
             client.close()
 
 
-@pytest.fixture
-def client(sim, home_file):
+@pytest.fixture(scope='module')
+def sim(home_file):
+    yield from serve([sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p',
+                      f'home:={home_file}', '-p', 'sensor_radius:=3.0'])
+
+
+def fresh(sim, home_file):
+    """Reset the sim to ``home_file``; yield its client; then check the node still runs."""
     client, process = sim
     reply = client.call('reset', Reset.Request(home=str(home_file), seed=-1))
     assert reply.success, reply.message
     yield client
     assert process.alive(), process.output()
+
+
+@pytest.fixture
+def client(sim, home_file):
+    yield from fresh(sim, home_file)
 
 
 def move(client: Client, direction: int) -> Move.Response:
