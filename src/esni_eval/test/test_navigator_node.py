@@ -256,7 +256,11 @@ def test_a_closed_door_that_is_the_only_way_ends_door_closed_naming_the_rooms(sy
         assert status == GoalStatus.STATUS_ABORTED
         assert result.error_code == Navigate.Result.DOOR_CLOSED, result.error_msg
         assert result.error_msg == 'the door between the bathroom and the bedroom is closed'
-        assert result.steps == 0
+        # It went to look first (the door might have opened out of sight): it stands next
+        # to the door, and that door is still shut on its map.
+        final = (result.final_cell.x, result.final_cell.y)
+        assert result.steps > 0
+        assert any(abs(final[0] - x) + abs(final[1] - y) == 1 for x, y in BATHROOM_DOOR), final
     finally:
         client.publish_map(known.occupancy)  # the door opens again
         client.settle(MAP_SETTLE)

@@ -27,10 +27,11 @@ from one that is unreachable anyway:
 
 from dataclasses import dataclass
 import heapq
-from typing import Iterable, Optional
+from typing import Callable, Iterable, Optional
 
-from esni_core.grid import Cell, in_bounds, neighbours4
+from esni_core.grid import bfs_distances, Cell, in_bounds, neighbours4
 from esni_core.room_names import person_names, Rooms
+from esni_navigator.errors import PlanningError
 from esni_navigator.sections import section_of
 import numpy as np
 
@@ -85,6 +86,55 @@ def explain_unreachable(walkable: np.ndarray, ever_free: np.ndarray, start: Cell
     if labels is not None and names:
         said = person_names(Rooms.from_labels(labels, names))
     return Explanation(tuple(doors), door_sentence(doors, said))
+
+
+def explain_closed(walkable: np.ndarray, ever_free: np.ndarray, start: Cell,
+                   goal: Optional[Cell], resolve_goal: Callable[[np.ndarray], Cell],
+                   labels: Optional[np.ndarray] = None,
+                   names: Optional[list[str]] = None) -> Optional[Explanation]:
+    """
+    Return the closed doors that keep ``start`` from a goal that planning found unreachable.
+
+    The goal cell may be unknown (None) because the target itself could not be resolved on
+    the known map (a section or an object behind the door): it is then resolved again with
+    ``resolve_goal`` on the map with every closed opening open. The navigator node and the
+    in-process robot of the benches both decide DOOR_CLOSED here.
+
+    :param resolve_goal: ``walkable -> goal cell``; raises ``PlanningError`` when it cannot.
+    :returns: None when no closed opening is to blame.
+    """
+    closed = closed_openings(ever_free, walkable)
+    if not closed.any():
+        return None
+    if goal is None:
+        try:
+            goal = resolve_goal(walkable | closed)
+        except PlanningError:
+            return None
+    return explain_unreachable(walkable, ever_free, start, [goal], labels, names)
+
+
+def door_approach(walkable: np.ndarray, explanation: Explanation, start: Cell) -> Optional[Cell]:
+    """
+    Return where to stand to look at the first closed door on the way, or None if there.
+
+    A door is seen closed when the robot passed it; it may have opened since, out of sight.
+    The cell is the reachable free 4-neighbour of the door nearest to ``start`` (by path);
+    None when ``start`` is already next to the door, or no neighbour can be reached.
+    """
+    if not explanation.doors:
+        return None
+    door = explanation.doors[0]
+    height, width = walkable.shape
+    around = {cell for x, y in door.cells for cell in neighbours4((x, y), (height, width))
+              if walkable[cell[1], cell[0]]}
+    if start in around or start in door.cells:
+        return None
+    distances = bfs_distances(walkable, start)
+    reachable = [cell for cell in around if distances[cell[1], cell[0]] >= 0]
+    if not reachable:
+        return None
+    return min(reachable, key=lambda cell: (int(distances[cell[1], cell[0]]), cell[1], cell[0]))
 
 
 def _fewest_doors_path(walkable: np.ndarray, closed: np.ndarray, start: Cell,

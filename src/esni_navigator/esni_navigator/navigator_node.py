@@ -51,7 +51,7 @@ from esni_interfaces.action import Navigate
 from esni_interfaces.msg import ObjectArray, SectionGraph, SectionMap
 from esni_interfaces.srv import Move
 from esni_navigator.conversions import path_to_msg
-from esni_navigator.doors import closed_openings, explain_unreachable
+from esni_navigator.doors import door_approach, explain_closed
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.planners import DEFAULT_PLANNER, plan_on, PLANNERS
 from esni_navigator.sections import SectionLayout, sections_along
@@ -364,11 +364,19 @@ class NavigatorNode(Node):
                                     f'answering (waited {timeout:g} s)')
             run.visit(self._robot, run.layout)
             self._feedback(run, force=True)
-            while run.index < len(run.path) - 1:
-                self._check(goal_handle)
-                self._watch(run, planner, kind, goal)
-                if run.index < len(run.path) - 1:
-                    self._step(run, planner, kind, goal)
+            while True:
+                while run.index < len(run.path) - 1:
+                    self._check(goal_handle)
+                    self._watch(run, planner, kind, goal)
+                    if run.index < len(run.path) - 1:
+                        self._step(run, planner, kind, goal)
+                if run.door is None or run.door_seen:
+                    break
+                # At the closed door: it is in sight now. Plan the goal again: through the
+                # door if it opened meanwhile, else DOOR_CLOSED.
+                run.door_seen = True
+                self.get_logger().info(f'at the closed door ({run.door}): looking again')
+                self._plan(run, planner, kind, goal)
             return self._finish(run, ErrorCode.NONE, '')
         except _Stop as stop:
             return self._finish(run, stop.code, stop.message)
@@ -449,10 +457,13 @@ class NavigatorNode(Node):
         except PlanningError as error:
             if error.code != ErrorCode.UNREACHABLE:
                 raise
-            self._raise_if_doors_closed(snapshot, robot, kind, goal, target)
-            if target is not None:
+            approach = self._raise_if_doors_closed(run, snapshot, robot, kind, goal, target)
+            if approach is None and target is not None:
                 raise PlanningError(error.code, f'{target.description}: {error.message}')
-            raise
+            if approach is None:
+                raise
+            target = approach
+            result = plan_on('astar', snapshot.walkable, snapshot.layout, robot, target.cell)
         run.target, run.plan, run.layout = target, result, snapshot.layout
         run.heard = heard  # what this plan knew: _watch looks at what came after
         run.path, run.index = result.path, 0
@@ -490,31 +501,39 @@ class NavigatorNode(Node):
             return f'in {said.get(section, section.replace("_", " "))}'
         return place
 
-    def _raise_if_doors_closed(self, snapshot: _Snapshot, robot: Cell, kind: str,
-                               goal: Navigate.Goal, target: Optional[Target]) -> None:
+    def _raise_if_doors_closed(self, run: '_Run', snapshot: _Snapshot, robot: Cell, kind: str,
+                               goal: Navigate.Goal, target: Optional[Target]
+                               ) -> Optional[Target]:
         """
         Raise DOOR_CLOSED if only closed openings keep the robot from the target.
 
         The target is resolved again on the map with every closed opening open when it
         could not be resolved on the known map (a section or an object behind the door).
+        A door that the robot is not next to may have opened out of sight since it was seen
+        shut: once per goal the robot goes to it first (the returned target), and the goal
+        is planned again from there.
+
+        :returns: None when no closed door is to blame (the caller raises UNREACHABLE).
         """
-        closed = closed_openings(snapshot.ever_free, snapshot.walkable)
-        if not closed.any():
-            return
-        if target is None:
-            try:
-                target = self._resolve(snapshot, snapshot.walkable | closed, robot, kind, goal)
-            except PlanningError:
-                return
         layout = snapshot.layout
-        found = explain_unreachable(snapshot.walkable, snapshot.ever_free, robot,
-                                    [target.cell], layout.labels if layout else None,
-                                    layout.names if layout else None)
+        found = explain_closed(snapshot.walkable, snapshot.ever_free, robot,
+                               None if target is None else target.cell,
+                               lambda walkable: self._resolve(snapshot, walkable, robot, kind,
+                                                              goal).cell,
+                               layout.labels if layout else None,
+                               layout.names if layout else None)
         if found is None:
-            return
+            return None
+        approach = None if run.door_seen else door_approach(snapshot.walkable, found, robot)
+        if approach is not None:
+            run.door = found.sentence
+            self.get_logger().info(f'{found.sentence}: going to look at it from {approach}')
+            return Target(approach, 'cell', description=f'the closed door at {approach}')
         cells = [cell for door in found.doors for cell in door.cells]
-        self.get_logger().info(f'{target.description} is out of reach only because of closed '
-                               f'openings at {", ".join(map(str, cells))}: {found.sentence}')
+        what = target.description if target is not None else \
+            f'{kind} {goal.target_name or goal.object_id}'
+        self.get_logger().info(f'{what} is out of reach only because of closed openings at '
+                               f'{", ".join(map(str, cells))}: {found.sentence}')
         raise PlanningError(ErrorCode.DOOR_CLOSED, found.sentence)
 
     def _watch(self, run: '_Run', planner: str, kind: str, goal: Navigate.Goal) -> None:
@@ -666,6 +685,8 @@ class _Run:
         self.sections: list[str] = []
         self.last_feedback = 0.0
         self.heard: tuple = (-1, None)  # (input version, objects) the plan was made on
+        self.door: Optional[str] = None  # the closed door it goes to look at, if any
+        self.door_seen = False           # it stood at that door and planned again
 
     def visit(self, cell: Cell, layout: Optional[SectionLayout]) -> None:
         """Record the section of a cell the robot stood on."""

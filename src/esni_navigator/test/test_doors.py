@@ -103,3 +103,32 @@ def test_closed_openings_are_cells_free_once_and_blocked_now():
     assert np.argwhere(closed_openings(ever_free, walkable)).tolist() == [[4, 5]]
     with pytest.raises(ValueError, match='3x2 but the map is 10x7'):
         closed_openings(np.zeros((2, 3), bool), walkable)
+
+
+def test_the_robot_goes_to_look_at_a_door_it_is_not_next_to():
+    from esni_navigator.doors import door_approach
+    walkable, ever_free, labels = home([KITCHEN_DOOR])
+    found = explain_unreachable(walkable, ever_free, (8, 5), [(2, 4)], labels, NAMES)
+    assert door_approach(walkable, found, (8, 5)) == (6, 4)  # the hall side of the door
+    assert door_approach(walkable, found, (6, 4)) is None      # there: it sees the door
+
+
+def test_a_goal_behind_a_door_is_resolved_with_the_doors_open():
+    from esni_navigator.doors import explain_closed
+    from esni_navigator.errors import ErrorCode, PlanningError
+    walkable, ever_free, labels = home([KITCHEN_DOOR])
+    opened = []
+
+    def resolve_goal(cells):
+        opened.append(bool(cells[KITCHEN_DOOR[1], KITCHEN_DOOR[0]]))
+        return (2, 4)
+
+    found = explain_closed(walkable, ever_free, (8, 5), None, resolve_goal, labels, NAMES)
+    assert found.sentence == 'the door between the kitchen and the hall is closed'
+    assert opened == [True]
+
+    def unresolvable(cells):
+        raise PlanningError(ErrorCode.UNKNOWN_TARGET, 'no such room')
+
+    assert explain_closed(walkable, ever_free, (8, 5), None, unresolvable, labels, NAMES) is None
+    assert explain_closed(walkable, walkable, (8, 5), None, resolve_goal) is None  # none closed
