@@ -34,6 +34,12 @@ medians, failures; the issue's targets (semantic mean <= 0.5 x rescan mean over 
 and homes, semantic median within 2 x the oracle's). ``--write [FILE]`` writes
 ``bench/results/search.json`` (format of ``esni_bringup.report``; per case ``data_set``:
 ``development``, ``real_dev`` or ``real_heldout``).
+
+Defaults: 4 rounds x 5 moved objects per home (a few fewer where a home has fewer movable
+objects), seed 0, radius 3. The default run (development + real_dev, 145 searches) takes
+about 30 s on 2 shared cores, ``--homes all`` (193 searches) about 1 minute, ``--quick``
+under a second. The held-out homes were run once, after the tuning (COVERAGE etc. in
+``esni_explorer.search`` were chosen on development + real_dev only).
 """
 
 import argparse
@@ -313,7 +319,7 @@ def main() -> int:
         arguments = {'homes': args.homes, 'rounds': args.rounds, 'moved': args.moved,
                      'seed': args.seed, 'sensor_radius': args.sensor_radius,
                      'anywhere': ANYWHERE, 'budget_per_cell': BUDGET}
-        write_result(args.write, 'search', 'python3 bench/search_bench.py ' +
+        write_result(args.write, 'bench/search_bench.py', 'python3 bench/search_bench.py ' +
                      ' '.join(sys.argv[1:]), arguments, seconds, data_sets,
                      {'cases': cases, 'groups': [{'group': label, **f} for label, f in groups]})
     return 0
