@@ -17,10 +17,15 @@ after each of its steps (``after_step``, called after every successful move):
   ``corridor``) with probability ``anywhere``; the cell uniformly among the section's free
   cells (no object, not the robot's, not in a doorway). With probability ``door_rate`` a
   random door (of ``doors``; empty: all) toggles; a door the robot or an object stands in
-  stays open.
+  stays open. A door that closed by chance opens again with probability ``reopen_rate`` per
+  step (people close a door for a while, then open it), so a closed door stays shut for
+  ``1 / reopen_rate`` steps on average.
+- Time goes on while the robot stands still: ``tick()`` is one household step without a
+  move (the sim node calls it every ``changes.tick_period`` seconds in which the robot did
+  not move; a bench calls it while the robot waits).
 
-Seeded per step: the draws of step S depend only on ``seed`` and S, so the same seed and the
-same steps give the same changes, whatever else ran. ``apply(text)`` makes one event now, in
+Seeded per step: the draws of step S depend only on ``seed`` and S (of tick T on ``seed`` and
+T), so the same seed and the same steps give the same changes, whatever else ran. ``apply(text)`` makes one event now, in
 the script's words without ``at step S:`` (the ``esni/sim/change`` service).
 """
 
@@ -63,12 +68,13 @@ class ChangeConfig:
     seed: int = 0
     move_rate: float = 0.002  # P(a person moves one object) per step
     door_rate: float = 0.001  # P(a random door toggles) per step
+    reopen_rate: float = 0.0  # P(a door that closed by chance opens again) per step
     anywhere: float = 0.1     # P(the destination section is uniform, not by the weights)
     doors: tuple[str, ...] = ()   # the doors that may change at random; empty: all
     script: tuple[str, ...] = ()  # 'at step S: <event>' lines
 
     def __post_init__(self):
-        for name in ('move_rate', 'door_rate', 'anywhere'):
+        for name in ('move_rate', 'door_rate', 'reopen_rate', 'anywhere'):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
                     or not 0.0 <= float(value) <= 1.0:
@@ -259,6 +265,8 @@ class Household:
         self._notes: list[str] = []
         self._movable = sorted(o.id for o in self.world.objects.values() if o.movable)
         self._cells = self._section_cells()
+        self._ticks = 0                   # tick() calls since the start (idle steps)
+        self._by_chance: set[str] = set()  # doors the random process closed, still shut
 
     def _section_cells(self) -> dict[str, list[Cell]]:
         """Return section -> the cells objects may be put on: free, not furniture, no door."""
@@ -320,12 +328,28 @@ class Household:
             changes.extend(self._random(step))
         return changes
 
+    def tick(self) -> list[WorldChange]:
+        """Let one household step pass while the robot stands still (the random process)."""
+        if not self.config.enabled:
+            return []
+        self._ticks += 1
+        return self._random(-self._ticks)  # keys of their own: never a step's
+
     def _random(self, step: int) -> list[WorldChange]:
         seed = self.config.seed
         changes = []
         move_draw, door_draw = _units(seed, step)
         moves = move_draw < self.config.move_rate
         doors = door_draw < self.config.door_rate and self._random_doors
+        self._by_chance &= self.world.closed_doors  # opened meanwhile by a script or service
+        if self._by_chance and self.config.reopen_rate > 0:
+            reopen = random.Random(f'household:reopen:{seed}:{step}')
+            for name in sorted(self._by_chance):
+                if reopen.random() < self.config.reopen_rate:
+                    result = self.world.set_door(name, False)
+                    if result.change is not None:
+                        changes.append(result.change)
+                        self._by_chance.discard(name)
         if not (moves or doors):
             return changes
         rng = random.Random(f'household:{seed}:{step}')
@@ -345,6 +369,10 @@ class Household:
             result = self.world.set_door(name, name not in self.world.closed_doors)
             if result.change is not None:
                 changes.append(result.change)
+                if result.change.kind == 'closed':
+                    self._by_chance.add(name)
+                else:
+                    self._by_chance.discard(name)
             elif not result.success:
                 self._notes.append(f'step {step}: {result.message}')
         return changes
