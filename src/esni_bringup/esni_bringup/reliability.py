@@ -214,7 +214,7 @@ class User:
         from action_msgs.msg import GoalStatusArray
         from esni_interfaces.action import Explore, Navigate
         from esni_interfaces.msg import Object, SectionMap
-        from esni_interfaces.srv import Drop, GetGroundTruth, Move, Pickup, Reset
+        from esni_interfaces.srv import Change, Drop, GetGroundTruth, Move, Pickup, Reset
         from esni_ros.qos import EVENTS, LATCHED
         from geometry_msgs.msg import PoseStamped
         from nav_msgs.msg import OccupancyGrid
@@ -248,7 +248,8 @@ class User:
                 status_qos)
         self.clients = {name: self.node.create_client(kind, f'esni/sim/{name}') for name, kind
                         in (('move', Move), ('pickup', Pickup), ('drop', Drop),
-                            ('reset', Reset), ('ground_truth', GetGroundTruth))}
+                            ('reset', Reset), ('ground_truth', GetGroundTruth),
+                            ('change', Change))}
         self.navigate_client = ActionClient(self.node, Navigate, 'esni/navigate')
         self.explore_client = ActionClient(self.node, Explore, 'esni/explore')
         self._session.spin_in_background()

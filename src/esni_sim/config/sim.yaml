@@ -13,6 +13,8 @@ sim:
       seed: 0            # seed of the random household: the same seed and steps, the same changes
       move_rate: 0.002   # P(a person moves one random movable object, never the held one) per step
       door_rate: 0.001   # P(a random door closes or opens) per step
+      reopen_rate: 0.0   # P(a door the household closed opens again) per step; 0: door_rate only
+      tick_period: 0.5   # the household goes on while the robot stands still: a step per [s]
       anywhere: 0.1      # P(the object goes to a uniform room, not one by knowledge-base weight)
       doors: []          # doors that may change at random (e.g. 'bedroom|kitchen'); empty: all
       # Scripted events, each 'at step S: <event>' (S = successful moves since the reset):

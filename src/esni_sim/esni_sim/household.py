@@ -25,8 +25,9 @@ after each of its steps (``after_step``, called after every successful move):
   not move; a bench calls it while the robot waits).
 
 Seeded per step: the draws of step S depend only on ``seed`` and S (of tick T on ``seed`` and
-T), so the same seed and the same steps give the same changes, whatever else ran. ``apply(text)`` makes one event now, in
-the script's words without ``at step S:`` (the ``esni/sim/change`` service).
+T), so the same seed and the same steps give the same changes, whatever else ran.
+``apply(text)`` makes one event now, in the script's words without ``at step S:`` (the
+``esni/sim/change`` service).
 """
 
 from dataclasses import dataclass, replace

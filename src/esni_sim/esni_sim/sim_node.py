@@ -60,6 +60,11 @@ PARAMETERS = [
           'movable object the robot does not hold', bounds=(0.0, 1.0), read_only=True),
     Param('changes.door_rate', 0.001, 'probability per step that a random door closes or '
           'opens', bounds=(0.0, 1.0), read_only=True),
+    Param('changes.reopen_rate', 0.0, 'probability per step that a door the household closed '
+          'opens again (0: it toggles only by door_rate)', bounds=(0.0, 1.0), read_only=True),
+    Param('changes.tick_period', 0.5, 'while the robot stands still the household goes on: '
+          'one random step per this many seconds without a move [s]; 0: only after moves',
+          bounds=(0.0, 3600.0), read_only=True),
     Param('changes.anywhere', 0.1, 'probability that a moved object goes to a uniformly '
           'drawn room instead of one drawn by the knowledge-base weights', bounds=(0.0, 1.0),
           read_only=True),
@@ -96,6 +101,7 @@ class SimNode(Node):
         self._changes = ChangeConfig(
             enabled=values['changes.enabled'], seed=values['changes.seed'],
             move_rate=values['changes.move_rate'], door_rate=values['changes.door_rate'],
+            reopen_rate=values['changes.reopen_rate'],
             anywhere=values['changes.anywhere'], doors=tuple(values['changes.doors'] or ()),
             script=tuple(values['changes.script'] or ()))
         # A bad script line or door name stops the node here, naming it.
@@ -121,9 +127,24 @@ class SimNode(Node):
         self.create_service(GetGroundTruth, 'esni/sim/ground_truth', self._on_ground_truth,
                             callback_group=group)
         self.create_service(Change, 'esni/sim/change', self._on_change, callback_group=group)
+        self._moved_since_tick = False
+        if self._changes.enabled and values['changes.tick_period'] > 0:
+            self.create_timer(values['changes.tick_period'], self._on_tick,
+                              callback_group=group)
         with self._lock:
             self._publish_world()
         self.get_logger().info(f'started: {self._summary()}')
+
+    def _on_tick(self) -> None:
+        """Let the household go on while the robot stands still (people act in time)."""
+        with self._lock:
+            if self._moved_since_tick:
+                self._moved_since_tick = False
+                return
+            changes = self._household.tick()
+            if changes:
+                self._observation_pub.publish(self._observation_msg(self._world.observe()))
+                self._publish_changes(changes)
 
     # --- publishing -----------------------------------------------------------------------
 
@@ -220,6 +241,7 @@ class SimNode(Node):
                     return response
                 result = self._world.move(int(request.direction))
                 changes = self._household.after_step() if result.success else []
+                self._moved_since_tick |= result.success
                 response.success = result.success
                 response.error_code = result.code
                 response.message = result.message

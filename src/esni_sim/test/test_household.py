@@ -215,3 +215,34 @@ def test_any_text_parses_or_raises_a_value_error_that_says_why(text):
         parse_script_line(text, world, KB)
     except ValueError as error:
         assert str(error) and len(str(error)) < 600
+
+
+def test_time_goes_on_while_the_robot_stands_still_and_doors_reopen():
+    world, household = rooms(enabled=True, seed=4, move_rate=0.0, door_rate=0.2,
+                             reopen_rate=0.1)
+    steps_before = world.step_count
+    changes = [change for _ in range(400) for change in household.tick()]
+    assert world.step_count == steps_before  # nobody moved the robot
+    kinds = Counter(change.kind for change in changes)
+    assert kinds['closed'] > 5 and kinds['opened'] > 5
+    # The same seed gives the same idle changes; the robot's steps draw other numbers.
+    again_world, again = rooms(enabled=True, seed=4, move_rate=0.0, door_rate=0.2,
+                               reopen_rate=0.1)
+    assert [(c.kind, c.door.name) for _ in range(400) for c in again.tick()] == \
+        [(c.kind, c.door.name) for c in changes]
+    off_world, off = rooms(enabled=False, seed=4, door_rate=0.2)
+    assert all(off.tick() == [] for _ in range(50))
+
+
+def test_a_door_closed_by_chance_stays_shut_for_about_one_over_the_reopen_rate():
+    world, household = rooms(enabled=True, seed=8, move_rate=0.0, door_rate=0.02,
+                             reopen_rate=0.05)
+    shut, closed_at = [], {}
+    for tick in range(20000):
+        for change in household.tick():
+            if change.kind == 'closed':
+                closed_at[change.door.name] = tick
+            elif change.door.name in closed_at:
+                shut.append(tick - closed_at.pop(change.door.name))
+    assert len(shut) > 30
+    assert 10 < sum(shut) / len(shut) < 40  # 1 / 0.05 = 20 ticks, a door toggled meanwhile

@@ -114,3 +114,25 @@ def test_a_bad_script_line_stops_the_node_naming_it():
     command = [sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p',
                'changes.script:=["at step 3: move piano to kitchen"]']
     assert_start_refused(command, ['changes script line 1', 'piano'], TIMEOUT)
+
+
+def test_the_household_goes_on_while_the_robot_stands_still(home_file):
+    path, _ = home_file
+    with_ticks = serve([sys.executable, '-m', 'esni_sim.sim_node', '--ros-args', '-p',
+                        f'home:={path}', '-p', 'changes.enabled:=true', '-p',
+                        'changes.move_rate:=0.0', '-p', 'changes.door_rate:=1.0', '-p',
+                        'changes.tick_period:=0.05'], ChangeClient)
+    client, process = next(with_ticks)
+    try:
+        events = client.subscribe(WorldEvent, 'esni/sim/events', WORLD_EVENTS)
+
+        def idle_kinds() -> set:
+            # The module's other sim may be heard too: its events are scripted or later.
+            return {e.kind for e in events if e.step == 0 and not e.scripted}
+
+        # No move at all: the doors still close and open, a household step per tick.
+        client.wait(lambda: idle_kinds() >= {WorldEvent.CLOSED, WorldEvent.OPENED},
+                    'doors closing and opening with the robot standing still')
+        assert process.alive(), process.output()
+    finally:
+        with_ticks.close()
