@@ -331,6 +331,9 @@ class Household:
 
     def tick(self) -> list[WorldChange]:
         """Let one household step pass while the robot stands still (the random process)."""
+        if self.world.resets != self._resets:
+            self.restart()  # a new world: its script starts again at its step 0
+            self._last_step = 0
         if not self.config.enabled:
             return []
         self._ticks += 1

@@ -246,3 +246,15 @@ def test_a_door_closed_by_chance_stays_shut_for_about_one_over_the_reopen_rate()
                 shut.append(tick - closed_at.pop(change.door.name))
     assert len(shut) > 30
     assert 10 < sum(shut) / len(shut) < 40  # 1 / 0.05 = 20 ticks, a door toggled meanwhile
+
+
+def test_a_tick_after_a_reset_restarts_the_household_like_a_step():
+    world, household = rooms(enabled=True, seed=4, move_rate=0.0, door_rate=1.0,
+                             script=['at step 1: move apple to bedroom'])
+    walk(world, household, 2)
+    for _ in range(3):
+        household.tick()
+    world.reset()
+    assert world.closed_doors == set() and household.tick()  # the doors go on at once
+    moved = walk(world, household, 1)
+    assert [c.kind for c in moved if c.scripted] == ['moved']  # the script began again
