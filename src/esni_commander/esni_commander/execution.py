@@ -515,7 +515,7 @@ class Executor:
 
     def _drive(self, run: _Run, goal: NavGoal) -> Outcome:
         """Navigate; behind a closed door try again for ``door_wait`` (cancel: at once)."""
-        deadline = self.robot.clock() + self.config.door_wait
+        deadline = None  # the wait begins when the robot first finds the door closed
         waited = False
         while True:
             # Sent once: the navigator waits for a target it has not heard of yet.
@@ -523,7 +523,9 @@ class Executor:
             run.steps += outcome.steps
             if outcome.canceled or run.cancel.is_set():
                 raise _Canceled()
-            left = deadline - self.robot.clock()
+            if deadline is None and outcome.code is NavigateError.DOOR_CLOSED:
+                deadline = self.robot.clock() + self.config.door_wait
+            left = 0.0 if deadline is None else deadline - self.robot.clock()
             if outcome.code is not NavigateError.DOOR_CLOSED or left <= 0:
                 if waited and outcome.code is NavigateError.DOOR_CLOSED:
                     return replace(outcome, message=replies.door_waited(
@@ -580,20 +582,49 @@ class Executor:
         """
         held = self.held
         reason = 'no free cell next to me'
-        for cell in self._drop_cells(held):
-            outcome = self.robot.drop(cell)
-            if outcome.code is DropError.EMPTY_HANDS:
-                self.held = None  # a missed report, a restarted sim: the robot knows
-                run.picked.discard(held.id)
-                return None, 'I was not holding it'
-            if outcome.success:
-                robot = self.robot.cell()
-                lies = outcome.item or replace(held, cell=cell or robot or held.cell)
-                self.held = None
-                run.picked.discard(held.id)
-                return lies, ''
-            reason = clause(outcome.message)
+        crowded = True  # no cell tried, or each one refused as taken by another object
+        for attempt in range(2):
+            if attempt and not (crowded and self._step_aside(run, held)):
+                break  # refused for another reason, or nowhere free to step to
+            for cell in self._drop_cells(held):
+                outcome = self.robot.drop(cell)
+                if outcome.code is DropError.EMPTY_HANDS:
+                    self.held = None  # a missed report, a restarted sim: the robot knows
+                    run.picked.discard(held.id)
+                    return None, 'I was not holding it'
+                if outcome.success:
+                    robot = self.robot.cell()
+                    lies = outcome.item or replace(held, cell=cell or robot or held.cell)
+                    self.held = None
+                    run.picked.discard(held.id)
+                    return lies, ''
+                reason = clause(outcome.message)
+                crowded &= outcome.code is DropError.CELL_TAKEN
         return None, reason
+
+    def _step_aside(self, run: _Run, held: KnownObject) -> bool:
+        """
+        Go to the nearest free cell that holds nothing, in this room if it can; True if there.
+
+        Where the robot stands, every cell may be taken (people leave things about): the
+        object is then put down a few steps away rather than kept.
+        """
+        robot, known = self.robot.cell(), self.robot.known_map()
+        if robot is None or known is None:
+            return False
+        taken = {obj.cell for obj in self.robot.objects() if obj.id != held.id} | {robot}
+        walkable = known == FREE
+        distances = bfs_distances(walkable, robot)
+        here = self.robot.section_at(robot)
+        spots = [(self.robot.section_at(cell) != here, int(distances[y, x]), y, x)
+                 for y, x in zip(*np.nonzero(distances > 0))
+                 for cell in [(int(x), int(y))] if cell not in taken]
+        if not spots:
+            return False
+        _, _, y, x = min(spots)
+        outcome = self.robot.navigate(NavGoal('cell', cell=(int(x), int(y))), run.cancel)
+        run.steps += outcome.steps
+        return outcome.success
 
     def _drop_cells(self, held: KnownObject) -> list[Optional[Cell]]:
         """Return where to try to drop: None (the robot's cell), then free neighbours."""

@@ -215,3 +215,41 @@ def test_the_door_wait_counts_in_the_robots_clock(kb):
     assert result.state is TaskState.FAILED
     assert stepped.waits == [5.0] * 6  # 30 s of the robot's time, in retry periods
     assert time.monotonic() - started < 30.0  # none of it spent asleep
+
+
+def test_the_door_wait_begins_when_the_door_is_found_closed(kb):
+    from esni_commander.execution import Executor
+    robot, _ = make(kb)
+    robot.closed.add(KITCHEN_DOOR)
+    stepped = SteppedRobot(robot)
+    navigate = robot.navigate
+
+    def slow_navigate(goal, cancel):
+        stepped.now += 100.0  # the way to the door took longer than the whole wait
+        return navigate(goal, cancel)
+
+    stepped.navigate = slow_navigate
+    config = ExecutorConfig(default_user_place='bedroom', door_wait=30.0, door_retry_period=5.0)
+    result = Executor(stepped, kb, config).execute(plan_of(kb, 'Navigate', 'bedroom'))
+    assert result.message.endswith('and it stayed closed for 30 s.'), result.message
+    assert stepped.waits  # it did wait at the door, however long the way there
+
+
+def test_where_every_cell_is_taken_the_robot_steps_aside_to_put_the_object_down(kb):
+    from esni_commander.execution import NavGoal
+    from esni_commander.fake_robot import FakeObject
+    robot, executor = make(kb)
+    goal = robot._goal_cell(NavGoal('section', 'kitchen'), ~robot.blocked())
+    height, width = robot.height, robot.width
+    clutter = [goal] + [(goal[0] + dx, goal[1] + dy) for dx, dy in ((0, 1), (0, -1), (-1, 0),
+                                                                      (1, 0))]
+    free = [cell for cell in clutter if 0 <= cell[0] < width and 0 <= cell[1] < height
+            and not robot.blocked()[cell[1], cell[0]]
+            and all(obj.cell != cell for obj in robot.world.values())]
+    for number, cell in enumerate(free, start=20):
+        robot.world[number] = FakeObject(number, 'newspaper', cell)
+        robot.known.add(number)
+    result = executor.execute(plan_of(kb, 'Bring', 'cloth', 'kitchen'))
+    assert result.success, result.message
+    cloth = robot.world[CLOTH]
+    assert robot.section_at(cloth.cell) == 'kitchen' and cloth.cell not in free
