@@ -241,8 +241,8 @@ def test_where_every_cell_is_taken_the_robot_steps_aside_to_put_the_object_down(
     robot, executor = make(kb)
     goal = robot._goal_cell(NavGoal('section', 'kitchen'), ~robot.blocked())
     height, width = robot.height, robot.width
-    clutter = [goal] + [(goal[0] + dx, goal[1] + dy) for dx, dy in ((0, 1), (0, -1), (-1, 0),
-                                                                      (1, 0))]
+    around = ((0, 1), (0, -1), (-1, 0), (1, 0))
+    clutter = [goal] + [(goal[0] + dx, goal[1] + dy) for dx, dy in around]
     free = [cell for cell in clutter if 0 <= cell[0] < width and 0 <= cell[1] < height
             and not robot.blocked()[cell[1], cell[0]]
             and all(obj.cell != cell for obj in robot.world.values())]
