@@ -157,10 +157,9 @@ def print_table(rows: list[dict], total) -> None:
 def main(argv: Optional[list[str]] = None) -> int:
     """Run the homes, print the table and the wrong commands; exit 1 below the target."""
     use_sources()
-    from esni_bringup.e2e_commands import (data_set, generate_commands, resolve_homes,
-                                           Tally, TARGET)
+    from esni_bringup.e2e_commands import generate_commands, resolve_homes, Tally, TARGET
     from esni_core.home_io import load_home
-    from esni_core.homes import HOME_SETS
+    from esni_core.homes import data_set, HOME_SETS
     from esni_core.knowledge import load_knowledge_base
     from esni_ros.testing import claim_domain_id
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])

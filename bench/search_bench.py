@@ -63,16 +63,6 @@ STRATEGIES = ('semantic', 'rescan')
 SETS = {'development': ('paper', 'flat', 'house')}
 
 
-def data_set_of(home: str) -> str:
-    """Return the data set of a home: development, real_dev or real_heldout."""
-    from esni_core.homes import REAL_DEV, REAL_HELDOUT
-    if home in REAL_DEV:
-        return 'real_dev'
-    if home in REAL_HELDOUT:
-        return 'real_heldout'
-    return 'development'
-
-
 def homes_of(text: str) -> list[str]:
     """Return the homes of ``--homes``: sets (development, real_dev, ...) or names, by commas."""
     from esni_core.homes import HOME_SETS
@@ -203,6 +193,7 @@ def run_home(home_name: str, args: argparse.Namespace, kb) -> list[dict]:
     """Return the cases of one home: every moved object searched by each strategy."""
     from esni_core.grid import bfs_distances
     from esni_core.home import Home
+    from esni_core.homes import data_set
     from esni_segmentation.segmentation import segment
     from esni_sim.world import World
     base = World.load(home_name, kb, sensor_radius=args.sensor_radius)
@@ -225,7 +216,7 @@ def run_home(home_name: str, args: argparse.Namespace, kb) -> list[dict]:
         for index, cell in sorted(moved.items()):
             name = objects[index].name
             world = World(moved_home, kb, args.sensor_radius)
-            case = {'home': home_name, 'data_set': data_set_of(home_name),
+            case = {'home': home_name, 'data_set': data_set(home_name),
                     'round': round_index, 'object': name, 'from': list(home.objects[index].cell),
                     'to': list(cell), 'start': list(start),
                     'oracle': oracle_steps(world, name, start, walkable)}

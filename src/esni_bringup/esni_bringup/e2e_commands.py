@@ -39,7 +39,7 @@ from typing import Optional, Sequence
 from esni_bringup.reliability import true_section
 from esni_core.codes import TaskState
 from esni_core.home import Home, NO_SECTION
-from esni_core.homes import home_set, HOME_SETS, REAL_DEV, REAL_HELDOUT
+from esni_core.homes import home_set, HOME_SETS
 from esni_core.knowledge import KnowledgeBase
 from esni_core.room_names import kind
 from esni_language.parser import spoken
@@ -250,12 +250,3 @@ def resolve_homes(items: Sequence[str]) -> list[str]:
         else:
             homes.append(item)
     return list(dict.fromkeys(homes))
-
-
-def data_set(home: str) -> Optional[str]:
-    """Return the ``report.DATA_SETS`` name of a home: real_dev, real_heldout, development."""
-    if home in REAL_DEV:
-        return 'real_dev'
-    if home in REAL_HELDOUT:
-        return 'real_heldout'
-    return 'development' if home in HOME_SETS['builtin'] else None

@@ -4,12 +4,11 @@ The pure parts of ``bench/real_homes_bench.py``: commands from a true home, judg
 No node is started here: the bench itself is the end-to-end run.
 """
 
-from esni_bringup.e2e_commands import (BRING, Command, data_set, FIND, generate_commands,
-                                       judge, named_room, NAVIGATE, resolve_homes, room_kinds,
-                                       Tally)
+from esni_bringup.e2e_commands import (BRING, Command, FIND, generate_commands, judge,
+                                       named_room, NAVIGATE, resolve_homes, room_kinds, Tally)
 from esni_core.codes import TaskState
 from esni_core.home_io import load_home
-from esni_core.homes import home_set
+from esni_core.homes import data_set, home_set
 from esni_core.knowledge import load_knowledge_base
 from esni_core.room_names import kind
 from esni_language.parser import parse

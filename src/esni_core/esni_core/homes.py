@@ -13,7 +13,7 @@ stays a held-out measure.
 
 import importlib.resources
 import pathlib
-from typing import Union
+from typing import Optional, Union
 
 DEFAULT_HOME = 'paper'
 BUILTIN_HOMES = ('paper', 'flat', 'house')
@@ -28,6 +28,20 @@ HOME_SETS = {
 }
 # Every home name load_home accepts besides a path.
 SHIPPED_HOMES = BUILTIN_HOMES + HOME_SETS['real']
+
+
+def data_set(home: str) -> Optional[str]:
+    """
+    Return the data set a shipped home's figures belong to (``esni_bringup.report.DATA_SETS``).
+
+    ``development`` for the built-in homes, ``real_dev`` or ``real_heldout`` for the real
+    ones; None for any other home (a file of one's own is in no data set).
+    """
+    if home in REAL_DEV:
+        return 'real_dev'
+    if home in REAL_HELDOUT:
+        return 'real_heldout'
+    return 'development' if home in BUILTIN_HOMES else None
 
 
 def builtin_homes_dir() -> pathlib.Path:
