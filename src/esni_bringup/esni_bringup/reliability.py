@@ -16,6 +16,7 @@ The reliability harness: the whole graph as processes, a user node, and the load
 """
 
 import collections
+import contextlib
 from dataclasses import dataclass, field
 import pathlib
 import random
@@ -25,7 +26,7 @@ import sys
 import tempfile
 import threading
 import time
-from typing import Callable, Optional
+from typing import Callable, Iterator, Optional
 
 from esni_core.codes import FINAL_STATES, TaskState
 
@@ -503,6 +504,31 @@ def explore_fully(user: User, max_steps: int = 2 ** 32 - 1, timeout: float = 240
     """Explore the home to the end with the frontier strategy; return (status, result)."""
     from esni_interfaces.action import Explore
     return user.explore(Explore.Goal(max_steps=max_steps, strategy='frontier'), timeout)
+
+
+@contextlib.contextmanager
+def explored_graph(home: str, user_name: str, overrides: Optional[dict] = None,
+                   log_dir: Optional[pathlib.Path] = None) -> Iterator[tuple]:
+    """
+    Run the whole graph on ``home``, explored to the end and segmented; yield (graph, user).
+
+    For test modules that share one graph: the commander answers, the home is explored
+    (frontier) and every true section is on the section map before the first test.
+    """
+    graph = ReliabilityGraph(home, overrides=overrides, log_dir=log_dir)
+    user = None
+    try:
+        graph.start()
+        user = User(user_name)
+        user.ping_commander()
+        _, result = explore_fully(user)
+        assert result.complete, result
+        wait_for_every_section(user)
+        yield graph, user
+    finally:
+        if user is not None:
+            user.close()
+        graph.stop()
 
 
 def objects_accounted(before: dict, after: dict) -> list[str]:

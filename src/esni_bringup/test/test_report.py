@@ -37,7 +37,9 @@ def test_every_result_file_names_its_data_sets():
                                         *d['parser']['sets'].values()],
                  'speech': lambda d: [d],
                  'real_homes': lambda d: d['homes'],
-                 'ros2cli': lambda d: d['results']}[name](document)
+                 'ros2cli': lambda d: d['results'],
+                 'search': lambda d: d['cases'],
+                 'changing_home': lambda d: d['rows']}[name](document)
         for case in cases:
             assert case['data_set'] in document['data_sets'], (name, case)
 
