@@ -88,3 +88,24 @@ def test_empty_and_single_section_maps():
 def test_label_without_name_is_an_error():
     with pytest.raises(ValueError, match='label 1 has no name'):
         section_graph(np.array([[0, 1]], dtype=np.int16), ['kitchen'])
+
+
+def test_the_section_graph_follows_a_door_that_closes_and_opens():
+    """A closed door is occupied on the map: the two rooms lose their edge (open: they have it)."""
+    from esni_core.agent_view import full_view
+    from esni_core.home_io import load_home
+    from esni_core.knowledge import load_knowledge_base
+    from esni_segmentation.segmentation import segment
+    kb = load_knowledge_base()
+    home = load_home('paper', kb)
+    occupancy, objects = full_view(home, kb)
+
+    def graph_of(grid):
+        result = segment('joint', grid, objects, kb, resolution=home.resolution)
+        return section_graph(result.labels, list(result.names))
+
+    assert graph_of(occupancy).has_edge('bathroom', 'bedroom')
+    closed = occupancy.copy()
+    closed[12, 6] = 100  # the bathroom's only door, (6, 12)
+    shut = graph_of(closed)
+    assert 'bathroom' in shut and not shut.has_edge('bathroom', 'bedroom')
