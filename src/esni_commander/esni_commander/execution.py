@@ -65,7 +65,7 @@ from esni_commander import replies
 from esni_commander.replies import clause, could_not
 from esni_core import room_names
 from esni_core.agent_view import KnownObject
-from esni_core.codes import DropError, ExploreError, NavigateError, TaskState
+from esni_core.codes import DropError, ExploreError, NavigateError, PickupError, TaskState
 from esni_core.grid import bfs_distances, Cell, neighbours4
 from esni_core.knowledge import KnowledgeBase
 from esni_core.reach import approach_distance
@@ -499,6 +499,9 @@ class Executor:
             run.bindings[step.target] = obj
             outcome = self._drive(run, NavGoal('object', obj.name, obj.id))
             if outcome.success:
+                # The navigator follows an object memory saw moved: where it lies now is
+                # where the robot found it, and what the reply names.
+                run.bindings[step.target] = self._remembered(obj)
                 return
             if outcome.code is not NavigateError.OBJECT_GONE:
                 why = clause(outcome.message)
@@ -546,9 +549,24 @@ class Executor:
         if self.held is not None:
             raise StepFailed(could_not(doing, step.text, 'I am already holding '
                                        f'{replies.the(self.held.name)}'), 'hands full')
-        # Where it lies now (memory follows every observation) is where it came from.
-        now = next((known for known in self.robot.objects() if known.id == obj.id), obj)
-        outcome = self.robot.pickup(obj.id)
+        for attempt in range(self.config.max_searches + 1):
+            # Where it lies now (memory follows every observation) is where it came from.
+            now = self._remembered(obj)
+            outcome = self.robot.pickup(obj.id)
+            if outcome.success or outcome.code is not PickupError.NOT_ADJACENT or \
+                    attempt == self.config.max_searches:
+                break
+            # Not next to the robot after all: someone took it as the robot arrived. Once
+            # memory has seen that (it lags a little), go to it again or search for it.
+            self._wait_for_news(obj, run)
+            now = self._remembered(obj)
+            if now.gone or now.cell == obj.cell:
+                run.gone_at.add((obj.id, tuple(obj.cell)))
+                run.bindings.pop(step.target, None)
+            else:
+                run.bindings[step.target] = now
+            self._navigate_to_object(run, step)
+            obj = run.bindings[step.target]
         if not outcome.success:
             why = clause(outcome.message)
             raise StepFailed(could_not(doing, step.text, why), why)
@@ -557,6 +575,21 @@ class Executor:
         run.origins[step.target] = now.cell
         run.origins.setdefault(obj.name, now.cell)
         run.bindings[step.target] = now
+
+    def _remembered(self, obj: KnownObject) -> KnownObject:
+        """Return ``obj`` as memory holds it now (itself when memory lost it)."""
+        return next((known for known in self.robot.objects() if known.id == obj.id), obj)
+
+    def _wait_for_news(self, obj: KnownObject, run: _Run) -> None:
+        """Wait up to ``memory_wait`` for memory to see ``obj`` moved or gone."""
+        waited = 0.0
+        while waited < self.config.memory_wait:
+            now = self._remembered(obj)
+            if now.gone or now.cell != obj.cell:
+                return
+            if run.cancel.wait(_POLL):
+                raise _Canceled()
+            waited += _POLL
 
     def _drop(self, run: _Run, step: BasicTask) -> None:
         if self.held is None:

@@ -253,3 +253,40 @@ def test_where_every_cell_is_taken_the_robot_steps_aside_to_put_the_object_down(
     assert result.success, result.message
     cloth = robot.world[CLOTH]
     assert robot.section_at(cloth.cell) == 'kitchen' and cloth.cell not in free
+
+
+def test_find_names_where_the_object_was_found_not_where_it_was_remembered(kb):
+    robot, executor = make(kb)
+    navigate = robot.navigate
+
+    def followed(goal, cancel):
+        outcome = navigate(goal, cancel)
+        if goal.kind == 'object':  # the navigator followed it, seen carried to the bedroom
+            with robot._lock:
+                robot.world[BANANA].cell = BEDROOM_CELL
+                robot.robot = (BEDROOM_CELL[0], BEDROOM_CELL[1] - 1)
+                robot._see(BANANA)
+        return outcome
+
+    robot.navigate = followed
+    result = executor.execute(plan_of(kb, 'Find', 'banana'))
+    assert result.message == 'I found the banana in the bedroom: I am next to it.'
+
+
+def test_an_object_taken_as_the_robot_arrives_is_searched_for_and_brought(kb):
+    robot, executor = make(kb, memory_wait=0.1)
+    pickup = robot.pickup
+
+    def taken_first(object_id):
+        # After the navigator's last look, before the gripper: memory does not know yet.
+        if not [call for call in robot.calls if call[0] == 'pickup']:
+            robot.move_object(BANANA, BEDROOM_CELL, noticed=False)
+        return pickup(object_id)
+
+    robot.pickup = taken_first
+    result = executor.execute(plan_of(kb, 'Bring', 'banana', 'kitchen'))
+    assert result.success, result.message
+    pickups = [call for call in robot.calls if call[0] == 'pickup']
+    assert len(pickups) == 2  # refused where it was, done where it was found again
+    assert len(navigations(robot, BANANA)) >= 2  # it went to the banana again
+    assert robot.section_at(robot.world[BANANA].cell) == 'kitchen' and robot.held is None
