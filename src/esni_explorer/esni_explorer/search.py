@@ -54,10 +54,7 @@ GONE_FACTOR = 0.5       # and where it was seen missing (gone), times this
 MIN_GAIN = 3            # a viewpoint must show at least this many cells not looked at
 COVERAGE = 0.85         # viewpoints are chosen until they show this share of a section
 MAX_VIEWPOINTS = 100    # at most this many per section (a bound, not a tuning)
-VIEW_COST = 3.0         # the cost of looking from a viewpoint, besides getting there [steps]
-FIRST_CHOICES = 1       # viewpoints tried as the first of a tour (the best by P / cost)
-HORIZON = 40            # viewpoints of each tried tour
-REPLAN_SHARE = 0.75      # choose again once the goal shows less than this share of its P
+VIEW_COST = 1.0         # the cost of looking from a viewpoint, besides getting there [steps]
 UNKNOWN_LOOK = 2.0      # cost of looking at the unknown from a frontier [sensor radii]
 
 SectionsSource = Callable[[], Optional[tuple[np.ndarray, list[str]]]]
@@ -130,18 +127,6 @@ def sight_gain(offsets: np.ndarray, visible: np.ndarray, targets: np.ndarray) ->
     for k, (dx, dy) in enumerate(offsets.tolist()):
         gain += visible[:, :, k] & padded[pad + dy:pad + dy + height, pad + dx:pad + dx + width]
     return gain
-
-
-def sight_mass(offsets: np.ndarray, visible: np.ndarray, mass: np.ndarray) -> np.ndarray:
-    """Return, for every cell, the sum of ``mass`` over the cells in sight from it."""
-    height, width = mass.shape
-    pad = int(np.abs(offsets).max(initial=0)) + 1
-    padded = np.pad(mass, pad, constant_values=0.0)
-    total = np.zeros(mass.shape)
-    for k, (dx, dy) in enumerate(offsets.tolist()):
-        total += np.where(visible[:, :, k],
-                          padded[pad + dy:pad + dy + height, pad + dx:pad + dx + width], 0.0)
-    return total
 
 
 def seen_from(offsets: np.ndarray, visible: np.ndarray, cell: Cell) -> np.ndarray:
@@ -253,8 +238,6 @@ class Semantic(_Search, Strategy):
         self._degraded = False
         self._exhausted: Any = None  # (map version, sections) when no place was left
         self._plans: tuple[Any, dict[str, list[Cell]]] = (None, {})
-        self._chosen_value: Optional[float] = None  # P in sight from the goal when chosen
-        self._from: tuple[Any, dict[Cell, np.ndarray]] = (None, {})
 
     # --- places ---------------------------------------------------------------------------
 
@@ -294,10 +277,9 @@ class Semantic(_Search, Strategy):
         total_prior = 0.0
         if section_map is not None:
             labels, names = section_map
-            sizes = [int(((labels == index) & walkable).sum()) for index in range(len(names))]
             counts: dict[str, int] = {}
-            for index, name in enumerate(names):
-                counts[section_kind(name)] = counts.get(section_kind(name), 0) + sizes[index]
+            for name in names:
+                counts[section_kind(name)] = counts.get(section_kind(name), 0) + 1
             last_seen: dict[int, list[bool]] = {}
             for obj in memory.objects_named(self.wanted):
                 label = int(labels[obj.cell[1], obj.cell[0]])
@@ -305,8 +287,7 @@ class Semantic(_Search, Strategy):
                     last_seen.setdefault(label, []).append(obj.gone)
             for index, name in enumerate(names):
                 kind = section_kind(name)
-                prior = kind_weight(self.kinds, kind, self.knowledge_base) * sizes[index] / \
-                    max(counts[kind], 1)
+                prior = kind_weight(self.kinds, kind, self.knowledge_base) / counts[kind]
                 total_prior += prior
                 if name in self.done:
                     continue
@@ -412,34 +393,8 @@ class Semantic(_Search, Strategy):
         plans = self._plan(memory, section_map, distances)
         looked = self.looked(memory)
         offsets, visible = sight_table(memory, self.sensor_radius)
-        mass = self._mass(memory, robot, probabilities)
-        self._chosen_value = None
         best: Optional[tuple[float, str, Cell]] = None
-        candidates: list[tuple[float, int, str, Cell]] = []
-        if section_map is not None and mass.any():
-            gain = sight_mass(offsets, visible, mass)
-            reach = distances >= 0
-            score = np.where(reach, gain / (np.maximum(distances, 0) + VIEW_COST), 0.0)
-            top = float(score.max())
-            if top > 0:
-                ys, xs = np.nonzero(score >= top * (1 - 1e-9))
-                near = distances[ys, xs]
-                closest = np.nonzero(near == near.min())[0].tolist()
-                pick = closest[0] if len(closest) == 1 else self.rng.choice(closest)
-                point = (int(xs[pick]), int(ys[pick]))
-                seen = seen_from(offsets, visible, point)
-                labels = section_map[0][seen[:, 1], seen[:, 0]]
-                weights = mass[seen[:, 1], seen[:, 0]]
-                shares: dict[str, float] = {}
-                for label, weight in zip(labels.tolist(), weights.tolist()):
-                    place = NO_SECTION_PLACE if label == NO_SECTION else section_map[1][label]
-                    shares[place] = shares.get(place, 0.0) + weight
-                name = max(sorted(shares), key=lambda n: shares[n])
-                best = (top, name, point)
-                self._chosen_value = float(gain[point[1], point[0]])
         for name in sorted(probabilities):
-            if name != UNKNOWN_PLACE:
-                continue
             if name == UNKNOWN_PLACE:
                 ys, xs = np.nonzero(memory.frontier() & (distances >= 0))
                 near = distances[ys, xs]
@@ -460,17 +415,12 @@ class Semantic(_Search, Strategy):
                 if gain == 0 or gain < min(MIN_GAIN, left):
                     continue
                 kept.append(point)
-                value = float(mass[seen[:, 1], seen[:, 0]].sum())
-                candidates.append((value, distance, name, point))
+                choice = (probabilities[name] * gain / left / (distance + VIEW_COST), name,
+                          point)
+                best = choice if best is None or choice[0] > best[0] else best
             plans[name] = kept
             if not kept:
                 self.done.add(name)
-        if candidates:
-            index = self._best_first(memory, candidates)
-            value, distance, name, point = candidates[index]
-            choice = (value / (distance + VIEW_COST), name, point)
-            if best is None or choice[0] > best[0]:
-                best = choice
         if best is None:
             return False
         _, self.place, self.goal = best
@@ -478,78 +428,6 @@ class Semantic(_Search, Strategy):
         if not self.visited or self.visited[-1] != self.place:
             self.visited.append(self.place)
         return True
-
-    def _mass(self, memory: AgentMemory, robot: Cell,
-              probabilities: Optional[dict[str, float]] = None) -> np.ndarray:
-        """Return P(the object there) of every known free cell not looked at (0 elsewhere)."""
-        if probabilities is None:
-            probabilities = self.probabilities(memory, robot)
-        section_map = self._section_map(memory)
-        looked = self.looked(memory)
-        mass = np.zeros(memory.shape)
-        if section_map is None:
-            return mass
-        for name, p in probabilities.items():
-            if name != UNKNOWN_PLACE:
-                targets = self._place_cells(section_map, name, memory) & ~looked
-                left = int(targets.sum())
-                if left:
-                    mass[targets] += p / left
-        return mass
-
-    def _distances_from(self, memory: AgentMemory, cell: Cell) -> np.ndarray:
-        """Return the BFS distances from ``cell`` over known free cells, cached per map."""
-        if self._from[0] != memory.map_version:
-            self._from = (memory.map_version, {})
-        table = self._from[1]
-        if cell not in table:
-            table[cell] = bfs_distances(memory.walkable(), cell)
-        return table[cell]
-
-    def _best_first(self, memory: AgentMemory,
-                    candidates: list[tuple[float, int, str, Cell]]) -> int:
-        """
-        Return the index of the candidate viewpoint to go to first: least expected time.
-
-        ``candidates`` are ``(P seen, distance, place, cell)``. The ``FIRST_CHOICES`` best by
-        P / (distance + VIEW_COST) are each tried as the first of a tour that then goes on by
-        that rule (over ``HORIZON`` viewpoints, the P of each as seen now); the one whose
-        tour has the least expected time until the object is seen, sum of P x arrival time
-        (the P left after the horizon counted at its end), wins.
-        """
-        values = np.array([c[0] for c in candidates])
-        start = np.array([c[1] for c in candidates], dtype=float) + VIEW_COST
-        order = sorted(range(len(candidates)), key=lambda i: (-values[i] / start[i], i))
-        firsts = order[:FIRST_CHOICES]
-        if len(firsts) == 1:
-            return firsts[0]
-        cells = [c[3] for c in candidates]
-        xs = np.array([c[0] for c in cells])
-        ys = np.array([c[1] for c in cells])
-        between = np.array([self._distances_from(memory, c)[ys, xs] for c in cells],
-                           dtype=float)
-        between[between < 0] = np.inf
-        between += VIEW_COST
-        best, best_cost = firsts[0], np.inf
-        for first in firsts:
-            left = values.copy()
-            now = start[first]
-            cost = left[first] * now
-            left[first] = 0.0
-            here = first
-            for _ in range(HORIZON):
-                rate = left / between[here]
-                step = int(np.argmax(rate))
-                if rate[step] <= 0:
-                    break
-                now += between[here, step]
-                cost += left[step] * now
-                left[step] = 0.0
-                here = step
-            cost += left.sum() * now
-            if cost < best_cost:
-                best, best_cost = first, cost
-        return best
 
     # --- moving ---------------------------------------------------------------------------
 
@@ -561,21 +439,10 @@ class Semantic(_Search, Strategy):
         if section_map is None or (self.place not in section_map[1]
                                    and self.place != NO_SECTION_PLACE):
             return True
-        offsets, visible = sight_table(memory, self.sensor_radius)
-        if self._chosen_value is not None:
-            if not self.viewpoints or self.viewpoints[0] == robot:
-                self.viewpoints = []
-                return True
-            mass = self._mass(memory, robot)
-            point = self.viewpoints[0]
-            seen = seen_from(offsets, visible, point)
-            if float(mass[seen[:, 1], seen[:, 0]].sum()) < REPLAN_SHARE * self._chosen_value:
-                self.viewpoints = []
-                return True
-            return False
         targets = self._place_cells(section_map, self.place, memory) & ~self.looked(memory)
         if not targets.any():
             return True
+        offsets, visible = sight_table(memory, self.sensor_radius)
         kept = []
         for point in self.viewpoints:
             if point == robot or not memory.walkable()[point[1], point[0]]:
