@@ -203,6 +203,9 @@ class NavigatorNode(Node):
             reopened = sorted(c for c in self._blocked
                               if grid[c[1], c[0]] == 0 and before[c[1], c[0]] != 0)
             self._blocked.difference_update(reopened)
+            # A cell the map knew and does not know now: the explorer's memory was cleared (a
+            # new world, a restart without its file), so it is no closed door.
+            self._ever_free &= grid != -1
             self._ever_free |= grid == 0
             self._map, self._info = grid, msg.info
             self._version += 1
@@ -370,6 +373,11 @@ class NavigatorNode(Node):
                     self._watch(run, planner, kind, goal)
                     if run.index < len(run.path) - 1:
                         self._step(run, planner, kind, goal)
+                if kind == 'object' and run.door is None:
+                    # What the last move showed: the object may be gone or elsewhere.
+                    self._watch(run, planner, kind, goal)
+                    if run.index < len(run.path) - 1:
+                        continue
                 if run.door is None or run.door_seen:
                     break
                 # At the closed door: it is in sight now. Plan the goal again: through the
