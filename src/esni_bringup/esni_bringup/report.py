@@ -538,6 +538,9 @@ def render_search_bench(results: Mapping[str, Mapping]) -> str:
                      f"{group['oracle_mean']:.0f} ({group['oracle_median']:.0f}) | "
                      f"{group['semantic_over_rescan_mean']:.2f} | "
                      f"{group['semantic_over_oracle_median']:.2f} |")
+    sets = [g for g in bench['groups'] if g['group'].startswith('[')]
+    means = _met(all(g['semantic_over_rescan_mean'] <= 0.5 for g in sets))
+    medians = _met(all(g['semantic_over_oracle_median'] <= 2 for g in sets))
     worst = max((g for g in bench['groups'] if not g['group'].startswith('[')),
                 key=lambda g: g['semantic_over_oracle_median'])
     failures = sum(g['semantic_failures'] for g in bench['groups']
@@ -547,8 +550,14 @@ def render_search_bench(results: Mapping[str, Mapping]) -> str:
                    'moved by the knowledge-base rule after the whole home was seen; the oracle '
                    'walks straight to the nearest cell that sees it. Worst home by the median '
                    f"ratio: {worst['group']}, {worst['semantic_over_oracle_median']:.2f}; "
-                   f'{failures} semantic searches failed. Targets: means <= 0.5, medians <= 2.)')
+                   f'{failures} semantic searches failed. Targets: means <= 0.5 ({means}), '
+                   f'medians <= 2 ({medians}), on every set.)')
     return '\n'.join(lines)
+
+
+def _met(ok: bool) -> str:
+    """Return how a target line says it: met or not met."""
+    return 'met' if ok else 'not met'
 
 
 def render_changing_home(results: Mapping[str, Mapping]) -> str:

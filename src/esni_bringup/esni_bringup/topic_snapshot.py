@@ -137,6 +137,13 @@ class SceneState:
 
     def _on_truth(self, msg: OccupancyGrid) -> None:
         self.truth = occupancy_to_grid(msg)
+        # A door whose cells the truth shows free is open (a reset opens every door, and
+        # says so on no event).
+        height, width = self.truth.shape
+        self.closed_doors = {
+            name: cells for name, cells in self.closed_doors.items()
+            if not all(0 <= x < width and 0 <= y < height and self.truth[y, x] == 0
+                       for x, y in cells)}
         if self.geometry is None:
             self.geometry = Geometry(msg.info)
 

@@ -47,3 +47,19 @@ def test_events_keep_the_closed_doors():
     state.ingest(EVENTS, WorldEvent(kind=WorldEvent.OPENED, door='kitchen|hall'))
     assert state.closed_doors == {'bedroom|hall': [(9, 2)]}
     assert 'closed doors' in state.describe()
+
+
+def test_a_true_map_that_shows_a_door_free_opens_it():
+    from esni_bringup.topic_snapshot import TRUTH_MAP
+    from esni_ros.conversions import grid_to_occupancy
+    import numpy as np
+    state = SceneState()
+    state.ingest(EVENTS, WorldEvent(kind=WorldEvent.CLOSED, door='kitchen|hall',
+                                    door_cells=to_cell_msgs([(4, 5)])))
+    truth = np.zeros((8, 8), dtype=np.int8)
+    truth[5, 4] = 100
+    state.ingest(TRUTH_MAP, grid_to_occupancy(truth, 0.25))
+    assert 'kitchen|hall' in state.closed_doors  # still shut on the truth
+    truth[5, 4] = 0  # a reset opened it, with no event
+    state.ingest(TRUTH_MAP, grid_to_occupancy(truth, 0.25))
+    assert state.closed_doors == {}

@@ -23,6 +23,7 @@ door the bench keeps shut), runs each with the executor and judges it by the wor
 """
 
 from dataclasses import dataclass, field, replace
+import math
 import random
 import threading
 from typing import Any, Callable, Optional, Sequence
@@ -44,6 +45,7 @@ from esni_navigator.planners import plan_on
 from esni_navigator.sections import SectionLayout
 from esni_navigator.targets import resolve
 import numpy as np
+from scipy import ndimage
 
 STEPS_PER_SECOND = 2  # how many household steps pass per second the robot waits [1/s]
 
@@ -93,8 +95,8 @@ class LiveWorld:
 class RobotSettings:
     """How the in-process robot plans and searches (the navigator's and explorer's params)."""
 
-    planner: str = 'astar'
-    max_replans: int = 50
+    planner: str = 'esni'   # the navigator's defaults (config/navigator.yaml)
+    max_replans: int = 10
     search_strategy: str = 'semantic'
     seed: int = 0
 
@@ -125,6 +127,8 @@ class InProcessRobot(Robot):
         self._layout: tuple[int, Optional[SectionLayout]] = (-1, None)
         self._search_seed = 0
         self.picked: list[int] = []  # ids picked up, in order (the judge's record)
+        # The judge's truth, never the robot's: the true rooms and their section labels.
+        self.truth_rooms, self.truth_room_labels = true_rooms(np.asarray(self.world.home.sections))
 
     # --- what the robot knows ---------------------------------------------------------------
 
@@ -158,6 +162,12 @@ class InProcessRobot(Robot):
         label = int(self._layout_for(self._walkable()).filled[cell[1], cell[0]])
         return self.names[label] if label >= 0 else None
 
+    def true_room(self, section: str) -> int:
+        """Return the true room most of ``section`` lies in (the judge's; -1 for none)."""
+        truth = self.truth_rooms[self.labels == self.names.index(section)]
+        truth = truth[truth >= 0]
+        return int(np.bincount(truth).argmax()) if truth.size else -1
+
     def rooms(self) -> Optional[Rooms]:
         """Return the rooms of the section map."""
         return Rooms.from_labels(self.labels, self.names, self.confidence)
@@ -174,7 +184,7 @@ class InProcessRobot(Robot):
 
     def wait(self, seconds: float, cancel: threading.Event) -> bool:
         """Stand still while time passes: the household acts; return whether canceled."""
-        self.live.idle(int(round(seconds * STEPS_PER_SECOND)))
+        self.live.idle(max(1, math.ceil(seconds * STEPS_PER_SECOND)))
         self._see(self.world.observe())
         return cancel.is_set()
 
@@ -387,16 +397,44 @@ class HomeRun:
     hanging: int = 0  # tasks that did not end in a final state (must be 0)
 
 
-def true_section_kind(world: Any, cell: Cell) -> Optional[str]:
-    """Return the kind of the true section of ``cell`` (or of a 4-neighbour), or None."""
-    home = world.home
+def true_rooms(sections: np.ndarray) -> tuple[np.ndarray, list[int]]:
+    """
+    Return the true rooms: a room id per cell (-1 for none) and each room's section label.
+
+    A room is a connected part of one true section (a home's two bedrooms are one section
+    of its truth, and two rooms).
+    """
+    rooms = np.full(sections.shape, -1, dtype=np.int32)
+    labels: list[int] = []
+    for label in sorted(int(v) for v in np.unique(sections) if v >= 0):
+        parts, count = ndimage.label(sections == label)
+        for part in range(1, count + 1):
+            rooms[parts == part] = len(labels)
+            labels.append(label)
+    return rooms, labels
+
+
+def true_room_at(robot: 'InProcessRobot', cell: Cell) -> int:
+    """
+    Return the true room of ``cell``, -1 for none.
+
+    A cell without one (a doorway, a cell next to furniture) takes its 4-neighbours' room
+    when they agree on one.
+    """
+    rooms = robot.truth_rooms
     x, y = cell
-    for nx, ny in ((x, y), (x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1)):
-        if 0 <= ny < home.sections.shape[0] and 0 <= nx < home.sections.shape[1]:
-            label = int(home.sections[ny, nx])
-            if label >= 0:
-                return home.section_names[label]
-    return None
+    room = int(rooms[y, x])
+    if room >= 0:
+        return room
+    around = {int(rooms[ny, nx]) for nx, ny in ((x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1))
+              if 0 <= ny < rooms.shape[0] and 0 <= nx < rooms.shape[1]} - {-1}
+    return around.pop() if len(around) == 1 else -1
+
+
+def true_section_kind(world: Any, robot: 'InProcessRobot', cell: Cell) -> Optional[str]:
+    """Return the kind of the true room of ``cell`` (``true_room_at``), or None."""
+    room = true_room_at(robot, cell)
+    return world.home.section_names[robot.truth_room_labels[room]] if room >= 0 else None
 
 
 def robot_kind(section: str) -> str:
@@ -456,7 +494,7 @@ def judge(world: Any, robot: InProcessRobot, case: TaskCase, result: ExecutionRe
         robot_cell = world.robot
         if query.kind == 'Navigate':
             ok = in_room(world, robot, robot_cell, query.args[0])
-            why = '' if ok else f'ended in {true_section_kind(world, robot_cell)}'
+            why = '' if ok else f'ended in {true_section_kind(world, robot, robot_cell)}'
         elif query.kind == 'Find':
             ok = any(_matches(robot, o, query.args[0]) and
                      abs(o.cell[0] - robot_cell[0]) + abs(o.cell[1] - robot_cell[1]) <= 1
@@ -466,17 +504,22 @@ def judge(world: Any, robot: InProcessRobot, case: TaskCase, result: ExecutionRe
             obj = world.objects.get(carried) if carried else None
             ok = (obj is not None and world.held is None and _matches(robot, obj, query.args[0])
                   and in_room(world, robot, obj.cell, case.user_room))
-            why = '' if ok else (f'the {obj.name} lies in {true_section_kind(world, obj.cell)}'
-                                 if obj is not None else 'nothing delivered')
+            lies = true_section_kind(world, robot, obj.cell) if obj is not None else None
+            why = '' if ok else (f'the {obj.name} lies in {lies}' if obj is not None
+                                 else 'nothing delivered')
         if not possible and ok:
             possible = True  # it was done: whatever the end state, it was possible
+        elif not possible:
+            true_reason, why = False, f'impossible, but it said it succeeded: {why}'
     elif possible:
         why = f'{result.state.name}: {result.message}'
     else:
         reason = result.reason
-        if case.impossible == 'absent' or reason.startswith('not seen'):
-            true_reason = not any(_matches(robot, o, query.args[0])
-                                  for o in world.objects.values()) or reason != 'not seen'
+        exists = any(_matches(robot, o, query.args[0]) for o in world.objects.values())
+        if case.impossible == 'absent':
+            true_reason = reason.startswith('not seen') and not exists
+        elif reason.startswith('not seen'):
+            true_reason = True  # it is there, out of reach: truly not seen
         else:
             true_reason = bool(world.closed_doors) and 'closed' in result.message
         why = '' if true_reason else f'impossible, but said: {result.message}'
@@ -492,10 +535,12 @@ def in_room(world: Any, robot: InProcessRobot, cell: Cell, section: str) -> bool
     (a corridor, storage, space HouseExpo leaves untyped), it cannot contradict the robot's
     map, and the robot's section map (as its navigator fills it) decides.
     """
-    true_kind = true_section_kind(world, cell)
-    if true_kind is not None:
-        return true_kind == robot_kind(section)
-    return robot.filled_section_at(cell) == section
+    room = true_room_at(robot, cell)
+    if room < 0:
+        return robot.filled_section_at(cell) == section
+    label = robot.truth_room_labels[room]
+    return room == robot.true_room(section) and \
+        world.home.section_names[label] == robot_kind(section)
 
 
 def _matches(robot: InProcessRobot, obj: Any, target: str) -> bool:
@@ -574,7 +619,9 @@ def run_home(world: Any, kb: KnowledgeBase, changes: Any, tasks: int, seed: int,
                            RobotSettings(seed=seed))
     sealed_room, sealed_doors = sealable_room(world, robot)
     others = [door.name for door in world.doors if door.name not in sealed_doors]
-    live.household = Household(world, kb, replace(changes, doors=others))
+    # No other door: none changes at random (an empty list would mean every door).
+    live.household = Household(world, kb, replace(changes, doors=others) if others
+                               else replace(changes, doors=(), door_rate=0.0))
     rng = random.Random(seed)
     config = ExecutorConfig(default_user_place=robot.names[0], memory_wait=0.0, hands_wait=0.0,
                             door_wait=door_wait)

@@ -13,6 +13,7 @@ from esni_language.parser import ContextualQuery
 from esni_segmentation.segmentation import segment
 from esni_sim.household import ChangeConfig, Household
 from esni_sim.world import World
+import numpy as np
 import pytest
 
 KB = load_knowledge_base()
@@ -104,3 +105,34 @@ def test_the_sealed_room_is_cut_off_by_its_doors_alone(paper):
     world, robot = paper
     room, doors = sealable_room(world, robot)
     assert (room, doors) == ('bathroom', ['bathroom|bedroom'])
+
+
+def test_an_impossible_task_that_claims_success_or_a_wrong_reason_is_no_true_reason(paper):
+    world, robot = paper
+    world.set_door('bathroom|bedroom', True)
+    sealed = TaskCase(ContextualQuery('Navigate', ('bathroom',)), impossible='sealed')
+    claimed = ExecutionResult(TaskState.SUCCEEDED, 'I am in the bathroom.', 10)
+    verdict = judge(world, robot, sealed, claimed, None, world.robot)
+    assert not verdict.possible and not verdict.success and not verdict.true_reason
+    absent = TaskCase(ContextualQuery('Find', ('guitar',)), impossible='absent')
+    crashed = ExecutionResult(TaskState.FAILED, 'Sorry, something went wrong.', 0,
+                              reason='internal error')
+    assert not judge(world, robot, absent, crashed, None, world.robot).true_reason
+    unseen = ExecutionResult(TaskState.FAILED, 'I could not find a guitar.', 90,
+                             reason='not seen')
+    assert judge(world, robot, absent, unseen, None, world.robot).true_reason
+
+
+def test_a_delivery_counts_in_the_true_room_only_not_in_another_of_its_kind():
+    from esni_eval.changing_home import in_room
+    world = World.load('house', KB)
+    live = LiveWorld(world)
+    memory = explore(live, make_strategy('frontier', 0), 20000).memory
+    robot = InProcessRobot(live, KB, memory, segmenter(memory))
+    bedrooms = [name for name in robot.names if name.startswith('bedroom')]
+    assert len(bedrooms) >= 2
+    first, second = bedrooms[:2]
+    inside = np.argwhere(robot.labels == robot.names.index(first))
+    y, x = (int(v) for v in inside[len(inside) // 2])
+    assert in_room(world, robot, (x, y), first)
+    assert not in_room(world, robot, (x, y), second)  # a bedroom, but not that one
