@@ -9,7 +9,7 @@ commander:
       strategy: frontier            # a find's strategy when the explorer does not know find.strategy; '': the explorer's default
       memory_wait: 2.0              # wait for an object the exploration saw to reach esni/objects [s]
     find:
-      strategy: semantic            # explore strategy of a find's search: semantic (likeliest places first), rescan, frontier; '': the explorer's default
+      strategy: semantic            # explore strategy of a find's search: semantic (likeliest places first), rescan, frontier; '': explore.strategy
       max_searches: 3               # searches again for an object found gone on the way (someone moved it) before the step fails
     doors:
       wait: 30.0                    # a goal behind a closed door (DOOR_CLOSED) is tried again this long; cancel ends the wait at once [s]

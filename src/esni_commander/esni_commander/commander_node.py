@@ -71,7 +71,7 @@ PARAMETERS = [
           'default'),
     Param('find.strategy', 'semantic', "explore strategy of a find's search (semantic: the "
           'places where the object most likely is first, by the knowledge base and where it '
-          "was last seen; rescan: blind re-exploration); empty: the explorer's default"),
+          'was last seen; rescan: blind re-exploration); empty: explore.strategy'),
     Param('find.max_searches', 3, 'searches again for an object the navigator finds gone on '
           'the way (someone moved it) before the step fails', bounds=(0, 100)),
     Param('doors.wait', 30.0, 'how long a navigate goal behind a closed door (DOOR_CLOSED) '
