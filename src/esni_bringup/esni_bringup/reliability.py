@@ -209,7 +209,7 @@ class User:
     """
 
     def __init__(self, name: str = 'reliability_user'):
-        from rclpy.action import ActionClient
+        from esni_ros.actions import ActionClient
         from esni_ros.task_client import TaskClient
         from esni_ros.testing import ClientNode
         from action_msgs.msg import GoalStatusArray

@@ -12,11 +12,11 @@ from typing import Callable, Optional
 from esni_core.grid import Cell
 from esni_interfaces.action import Explore
 from esni_interfaces.msg import ObjectArray, Observation, SectionGraph, SectionMap
+from esni_ros.actions import ActionClient
 from esni_ros.conversions import from_cell_msg, occupancy_to_grid, section_map_to_labels
 from esni_ros.qos import LATCHED, OBSERVATIONS
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
-from rclpy.action import ActionClient
 from rclpy.node import Node
 
 

@@ -36,6 +36,7 @@ from esni_core.room_names import Rooms
 from esni_interfaces.action import Explore, Navigate
 from esni_interfaces.msg import Object as ObjectMsg, ObjectArray, SectionMap
 from esni_interfaces.srv import Drop, Pickup
+from esni_ros.actions import ActionClient
 from esni_ros.codes import code_of
 from esni_ros.conversions import (map_origin, object_from_msg, occupancy_to_grid, pose_to_cell,
                                   section_map_to_labels, section_map_to_rooms, to_cell_msg)
@@ -43,7 +44,6 @@ from esni_ros.qos import LATCHED
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
-from rclpy.action import ActionClient
 from rclpy.node import Node
 
 _POLL = 0.05  # how often a waiting call looks at the cancel event [s]

@@ -26,7 +26,7 @@ class _Session(ClientNode):
     """A client node in its own context: action, reset, parameters, observations, /map."""
 
     def __init__(self):
-        from rclpy.action import ActionClient
+        from esni_ros.actions import ActionClient
         from esni_interfaces.action import Explore
         from esni_interfaces.msg import Observation
         from esni_interfaces.srv import Reset

@@ -14,7 +14,7 @@ from esni_bringup.ros2cli import STANDIN_NOTE
 from esni_bringup.ros2cli.api import action as action_api
 from esni_bringup.ros2cli.direct import add_graph_arguments, DirectNode, full_topic_name
 from esni_bringup.ros2cli.strategy import NodeStrategy
-from rclpy.action import ActionClient
+from esni_ros.actions import ActionClient
 import yaml
 
 
