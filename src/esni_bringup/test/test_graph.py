@@ -59,3 +59,26 @@ def test_ros_arguments_order_params_then_overrides():
     assert args == ['--ros-args', '-r', '__node:=sim', '-r', '__ns:=robot1',
                     '--params-file', '/share/esni_sim/config/sim.yaml',
                     '--params-file', '/tmp/extra.yaml', '-p', 'home:=flat']
+
+
+def test_the_changing_home_params_file_names_real_parameters():
+    """Every key of config/changing_home.yaml is a parameter its node declares."""
+    import pathlib
+
+    from esni_commander.commander_node import PARAMETERS as COMMANDER
+    from esni_sim.sim_node import PARAMETERS as SIM
+    import yaml
+    path = pathlib.Path(__file__).resolve().parent.parent / 'config' / 'changing_home.yaml'
+    document = yaml.safe_load(path.read_text())
+
+    def keys(tree, prefix=''):
+        for key, value in tree.items():
+            if isinstance(value, dict):
+                yield from keys(value, f'{prefix}{key}.')
+            else:
+                yield f'{prefix}{key}'
+
+    declared = {'sim': {p.name for p in SIM}, 'commander': {p.name for p in COMMANDER}}
+    for node, section in document.items():
+        assert set(keys(section['ros__parameters'])) <= declared[node], node
+    assert document['sim']['ros__parameters']['changes']['enabled'] is True
