@@ -31,7 +31,8 @@ memory updated with each observation. One that has not seen it within ``BUDGET``
 walkable cells is a failure, counted at the budget. Printed: a row per home and per data set,
 mean and median steps of each, semantic / rescan of the means, semantic / oracle of the
 medians, failures; the issue's targets (semantic mean <= 0.5 x rescan mean over all objects
-and homes, semantic median within 2 x the oracle's). ``--write [FILE]`` writes
+and homes, semantic median within 2 x the oracle's), each met or NOT met; the exit status
+is 1 when one is missed. ``--write [FILE]`` writes
 ``bench/results/search.json`` (format of ``esni_bringup.report``; per case ``data_set``:
 ``development``, ``real_dev`` or ``real_heldout``).
 
@@ -298,13 +299,18 @@ def main() -> int:
         groups.append(('[development + real_dev]', summary(tuned)))
     seconds = time.perf_counter() - started
     print(table(groups))
+    met = True
     for label, group in (('tuned sets', tuned),
                          ('real_heldout', [c for c in cases if c['data_set'] == 'real_heldout'])):
         if group:
             f = summary(group)
+            means = f['semantic_over_rescan_mean'] <= 0.5
+            medians = f['semantic_over_oracle_median'] <= 2
+            met &= means and medians
             print(f'{label}: semantic mean / rescan mean = {f["semantic_over_rescan_mean"]:.3f} '
-                  f'(target <= 0.5), semantic median / oracle median = '
-                  f'{f["semantic_over_oracle_median"]} (target <= 2)')
+                  f'(target <= 0.5: {"met" if means else "NOT met"}), semantic median / '
+                  f'oracle median = {f["semantic_over_oracle_median"]} (target <= 2: '
+                  f'{"met" if medians else "NOT met"})')
     print(f'{len(cases)} searches x 2 strategies + oracle in {seconds:.1f} s')
     if args.write:
         arguments = {'homes': args.homes, 'rounds': args.rounds, 'moved': args.moved,
@@ -313,7 +319,7 @@ def main() -> int:
         write_result(args.write, 'bench/search_bench.py', 'python3 bench/search_bench.py ' +
                      ' '.join(sys.argv[1:]), arguments, seconds, data_sets,
                      {'cases': cases, 'groups': [{'group': label, **f} for label, f in groups]})
-    return 0
+    return 0 if met else 1  # 1: a target is missed (the figures are printed and written)
 
 
 if __name__ == '__main__':
