@@ -90,6 +90,27 @@ def test_render_from_live_topics(robot, tmp_path):
     assert 'plan of 6 cells' in result.stdout and '2 boundary points' in result.stdout
 
 
+def test_render_draws_a_door_the_events_say_is_closed(robot, tmp_path):
+    from esni_bringup.render import CLOSED_DOOR_COLOUR
+    from esni_interfaces.msg import WorldEvent
+    from esni_ros.qos import WORLD_EVENTS
+    from matplotlib import colors
+    node, publishers = robot
+    events = node.create_publisher(WorldEvent, '/esni/sim/events', WORLD_EVENTS)
+    events.publish(WorldEvent(kind=WorldEvent.CLOSED, door='bedroom|kitchen',
+                              door_cells=to_cell_msgs([(6, 4)]), text='the door closed'))
+    output = tmp_path / 'door.png'
+    result = subprocess.run(CLI + ['render', '-o', str(output), '--timeout', '20'],
+                            capture_output=True, text=True, timeout=90)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert '1 closed doors' in result.stdout, result.stdout
+    image = matplotlib.image.imread(str(output))
+    # The map takes the left 74 % of the picture, the legend the rest: the door's cell is
+    # drawn in the map, not only named in the legend.
+    door = np.all(np.abs(image[:, :, :3] - colors.to_rgb(CLOSED_DOOR_COLOUR)) < 0.02, axis=2)
+    assert door[:, :int(0.74 * image.shape[1])].sum() > 100, 'no closed door on the map'
+
+
 def test_render_without_topics_names_them(tmp_path, capsys):
     # In this process (a CLI start costs seconds): nothing publishes in this test's domain.
     output = tmp_path / 'none.png'
