@@ -17,7 +17,7 @@ for measuring many tasks quickly and deterministically:
 - The robot's sections are segmented once from its map after exploration
   (``esni_segmentation``), as the segmentation node would.
 
-``run_tasks`` draws seeded random tasks (Bring to the user's room, Find, Navigate to a
+``run_home`` draws seeded random tasks (Bring to the user's room, Find, Navigate to a
 room), some impossible on purpose (an object the home does not hold; a room whose every
 door the bench keeps shut), runs each with the executor and judges it by the world's truth.
 """
@@ -32,10 +32,10 @@ from esni_commander.execution import (ExecutionResult, Executor, ExecutorConfig,
                                       NavGoal, Outcome, Robot)
 from esni_core.agent_view import KnownObject
 from esni_core.codes import NavigateError, TaskState
-from esni_core.grid import bfs_distances, Cell, Direction
+from esni_core.grid import bfs_distances, Cell, Direction, direction_between, neighbours4
 from esni_core.knowledge import KnowledgeBase
-from esni_core.room_names import Rooms
-from esni_explorer.exploration import explore
+from esni_core.room_names import kind, Rooms
+from esni_explorer.exploration import explore, stop_when_seen
 from esni_explorer.memory import AgentMemory
 from esni_language.parser import ContextualQuery
 from esni_language.plans import make_plan
@@ -123,7 +123,6 @@ class InProcessRobot(Robot):
         self.labels, self.names, self.confidence = segmentation
         self.graph = section_graph(self.labels, self.names)
         self.ever_free = memory.walkable().copy()  # the navigator's memory of open cells
-        self.moves = 0
         self._layout: tuple[int, Optional[SectionLayout]] = (-1, None)
         self._search_seed = 0
         self.picked: list[int] = []  # ids picked up, in order (the judge's record)
@@ -134,6 +133,10 @@ class InProcessRobot(Robot):
 
     def _see(self, observation: Any) -> None:
         self.memory.update(observation)
+        self._note_free()
+
+    def _note_free(self) -> None:
+        """Keep every cell the memory has shown free (what the navigator node keeps)."""
         self.ever_free |= self.memory.walkable()
 
     def cell(self) -> Optional[Cell]:
@@ -175,8 +178,7 @@ class InProcessRobot(Robot):
     def hands(self) -> Hands:
         """Return what the gripper holds."""
         held = self.world.held
-        return Hands(True, None if held is None else KnownObject(
-            held.name, held.cell, held.movable, held.id, held.category))
+        return Hands(True, None if held is None else _known(held))
 
     def clock(self) -> float:
         """Return the robot's time [s]: moves and waits, counted in household steps."""
@@ -265,18 +267,17 @@ class InProcessRobot(Robot):
                 return Outcome(False, error.message, steps, code=NavigateError(error.code))
             watched = self.memory.objects.get(target.object_id) if target.object_id else None
             replan = False
-            for here, there in zip(path, path[1:]):
+            for index, (here, there) in enumerate(zip(path, path[1:]), start=1):
                 if cancel.is_set():
                     return Outcome(False, 'canceled', steps, canceled=True,
                                    code=NavigateError.CANCELED)
-                result = self.live.move(_direction(here, there))
+                result = self.live.move(direction_between(here, there))
                 self._see(result.observation)
                 if not result.success:
                     self.memory.mark_blocked(there)
                     replan = True
                     break
                 steps += 1
-                self.moves += 1
                 if watched is not None:
                     now = self.memory.objects.get(watched.id)
                     if now.gone:
@@ -285,8 +286,7 @@ class InProcessRobot(Robot):
                     if now.cell != watched.cell:
                         replan = True
                         break
-                ahead = path[path.index(there) + 1:]
-                if any(self.memory.occupancy[y, x] != 0 for x, y in ahead):
+                if any(self.memory.occupancy[y, x] != 0 for x, y in path[index + 1:]):
                     replan = True
                     break
             if not replan:
@@ -301,11 +301,7 @@ class InProcessRobot(Robot):
         """Search for ``names`` with the explorer's search strategy until one is seen."""
         from esni_explorer.search import make_search
         wanted = list(names)
-
-        def seen(memory: AgentMemory) -> bool:
-            return cancel.is_set() or any(
-                not o.gone and (o.name in wanted or o.category in wanted)
-                for o in memory.objects.values())
+        seen = stop_when_seen(wanted)  # the explorer node's stop test for the goal
 
         self._search_seed += 1
         search = make_search(strategy or self.settings.search_strategy,
@@ -313,14 +309,11 @@ class InProcessRobot(Robot):
                              knowledge_base=self.knowledge_base,
                              sensor_radius=self.world.sensor_radius,
                              sections=lambda: (self.labels, self.names))
-        result = explore(self.live, search, int(max_steps), memory=self.memory, stop=seen,
-                         on_step=lambda step, memory, move: self._see_memory())
-        self.moves += result.steps
+        result = explore(self.live, search, int(max_steps), memory=self.memory,
+                         stop=lambda memory: cancel.is_set() or seen(memory),
+                         on_step=lambda step, memory, move: self._note_free())
         return Outcome(True, '', result.steps, canceled=cancel.is_set(),
                        seen=seen(self.memory) and not cancel.is_set(), complete=result.complete)
-
-    def _see_memory(self) -> None:
-        self.ever_free |= self.memory.walkable()
 
     def pickup(self, object_id: int) -> Outcome:
         """Pick up by id."""
@@ -349,14 +342,6 @@ class _DoorClosed(Exception):
 
 def _known(obj: Any) -> KnownObject:
     return KnownObject(obj.name, obj.cell, obj.movable, obj.id, obj.category)
-
-
-def _direction(a: Cell, b: Cell) -> Direction:
-    for direction in Direction:
-        dx, dy = direction.delta
-        if (a[0] + dx, a[1] + dy) == b:
-            return direction
-    raise ValueError(f'cells {a} and {b} are not 4-neighbours')
 
 
 # --- tasks ------------------------------------------------------------------------------
@@ -426,8 +411,7 @@ def true_room_at(robot: 'InProcessRobot', cell: Cell) -> int:
     room = int(rooms[y, x])
     if room >= 0:
         return room
-    around = {int(rooms[ny, nx]) for nx, ny in ((x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1))
-              if 0 <= ny < rooms.shape[0] and 0 <= nx < rooms.shape[1]} - {-1}
+    around = {int(rooms[ny, nx]) for nx, ny in neighbours4(cell, rooms.shape)} - {-1}
     return around.pop() if len(around) == 1 else -1
 
 
@@ -435,12 +419,6 @@ def true_section_kind(world: Any, robot: 'InProcessRobot', cell: Cell) -> Option
     """Return the kind of the true room of ``cell`` (``true_room_at``), or None."""
     room = true_room_at(robot, cell)
     return world.home.section_names[robot.truth_room_labels[room]] if room >= 0 else None
-
-
-def robot_kind(section: str) -> str:
-    """Return the kind of a section id (``bedroom_2`` -> ``bedroom``)."""
-    head, _, tail = section.rpartition('_')
-    return head if tail.isdigit() and head else section
 
 
 def true_reach(world: Any, start: Cell) -> np.ndarray:
@@ -451,10 +429,8 @@ def true_reach(world: Any, start: Cell) -> np.ndarray:
 
 
 def _next_to(reach: np.ndarray, cell: Cell) -> bool:
-    height, width = reach.shape
-    x, y = cell
-    return any(0 <= nx < width and 0 <= ny < height and reach[ny, nx]
-               for nx, ny in ((x, y), (x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1)))
+    return bool(reach[cell[1], cell[0]]) or any(reach[y, x]
+                                                for x, y in neighbours4(cell, reach.shape))
 
 
 def still_possible(world: Any, robot: InProcessRobot, case: TaskCase, start: Cell) -> bool:
@@ -540,7 +516,7 @@ def in_room(world: Any, robot: InProcessRobot, cell: Cell, section: str) -> bool
         return robot.filled_section_at(cell) == section
     label = robot.truth_room_labels[room]
     return room == robot.true_room(section) and \
-        world.home.section_names[label] == robot_kind(section)
+        world.home.section_names[label] == kind(section)
 
 
 def _matches(robot: InProcessRobot, obj: Any, target: str) -> bool:
