@@ -413,10 +413,7 @@ class Executor:
             waited += _POLL
 
     def _matches(self, obj: KnownObject, target: str) -> bool:
-        if obj.name == target or (obj.category and obj.category == target):
-            return True
-        return target in self.knowledge_base.categories and \
-            obj.name in self.knowledge_base.objects_in_category(target)
+        return self.knowledge_base.matches(obj.name, obj.category, target)
 
     def _candidates(self, target: str, movable: bool) -> list[KnownObject]:
         """Return the remembered matches of ``target`` (movable ones only if asked), unheld."""

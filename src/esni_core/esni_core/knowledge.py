@@ -113,6 +113,17 @@ class KnowledgeBase:
         """Return the object names of ``category`` (e.g. fruit), in file order."""
         return [obj.name for obj in self.objects.values() if obj.category == category]
 
+    def matches(self, name: str, category: str, target: str) -> bool:
+        """
+        Return whether an object ``name`` of ``category`` is what ``target`` asks for.
+
+        ``target`` is an object name or a category: the object itself, its own category, or a
+        category the knowledge base puts it in ("fruit": any apple, banana or orange).
+        """
+        if name == target or (category and category == target):
+            return True
+        return target in self.categories and name in self.objects_in_category(target)
+
     def key_objects(self) -> dict[str, str]:
         """Return ``{key object name: the section it decides}``."""
         return {obj.name: obj.key_section for obj in self.objects.values() if obj.key}

@@ -117,3 +117,11 @@ def test_good_minimal_base_and_file_errors(tmp_path):
     path.write_text('sections: [\n')
     with pytest.raises(ValueError, match='is not valid YAML'):
         load_knowledge_base(path)
+
+
+def test_an_object_matches_its_name_its_category_and_a_category_that_lists_it(kb):
+    assert kb.matches('banana', 'fruit', 'banana')
+    assert kb.matches('banana', 'fruit', 'fruit')
+    assert kb.matches('banana', '', 'fruit')  # the knowledge base lists it as a fruit
+    assert not kb.matches('banana', 'fruit', 'apple')
+    assert not kb.matches('cup', '', '')  # no category is no match for an empty target

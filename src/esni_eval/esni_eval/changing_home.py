@@ -520,9 +520,7 @@ def in_room(world: Any, robot: InProcessRobot, cell: Cell, section: str) -> bool
 
 
 def _matches(robot: InProcessRobot, obj: Any, target: str) -> bool:
-    kb = robot.knowledge_base
-    return obj.name == target or obj.category == target or (
-        target in kb.categories and obj.name in kb.objects_in_category(target))
+    return robot.knowledge_base.matches(obj.name, obj.category, target)
 
 
 def draw_case(rng: random.Random, world: Any, robot: InProcessRobot, kb: KnowledgeBase,
