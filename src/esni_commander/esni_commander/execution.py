@@ -59,7 +59,7 @@ from dataclasses import dataclass, field, replace
 import enum
 import threading
 import time
-from typing import Callable, Optional, Sequence
+from typing import Any, Callable, Optional, Sequence
 
 from esni_commander import replies
 from esni_commander.replies import clause, could_not
@@ -216,6 +216,23 @@ class StepFailed(Exception):
 
 class _Canceled(Exception):
     """The cancel event was set."""
+
+
+def _poll(run: '_Run', timeout: float, probe: Callable[[], Any]) -> Any:
+    """
+    Return ``probe()`` once it is truthy, or its last value after ``timeout`` [s].
+
+    Memory reaches the executor a moment after the robot sees: this waits for it, every
+    ``_POLL`` s, and a cancel ends the wait at once (``_Canceled``).
+    """
+    waited = 0.0
+    while True:
+        value = probe()
+        if value or waited >= timeout:
+            return value
+        if run.cancel.wait(_POLL):
+            raise _Canceled()
+        waited += _POLL
 
 
 @dataclass
@@ -403,14 +420,7 @@ class Executor:
     def _wait_for(self, target: str, movable: bool, run: _Run,
                   timeout: float) -> Optional[KnownObject]:
         """Look for ``target`` in memory until found or ``timeout`` [s] (memory may lag)."""
-        waited = 0.0
-        while True:
-            found = self._nearest(target, movable, run.gone_at)
-            if found is not None or waited >= timeout:
-                return found
-            if run.cancel.wait(_POLL):
-                raise _Canceled()
-            waited += _POLL
+        return _poll(run, timeout, lambda: self._nearest(target, movable, run.gone_at))
 
     def _matches(self, obj: KnownObject, target: str) -> bool:
         return self.knowledge_base.matches(obj.name, obj.category, target)
@@ -579,14 +589,10 @@ class Executor:
 
     def _wait_for_news(self, obj: KnownObject, run: _Run) -> None:
         """Wait up to ``memory_wait`` for memory to see ``obj`` moved or gone."""
-        waited = 0.0
-        while waited < self.config.memory_wait:
+        def news() -> bool:
             now = self._remembered(obj)
-            if now.gone or now.cell != obj.cell:
-                return
-            if run.cancel.wait(_POLL):
-                raise _Canceled()
-            waited += _POLL
+            return now.gone or now.cell != obj.cell
+        _poll(run, self.config.memory_wait, news)
 
     def _drop(self, run: _Run, step: BasicTask) -> None:
         if self.held is None:
