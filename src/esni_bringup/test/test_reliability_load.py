@@ -40,22 +40,10 @@ def test_a_rooms_home_explored_and_segmented():
 
 @pytest.fixture(scope='module')
 def graph(tmp_path_factory):
-    graph = reliability.ReliabilityGraph('paper', overrides={
-        'sim': {'objects': 'sampled'}, 'commander': {'timeouts.server': 3.0}},
-        log_dir=tmp_path_factory.mktemp('logs'))
-    user = None
-    try:
-        graph.start()
-        user = reliability.User('load_user')
-        user.ping_commander()
-        status, result = reliability.explore_fully(user)
-        assert result.complete, result
-        reliability.wait_for_every_section(user)
-        yield graph, user
-    finally:
-        if user is not None:
-            user.close()
-        graph.stop()
+    with reliability.explored_graph('paper', 'load_user', overrides={
+            'sim': {'objects': 'sampled'}, 'commander': {'timeouts.server': 3.0}},
+            log_dir=tmp_path_factory.mktemp('logs')) as rig:
+        yield rig
 
 
 def test_a_burst_of_200_commands_each_gets_one_final_status(graph):
