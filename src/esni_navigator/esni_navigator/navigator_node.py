@@ -465,7 +465,7 @@ class NavigatorNode(Node):
         except PlanningError as error:
             if error.code != ErrorCode.UNREACHABLE:
                 raise
-            approach = self._raise_if_doors_closed(run, snapshot, robot, kind, goal, target)
+            approach = self._closed_door_target(run, snapshot, robot, kind, goal, target)
             if approach is None and target is not None:
                 raise PlanningError(error.code, f'{target.description}: {error.message}')
             if approach is None:
@@ -509,11 +509,10 @@ class NavigatorNode(Node):
             return f'in {said.get(section, section.replace("_", " "))}'
         return place
 
-    def _raise_if_doors_closed(self, run: '_Run', snapshot: _Snapshot, robot: Cell, kind: str,
-                               goal: Navigate.Goal, target: Optional[Target]
-                               ) -> Optional[Target]:
+    def _closed_door_target(self, run: '_Run', snapshot: _Snapshot, robot: Cell, kind: str,
+                            goal: Navigate.Goal, target: Optional[Target]) -> Optional[Target]:
         """
-        Raise DOOR_CLOSED if only closed openings keep the robot from the target.
+        Return where to look at a closed door on the way, or raise DOOR_CLOSED.
 
         The target is resolved again on the map with every closed opening open when it
         could not be resolved on the known map (a section or an object behind the door).
