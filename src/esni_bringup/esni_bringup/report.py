@@ -529,22 +529,20 @@ def render_search_bench(results: Mapping[str, Mapping]) -> str:
     lines = ['| homes | searches | semantic mean (median) | blind rescan mean (median) | '
              'oracle mean (median) | semantic / rescan, means | semantic / oracle, medians |',
              '|---|---|---|---|---|---|---|']
-    for group in bench['groups']:
-        if not group['group'].startswith('['):
-            continue
+    # Groups named '[set]' sum a data set; the others are one home each.
+    sets = [g for g in bench['groups'] if g['group'].startswith('[')]
+    homes = [g for g in bench['groups'] if not g['group'].startswith('[')]
+    for group in sets:
         lines.append(f"| {group['group'].strip('[]')} | {group['cases']} | "
                      f"{group['semantic_mean']:.0f} ({group['semantic_median']:.0f}) | "
                      f"{group['rescan_mean']:.0f} ({group['rescan_median']:.0f}) | "
                      f"{group['oracle_mean']:.0f} ({group['oracle_median']:.0f}) | "
                      f"{group['semantic_over_rescan_mean']:.2f} | "
                      f"{group['semantic_over_oracle_median']:.2f} |")
-    sets = [g for g in bench['groups'] if g['group'].startswith('[')]
     means = _met(all(g['semantic_over_rescan_mean'] <= 0.5 for g in sets))
     medians = _met(all(g['semantic_over_oracle_median'] <= 2 for g in sets))
-    worst = max((g for g in bench['groups'] if not g['group'].startswith('[')),
-                key=lambda g: g['semantic_over_oracle_median'])
-    failures = sum(g['semantic_failures'] for g in bench['groups']
-                   if not g['group'].startswith('['))
+    worst = max(homes, key=lambda g: g['semantic_over_oracle_median'])
+    failures = sum(g['semantic_failures'] for g in homes)
     lines.append('')
     lines += _wrap(f'(`{RESULTS_DIR}/search.json`: steps until the object is in sight, objects '
                    'moved by the knowledge-base rule after the whole home was seen; the oracle '
