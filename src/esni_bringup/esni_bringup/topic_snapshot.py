@@ -95,10 +95,8 @@ class SceneState:
         self._room_names: Optional[dict[str, str]] = None  # of the last section map
         self.boundary_points: Optional[list[Cell]] = None
         self.section_edges: list[tuple[str, str]] = []
-        # (name, cell, movable, note): note is '' or 'gone' for furniture and objects the
-        # memory says nothing of, else how long ago it was last seen (``object_notes``).
-        self.objects: Optional[list[tuple[str, Cell, bool, str]]] = None
-        self._last_seen: list[tuple[int, bool]] = []  # (stamp [ns], gone) per object
+        self.objects: Optional[list[tuple[str, Cell, bool]]] = None
+        self._last_seen: list[tuple[int, bool]] = []  # (stamp [ns], gone) of each object
         self.closed_doors: dict[str, list[Cell]] = {}  # door name -> its cells, now closed
         self.latest_ns = 0  # the newest stamp of any message taken in [ns]
         self.pose: Optional[tuple[float, float]] = None  # [m], frame map
@@ -164,8 +162,7 @@ class SceneState:
         self.section_edges = [(edge.section_a, edge.section_b) for edge in msg.edges]
 
     def _on_objects(self, msg: ObjectArray) -> None:
-        self.objects = [(o.name, from_cell_msg(o.cell), bool(o.movable), '')
-                        for o in msg.objects]
+        self.objects = [(o.name, from_cell_msg(o.cell), bool(o.movable)) for o in msg.objects]
         self._last_seen = [(_stamp_ns(o.last_seen), bool(o.gone)) for o in msg.objects]
 
     def _on_event(self, msg: WorldEvent) -> None:
@@ -182,7 +179,7 @@ class SceneState:
         """
         now = self.latest_ns if now_ns is None else int(now_ns)
         notes = []
-        for (name, cell, movable, _), (seen, gone) in zip(self.objects or (), self._last_seen):
+        for (name, cell, movable), (seen, gone) in zip(self.objects or (), self._last_seen):
             if gone:
                 note = 'gone'
             elif movable and seen:
