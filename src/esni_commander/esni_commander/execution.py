@@ -645,20 +645,20 @@ class Executor:
         Where the robot stands, every cell may be taken (people leave things about): the
         object is then put down a few steps away rather than kept.
         """
-        robot, known = self.robot.cell(), self.robot.known_map()
-        if robot is None or known is None:
+        robot = self.robot.cell()
+        reach = self._reach(robot)
+        if reach is None:
             return False
-        taken = {obj.cell for obj in self.robot.objects() if obj.id != held.id} | {robot}
-        walkable = known == FREE
-        distances = bfs_distances(walkable, robot)
-        here = self.robot.section_at(robot)
-        spots = [(self.robot.section_at(cell) != here, int(distances[y, x]), y, x)
-                 for y, x in zip(*np.nonzero(distances > 0))
-                 for cell in [(int(x), int(y))] if cell not in taken]
+        distances = reach[1]
+        taken = {obj.cell for obj in self.robot.objects() if obj.id != held.id}
+        spots = sorted((int(distances[y, x]), int(y), int(x))
+                       for y, x in zip(*np.nonzero(distances > 0)))
+        spots = [(x, y) for _, y, x in spots if (x, y) not in taken]
         if not spots:
             return False
-        _, _, y, x = min(spots)
-        outcome = self.robot.navigate(NavGoal('cell', cell=(int(x), int(y))), run.cancel)
+        here = self.robot.section_at(robot)
+        spot = next((cell for cell in spots if self.robot.section_at(cell) == here), spots[0])
+        outcome = self.robot.navigate(NavGoal('cell', cell=spot), run.cancel)
         run.steps += outcome.steps
         return outcome.success
 
