@@ -57,8 +57,8 @@ from esni_explorer.memory_file import saved_world_began
 from esni_interfaces.action import ExecuteTask, Navigate
 from esni_interfaces.msg import TaskStatus
 from esni_interfaces.srv import Reset
+from esni_ros.actions import ActionClient
 import pytest
-from rclpy.action import ActionClient
 
 
 SERVER_TIMEOUT = 2.0   # the commander's timeouts.server [s]

@@ -31,12 +31,12 @@ from esni_interfaces.srv import ParseCommand
 from esni_language import parser as language
 from esni_language.corpus import load_corpus
 from esni_language.parser import Parser, Refusal
+from esni_ros.actions import ActionClient
 from esni_ros.qos import EVENTS
 from esni_ros.task_client import TaskClient, TaskOutcome
 from esni_ros.testing import ClientNode, NodeProcess, wait_for
 from hypothesis import given, HealthCheck, settings, strategies as st
 import pytest
-from rclpy.action import ActionClient
 from std_msgs.msg import String
 
 TIMEOUT = 30.0  # [s]

@@ -9,6 +9,7 @@ from esni_core.codes import FINAL_STATES
 from esni_interfaces.action import ExecuteTask, Navigate
 from esni_interfaces.msg import SectionMap, TaskPlan, TaskStatus
 from esni_interfaces.srv import ParseCommand
+from esni_ros.actions import ActionClient
 from esni_ros.conversions import labels_to_section_map, map_info
 from esni_ros.qos import EVENTS, LATCHED
 from esni_ros.task_client import TaskClient, TaskOutcome
@@ -16,7 +17,7 @@ from esni_ros.testing import ClientNode, wait_for
 import numpy as np
 import pytest
 import rclpy
-from rclpy.action import ActionClient, ActionServer
+from rclpy.action import ActionServer
 from rclpy.parameter import Parameter
 from std_msgs.msg import String
 

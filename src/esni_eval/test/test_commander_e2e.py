@@ -21,12 +21,12 @@ from esni_interfaces.action import Explore
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_interfaces.srv import GetGroundTruth
 from esni_language.corpus import PAPER_COMMANDS
+from esni_ros.actions import ActionClient
 from esni_ros.conversions import from_cell_msg, section_map_to_labels
 from esni_ros.qos import EVENTS, LATCHED
 from esni_ros.task_client import TaskClient, TaskOutcome
 from esni_ros.testing import ClientNode, NodeProcess, wait_for
 import pytest
-from rclpy.action import ActionClient
 from std_msgs.msg import String
 
 READY = 60.0      # start-up of the five processes on a loaded machine [s]

@@ -7,13 +7,13 @@ from action_msgs.msg import GoalStatus
 from esni_interfaces.action import Explore
 from esni_interfaces.msg import ObjectArray
 from esni_interfaces.srv import GetGroundTruth, Reset
+from esni_ros.actions import ActionClient
 from esni_ros.conversions import occupancy_to_grid
 from esni_ros.qos import LATCHED
 from esni_ros.testing import ClientNode, NodeProcess, wait_for
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
 import pytest
-from rclpy.action import ActionClient
 
 FREE, OCCUPIED, UNKNOWN = 0, 100, -1
 

@@ -16,6 +16,7 @@ from esni_explorer.strategies import make_strategy
 from esni_interfaces.action import Explore
 from esni_interfaces.msg import ObjectArray
 from esni_interfaces.srv import Move, Reset
+from esni_ros.actions import ActionClient
 from esni_ros.conversions import from_cell_msg, occupancy_to_grid
 from esni_ros.qos import LATCHED
 from esni_ros.testing import call_service, ClientNode, NodeProcess, wait_for
@@ -23,7 +24,6 @@ from esni_sim.world import World
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
 import pytest
-from rclpy.action import ActionClient
 
 HISTORY = 100  # the sim's latched observations (esni_ros.qos.OBSERVATIONS depth)
 VIEW = 7 * 7  # most cells one view can show: within the sim's sensing radius of 3 cells

@@ -20,6 +20,7 @@ from esni_core.knowledge import load_knowledge_base
 from esni_eval.navigation_evaluation import known_home
 from esni_interfaces.action import Navigate
 from esni_interfaces.msg import Cell, ObjectArray
+from esni_ros.actions import ActionClient
 from esni_ros.conversions import (cell_to_pose, graph_to_msg, grid_to_occupancy, header,
                                   labels_to_section_map, map_info, pose_to_cell, to_object_msg)
 from esni_ros.qos import LATCHED
@@ -27,7 +28,6 @@ from esni_ros.testing import ClientNode, NodeProcess, wait_for
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 import pytest
-from rclpy.action import ActionClient
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
