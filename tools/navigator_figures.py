@@ -19,7 +19,7 @@ sys.path[:0] = [str(p) for p in sorted((ROOT / 'src').iterdir()) if (p / 'setup.
 
 def main() -> int:
     """Draw both pictures; print where they are."""
-    from esni_bringup.render import render_scene
+    from esni_core.render import render_scene
     from esni_core.home_io import load_home
     from esni_core.knowledge import load_knowledge_base
     from esni_eval.navigation_evaluation import known_home

@@ -90,7 +90,7 @@ def run_session(args: argparse.Namespace, home: Home, knowledge_base: KnowledgeB
 def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotClient,
              tasks: TaskClient) -> int:
     # Imported here: matplotlib and scipy are slow to import for every other esni command.
-    from esni_bringup.render import render_scene
+    from esni_core.render import render_scene
     from esni_segmentation.scoring import score
     from esni_segmentation.segmentation import Segmentation
 

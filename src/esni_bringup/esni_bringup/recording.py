@@ -28,7 +28,7 @@ from typing import Callable, Iterable, Optional
 from esni_bringup.ros2cli.api import (ament_prefixes, get_package_prefix, import_interface,
                                       is_hidden_name, PackageNotFound)
 from esni_bringup.ros2cli.direct import subscription_qos
-from esni_bringup.topic_snapshot import RosSession
+from esni_ros.topic_snapshot import RosSession
 from mcap.writer import CompressionType, Writer
 from rclpy.qos import QoSProfile
 

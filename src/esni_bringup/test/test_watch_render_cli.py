@@ -12,14 +12,14 @@ import time
 
 from esni_bringup.commands import render as render_command
 from esni_bringup.commands.watch import Watcher
-from esni_bringup.render import FIGURE_SIZE_PX
-from esni_bringup.topic_snapshot import SceneState
+from esni_core.render import FIGURE_SIZE_PX
 from esni_interfaces.msg import (BasicTask, ObjectArray, SectionEdge, SectionGraph, SectionMap,
                                  TaskPlan, TaskStatus)
 from esni_ros.conversions import (cell_to_pose, grid_to_occupancy, labels_to_section_map,
                                   map_info, to_cell_msgs, to_object_msg)
 from esni_ros.qos import EVENTS, LATCHED
 from esni_ros.testing import ClientNode, NodeProcess
+from esni_ros.topic_snapshot import SceneState
 from geometry_msgs.msg import PoseStamped
 import matplotlib.image
 from nav_msgs.msg import OccupancyGrid, Path
@@ -91,7 +91,7 @@ def test_render_from_live_topics(robot, tmp_path):
 
 
 def test_render_draws_a_door_the_events_say_is_closed(robot, tmp_path):
-    from esni_bringup.render import CLOSED_DOOR_COLOUR
+    from esni_core.render import CLOSED_DOOR_COLOUR
     from esni_interfaces.msg import WorldEvent
     from esni_ros.qos import WORLD_EVENTS
     from matplotlib import colors

@@ -24,8 +24,8 @@ def run(args: argparse.Namespace) -> int:
 
     :returns: 0 when the PNG is written, 1 when no map arrived within the timeout.
     """
-    from esni_bringup.render import render_scene
-    from esni_bringup.topic_snapshot import MAP, RosSession, SECTIONS, TopicSnapshot, TRUTH_MAP
+    from esni_core.render import render_scene
+    from esni_ros.topic_snapshot import MAP, RosSession, SECTIONS, TopicSnapshot, TRUTH_MAP
 
     with RosSession('esni_render') as session:
         snapshot = TopicSnapshot(session.node)

@@ -25,8 +25,8 @@ def run(args: argparse.Namespace) -> int:
     :returns: 0 on success, 1 if the file cannot be read, 2 on bad options.
     """
     from esni_bringup.recording import iter_recording, topic_counts
-    from esni_bringup.render import render_scene
-    from esni_bringup.topic_snapshot import POSE, SceneState
+    from esni_core.render import render_scene
+    from esni_ros.topic_snapshot import POSE, SceneState
 
     if args.every is not None and args.every < 1:
         print('esni replay: --every must be at least 1', file=sys.stderr)

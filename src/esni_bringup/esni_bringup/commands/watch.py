@@ -31,7 +31,7 @@ class Watcher:
         :param state: the ``SceneState`` that knows the map geometry and sections (poses
             become cells and sections); a new empty one by default.
         """
-        from esni_bringup.topic_snapshot import SceneState
+        from esni_ros.topic_snapshot import SceneState
         self.write = write
         self.state = SceneState() if state is None else state
         self._last_cell = None
@@ -82,7 +82,7 @@ class Watcher:
         cell is printed as soon as the geometry arrives, and again with its room once the
         section map names it (or renames it), said as a person would ("in the kitchen").
         """
-        from esni_bringup.topic_snapshot import POSE
+        from esni_ros.topic_snapshot import POSE
         cell = self.state.robot_cell()
         if cell is None:
             if topic == POSE:
@@ -104,10 +104,10 @@ def run(args: argparse.Namespace, out: Optional[TextIO] = None) -> int:
 
     :returns: 0.
     """
-    from esni_bringup.topic_snapshot import (MAP, POSE, RosSession, SECTIONS, SNAPSHOT_TOPICS,
-                                             TopicSnapshot, TRUTH_MAP)
     from esni_interfaces.msg import TaskPlan, TaskStatus
     from esni_ros.qos import EVENTS
+    from esni_ros.topic_snapshot import (MAP, POSE, RosSession, SECTIONS, SNAPSHOT_TOPICS,
+                                         TopicSnapshot, TRUTH_MAP)
     from std_msgs.msg import String
 
     out = out or sys.stdout

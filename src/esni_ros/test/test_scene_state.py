@@ -1,9 +1,9 @@
 """SceneState: the objects' last-seen ages and gone marks, and the doors the events close."""
 
 from builtin_interfaces.msg import Time
-from esni_bringup.topic_snapshot import age_phrase, EVENTS, OBJECTS, SceneState
 from esni_interfaces.msg import ObjectArray, WorldEvent
 from esni_ros.conversions import to_cell_msgs, to_object_msg
+from esni_ros.topic_snapshot import age_phrase, EVENTS, OBJECTS, SceneState
 import pytest
 
 
@@ -50,7 +50,7 @@ def test_events_keep_the_closed_doors():
 
 
 def test_a_true_map_that_shows_a_door_free_opens_it():
-    from esni_bringup.topic_snapshot import TRUTH_MAP
+    from esni_ros.topic_snapshot import TRUTH_MAP
     from esni_ros.conversions import grid_to_occupancy
     import numpy as np
     state = SceneState()

@@ -1,9 +1,9 @@
-"""Tests of esni_bringup.render: pure drawing, no ROS."""
+"""Tests of esni_core.render: pure drawing, no ROS."""
 
 import colorsys
 
-from esni_bringup.render import (FIGURE_SIZE_PX, render_scene, scene_image, section_colour,
-                                 section_kind, UNKNOWN_COLOUR, WALL_COLOUR)
+from esni_core.render import (FIGURE_SIZE_PX, render_scene, scene_image, section_colour,
+                              section_kind, UNKNOWN_COLOUR, WALL_COLOUR)
 import matplotlib.image
 import numpy as np
 import pytest
@@ -115,7 +115,7 @@ def test_render_rejects_bad_arrays(tmp_path):
 
 
 def test_closed_doors_are_drawn_in_their_own_colour(tmp_path):
-    from esni_bringup.render import CLOSED_DOOR_COLOUR
+    from esni_core.render import CLOSED_DOOR_COLOUR
     from matplotlib import colors
     occupancy, labels = two_room_home()
     door = (20, 10)
@@ -131,7 +131,7 @@ def test_closed_doors_are_drawn_in_their_own_colour(tmp_path):
 
 
 def test_gone_objects_are_hollow_and_ages_are_written(tmp_path):
-    from esni_bringup.render import MOVABLE_COLOUR
+    from esni_core.render import MOVABLE_COLOUR
     from matplotlib import colors
     occupancy, labels = two_room_home()
     result = render_scene(str(tmp_path / 'notes.png'), occupancy, labels, NAMES,
