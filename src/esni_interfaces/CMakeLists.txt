@@ -5,6 +5,7 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(std_msgs REQUIRED)
 find_package(nav_msgs REQUIRED)
+find_package(geometry_msgs REQUIRED)
 find_package(builtin_interfaces REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
@@ -27,10 +28,11 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "srv/GetGroundTruth.srv"
   "srv/Change.srv"
   "srv/ParseCommand.srv"
+  "srv/CorrectSections.srv"
   "action/Explore.action"
   "action/Navigate.action"
   "action/ExecuteTask.action"
-  DEPENDENCIES builtin_interfaces std_msgs nav_msgs
+  DEPENDENCIES builtin_interfaces std_msgs nav_msgs geometry_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

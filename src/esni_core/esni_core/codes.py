@@ -16,6 +16,8 @@ values); ``esni_ros/test/test_codes.py`` fails when one drifts from its message,
 | ``MoveError`` | ``srv/Move`` response ``error_code`` |
 | ``PickupError`` | ``srv/Pickup`` response ``error_code`` |
 | ``DropError`` | ``srv/Drop`` response ``error_code`` |
+| ``CorrectAction`` | ``srv/CorrectSections`` request ``action`` |
+| ``CorrectError`` | ``srv/CorrectSections`` response ``error_code`` |
 
 Members of different enums compare equal when their values do (they are ints): compare a
 code with members of its own enum only.
@@ -125,5 +127,33 @@ class DropError(enum.IntEnum):
     INTERNAL = 8         # the sim failed unexpectedly (a bug)
 
 
+class CorrectAction(enum.IntEnum):
+    """What a room map correction does (``CorrectSections.Request.action``)."""
+
+    LIST = 0     # nothing: list the rooms and the corrections
+    RENAME = 1   # a room gets a section kind or a given name
+    MERGE = 2    # two rooms become one
+    SPLIT = 3    # a room is cut in two along a line
+    UNDO = 4     # the last correction is taken back
+    CLEAR = 5    # every correction is taken back
+
+
+class CorrectError(enum.IntEnum):
+    """Why a room map correction was refused (``CorrectSections.Response.error_code``)."""
+
+    NONE = 0
+    INVALID_REQUEST = 1   # an unknown action, points and names both, a wrong room count
+    NO_MAP = 2            # no segmentation yet
+    UNKNOWN_ROOM = 3      # a room name not on the section map
+    OFF_MAP = 4           # a point outside the map
+    NO_ROOM_THERE = 5     # a point in no room
+    BAD_NAME = 6          # an empty or too long name, or a section id
+    BAD_LINE = 7          # a line that does not cut the room in two
+    SAME_ROOM = 8         # a merge of a room with itself
+    NOT_TOUCHING = 9      # a merge of rooms that share no border
+    NOTHING_TO_UNDO = 10  # an undo without corrections
+    NOT_SAVED = 11        # made, but its file could not be written
+
+
 CODE_ENUMS = (TaskState, ExecuteError, ExploreError, NavigateError, MoveError, PickupError,
-              DropError)
+              DropError, CorrectAction, CorrectError)

@@ -9,13 +9,17 @@ id means nothing to a person, so every sentence says a room by :func:`person_nam
 - of several rooms of one kind, ``the bedroom next to the bathroom`` when it is the only
   one of them that touches a room of that other kind (its neighbours tried largest first;
   ``next to a bathroom`` when the home has several bathrooms);
-- else its place in the numbering: ``the largest bedroom``, ``the second bedroom``, ….
+- else its place in the numbering: ``the largest bedroom``, ``the second bedroom``, …;
+- but a room the person gave a name (``Anna's room``, ``the music room``: a correction of
+  the segmentation, ``esni_segmentation.corrections``) by that name, as given.
 
 The parser turns the same words back into a *reference* (:func:`reference`): ``bedroom``
 (the kind: its first, largest room), ``bedroom_2`` (the second by the numbering) or
-``bedroom_next_to_bathroom``. :func:`resolve` finds the ids a reference means on a map, so
-"the second bedroom" and "the bedroom next to the bathroom" lead to the room the robot
-calls so; :func:`said` says a reference when there is no map to name it from.
+``bedroom_next_to_bathroom``, and a given name into ``bedroom=Anna's room`` (the kind, so
+that the plan knows it is a room, and the name, which is looked up on the map when the
+robot goes there, not when it is said). :func:`resolve` finds the ids a reference means on
+a map, so "the second bedroom" and "the bedroom next to the bathroom" lead to the room the
+robot calls so; :func:`said` says a reference when there is no map to name it from.
 """
 
 from collections.abc import Mapping, Sequence
@@ -29,6 +33,8 @@ import numpy as np
 
 NO_SECTION = -1
 NEXT_TO = '_next_to_'  # joins a kind and a neighbour kind in a reference
+GIVEN = '='  # joins a kind and the name a person gave the room in a reference
+MAX_GIVEN_NAME = 40  # longest name a person may give a room [characters]
 # The words of a rank in the numbering; the first is said by its size.
 ORDINALS = ('largest', 'second', 'third', 'fourth', 'fifth', 'sixth', 'seventh', 'eighth',
             'ninth', 'tenth')
@@ -98,6 +104,47 @@ def checked_confidence(confidence: Optional[Sequence[float]], names: Sequence[st
     return values
 
 
+def checked_given_names(given_names: Optional[Sequence[str]], names: Sequence[str]
+                        ) -> list[str]:
+    """
+    Return the given names of ``names`` ('' for none); empty when no room has one.
+
+    :raises ValueError: if they are given but not parallel to ``names``.
+    """
+    values = [str(value) for value in given_names or ()]
+    if values and len(values) != len(names):
+        raise ValueError(f'{len(values)} given names for {len(names)} section names')
+    return values if any(values) else []
+
+
+def given_name(text: str) -> str:
+    """
+    Return a name a person gives a room, tidied (spaces): ``"  Anna's   room"`` -> ``Anna's room``.
+
+    :raises ValueError: for an empty name, one over ``MAX_GIVEN_NAME`` characters, one
+        without a letter or with control characters, saying what is accepted.
+    """
+    tidy = ' '.join(str(text).replace('\u2019', "'").split())
+    accepted = f'a name of 1 to {MAX_GIVEN_NAME} characters with a letter, e.g. "Anna\'s room"'
+    if not tidy:
+        raise ValueError(f'the name is empty: give {accepted}')
+    if len(tidy) > MAX_GIVEN_NAME:
+        raise ValueError(f'the name {tidy[:MAX_GIVEN_NAME]!r}... is {len(tidy)} characters '
+                         f'long: give {accepted}')
+    if not any(char.isalpha() for char in tidy) or \
+            any(not char.isprintable() or char == GIVEN for char in tidy):
+        raise ValueError(f'the name {tidy!r} cannot be said: give {accepted} and without '
+                         f'{GIVEN!r} or control characters')
+    return tidy
+
+
+def same_given_name(a: str, b: str) -> bool:
+    """Return whether two given names are the same name (case, spaces, apostrophes aside)."""
+    def key(text: str) -> str:
+        return ' '.join(text.replace('\u2019', "'").casefold().split())
+    return key(a) == key(b)
+
+
 @dataclass(frozen=True)
 class Rooms:
     """The sections of one section map, as much as naming and choosing a room needs."""
@@ -107,18 +154,25 @@ class Rooms:
     neighbours: Mapping[str, frozenset[str]]   # id -> the ids it touches
     # id -> how sure the segmentation is of it [1]; empty when the method does not say
     confidence: Mapping[str, float] = field(default_factory=dict)
+    # id -> the name a person gave it ("Anna's room"); rooms without one are left out
+    given: Mapping[str, str] = field(default_factory=dict)
 
     @classmethod
     def from_labels(cls, labels: np.ndarray, names: Sequence[str],
-                    confidence: Optional[Sequence[float]] = None) -> 'Rooms':
+                    confidence: Optional[Sequence[float]] = None,
+                    given_names: Optional[Sequence[str]] = None) -> 'Rooms':
         """
         Return the rooms of a label array (``labels[y, x]`` indexes ``names``, -1 none).
 
         :param confidence: parallel to ``names``; None or empty when not known.
-        :raises ValueError: if ``confidence`` is given but not parallel to ``names``.
+        :param given_names: parallel to ``names`` ('' for a room without one); None or empty
+            when no room has one.
+        :raises ValueError: if ``confidence`` or ``given_names`` is given but not parallel
+            to ``names``.
         """
         names = tuple(names)
         values = checked_confidence(confidence, names)
+        given = checked_given_names(given_names, names)
         neighbours: dict[str, set[str]] = {name: set() for name in names}
         pairs = boundary_pairs(labels, NO_SECTION)
         for a, b in np.unique(pairs[:, :2], axis=0).tolist() if pairs.size else ():
@@ -126,7 +180,8 @@ class Rooms:
                 neighbours[names[a]].add(names[b])
         return cls(names, dict(zip(names, section_sizes(labels, len(names)))),
                    {name: frozenset(near) for name, near in neighbours.items()},
-                   dict(zip(names, values)))
+                   dict(zip(names, values)),
+                   {name: text for name, text in zip(names, given) if text})
 
     def of_kind(self, section_kind: str) -> list[str]:
         """Return the ids of one kind, in their numbering (largest first)."""
@@ -145,8 +200,15 @@ def ordinal(rank: int) -> str:
     return f'{rank}{suffix}'
 
 
-def reference(section_kind: str, rank: int = 1, neighbour: str = '') -> str:
-    """Return the reference of "the <rank> <kind>" or "the <kind> next to the <neighbour>"."""
+def reference(section_kind: str, rank: int = 1, neighbour: str = '', given: str = '') -> str:
+    """
+    Return the reference of "the <rank> <kind>" or "the <kind> next to the <neighbour>".
+
+    :param given: a name a person gave the room (of kind ``section_kind``): ``bedroom=Anna's
+        room``.
+    """
+    if given:
+        return f'{section_kind}{GIVEN}{given}'
     if neighbour:
         return f'{section_kind}{NEXT_TO}{neighbour}'
     return numbered_name(section_kind, rank - 1)
@@ -154,11 +216,22 @@ def reference(section_kind: str, rank: int = 1, neighbour: str = '') -> str:
 
 def reference_kind(ref: str) -> str:
     """Return the section kind a reference (or an id) names: ``bedroom_next_to_x`` bedroom."""
-    return kind(ref.partition(NEXT_TO)[0])
+    return kind(ref.partition(GIVEN)[0].partition(NEXT_TO)[0])
+
+
+def reference_given(ref: str) -> str:
+    """Return the given name a reference names (``bedroom=Anna's room``), or ''."""
+    return ref.partition(GIVEN)[2]
 
 
 def phrase(ref: str) -> str:
-    """Return a reference in words, without article: ``second bedroom``, ``living room``."""
+    """
+    Return a reference in words, without article: ``second bedroom``, ``living room``.
+
+    A given name is said as given (``Anna's room``): it brings its own article, if any.
+    """
+    if reference_given(ref):
+        return reference_given(ref)
     head, _, neighbour = ref.partition(NEXT_TO)
     said = _spoken(kind(head))
     if neighbour:
@@ -169,7 +242,7 @@ def phrase(ref: str) -> str:
 
 def said(ref: str) -> str:
     """Return a reference (or an id) as a person says it without a map: ``the second bedroom``."""
-    return f'the {phrase(ref)}'
+    return reference_given(ref) or f'the {phrase(ref)}'
 
 
 def resolve(ref: str, rooms: Rooms) -> list[str]:
@@ -177,8 +250,12 @@ def resolve(ref: str, rooms: Rooms) -> list[str]:
     Return the ids a reference means on ``rooms`` (none, one, or several to choose from).
 
     ``bedroom`` is the kind's first room, ``bedroom_2`` its second in the numbering,
-    ``bedroom_next_to_bathroom`` every bedroom that touches a bathroom.
+    ``bedroom_next_to_bathroom`` every bedroom that touches a bathroom, ``bedroom=Anna's
+    room`` the room called so now (whatever its kind and number have become).
     """
+    given = reference_given(ref)
+    if given:
+        return [name for name in rooms.names if same_given_name(rooms.given.get(name, ''), given)]
     head, _, neighbour = ref.partition(NEXT_TO)
     candidates = rooms.of_kind(kind(head))
     if neighbour:
@@ -190,6 +267,13 @@ def resolve(ref: str, rooms: Rooms) -> list[str]:
 
 def person_names(rooms: Rooms) -> dict[str, str]:
     """Return, per id, what a person calls the room (module docstring); never an id."""
+    names = _kind_names(rooms)
+    names.update((name, text) for name, text in rooms.given.items() if name in names)
+    return names
+
+
+def _kind_names(rooms: Rooms) -> dict[str, str]:
+    """Return, per id, the room said by its kind, rank or a neighbour (no given names)."""
     kinds = {section_kind: rooms.of_kind(section_kind)
              for section_kind in dict.fromkeys(kind(name) for name in rooms.names)}
     names = {}

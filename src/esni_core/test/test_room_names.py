@@ -112,3 +112,41 @@ def test_rooms_of_a_kind_are_numbered_largest_first_ties_to_the_first_room():
                                              sections)
     assert names == ['kitchen', 'bedroom', 'bedroom_2', 'bedroom_3', 'bathroom']
     assert name_of == [2, 4, 1, -1, 3, 0]
+
+
+def test_a_given_name_is_what_people_hear_and_a_reference_finds_it_again():
+    labels = np.array([[0, 0, 1, 1, 1, 2, 2]], dtype=np.int16)
+    names = ['kitchen', 'bedroom', 'bedroom_2']
+    home = Rooms.from_labels(labels, names, given_names=['', '', "Anna's room"])
+    assert home.given == {'bedroom_2': "Anna's room"}
+    said = person_names(home)
+    assert said['bedroom_2'] == "Anna's room"
+    assert said['bedroom'] == 'the bedroom next to the kitchen'
+    ref = reference('bedroom', given="Anna's room")
+    assert ref == "bedroom=Anna's room"
+    assert room_names.reference_kind(ref) == 'bedroom'
+    assert room_names.phrase(ref) == room_names.said(ref) == "Anna's room"
+    assert resolve(ref, home) == ['bedroom_2']
+    assert resolve("bedroom=ANNA'S  room", home) == ['bedroom_2']  # case and spaces aside
+    # the name follows the room, whatever its id and kind have become
+    moved = Rooms.from_labels(labels, ['kitchen', 'studio', 'bedroom'],
+                              given_names=['', "Anna's room", ''])
+    assert resolve(ref, moved) == ['studio']
+    assert resolve(ref, rooms([[0]], ['kitchen'])) == []
+    assert Rooms.from_labels(labels, names, given_names=['', '', '']).given == {}
+    with pytest.raises(ValueError, match='1 given names for 3 section names'):
+        Rooms.from_labels(labels, names, given_names=['x'])
+
+
+@pytest.mark.parametrize('text, words', [
+    ('', 'the name is empty'), ('   ', 'the name is empty'),
+    ('x' * 41, '41 characters long'), ('12', 'cannot be said'), ('a=b', 'cannot be said'),
+    ('tab\there', None),
+])
+def test_a_given_name_is_tidied_or_refused_saying_what_is_accepted(text, words):
+    if words is None:
+        assert room_names.given_name(text) == 'tab here'
+        return
+    with pytest.raises(ValueError, match=words):
+        room_names.given_name(text)
+    assert room_names.given_name('  Grandpa\u2019s   room ') == "Grandpa's room"

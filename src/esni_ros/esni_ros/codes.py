@@ -12,11 +12,11 @@ member.
 import enum
 from typing import Any, TypeVar
 
-from esni_core.codes import (DropError, ExecuteError, ExploreError, MoveError, NavigateError,
-                             PickupError, TaskState)
+from esni_core.codes import (CorrectAction, CorrectError, DropError, ExecuteError,
+                             ExploreError, MoveError, NavigateError, PickupError, TaskState)
 from esni_interfaces.action import ExecuteTask, Explore, Navigate
 from esni_interfaces.msg import TaskStatus
-from esni_interfaces.srv import Drop, Move, Pickup
+from esni_interfaces.srv import CorrectSections, Drop, Move, Pickup
 
 Code = TypeVar('Code', bound=enum.IntEnum)
 
@@ -29,6 +29,8 @@ MESSAGE_CODES: dict[type, tuple[type[enum.IntEnum], str]] = {
     Move.Response: (MoveError, 'error_code'),
     Pickup.Response: (PickupError, 'error_code'),
     Drop.Response: (DropError, 'error_code'),
+    CorrectSections.Request: (CorrectAction, 'action'),
+    CorrectSections.Response: (CorrectError, 'error_code'),
 }
 
 

@@ -13,7 +13,7 @@ from typing import Any, Iterable, Optional, Sequence
 from builtin_interfaces.msg import Time
 from esni_core.agent_view import KnownObject
 from esni_core.grid import Cell
-from esni_core.room_names import checked_confidence, Rooms
+from esni_core.room_names import checked_confidence, checked_given_names, Rooms
 from esni_interfaces.msg import Cell as CellMsg
 from esni_interfaces.msg import Object as ObjectMsg
 from esni_interfaces.msg import SectionEdge, SectionGraph, SectionMap
@@ -122,15 +122,19 @@ def map_origin(info: MapMetaData) -> tuple[float, float]:
 
 def labels_to_section_map(labels: np.ndarray, names: list[str], info: MapMetaData, method: str,
                           stamp: Optional[Time] = None,
-                          confidence: Optional[Sequence[float]] = None) -> SectionMap:
+                          confidence: Optional[Sequence[float]] = None,
+                          given_names: Optional[Sequence[str]] = None) -> SectionMap:
     """
     Return a SectionMap for an int16 label array (-1 = no section).
 
     :param confidence: how sure the method is of each name, parallel to ``names``, in
         [0, 1]; None (sent empty) when the method does not say.
-    :raises ValueError: if ``confidence`` is not parallel to ``names``.
+    :param given_names: the names the person gave the rooms ('' for none), parallel to
+        ``names``; None (sent empty) when no room has one.
+    :raises ValueError: if ``confidence`` or ``given_names`` is not parallel to ``names``.
     """
-    msg = SectionMap(header=header(stamp), info=info, method=method, names=list(names))
+    msg = SectionMap(header=header(stamp), info=info, method=method, names=list(names),
+                     given_names=checked_given_names(given_names, names))
     msg.confidence = array.array('f', checked_confidence(confidence, names))
     msg.data = array.array('h', np.ascontiguousarray(labels, dtype=np.int16).tobytes())
     return msg
@@ -152,12 +156,13 @@ def section_map_to_labels(msg: SectionMap) -> np.ndarray:
 
 def section_map_to_rooms(msg: SectionMap) -> Rooms:
     """
-    Return the rooms of a SectionMap (ids, sizes, neighbours, confidence) for naming them.
+    Return the rooms of a SectionMap (ids, sizes, neighbours, confidence, given names).
 
     :raises ValueError: if ``data`` does not hold width * height values, or ``confidence``
-        is neither empty nor parallel to ``names``.
+        or ``given_names`` is neither empty nor parallel to ``names``.
     """
-    return Rooms.from_labels(section_map_to_labels(msg), list(msg.names), list(msg.confidence))
+    return Rooms.from_labels(section_map_to_labels(msg), list(msg.names), list(msg.confidence),
+                             list(msg.given_names))
 
 
 def graph_to_msg(graph: Any, sections: list[str], stamp: Optional[Time] = None) -> SectionGraph:

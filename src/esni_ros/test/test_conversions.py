@@ -60,6 +60,21 @@ def test_section_map_confidence_round_trip_and_rooms():
                               confidence=[0.5, 0.5])
 
 
+def test_section_map_given_names_round_trip_and_rooms():
+    labels = np.array([[0, 0, 1], [0, 2, 1]], dtype=np.int16)
+    names = ['kitchen', 'bedroom', 'bedroom_2']
+    msg = labels_to_section_map(labels, names, map_info(labels.shape, 0.25), 'joint',
+                                given_names=['', '', "Anna's room"])
+    assert list(msg.given_names) == ['', '', "Anna's room"]
+    assert section_map_to_rooms(msg).given == {'bedroom_2': "Anna's room"}
+    # none given: sent empty, as confidence is
+    assert list(labels_to_section_map(labels, names, map_info(labels.shape, 0.25), 'joint',
+                                      given_names=['', '', '']).given_names) == []
+    with pytest.raises(ValueError, match='2 given names for 3 section names'):
+        labels_to_section_map(labels, names, map_info(labels.shape, 0.25), 'joint',
+                              given_names=['a', 'b'])
+
+
 def test_section_map_with_wrong_size_is_refused():
     msg = SectionMap()
     msg.info.width, msg.info.height = 2, 2

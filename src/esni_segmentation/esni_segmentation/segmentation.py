@@ -43,6 +43,9 @@ class Segmentation:
     # How sure the method is of each name, in [0, 1], parallel to ``names``; None when the
     # method does not say (voting).
     confidence: Optional[list[float]] = None
+    # The name the person gave each room ('' for none), parallel to ``names``; None when no
+    # room has one (``esni_segmentation.corrections``).
+    given_names: Optional[list[str]] = None
 
     @property
     def shape(self) -> tuple[int, int]:
