@@ -9,7 +9,8 @@ writes it:
 - one schema per type, named ``pkg/msg/Type``, encoding ``ros2msg``, holding the full
   definition: the type's ``.msg`` text, then for each nested type (depth first, each once,
   sorted by name within a file) a line of 80 ``=``, a line ``MSG: pkg/Type`` and its text,
-  read from ``share/<pkg>/msg/`` of the ament index (``AMENT_PREFIX_PATH``);
+  read from ``share/<pkg>/msg/`` of the ament index (``AMENT_PREFIX_PATH``) by
+  ``esni_ros.schemas``, which esni_web's Foxglove bridge shares;
 - channel metadata ``offered_qos_profiles`` (the publishers' QoS as rosbag2 serializes it,
   YAML with policy names) and ``topic_type_hash`` (``RIHS01_...``).
 
@@ -20,117 +21,22 @@ every ``DISCOVERY_PERIOD`` seconds, so topics that appear later are recorded too
 """
 
 import os
-import re
 import threading
 import time
 from typing import Callable, Iterable, Optional
 
-from esni_bringup.ros2cli.api import (ament_prefixes, get_package_prefix, import_interface,
-                                      is_hidden_name, PackageNotFound)
+from esni_bringup.ros2cli.api import import_interface, is_hidden_name
 from esni_bringup.ros2cli.direct import subscription_qos
+from esni_ros.schemas import message_definition
 from esni_ros.topic_snapshot import RosSession
 from mcap.writer import CompressionType, Writer
 from rclpy.qos import QoSProfile
 
 PROFILE = 'ros2'
 MESSAGE_ENCODING = 'cdr'
-SCHEMA_ENCODING = 'ros2msg'
-IDL_SCHEMA_ENCODING = 'ros2idl'
 LIBRARY = 'esni-recorder/0.1.0'
-DEFINITION_SEPARATOR = '=' * 80
 ROSBAG2_METADATA = 'rosbag2'
 DISCOVERY_PERIOD = 0.25  # [s] how often the graph is searched for new topics
-
-# "foo_msgs/Bar" or "foo_msgs/msg/Bar", as rosbag2's message definition cache accepts them.
-_TYPE_NAME = re.compile(r'^([a-zA-Z][a-zA-Z0-9_]*)/((?:msg|srv)/)?([a-zA-Z][a-zA-Z0-9_]*)$')
-# The field type at the start of a .msg line ("esni_interfaces/Cell" in "Cell[] free_cells").
-_MSG_FIELD_TYPE = re.compile(r'(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+')
-_IDL_INCLUDE = re.compile(r'(?:^|\n)#include\s+(?:"|<)([a-zA-Z0-9_/]+)\.idl(?:"|>)')
-_PRIMITIVES = frozenset(('bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8',
-                         'int16', 'uint16', 'int32', 'uint32', 'int64', 'uint64', 'string',
-                         'wstring'))
-
-
-class DefinitionNotFoundError(LookupError):
-    """No interface file for a type in the ament index."""
-
-
-# Message definitions -------------------------------------------------------------------
-
-def package_share(package: str, prefixes: Optional[Iterable[str]] = None) -> str:
-    """
-    Return the share directory of a package registered in the ament index.
-
-    :raises DefinitionNotFoundError: if no prefix registers the package.
-    """
-    prefixes = ament_prefixes() if prefixes is None else list(prefixes)
-    try:
-        return os.path.join(get_package_prefix(package, prefixes), 'share', package)
-    except PackageNotFound:
-        raise DefinitionNotFoundError(f'package {package!r} is not in the ament index '
-                                      f'(AMENT_PREFIX_PATH: {os.pathsep.join(prefixes)})'
-                                      ) from None
-
-
-def _read_interface(type_name: str, extension: str, prefixes) -> tuple[str, str]:
-    """Return ``(text, package)`` of a type's interface file."""
-    match = _TYPE_NAME.match(type_name)
-    if not match:
-        raise ValueError(f'type name {type_name!r} is not pkg/Type or pkg/msg/Type')
-    package, namespace, name = match.group(1), (match.group(2) or 'msg/')[:-1], match.group(3)
-    path = os.path.join(package_share(package, prefixes), namespace, name + extension)
-    try:
-        with open(path, encoding='utf-8') as handle:
-            return handle.read(), package
-    except OSError:
-        raise DefinitionNotFoundError(f'no {extension} file for {type_name}: {path}') from None
-
-
-def _dependencies(text: str, package: str, idl: bool) -> list[str]:
-    """Return the sorted nested type names a definition refers to."""
-    if idl:
-        return sorted(set(_IDL_INCLUDE.findall(text)))
-    found = set()
-    for field_type in _MSG_FIELD_TYPE.findall(text):
-        if field_type in _PRIMITIVES:
-            continue
-        found.add(field_type if '/' in field_type else f'{package}/{field_type}')
-    return sorted(found)
-
-
-def message_definition(type_name: str,
-                       prefixes: Optional[Iterable[str]] = None) -> tuple[str, str]:
-    """
-    Return ``(schema encoding, full definition)`` of a message type, as rosbag2 writes it.
-
-    The definition is the type's ``.msg`` text followed, for each nested type not yet
-    written, by a separator line of 80 ``=``, ``MSG: pkg/Type`` and that type's text
-    (depth first). Where no ``.msg`` exists, the ``.idl`` files are used (``ros2idl``).
-
-    :param type_name: ``pkg/msg/Type`` (or ``pkg/Type``).
-    :raises DefinitionNotFoundError: if an interface file is missing.
-    """
-    prefixes = ament_prefixes() if prefixes is None else list(prefixes)
-
-    def expand(name: str, extension: str, seen: set, depth: int) -> str:
-        if depth <= 0:
-            raise DefinitionNotFoundError(f'definition of {type_name} nests too deep')
-        text, package = _read_interface(name, extension, prefixes)
-        parts = [text]
-        for dependency in _dependencies(text, package, extension == '.idl'):
-            if dependency not in seen:
-                seen.add(dependency)
-                label = 'IDL' if extension == '.idl' else 'MSG'
-                parts.append(f'\n{DEFINITION_SEPARATOR}\n{label}: {dependency}\n')
-                parts.append(expand(dependency, extension, seen, depth - 1))
-        return ''.join(parts)
-
-    try:
-        return SCHEMA_ENCODING, expand(type_name, '.msg', set(), 50)
-    except DefinitionNotFoundError:
-        idl_name = type_name if '/msg/' in type_name else type_name.replace('/', '/msg/', 1)
-        text = expand(idl_name, '.idl', set(), 50)
-        return IDL_SCHEMA_ENCODING, f'{DEFINITION_SEPARATOR}\nIDL: {idl_name}\n{text}'
 
 
 # QoS -----------------------------------------------------------------------------------
@@ -219,7 +125,8 @@ class McapTopicWriter:
         """
         Register a topic (its channel, and its type's schema once per type).
 
-        :raises DefinitionNotFoundError: if the type's definition is not in the ament index.
+        :raises esni_ros.schemas.DefinitionNotFoundError: if the type's definition is not in the
+            ament index.
         """
         if topic in self._channels:
             return
