@@ -21,7 +21,8 @@ LogSink = Callable[[str, str], None]  # (node name, line)
 
 # Nodes that keep what they learnt across a restart in a file: the parameter naming it and
 # the file's name in the supervisor's state directory.
-STATE_FILES = {'explorer': ('memory_file', 'explorer_memory.npz')}
+STATE_FILES = {'explorer': ('memory_file', 'explorer_memory.npz'),
+               'segmentation': ('corrections_file', 'section_corrections.yaml')}
 
 
 def find_executable(package: str, executable: str) -> tuple[pathlib.Path, pathlib.Path]:

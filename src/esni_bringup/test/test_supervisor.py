@@ -184,3 +184,13 @@ def test_the_state_dir_gives_the_explorer_its_memory_file_and_the_sim_its_home(
     stateless = Supervisor(graph, lambda name, line: None)
     assert not any('memory_file' in arg for spec in graph.nodes
                    for arg in stateless.command(spec))
+
+
+def test_the_state_dir_keeps_the_room_corrections_next_to_the_explorer_memory(
+        fake_prefix, tmp_path):
+    graph = graph_of('explorer', 'segmentation')
+    supervisor = Supervisor(graph, lambda name, line: None, state_dir=tmp_path / 'state')
+    commands = {spec.name: supervisor.command(spec) for spec in graph.nodes}
+    assert f'corrections_file:={tmp_path / "state" / "section_corrections.yaml"}' in \
+        commands['segmentation']
+    assert not any('corrections_file' in arg for arg in commands['explorer'])

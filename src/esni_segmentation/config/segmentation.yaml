@@ -15,3 +15,5 @@ segmentation:
       split: true            # split a room holding two sections with no wall between them
       min_part_m2: 2.5       # the smallest part a room is split into [m^2]
     max_rate: 2.0            # most recomputations per second [Hz]
+    corrections_file: ''     # the person's room corrections (YAML; esni/correct_sections);
+                             # '' = not kept. ./esni up keeps them in its state dir.
