@@ -42,3 +42,17 @@ nodes:
     ready:
       services: [/esni/parse_command]
       actions: [/esni/execute]
+  - name: speech
+    package: esni_language
+    executable: speech_node
+    params: config/speech_node.yaml
+    namespace: ''
+    ready:
+      topics: [/esni/heard]
+  - name: web
+    package: esni_web
+    executable: web_node
+    params: config/web.yaml
+    namespace: ''
+    ready:
+      topics: [/esni/command]
