@@ -37,6 +37,23 @@ NODE_NAMES = ('sim', 'explorer', 'segmentation', 'navigator', 'commander')
 SIGN_OF_LIFE = {'sim': '/esni/pose', 'explorer': '/map', 'segmentation': '/esni/sections',
                 'navigator': '/esni/plan', 'commander': '/esni/task_status'}
 SETTLE = 1.0  # after a restart, time for the other nodes to match the new endpoints [s]
+# The Fast DDS participant profile of ``ReliabilityGraph(lease=...)``: a lease [s] and the
+# period its participants announce themselves with (Fast DDS's defaults: 20 s and 3 s).
+LEASE_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="esni_reliability_lease" is_default_profile="true">
+    <rtps>
+      <builtin>
+        <discovery_config>
+          <leaseDuration><sec>{lease_s}</sec><nanosec>{lease_ns}</nanosec></leaseDuration>
+          <leaseAnnouncement><sec>{period_s}</sec><nanosec>{period_ns}</nanosec></leaseAnnouncement>
+        </discovery_config>
+      </builtin>
+    </rtps>
+  </participant>
+</profiles>
+"""
+LEASE_ANNOUNCEMENTS = 8  # announcements per lease: a live node misses 7 before it expires
 RSS_BOUND_MB = 64.0     # largest RSS growth of one node over a soak, after warm-up [MB]
 PING = 'I am in the living room'  # a statement: answered at once, no robot action
 COMMAND_TIMEOUT = 120.0  # longest a soak command may take before it counts as stuck [s]
@@ -64,11 +81,37 @@ def rss_mb(pid: int) -> Optional[float]:
     return None
 
 
+def lease_profile(directory: pathlib.Path, lease: float) -> pathlib.Path:
+    """
+    Write a Fast DDS profile file whose participants have a ``lease`` [s]; return its path.
+
+    A participant announces itself ``LEASE_ANNOUNCEMENTS`` times per lease; the others drop
+    it, and all its endpoints, once a lease passed without one (SIGKILL: no goodbye).
+    """
+    def split(seconds: float) -> dict:
+        whole = int(seconds)
+        return {'s': whole, 'ns': int(round((seconds - whole) * 1e9))}
+
+    period = lease / LEASE_ANNOUNCEMENTS
+    values = {f'{key}_{unit}': value for key, seconds in (('lease', lease), ('period', period))
+              for unit, value in split(seconds).items()}
+    path = pathlib.Path(directory) / 'fastdds_lease.xml'
+    path.write_text(LEASE_PROFILE.format(**values))
+    return path
+
+
 class ReliabilityGraph:
-    """The ESNI graph of config/graph.yaml as processes, with kill and restart per node."""
+    """
+    The ESNI graph of config/graph.yaml as processes, with kill and restart per node.
+
+    :param lease: when given, the DDS participant lease of the graph's nodes [s] (Fast DDS
+        profile, ``lease_profile``), instead of Fast DDS's 20 s: a SIGKILLed node's servers
+        look available to the others until it ends, so a shorter lease makes its peers see
+        the death sooner, through the same path. The bench keeps the default.
+    """
 
     def __init__(self, home: str = 'paper', overrides: Optional[dict] = None,
-                 log_dir: Optional[pathlib.Path] = None):
+                 log_dir: Optional[pathlib.Path] = None, lease: Optional[float] = None):
         from esni_bringup.graph import load_graph, ros_arguments
         from esni_bringup.supervisor import ManagedNode, Supervisor
         self._ros_arguments = ros_arguments
@@ -80,7 +123,13 @@ class ReliabilityGraph:
             lambda: collections.deque(maxlen=3000))
         self.log_dir = log_dir
         self._files = {}
-        self.supervisor = Supervisor(self.graph, self._sink, state_dir=log_dir)
+        self._profile_dir = None
+        env = {}
+        if lease is not None:
+            self._profile_dir = tempfile.TemporaryDirectory(prefix='esni-lease-')
+            env['FASTRTPS_DEFAULT_PROFILES_FILE'] = str(
+                lease_profile(pathlib.Path(self._profile_dir.name), lease))
+        self.supervisor = Supervisor(self.graph, self._sink, env=env, state_dir=log_dir)
         self.supervisor.command = self.command  # python -m PKG.EXE: sources or install
         self._probe = None
         self._old_gids: dict[str, set] = {}
@@ -196,6 +245,9 @@ class ReliabilityGraph:
         for handle in self._files.values():
             handle.close()
         self._files.clear()
+        if self._profile_dir is not None:
+            self._profile_dir.cleanup()
+            self._profile_dir = None
         return codes
 
 

@@ -44,7 +44,8 @@ The tests:
 "Mid-move" is an event, never a sleep: the task's status says RUNNING the step, then the
 robot's position on /esni/pose changes (``mid_move``). Timeouts are short on purpose
 (``timeouts.server`` 2 s); the navigator waits ``step_delay`` after each move so that tasks
-last long enough to be hit mid-move.
+last long enough to be hit mid-move. The graph's DDS lease is 4 s (``LEASE``; Fast DDS's
+default is 20 s): how long a SIGKILLed node's servers still look available to its peers.
 """
 
 from dataclasses import dataclass
@@ -66,6 +67,10 @@ SERVER_TIMEOUT = 2.0   # the commander's timeouts.server [s]
 # goal's acceptance once took over 3 s (test 10 then failed on the acceptance, not the race).
 SERVICE_TIMEOUT = 10.0
 STEP_DELAY = 0.08      # the navigator's pause after each move [s]
+# The graph's DDS lease [s] (Fast DDS's default: 20 s): a SIGKILLed node's servers look
+# available to its peers until it runs out, and only then does a peer's wait of
+# SERVER_TIMEOUT begin ("gone for 2 s"). The deaths are seen the same way, just sooner.
+LEASE = 4.0
 COMMAND = 90.0         # longest wait for one command's final status [s]
 PEERS = ('sim', 'explorer', 'segmentation', 'navigator')
 MEMORY_CLEARED = 'the sim was reset: memory cleared'  # the explorer's log line
@@ -88,7 +93,7 @@ def rig(tmp_path_factory):
         'commander': {'timeouts.server': SERVER_TIMEOUT, 'timeouts.service': SERVICE_TIMEOUT,
                       'timeouts.navigate': 60.0, 'timeouts.explore': 120.0},
         'navigator': {'step_delay': STEP_DELAY}},
-        log_dir=tmp_path_factory.mktemp('logs'))
+        log_dir=tmp_path_factory.mktemp('logs'), lease=LEASE)
     print(f'node logs in {graph.log_dir}')
     user = None
     try:

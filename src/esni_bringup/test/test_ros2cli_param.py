@@ -5,6 +5,8 @@ Every command runs as ``python -m esni_bringup.ros2cli.main param ...``; the nav
 ``python -m esni_navigator.navigator_node`` (its parameter services need no simulator).
 test/conftest.py gave this process its own ROS domain; the children inherit it. Tests wait
 for events (a ready line, a node in the graph via ``--timeout``), never for fixed times.
+Commands that do not depend on one another (none reads what another changes) run at once
+(``ros2_params``), each still its own process: their Python and DDS start-ups overlap.
 """
 
 import argparse
@@ -24,6 +26,7 @@ from esni_navigator.navigator_node import PARAMETERS
 from esni_ros.node_main import READY_MESSAGE
 from esni_ros.testing import NodeProcess, wait_for
 import pytest
+from test_ros2cli_processes import daemon_graph_until
 import yaml
 
 ROS2_PARAM = [sys.executable, '-m', 'esni_bringup.ros2cli.main', 'param']
@@ -35,8 +38,34 @@ TIMEOUT = 60.0  # one command's run on a loaded machine [s]
 
 def ros2_param(*args):
     """Run ``ros2 param ARGS`` to completion; return the CompletedProcess (text output)."""
-    return subprocess.run([*ROS2_PARAM, *args], capture_output=True, text=True,
-                          timeout=TIMEOUT, env={**os.environ, 'PYTHONUNBUFFERED': '1'})
+    return ros2_params(args)[0]
+
+
+def ros2_params(*commands):
+    """
+    Run ``ros2 param ARGS`` for each ARGS of ``commands``, all at once; return their results.
+
+    For commands independent of one another: each is its own process, as when run one after
+    another from a shell. :returns: a CompletedProcess (text output) per command, in order.
+    """
+    env = {**os.environ, 'PYTHONUNBUFFERED': '1'}
+    processes = [subprocess.Popen([*ROS2_PARAM, *args], stdout=subprocess.PIPE,
+                                  stderr=subprocess.PIPE, text=True, env=env)
+                 for args in commands]
+    try:
+        results = []
+        deadline = time.monotonic() + TIMEOUT
+        for args, process in zip(commands, processes):
+            stdout, stderr = process.communicate(
+                timeout=max(deadline - time.monotonic(), 0.1))
+            results.append(subprocess.CompletedProcess([*ROS2_PARAM, *args],
+                                                       process.returncode, stdout, stderr))
+        return results
+    finally:
+        for process in processes:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
 
 
 def started(command):
@@ -69,15 +98,17 @@ def navigator():
     """
     Start a navigator node and wait until the ros2 daemon's graph has it.
 
-    The daemon is started first and waited for (a command that finds none would start one as
-    well, wait for it and answer from it); the first command then waits up to ``DISCOVERY`` s
-    for the daemon to discover the navigator, so that later commands find it within their
-    default 1 s ``--timeout``.
+    The daemon is started and waited for while the navigator starts (a command that finds
+    none would start one as well, wait for it and answer from it); the first command then
+    waits up to ``DISCOVERY`` s for the daemon to discover the navigator, so that later
+    commands find it within their default 1 s ``--timeout``.
     """
-    subprocess.run([*ROS2_PARAM[:-1], 'daemon', 'start'], check=True, timeout=TIMEOUT,
-                   capture_output=True)
-    wait_for(is_daemon_running, TIMEOUT, lambda: time.sleep(0.05), 'the ros2 daemon')
-    with started(NAVIGATOR) as process:
+    process = NodeProcess(NAVIGATOR, env={'PYTHONUNBUFFERED': '1'})
+    with process:
+        subprocess.run([*ROS2_PARAM[:-1], 'daemon', 'start'], check=True, timeout=TIMEOUT,
+                       capture_output=True)
+        wait_for(is_daemon_running, TIMEOUT, lambda: time.sleep(0.05), 'the ros2 daemon')
+        _wait_for_ready(process)
         result = ros2_param('get', '/navigator', 'planner', '--timeout', DISCOVERY)
         assert result.returncode == 0, (result.stdout, result.stderr, process.output())
         yield process
@@ -91,14 +122,18 @@ CHANGED = ('max_replans', 'planner', 'step_delay')  # what the tests that use re
 def restore(navigator):
     """Set the parameters the test changes back to their defaults after it."""
     yield
-    for name in CHANGED:
-        ok(ros2_param('set', '/navigator', name, str(DEFAULTS[name])))
+    for result in ros2_params(*[('set', '/navigator', name, str(DEFAULTS[name]))
+                                for name in CHANGED]):
+        ok(result)
 
 
 def test_get_planner(navigator):
-    assert ok(ros2_param('get', '/navigator', 'planner')) == 'String value is: esni\n'
-    assert ok(ros2_param('get', 'navigator', 'planner', '--hide-type')) == 'esni\n'
-    assert ok(ros2_param('get', '/navigator', 'feedback_rate')) == 'Double value is: 10.0\n'
+    typed, hidden, rate = ros2_params(('get', '/navigator', 'planner'),
+                                      ('get', 'navigator', 'planner', '--hide-type'),
+                                      ('get', '/navigator', 'feedback_rate'))
+    assert ok(typed) == 'String value is: esni\n'
+    assert ok(hidden) == 'esni\n'
+    assert ok(rate) == 'Double value is: 10.0\n'
 
 
 def test_set_a_valid_value_then_get_shows_it(restore):
@@ -148,13 +183,13 @@ def test_describe_shows_the_parameter_table(navigator):
 
 def test_list(navigator):
     names = sorted(entry.name for entry in PARAMETERS)
-    out = ok(ros2_param('list', '/navigator'))
+    out, filtered, typed, every = (ok(result) for result in ros2_params(
+        ('list', '/navigator'), ('list', '/navigator', '--filter', 'm'),
+        ('list', '/navigator', '--param-type'), ('list',)))
     assert {f'  {name}' for name in names} <= set(out.splitlines())
-    assert ok(ros2_param('list', '/navigator', '--filter', 'm')) == \
-        '  max_replans\n  move_timeout\n'
-    typed = ok(ros2_param('list', '/navigator', '--param-type'))
+    assert filtered == '  max_replans\n  move_timeout\n'
     assert '  max_replans (type: integer)\n' in typed
-    every = ok(ros2_param('list')).splitlines()
+    every = every.splitlines()
     assert every[every.index('/navigator:') + 1] == '  feedback_rate'
 
 
@@ -162,8 +197,11 @@ def test_dump_is_a_params_file_that_a_new_node_takes(navigator, tmp_path):
     # Its own node name, so that the second node can have it too, after the first stopped.
     first = started([*NAVIGATOR, '--ros-args', '-r', '__node:=dumped'])
     with first:
-        assert ok(ros2_param('set', '/dumped', 'max_replans', '4', '--timeout', DISCOVERY))
-        assert ok(ros2_param('set', '/dumped', 'planner', 'astar'))
+        # Once the daemon has the node, both sets find it within their --timeout.
+        daemon_graph_until(lambda graph: has_node(graph, '/dumped'), float(DISCOVERY))
+        for result in ros2_params(('set', '/dumped', 'max_replans', '4', '--timeout', DISCOVERY),
+                                  ('set', '/dumped', 'planner', 'astar')):
+            assert ok(result)
         text = ok(ros2_param('dump', '/dumped'))
     dumped = yaml.safe_load(text)
     assert list(dumped) == ['/dumped']
@@ -184,12 +222,14 @@ def test_load_sets_each_parameter_and_says_which_were_refused(restore, tmp_path)
     params_file.write_text('/**:\n  ros__parameters:\n    step_delay: 0.5\n'
                            '/navigator:\n  ros__parameters:\n    max_replans: 3\n'
                            '    feedback_rate: 5000.0\n')
-    result = ros2_param('load', '/navigator', str(params_file))
+    # Both loads set max_replans to 3; only the second sets step_delay.
+    result, wildcard = ros2_params(('load', '/navigator', str(params_file)),
+                                   ('load', '/navigator', str(params_file), '--use-wildcard'))
     assert result.returncode == 0
     assert result.stdout == 'Set parameter max_replans successful\n'
     assert result.stderr == ('Set parameter feedback_rate failed: Parameter feedback_rate out '
                              'of range Min: 0.1, Max: 1000.0, value: 5000.0\n')
-    result = ros2_param('load', '/navigator', str(params_file), '--use-wildcard')
+    result = wildcard
     assert result.stdout == ('Set parameter step_delay successful\n'
                              'Set parameter max_replans successful\n')
     assert ok(ros2_param('get', '/navigator', 'step_delay')) == 'Double value is: 0.5\n'
@@ -206,10 +246,11 @@ def test_load_of_a_dump_sets_everything_but_the_read_only(navigator, tmp_path):
 
 
 def test_delete_of_a_declared_parameter_is_refused(navigator):
-    result = ros2_param('delete', '/navigator', 'max_replans')
+    result, both = ros2_params(('delete', '/navigator', 'max_replans'),
+                               ('delete', '/navigator', 'max_replans', 'step_delay'))
     assert result.returncode == 0
     assert result.stderr == 'Deleting parameter failed: Static parameter cannot be undeclared\n'
-    result = ros2_param('delete', '/navigator', 'max_replans', 'step_delay')
+    result = both
     assert result.stderr.splitlines() == [
         'max_replans: Deleting parameter failed: Static parameter cannot be undeclared',
         'step_delay: Deleting parameter failed: Static parameter cannot be undeclared']
@@ -239,11 +280,19 @@ MUTE_NODE = ('import rclpy; rclpy.init(); '
              f"node.get_logger().info('{READY_MESSAGE}'); rclpy.spin(node)")
 
 
+def has_node(graph, name):
+    """Return whether the daemon's ``graph`` has a node of this full name."""
+    return any(node.full_name == name for node in graph.nodes)
+
+
 def test_a_node_without_parameter_services_times_out():
     with started([sys.executable, '-c', MUTE_NODE]):
-        result = ros2_param('get', '/mute', 'x', '--timeout', DISCOVERY)
+        # Once the daemon has the node, each command waits its 5 s for the services at once.
+        daemon_graph_until(lambda graph: has_node(graph, '/mute'), float(DISCOVERY))
+        result, dumped = ros2_params(('get', '/mute', 'x', '--timeout', DISCOVERY),
+                                     ('dump', '/mute'))
         assert (result.returncode, result.stderr) == (1, 'Wait for service timed out\n')
-        result = ros2_param('dump', '/mute')
+        result = dumped
         assert (result.returncode, result.stderr) == (
             1, 'Wait for service timed out waiting for parameter services for node /mute\n')
 

@@ -12,8 +12,6 @@ from typing import Any, Callable, Optional, Sequence
 from esni_bringup.ros2cli import api
 from esni_bringup.ros2cli.api.graph import Endpoint, Graph, graph_settled, NodeInfo, QosInfo
 import rclpy
-from rclpy.action import get_action_client_names_and_types_by_node
-from rclpy.action import get_action_names_and_types, get_action_server_names_and_types_by_node
 from rclpy.context import Context
 from rclpy.duration import Duration, Infinite
 from rclpy.exceptions import InvalidTopicNameException
@@ -134,6 +132,11 @@ def endpoint_of(info: Any) -> Endpoint:
 
 
 def _node_info(node: Node, name: str, namespace: str) -> NodeInfo:
+    # Imported here: rclpy.action brings action_msgs and numpy, which a verb that asks the
+    # daemon for the graph never needs (a fifth of its start-up).
+    from rclpy.action import get_action_client_names_and_types_by_node
+    from rclpy.action import get_action_server_names_and_types_by_node
+
     def listed(names_and_types) -> list:
         return sorted((topic, list(types)) for topic, types in names_and_types)
 
@@ -153,6 +156,7 @@ def graph_of(node: Node) -> Graph:
 
     A node that leaves while it is read is left out (rclpy raises for its per-node queries).
     """
+    from rclpy.action import get_action_names_and_types  # see _node_info
     nodes = []
     for name, namespace in sorted(node.get_node_names_and_namespaces(),
                                   key=lambda pair: (pair[1], pair[0])):

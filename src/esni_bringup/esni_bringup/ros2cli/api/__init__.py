@@ -26,7 +26,6 @@ import signal
 import sys
 from typing import Any, Callable, Iterable, Optional, Sequence
 
-import numpy
 from rosidl_parser.definition import AbstractNestedType, Array, BasicType, BoundedSequence
 from rosidl_parser.definition import AbstractString, AbstractWString, NamespacedType
 from rosidl_parser.definition import UnboundedSequence
@@ -253,6 +252,18 @@ def set_message_fields(msg: Any, values: dict, expand_header_auto: bool = False,
     return setters
 
 
+def _is_numpy(value: Any, kind: str) -> bool:
+    """
+    Return whether ``value`` is a ``numpy.<kind>`` (``ndarray``, ``number``).
+
+    numpy is not imported here: a message type with fixed-size arrays imports it, and a
+    value can only be numpy's once it was. Verbs on other types (``ros2 param`` among them)
+    then start without it, a fifth of their start-up.
+    """
+    numpy = sys.modules.get('numpy')
+    return numpy is not None and isinstance(value, getattr(numpy, kind))
+
+
 def _set_fields(msg: Any, values: Any, setters: list, header_auto: bool, time_now: bool):
     if not hasattr(values, 'items'):
         raise TypeError(f"Value '{values}' is expected to be a dictionary but is a "
@@ -262,8 +273,8 @@ def _set_fields(msg: Any, values: Any, setters: list, header_auto: bool, time_no
         field_type = type(current)
         if field_type is array.array:
             value = array.array(current.typecode, given)
-        elif field_type is numpy.ndarray:
-            value = numpy.array(given, dtype=current.dtype)
+        elif _is_numpy(current, 'ndarray'):
+            value = sys.modules['numpy'].array(given, dtype=current.dtype)
         elif type(given) is field_type:
             value = given
         elif header_auto and given == 'auto' and _is_type(current, _HEADER):
@@ -364,7 +375,7 @@ def _convert(value: Any, field_type: Any, truncate_length: Optional[int], no_arr
         if truncate_length is not None and len(value) > truncate_length:
             return value[:truncate_length] + '...'
         return value
-    if isinstance(value, (list, tuple, array.array, numpy.ndarray)):
+    if isinstance(value, (list, tuple, array.array)) or _is_numpy(value, 'ndarray'):
         if no_arr and field_type is not None:
             return _abbreviate_array(value, field_type)
         cut = truncate_length is not None and len(value) > truncate_length
@@ -377,7 +388,7 @@ def _convert(value: Any, field_type: Any, truncate_length: Optional[int], no_arr
         return type(value)((_convert(k, None, None, False, False),
                             _convert(v, None, truncate_length, no_arr, no_str))
                            for k, v in value.items())
-    if isinstance(value, numpy.number):
+    if _is_numpy(value, 'number'):
         return value.item()
     if isinstance(value, (bool, float, int)) or value is None:
         return value
