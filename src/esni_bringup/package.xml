@@ -28,6 +28,7 @@
   <exec_depend>esni_navigator</exec_depend>
   <exec_depend>esni_language</exec_depend>
   <exec_depend>esni_commander</exec_depend>
+  <exec_depend>esni_web</exec_depend>
   <exec_depend>esni_eval</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

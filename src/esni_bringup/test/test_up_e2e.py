@@ -8,10 +8,12 @@ watch the latched /map and /esni/sections, then Ctrl-C: no ESNI process is left.
 
 import os
 import pathlib
+import re
 import signal
 import subprocess
 import sys
 import threading
+import urllib.request
 
 from esni_interfaces.msg import SectionMap, TaskStatus
 from esni_ros.task_client import TaskClient
@@ -21,7 +23,7 @@ import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 NODE_EXECUTABLES = ('sim_node', 'explorer_node', 'segmentation_node', 'navigator_node',
-                    'commander_node')
+                    'commander_node', 'speech_node', 'web_node')
 
 
 def children_of(pid: int) -> set[int]:
@@ -57,7 +59,7 @@ def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_pa
     node = user.node
     log = open(tmp_path / 'up.log', 'w+')
     up = subprocess.Popen([sys.executable, '-m', 'esni_bringup.cli', 'up', '--home', 'paper',
-                           '--state-dir', str(tmp_path / 'state')],
+                           '--state-dir', str(tmp_path / 'state'), '--port', '0'],
                           stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     node_pids: set[int] = set()
 
@@ -72,8 +74,14 @@ def test_up_runs_a_command_from_plain_ros_messages_and_stops_cleanly(ros, tmp_pa
 
     try:
         wait_for(lambda: 'all nodes ready' in output(), 180, spin, 'esni up ready')
-        for name in ('sim', 'explorer', 'segmentation', 'navigator', 'commander'):
+        for name in ('sim', 'explorer', 'segmentation', 'navigator', 'commander', 'speech',
+                     'web'):
             assert f'[esni] ready: {name}' in output()
+        # The page's URL is printed, and the page is there.
+        url = re.search(r'\[esni\] open the page: (http://127\.0\.0\.1:\d+/)\n', output())
+        assert url, output()
+        with urllib.request.urlopen(url.group(1), timeout=30) as page:
+            assert b'<title>ESNI' in page.read()
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         maps, sections = [], []

@@ -31,6 +31,7 @@ from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import AUDIO, EVENTS, LATCHED
 from esni_ros.topic_snapshot import MAP, POSE, QOS, SceneState, SECTIONS, SNAPSHOT_TOPICS
 from esni_web.map_view import cell_codes, Frame, rooms_of
+from esni_web.page_url import logged_line, page_url
 from esni_web.security import AccessPolicy, is_loopback, make_token
 from esni_web.server import create_app, Hub, Limits
 import numpy as np
@@ -272,13 +273,6 @@ def bind_socket(host: str, port: int) -> socket.socket:
     return sock
 
 
-def page_url(host: str, port: int, token: str) -> str:
-    """Return the URL to open (with the token, as Jupyter prints it)."""
-    shown = '127.0.0.1' if host in ('0.0.0.0', '::') else host
-    shown = f'[{shown}]' if ':' in shown else shown
-    return f'http://{shown}:{port}/' + (f'?token={token}' if token else '')
-
-
 def main(args: Optional[list[str]] = None) -> int:
     """Serve the page until Ctrl-C (uvicorn on this thread, rclpy on its own)."""
     import uvicorn
@@ -308,7 +302,7 @@ def main(args: Optional[list[str]] = None) -> int:
         executor = SingleQueueExecutor(num_threads=4)
         executor.add_node(node)
         threading.Thread(target=executor.spin, name='esni-web-ros', daemon=True).start()
-        node.get_logger().info(f'page: {page_url(host, port, token)}')
+        node.get_logger().info(logged_line(page_url(host, port, token)))
         if token:
             node.get_logger().info('the page needs the token in that URL: anyone with it can '
                                    'drive the robot')

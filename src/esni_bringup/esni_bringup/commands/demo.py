@@ -11,12 +11,14 @@ import pathlib
 import sys
 import threading
 
+from esni_bringup.commands.up import web_params_file
 from esni_bringup.demo_session import run_session, Stopwatch
 from esni_bringup.graph import load_graph
 from esni_bringup.run_home import add_scale_arguments, load_run_home
 from esni_bringup.supervisor import Supervisor
 from esni_core.homes import DEFAULT_HOME
 from esni_core.knowledge import load_knowledge_base
+from esni_web.page_url import find_page_url
 
 HELP = ("run the main demo: explore, segment, then the paper's five commands "
         '(pictures in out/demo/)')
@@ -58,13 +60,17 @@ def run(args: argparse.Namespace) -> int:
         with logs_lock:
             logs[name].write(line + '\n')
             logs[name].flush()
+        if name == 'web' and find_page_url(line):
+            print(f'  watch it live: {find_page_url(line)}', flush=True)
 
     clock = Stopwatch()
     print(f'ESNI demo on home {home.name!r} ({home.width} x {home.height} cells); '
           f'node logs in {out / "logs"}')
     if run_home.note:
         print(f'  {run_home.note}')
-    supervisor = Supervisor(graph, sink, home=run_home.source, state_dir=out)
+    # The page on any free port: a demo must not fail because `esni up` holds 8080.
+    supervisor = Supervisor(graph, sink, home=run_home.source, state_dir=out,
+                            params_files=(web_params_file(str(out)),))
     try:
         supervisor.start()
         supervisor.wait_ready(120, lambda spec, s: print(f'  ready: {spec.name} ({s:.1f} s)'))
