@@ -10,8 +10,8 @@ import importlib
 import sys
 from typing import Optional
 
-COMMANDS = ['demo', 'up', 'say', 'parse', 'evaluate', 'experiment', 'report', 'render', 'record',
-            'replay', 'watch']
+COMMANDS = ['demo', 'up', 'say', 'rooms', 'parse', 'evaluate', 'experiment', 'report', 'render',
+            'record', 'replay', 'watch']
 
 
 def build_parser(selected: Optional[str] = None) -> argparse.ArgumentParser:
