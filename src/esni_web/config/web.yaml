@@ -11,4 +11,5 @@ web:
     commands_per_minute: 20.0  # commands a page may send a minute on average (bursts of 5)
     foxglove:
       enabled: false         # also serve the ESNI topics on the Foxglove WebSocket protocol
-      port: 8765             # port of the Foxglove server
+      port: 8765             # port of the Foxglove server (0: any free port)
+      host: 127.0.0.1        # its address; the Foxglove protocol has no token: keep it loopback

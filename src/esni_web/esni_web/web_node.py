@@ -20,6 +20,7 @@ import socket
 import sys
 import tempfile
 import threading
+import time
 from typing import Any, Optional
 
 from esni_core.codes import TaskState
@@ -62,8 +63,11 @@ PARAMETERS = [
           '(bursts of 5)', bounds=(1.0, 600.0), read_only=True),
     Param('foxglove.enabled', False, 'also serve the ESNI topics to Foxglove / Lichtblick on '
           'the Foxglove WebSocket protocol', read_only=True),
-    Param('foxglove.port', 8765, 'port of the Foxglove server', bounds=(0, 65535),
-          read_only=True),
+    Param('foxglove.port', 8765, 'port of the Foxglove server (0: any free port, printed)',
+          bounds=(0, 65535), read_only=True),
+    Param('foxglove.host', '127.0.0.1', 'address of the Foxglove server; the Foxglove '
+          'protocol has no token, so anything but a loopback address lets the network see '
+          'the home', read_only=True),
 ]
 
 CORRECT_SERVICE = 'esni/correct_sections'
@@ -84,6 +88,8 @@ class WebNode(Node):
         self._sections_seen = -1
         self._rooms = ()
         self._grid_key = None
+        self._period = 1.0 / self.params['update_rate']
+        self._posted_at = 0.0
         # The scene is written by its subscriptions and read by the frame timer and the PNG
         # download: under one lock, and its callbacks one at a time.
         self.state = SceneState()
@@ -102,9 +108,18 @@ class WebNode(Node):
         self._foxglove = None
         if self.params['foxglove.enabled']:
             from esni_web.foxglove_bridge import FoxgloveBridge
-            self._foxglove = FoxgloveBridge(self, host=self.params['host'],
+            self._foxglove = FoxgloveBridge(self, host=self.params['foxglove.host'],
                                             port=self.params['foxglove.port'])
-            self._foxglove.start()
+            try:
+                self._foxglove.start()
+            except OSError as error:  # the port is taken: the message says what to do
+                raise ValueError(str(error)) from None
+            self.get_logger().info(f'Foxglove: connect Foxglove or Lichtblick to '
+                                   f'{self._foxglove.url} ({len(self._foxglove.topics)} '
+                                   'topics)')
+            if not is_loopback(self.params['foxglove.host']):
+                self.get_logger().warning('the Foxglove server is open to the network '
+                                          'without a token')
 
     # --- what the robot does ------------------------------------------------------------
 
@@ -125,14 +140,22 @@ class WebNode(Node):
                         self._grid_key = key
                         self._trajectory = []
                         self._trajectory_generation += 1
+            self._post_frame(due_only=True)
         return on_message
 
-    def _post_frame(self) -> None:
+    def _post_frame(self, due_only: bool = False) -> None:
+        """
+        Hand the pages a new frame if the scene changed: at once when none went out for a
+        period (a lone change shows without waiting), else on the timer, at most
+        ``update_rate`` times a second.
+        """
+        now = time.monotonic()
         with self._lock:
-            if not self._dirty:
+            if not self._dirty or (due_only and now - self._posted_at < self._period):
                 return
             frame = self._frame()
             self._dirty = False
+            self._posted_at = now
         if frame is not None:
             self.hub.post_frame(frame)
 

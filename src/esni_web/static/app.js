@@ -19,6 +19,7 @@ const esni = {
   palette: null,
   limits: null,
   draws: 0,
+  drawMs: [],        // how long each drawing took [ms], the last 100
   onDrawn: null,     // called once after the next drawing (the benchmark sets it)
   corrections: [],
   heard: [],         // what the speech node heard, newest last
@@ -220,6 +221,7 @@ function draw() {
   drawPending = false;
   const grid = esni.grid;
   if (!grid || !esni.palette) return;
+  const began = performance.now();
   paintBase();
   const canvas = $('map');
   const scale = window.devicePixelRatio || 1;
@@ -279,6 +281,8 @@ function draw() {
   }
   describeMap();
   esni.draws += 1;
+  esni.drawMs.push(performance.now() - began);
+  if (esni.drawMs.length > 100) esni.drawMs.shift();
   if (esni.onDrawn) { const done = esni.onDrawn; esni.onDrawn = null; done(Date.now()); }
 }
 

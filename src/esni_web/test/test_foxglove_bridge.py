@@ -12,6 +12,7 @@ them the tests fail, saying so.
 import json
 import os
 import pathlib
+import re
 import shutil
 import socket
 import subprocess
@@ -20,7 +21,7 @@ from typing import Optional
 
 from esni_ros.conversions import cell_to_pose, grid_to_occupancy
 from esni_ros.qos import LATCHED
-from esni_ros.testing import ClientNode, wait_for
+from esni_ros.testing import ClientNode, NodeProcess, wait_for
 from esni_web.foxglove_bridge import FoxgloveBridge, PortInUseError
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
@@ -228,3 +229,26 @@ def test_unknown_topic_names_are_refused():
         FoxgloveBridge(None, ['/map', '/nowhere'])
     with pytest.raises(ValueError, match='twice'):
         FoxgloveBridge(None, ['/map', 'map'])
+
+
+def test_the_web_node_serves_foxglove_when_its_parameter_says_so(scene, node_binary):
+    # The switch `esni up --foxglove` sets: the web node's foxglove.enabled.
+    web_node = ROOT / 'install' / 'esni_web' / 'lib' / 'esni_web' / 'web_node'
+    assert web_node.exists(), f'{web_node} is missing: ./esni build'
+    scene.map_pub.publish(grid_to_occupancy(GRID, RESOLUTION, ORIGIN))
+    scene.pose_pub.publish(cell_to_pose((3, 0), RESOLUTION, ORIGIN))
+    with NodeProcess([str(web_node), '--ros-args', '-p', 'port:=0', '-p',
+                      'foxglove.enabled:=true', '-p', 'foxglove.port:=0']) as web:
+        announced = re.compile(r'connect Foxglove or Lichtblick to (ws://127\.0\.0\.1:\d+)')
+        scene.wait(lambda: announced.search(web.output()) or not web.alive(),
+                   'the web node to announce its Foxglove server')
+        assert web.alive(), web.output()
+        url = announced.search(web.output()).group(1)
+        client = JsClient(node_binary, url, ['/map', '/esni/pose'])
+        try:
+            client.finish(scene)
+        finally:
+            client.kill()
+        _assert_map(client.messages('/map')[0], GRID)
+        assert _pose_xy(client.messages('/esni/pose')[0]) == pytest.approx(
+            (ORIGIN[0] + 3.5 * RESOLUTION, ORIGIN[1] + 0.5 * RESOLUTION))
