@@ -145,9 +145,10 @@ class WebNode(Node):
 
     def _post_frame(self, due_only: bool = False) -> None:
         """
-        Hand the pages a new frame if the scene changed: at once when none went out for a
-        period (a lone change shows without waiting), else on the timer, at most
-        ``update_rate`` times a second.
+        Hand the pages a new frame if the scene changed.
+
+        At once when none went out for a period (a lone change shows without waiting), else
+        on the timer: at most ``update_rate`` frames a second.
         """
         now = time.monotonic()
         with self._lock:
