@@ -260,6 +260,7 @@ def main() -> int:
     finally:
         rig.close()
     figures = {
+        'data_set': 'web_load',
         'size': args.size,
         'change_to_drawn_ms': {'median': statistics.median(latencies),
                                'p95': percentile(latencies, 0.95), 'worst': max(latencies),
@@ -279,8 +280,8 @@ def main() -> int:
           f'{SECTIONS_RATE:g} Hz); the page drew {figures["frames_per_second_exploring"]:.1f} '
           'frames a second')
     if args.write:
-        write_result(args.write, 'web', 'python3 bench/web_bench.py', vars(args) | {
-            'write': None}, time.monotonic() - began, ['synthetic'], figures)
+        write_result(args.write, 'bench/web_bench.py', 'python3 bench/web_bench.py --write', vars(args) | {
+            'write': None}, time.monotonic() - began, ['web_load'], {'figures': figures})
     return 0
 
 

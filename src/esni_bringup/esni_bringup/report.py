@@ -65,6 +65,9 @@ DATA_SETS = {
     'real_heldout': 'three real HouseExpo apartments held out by that split: a held-out '
                     'measure as long as nobody tunes on them',
     'real': 'the eight real HouseExpo apartments, real_dev and real_heldout together',
+    'web_load': 'a 200 x 200 home swept row by row by a scripted robot, its map, pose and '
+                "sections published at the graph's rates while exploring (bench/web_bench.py): "
+                'a load for the web page, not a home to score',
 }
 
 # What the paper reports, for the table against it (read from the paper, not measured).
@@ -470,6 +473,30 @@ def render_ros2cli_bench(results: Mapping[str, Mapping]) -> str:
     return '\n'.join(lines)
 
 
+def render_web_bench(results: Mapping[str, Mapping]) -> str:
+    """Return the README's block of ``bench/web_bench.py``: latency to the page, CPU."""
+    bench = results['web']
+    figures = bench['figures']
+    size = figures['size']
+    latency, draw = figures['change_to_drawn_ms'], figures['draw_ms']
+    lines = ['| measure | median | p95 | worst |', '|---|---|---|---|',
+             f"| a map change to the page having drawn it ({size} x {size}) | "
+             f"{latency['median']:.0f} ms | {latency['p95']:.0f} ms | {latency['worst']:.0f} ms |",
+             f"| the page drawing one frame of the whole map | {draw['median']:.1f} ms | "
+             f"{draw['p95']:.1f} ms | |",
+             '',
+             '| web_node CPU, one page open | share of one core |', '|---|---|',
+             f"| idle | {100 * figures['cpu_idle']:.1f} % |",
+             f"| while exploring (the page drew {figures['frames_per_second_exploring']:.1f} "
+             f"frames a second) | {100 * figures['cpu_exploring']:.1f} % |", '']
+    host = bench['host']
+    lines += _wrap(f"(`{RESULTS_DIR}/web.json`, data set {figures['data_set']}: "
+                   f"{latency['count']} changes paced at the explorer's map rate, CPU over "
+                   f"{bench['arguments']['seconds']:g} s each; load average "
+                   f"{host['load_average']:.1f} on {host['cpus']} shared CPUs.)")
+    return '\n'.join(lines)
+
+
 def render_language_sets(results: Mapping[str, Mapping]) -> str:
     """Return esni_language's block of ``bench/language_bench.py``: each set, typed and heard."""
     parser = results['language']['parser']
@@ -603,11 +630,12 @@ BLOCKS: dict[str, tuple[str, Renderer]] = {
     'speech_bench': ('src/esni_language/README.md', render_speech_bench),
     'search_bench': ('README.md', render_search_bench),
     'changing_home': ('README.md', render_changing_home),
+    'web_bench': ('README.md', render_web_bench),
 }
 
 # The result files (``bench/results/NAME.json``) the renderers read.
 RESULT_FILES = ('explorer', 'segmentation', 'navigation', 'language', 'real_homes', 'ros2cli',
-                'speech', 'search', 'changing_home')
+                'speech', 'search', 'changing_home', 'web')
 
 
 # --- markers --------------------------------------------------------------------------------

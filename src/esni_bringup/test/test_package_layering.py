@@ -24,8 +24,9 @@ ALLOWED = {
     'esni_ros': {'esni_core', 'esni_interfaces'},
     **{node: BASE for node in NODES},
     'esni_commander': BASE | {'esni_language'},
+    'esni_web': BASE,
     'esni_eval': BASE | NODES | {'esni_commander'},
-    'esni_bringup': BASE | NODES | {'esni_commander', 'esni_eval'},
+    'esni_bringup': BASE | NODES | {'esni_commander', 'esni_eval', 'esni_web'},
 }
 DEPEND_TAGS = ('depend', 'build_depend', 'exec_depend', 'test_depend', 'buildtool_depend',
                'build_export_depend')

@@ -39,7 +39,8 @@ def test_every_result_file_names_its_data_sets():
                  'real_homes': lambda d: d['homes'],
                  'ros2cli': lambda d: d['results'],
                  'search': lambda d: d['cases'],
-                 'changing_home': lambda d: d['rows']}[name](document)
+                 'changing_home': lambda d: d['rows'],
+                 'web': lambda d: [d['figures']]}[name](document)
         for case in cases:
             assert case['data_set'] in document['data_sets'], (name, case)
 

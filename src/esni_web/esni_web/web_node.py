@@ -233,8 +233,14 @@ class WebNode(Node):
                                f'does not answer on {CORRECT_SERVICE}.'}
         request = CorrectSections.Request()
         request.action = getattr(CorrectSections.Request, action.upper())
-        request.points = [Point(x=x, y=y) for x, y in points]
-        request.name = name
+        if action == 'split':  # the drawn line; the room is the one under its middle
+            if len(points) != 2:
+                return {'success': False, 'corrections': [],
+                        'message': 'A split needs the two ends of a line.'}
+            request.line_start, request.line_end = (Point(x=x, y=y) for x, y in points)
+        else:
+            request.points = [Point(x=x, y=y) for x, y in points]
+        request.new_name = name
         done = threading.Event()
         future = client.call_async(request)
         future.add_done_callback(lambda _: done.set())
