@@ -126,7 +126,9 @@ def _session(args, home, knowledge_base, out, clock, supervisor, robot: RobotCli
     quality = score(segmentation, home, knowledge_base)
     # A home without ground-truth sections (a floor plan) has no cell to score.
     scored = quality.evaluated_cells > 0
-    rooms = person_names(Rooms.from_labels(labels, sections.names))  # the commander's words
+    # the commander's words
+    rooms = person_names(Rooms.from_labels(labels, sections.names,
+                                           given_names=list(sections.given_names)))
     print(f'  {sections.method}: {len(sections.names)} sections ({", ".join(rooms.values())}), '
           + (f'accuracy {100 * quality.accuracy:.1f} % against the ground truth' if scored
              else 'not scored: the home has no ground truth'))

@@ -45,7 +45,7 @@ from esni_interfaces.msg import TaskStatus, Utterance
 from esni_language.conversions import to_task_plan_msg
 from esni_language.corpus import load_corpus
 from esni_language.parse_service import ParseCommandService
-from esni_language.parser import Parser
+from esni_language.parser import Parser, ParseResult
 from esni_ros.node_main import run_node
 from esni_ros.parameters import declare_parameters, Param
 from esni_ros.qos import EVENTS
@@ -177,7 +177,7 @@ class CommanderNode(Node):
         self._status_pub = self.create_publisher(TaskStatus, 'esni/task_status', EVENTS)
         self._plan_pub = self.create_publisher(TaskPlanMsg, 'esni/task_plan', EVENTS)
         self._reply_pub = self.create_publisher(String, 'esni/reply', EVENTS)
-        self.commander = Commander(self.task_executor, self.parser.parse, self.knowledge_base,
+        self.commander = Commander(self.task_executor, self._parse, self.knowledge_base,
                                    self._publish_status, self._publish_plan,
                                    values['queue_size'], self._policy(values))
         self._goals: dict[bytes, _Goal] = {}
@@ -191,7 +191,8 @@ class CommanderNode(Node):
                                  callback_group=commands)
         self.create_subscription(Utterance, 'esni/heard', self._on_heard, EVENTS,
                                  callback_group=commands)
-        self.parse_service = ParseCommandService(self, self.parser, callback_group=group)
+        self.parse_service = ParseCommandService(self, self.parser, self.robot.rooms,
+                                                 callback_group=group)
         self._action = ActionServer(self, ExecuteTask, 'esni/execute',
                                     execute_callback=self._execute,
                                     goal_callback=self._on_goal,
@@ -203,6 +204,10 @@ class CommanderNode(Node):
             f'ready: queue size {values["queue_size"]}, user place '
             f'{values["default_user_place"]}, explore budget {values["explore.max_steps"]} '
             f'steps')
+
+    def _parse(self, text: str) -> ParseResult:
+        """Parse a command with the rooms of the current section map (their given names)."""
+        return self.parser.parse(text, self.robot.rooms())
 
     # --- parameters -----------------------------------------------------------------------
 

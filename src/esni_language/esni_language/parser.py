@@ -13,6 +13,8 @@ The pipeline (all pure Python, NLTK without downloaded data):
 4. knowledge-base words (:class:`esni_language.lexicon.Lexicon`: phrases, plurals, typos);
    a room said by its rank or a neighbour ("the second bedroom", "the bedroom next to the
    bathroom") is one section mention, named by its reference (:func:`room_references`);
+   so is a name the person gave a room ("Anna's room", :func:`given_references`), learnt
+   from the current section map (``parse(text, rooms)``), never from a list of names;
 5. location statements ("I am in the study") give the user's place;
 6. the query class per sentence (:class:`esni_language.intent.IntentClassifier`);
 7. negations and corrections take mentions back; the arguments are filled by the roles of
@@ -33,6 +35,7 @@ import unicodedata
 
 from esni_core import room_names
 from esni_core.knowledge import default_knowledge_base_path, KnowledgeBase, load_knowledge_base
+from esni_core.room_names import Rooms
 from esni_language import disfluency, tokens
 from esni_language.clauses import BoundaryFinder
 from esni_language.corpus import Corpus, load_corpus
@@ -308,10 +311,23 @@ class Parser:
             stream.extend(self.lexicon.split_compounds(tokens.tokenize(raw)) + ['.'])
         return disfluency.clean(stream)
 
-    def _analyse(self, text: str) -> list[_Sentence]:
+    def _given(self, rooms: Optional[Rooms]) -> list[tuple[tuple[str, ...], str]]:
+        """Return the words of each name given a room (article aside) and its reference."""
+        said = []
+        for name, given in (rooms.given.items() if rooms is not None else ()):
+            words = self.lexicon.split_compounds(tokens.tokenize(normalise(given)))
+            while words[:1] and words[0] in _ARTICLES:
+                words = words[1:]
+            ref = room_names.reference(room_names.kind(name), given=given)
+            said.extend((variant, ref) for variant in _possessives(tuple(words)) if variant)
+        return sorted(said, key=lambda entry: -len(entry[0]))
+
+    def _analyse(self, text: str, rooms: Optional[Rooms] = None) -> list[_Sentence]:
         result = []
+        given = self._given(rooms)
         for words in self.boundaries.split(self._stream(text)):
             tagged, mentions = room_references(words, *self.lexicon.match(self.tagger.tag(words)))
+            tagged, mentions = given_references(words, tagged, mentions, given)
             sentence = _Sentence(tagged, mentions, heard=words)
             self._find_statement(sentence)
             skip = [index for index in range(len(tagged)) if sentence.in_statement(index)]
@@ -376,21 +392,23 @@ class Parser:
                 sentence.unknown_statement = tagged[position][0]
 
     # --- parsing ------------------------------------------------------------------------
-    def parse(self, text: str) -> ParseResult:
+    def parse(self, text: str, rooms: Optional[Rooms] = None) -> ParseResult:
         """
         Parse one command; never raises.
 
         :param text: what the user typed or said (any string, any length).
+        :param rooms: the rooms of the current section map, whose given names
+            (``Rooms.given``: "Anna's room") the user may say; None: none.
         :returns: a query, statement, cancel or refusal, with the user's stated location.
         """
         try:
-            return self._parse(text)
+            return self._parse(text, rooms)
         except Exception as error:  # noqa: B902 - a parser bug must not crash a node
             return ParseResult(str(text), Refusal(
                 f'Sorry, something went wrong while reading that ({type(error).__name__}: '
                 f'{error}).', INTERNAL))
 
-    def _parse(self, text) -> ParseResult:
+    def _parse(self, text, rooms: Optional[Rooms]) -> ParseResult:
         text = '' if text is None else str(text)
         if len(text) > MAX_CHARACTERS:
             return ParseResult(text, Refusal(
@@ -399,7 +417,7 @@ class Parser:
         clean = normalise(text)
         if not any(char.isalnum() for char in clean):
             return ParseResult(text, Refusal(_no_words(text), EMPTY))
-        sentences = self._analyse(clean)
+        sentences = self._analyse(clean, rooms)
         statements = [s.statement[0] for s in sentences if s.statement]
         location = statements[-1] if statements else None
 
@@ -773,6 +791,46 @@ def room_references(heard: list[str], tagged: list[tuple[str, str]], mentions: l
     return tagged, merged
 
 
+def given_references(heard: list[str], tagged: list[tuple[str, str]], mentions: list[Mention],
+                     given: list[tuple[tuple[str, ...], str]]
+                     ) -> tuple[list[tuple[str, str]], list[Mention]]:
+    """
+    Make one section mention of each name given a room ("Anna's room", "the music room").
+
+    The words of the name, as heard (before typo correction), win over any mention they
+    overlap: "the blue bathroom" is that room, not a bathroom.
+
+    :param given: per name, its words (longest names first) and its reference
+        (``room_names.reference(kind, given=...)``).
+    :returns: the sentence re-tagged (the name's words as a section) and the mentions.
+    """
+    tagged, mentions = list(tagged), list(mentions)
+    taken = [False] * len(heard)
+    for words, ref in given:
+        size = len(words)
+        for start in range(len(heard) - size + 1):
+            if tuple(heard[start:start + size]) != words or any(taken[start:start + size]):
+                continue
+            end = start + size
+            mentions = [m for m in mentions if m.end <= start or m.start >= end]
+            mentions.append(Mention('section', ref, start, end, ' '.join(heard[start:end])))
+            for position in range(start, end):
+                tagged[position] = (heard[position], tokens.SECTION)
+                taken[position] = True
+    return tagged, sorted(mentions, key=lambda m: m.start)
+
+
+def _possessives(words: tuple[str, ...]) -> set[tuple[str, ...]]:
+    """Return a name's words and those said without the apostrophe: anna 's, anna s, annas."""
+    variants = {words}
+    for index, word in enumerate(words):
+        if word == "'s" and index > 0:
+            head, tail = words[:index - 1], words[index + 1:]
+            variants |= {head + (words[index - 1], 's') + tail,
+                         head + (words[index - 1] + 's',) + tail}
+    return variants
+
+
 def _role(tagged: list[tuple[str, str]], mention: Mention) -> str:
     """
     Return how a mention is attached: source, to, at or plain.
@@ -1063,14 +1121,17 @@ def _parser_for(knowledge_base: Optional[KnowledgeBase]) -> Parser:
     return Parser(knowledge_base)
 
 
-def parse(text: str, kb: Optional[KnowledgeBase] = None) -> ParseResult:
+def parse(text: str, kb: Optional[KnowledgeBase] = None,
+          rooms: Optional[Rooms] = None) -> ParseResult:
     """
     Parse one command with the shipped corpus; never raises.
 
     The parser for ``kb`` (the shipped knowledge base when None) is built once and cached.
+
+    :param rooms: the rooms of the current section map, for the names given them.
     """
     try:
         parser = _parser_for(kb)
     except ValueError as error:  # an invalid corpus or knowledge base file
         return ParseResult(str(text), Refusal(f'The parser cannot start: {error}', INTERNAL))
-    return parser.parse(text)
+    return parser.parse(text, rooms)

@@ -62,7 +62,8 @@ def closed_openings(ever_free: np.ndarray, walkable: np.ndarray) -> np.ndarray:
 
 def explain_unreachable(walkable: np.ndarray, ever_free: np.ndarray, start: Cell,
                         goals: Iterable[Cell], labels: Optional[np.ndarray] = None,
-                        names: Optional[list[str]] = None) -> Optional[Explanation]:
+                        names: Optional[list[str]] = None,
+                        given_names: Optional[list[str]] = None) -> Optional[Explanation]:
     """
     Return the closed doors that keep ``start`` from every goal cell, or None.
 
@@ -71,6 +72,7 @@ def explain_unreachable(walkable: np.ndarray, ever_free: np.ndarray, start: Cell
     :param goals: the goal cells (any one will do).
     :param labels: int16 ``[y, x]`` section labels (-1 none), to name the rooms; None: by cell.
     :param names: the section names of the labels.
+    :param given_names: the names the person gave them, parallel to ``names`` ('' none).
     :returns: None when nothing was closed or the goal is out of reach even with every
         closed opening open (module docstring).
     """
@@ -84,14 +86,15 @@ def explain_unreachable(walkable: np.ndarray, ever_free: np.ndarray, start: Cell
     doors = _doors_on(path, closed, walkable, labels, names)
     said = {}
     if labels is not None and names:
-        said = person_names(Rooms.from_labels(labels, names))
+        said = person_names(Rooms.from_labels(labels, names, given_names=given_names))
     return Explanation(tuple(doors), door_sentence(doors, said))
 
 
 def explain_closed(walkable: np.ndarray, ever_free: np.ndarray, start: Cell,
                    goal: Optional[Cell], resolve_goal: Callable[[np.ndarray], Cell],
                    labels: Optional[np.ndarray] = None,
-                   names: Optional[list[str]] = None) -> Optional[Explanation]:
+                   names: Optional[list[str]] = None,
+                   given_names: Optional[list[str]] = None) -> Optional[Explanation]:
     """
     Return the closed doors that keep ``start`` from a goal that planning found unreachable.
 
@@ -111,7 +114,7 @@ def explain_closed(walkable: np.ndarray, ever_free: np.ndarray, start: Cell,
             goal = resolve_goal(walkable | closed)
         except PlanningError:
             return None
-    return explain_unreachable(walkable, ever_free, start, [goal], labels, names)
+    return explain_unreachable(walkable, ever_free, start, [goal], labels, names, given_names)
 
 
 def door_approach(walkable: np.ndarray, explanation: Explanation, start: Cell) -> Optional[Cell]:

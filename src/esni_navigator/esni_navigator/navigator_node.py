@@ -137,6 +137,7 @@ class NavigatorNode(Node):
         self._info = None
         self._labels: Optional[np.ndarray] = None
         self._names: list[str] = []
+        self._given_names: list[str] = []  # parallel to _names, or empty
         self._graph = None
         self._objects: list = []
         self._pose: Optional[PoseStamped] = None
@@ -221,6 +222,7 @@ class NavigatorNode(Node):
             return
         with self._state_lock:
             self._labels, self._names = labels, list(msg.names)
+            self._given_names = list(msg.given_names)
             self._version += 1
 
     def _on_graph(self, msg: SectionGraph) -> None:
@@ -293,7 +295,8 @@ class NavigatorNode(Node):
                 if self._layout_cache[0] == key:
                     layout = self._layout_cache[1]
                 else:
-                    layout = SectionLayout(walkable, self._labels, self._names, self._graph)
+                    layout = SectionLayout(walkable, self._labels, self._names, self._graph,
+                                           self._given_names)
                     self._layout_cache = (key, layout)
             if needs_sections and layout is None:
                 missing = mismatch or ('no section map on /esni/sections yet' if self._labels
@@ -505,7 +508,8 @@ class NavigatorNode(Node):
             if not section:
                 return ''
             if not said:
-                said.update(person_names(Rooms.from_labels(layout.labels, layout.names)))
+                said.update(person_names(Rooms.from_labels(layout.labels, layout.names,
+                                                           given_names=layout.given_names)))
             return f'in {said.get(section, section.replace("_", " "))}'
         return place
 
@@ -528,7 +532,8 @@ class NavigatorNode(Node):
                                lambda walkable: self._resolve(snapshot, walkable, robot, kind,
                                                               goal).cell,
                                layout.labels if layout else None,
-                               layout.names if layout else None)
+                               layout.names if layout else None,
+                               layout.given_names if layout else None)
         if found is None:
             return None
         approach = None if run.door_seen else door_approach(snapshot.walkable, found, robot)

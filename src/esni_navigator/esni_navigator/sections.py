@@ -16,9 +16,10 @@ other side of a wall. Ties go to the first found in a BFS expanded in Direction 
 """
 
 from collections import deque
-from typing import Optional
+from typing import Optional, Sequence
 
 from esni_core.grid import Cell, in_bounds, neighbours4
+from esni_core.room_names import checked_given_names
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.search import Region, spread_labels
 import networkx as nx
@@ -124,16 +125,20 @@ class SectionLayout:
     :param names: section names, ``names[i]`` for label ``i``.
     :param graph: section connectivity graph (nodes: names); None to build none (only
         ``section_of`` and ``filled`` are then of use).
+    :param given_names: the names the person gave the sections ('' for none), parallel to
+        ``names`` (``SectionMap.given_names``); None or empty when no room has one.
     """
 
     def __init__(self, walkable: np.ndarray, labels: np.ndarray, names: list[str],
-                 graph: Optional[nx.Graph] = None):
+                 graph: Optional[nx.Graph] = None,
+                 given_names: Optional[Sequence[str]] = None):
         if labels.shape != walkable.shape:
             raise ValueError(f'labels are {labels.shape[1]}x{labels.shape[0]} cells but the '
                              f'map is {walkable.shape[1]}x{walkable.shape[0]}')
         self.walkable = walkable
         self.labels = labels
         self.names = list(names)
+        self.given_names = checked_given_names(given_names, self.names)
         self.index = {name: i for i, name in enumerate(self.names)}
         self.graph = graph
         self.filled = spread_labels(labels, walkable)

@@ -23,7 +23,9 @@ Pure Python (numpy, scipy), no rclpy.
   Without a robot cell it falls back to ``inside``.
 
 A name with no exact match also matches the numbered sections of that kind (``bedroom`` ->
-``bedroom_1``, ``bedroom_2``); the one nearest to the robot by path distance wins.
+``bedroom_1``, ``bedroom_2``); the one nearest to the robot by path distance wins. Else it
+matches the section the person gave that name (``Anna's room``: ``SectionMap.given_names``;
+case and spaces aside).
 
 **Object**: by ``object_id`` that object, else by name the remembered object of that
 name nearest to the robot by path distance (ties: lowest id) among those not ``gone``
@@ -49,6 +51,7 @@ from typing import Callable, Iterable, Optional, Protocol
 
 from esni_core.grid import bfs_distances, Cell
 from esni_core.reach import approach_cells
+from esni_core.room_names import same_given_name
 from esni_navigator.errors import check_free_cell, ErrorCode, PlanningError
 from esni_navigator.sections import SectionLayout
 import numpy as np
@@ -167,9 +170,14 @@ def resolve_section(layout: SectionLayout, name: str, distances: Optional[np.nda
     if section_goal not in SECTION_GOALS:
         raise ValueError(f'unknown section goal {section_goal!r}: use one of '
                          f'{", ".join(SECTION_GOALS)}')
-    names = [name] if name in layout.index else matching_sections(layout.names, name)
+    names = [name] if name in layout.index else matching_sections(layout.names, name) or \
+        [section for section, given in zip(layout.names, layout.given_names)
+         if same_given_name(given, name)]
     if not names:
         known = ', '.join(layout.names) or 'none'
+        given = [f'{given!r} ({section})' for section, given
+                 in zip(layout.names, layout.given_names) if given]
+        known += f'; named by the person: {", ".join(given)}' if given else ''
         raise PlanningError(ErrorCode.UNKNOWN_TARGET,
                             f'unknown section {name!r} (known sections: {known})')
     best: Optional[tuple[int, str, Cell]] = None

@@ -85,6 +85,9 @@ def test_rooms_are_said_as_people_call_them():
     found = explain_unreachable(walkable, ever_free, (7, 4), [(2, 4)], labels, names)
     # The hall is the larger of two bedrooms here (no bedroom touches the living room).
     assert found.sentence == 'the door between the living room and the largest bedroom is closed'
+    renamed = explain_unreachable(walkable, ever_free, (7, 4), [(2, 4)], labels, names,
+                                  ['', "Grandpa's room", ''])
+    assert renamed.sentence == "the door between the living room and Grandpa's room is closed"
 
 
 def test_door_sentence_merges_doors_between_the_same_rooms():

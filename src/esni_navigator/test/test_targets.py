@@ -1,6 +1,7 @@
 """Goal resolution: sections (well inside or nearest), remembered objects, cells."""
 
 from dataclasses import dataclass
+import re
 
 from esni_navigator.errors import ErrorCode, PlanningError
 from esni_navigator.sections import SectionLayout
@@ -77,6 +78,17 @@ def test_numbered_sections_match_their_kind_nearest_first():
         'bedroom_2'
     assert resolve('section', walkable, layout, robot=(1, 1), name='bedroom').name == \
         'bedroom_1'
+
+
+def test_a_name_the_person_gave_a_section_finds_it():
+    walkable, labels, _ = ascii_grid(ROOMS)
+    layout = SectionLayout(walkable, labels, ['bedroom', 'bedroom_2'], None,
+                           ['', "Anna's room"])
+    target = resolve('section', walkable, layout, robot=(1, 1), name="anna's  ROOM")
+    assert target.name == 'bedroom_2' and target.cell == (8, 3)
+    with pytest.raises(PlanningError, match=re.escape('named by the person: "Anna\'s room" '
+                                                      '(bedroom_2)')):
+        resolve('section', walkable, layout, robot=(1, 1), name="Bob's room")
 
 
 def test_unreachable_section():

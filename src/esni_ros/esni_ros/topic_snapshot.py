@@ -91,6 +91,7 @@ class SceneState:
         self.truth: Optional[np.ndarray] = None
         self.labels: Optional[np.ndarray] = None
         self.section_names: list[str] = []
+        self.given_names: list[str] = []  # the person's names of the sections, or empty
         self.section_method = ''
         self._room_names: Optional[dict[str, str]] = None  # of the last section map
         self.boundary_points: Optional[list[Cell]] = None
@@ -148,6 +149,7 @@ class SceneState:
     def _on_sections(self, msg: SectionMap) -> None:
         self.labels = section_map_to_labels(msg)
         self.section_names = list(msg.names)
+        self.given_names = list(msg.given_names)
         self.section_method = msg.method
         self._room_names = None
         if self.geometry is None:
@@ -220,7 +222,8 @@ class SceneState:
         if section is None:
             return None
         if self._room_names is None:
-            self._room_names = person_names(Rooms.from_labels(self.labels, self.section_names))
+            self._room_names = person_names(Rooms.from_labels(self.labels, self.section_names,
+                                                              given_names=self.given_names))
         return self._room_names[section]
 
     def trajectory(self) -> list[Cell]:
