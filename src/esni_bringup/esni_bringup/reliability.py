@@ -671,31 +671,45 @@ def case_moves(count: int = MOVES, inflight: int = 4, seed: int = 0,
                                'case needs its own sim_node')
         rng = random.Random(seed)
         latencies, probes = [], []
-        successes = answered = 0
-        pending: list = []
+        successes = answered = sent = 0
+        # Each answer, taken in on one of the user's executor threads, sends the next call
+        # there and then; this thread only probes and waits. (A loop polling the calls every
+        # half millisecond held the GIL the executor threads needed to take the answers in.)
+        arrived = threading.Condition()
+
+        def send() -> None:  # with ``arrived`` held
+            nonlocal sent
+            begun = time.monotonic()
+            future = client.call_async(Move.Request(direction=rng.randrange(4)))
+            sent += 1
+            future.add_done_callback(lambda done: on_answer(done, begun))
+
+        def on_answer(future, begun: float) -> None:
+            nonlocal answered, successes
+            with arrived:
+                latencies.append(time.monotonic() - begun)
+                answered += 1
+                successes += bool(future.result().success)
+                if sent < count:
+                    send()
+                arrived.notify()
+
         started = time.monotonic()
-        sent = 0
-        while answered < count:
-            while sent < count and len(pending) < inflight:
-                pending.append((time.monotonic(), client.call_async(
-                    Move.Request(direction=rng.randrange(4)))))
-                sent += 1
-            still = []
-            for begun, future in pending:
-                if future.done():
-                    latencies.append(time.monotonic() - begun)
-                    answered += 1
-                    successes += bool(future.result().success)
-                else:
-                    still.append((begun, future))
-            pending = still
-            if answered >= 1000 * (len(probes) + 1):  # a probe every 1000 answers
+        with arrived:
+            while sent < min(count, inflight):
+                send()
+        while True:
+            with arrived:
+                arrived.wait_for(lambda: answered >= min(count, 1000 * (len(probes) + 1)), 1.0)
+                done = answered
+            if done >= count:
+                break
+            if done >= 1000 * (len(probes) + 1):  # a probe every 1000 answers
                 begun = time.monotonic()
                 user.call('ground_truth', GetGroundTruth.Request())
                 probes.append(time.monotonic() - begun)
             if time.monotonic() - started > 1200:
-                raise TimeoutError(f'{answered}/{count} moves answered in 1200 s')
-            time.sleep(0.0005)
+                raise TimeoutError(f'{done}/{count} moves answered in 1200 s')
         elapsed = time.monotonic() - started
         truth = user.truth()
         latencies.sort()

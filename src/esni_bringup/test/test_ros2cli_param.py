@@ -11,7 +11,6 @@ Commands that do not depend on one another (none reads what another changes) run
 
 import argparse
 import contextlib
-import os
 import subprocess
 import sys
 import time
@@ -26,7 +25,7 @@ from esni_navigator.navigator_node import PARAMETERS
 from esni_ros.node_main import READY_MESSAGE
 from esni_ros.testing import NodeProcess, wait_for
 import pytest
-from test_ros2cli_processes import daemon_graph_until
+from test_ros2cli_processes import daemon_graph_until, ros2_all
 import yaml
 
 ROS2_PARAM = [sys.executable, '-m', 'esni_bringup.ros2cli.main', 'param']
@@ -42,30 +41,9 @@ def ros2_param(*args):
 
 
 def ros2_params(*commands):
-    """
-    Run ``ros2 param ARGS`` for each ARGS of ``commands``, all at once; return their results.
-
-    For commands independent of one another: each is its own process, as when run one after
-    another from a shell. :returns: a CompletedProcess (text output) per command, in order.
-    """
-    env = {**os.environ, 'PYTHONUNBUFFERED': '1'}
-    processes = [subprocess.Popen([*ROS2_PARAM, *args], stdout=subprocess.PIPE,
-                                  stderr=subprocess.PIPE, text=True, env=env)
-                 for args in commands]
-    try:
-        results = []
-        deadline = time.monotonic() + TIMEOUT
-        for args, process in zip(commands, processes):
-            stdout, stderr = process.communicate(
-                timeout=max(deadline - time.monotonic(), 0.1))
-            results.append(subprocess.CompletedProcess([*ROS2_PARAM, *args],
-                                                       process.returncode, stdout, stderr))
-        return results
-    finally:
-        for process in processes:
-            if process.poll() is None:
-                process.kill()
-                process.wait()
+    """Run ``ros2 param ARGS`` for each ARGS of ``commands`` at once (``ros2_all``)."""
+    return ros2_all(*[('param', *args) for args in commands], timeout=TIMEOUT,
+                    env={'PYTHONUNBUFFERED': '1'})
 
 
 def started(command):

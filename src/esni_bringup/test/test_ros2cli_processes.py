@@ -36,6 +36,32 @@ def ros2(*args, timeout=20.0, env=None):
                           env={**ENV, **(env or {})})
 
 
+def ros2_all(*commands, timeout=20.0, env=None):
+    """
+    Run ``ros2 ARGS`` for each ARGS of ``commands``, all at once; return their results.
+
+    For commands independent of one another (none reads what another changes): each is its
+    own process, as when run one after another from a shell, and their Python and DDS
+    start-ups overlap. :returns: a CompletedProcess (text output) per command, in order.
+    """
+    processes = [subprocess.Popen([*ROS2, *args], stdout=subprocess.PIPE,
+                                  stderr=subprocess.PIPE, text=True, env={**ENV, **(env or {})})
+                 for args in commands]
+    try:
+        results = []
+        deadline = time.monotonic() + timeout
+        for process in processes:
+            stdout, stderr = process.communicate(timeout=max(deadline - time.monotonic(), 0.1))
+            results.append(subprocess.CompletedProcess(process.args, process.returncode,
+                                                       stdout, stderr))
+        return results
+    finally:
+        for process in processes:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+
+
 def start(*args, env=None):
     """Start the stand-in in the background, output captured (esni_ros NodeProcess)."""
     return NodeProcess([*ROS2, *args], env={'PYTHONUNBUFFERED': '1', **(env or {})})

@@ -21,6 +21,7 @@ from esni_ros.testing import NodeProcess
 import pytest
 from rclpy.serialization import serialize_message
 from std_msgs.msg import String
+from test_ros2cli_processes import daemon_graph_until, ros2_all
 
 ROS2 = [sys.executable, '-m', 'esni_bringup.ros2cli.main']
 ENV = {**os.environ, 'PYTHONUNBUFFERED': '1'}
@@ -71,13 +72,31 @@ def chatter():
 
 # --- hz / bw --------------------------------------------------------------------------------
 
+# Each only listens to CHATTER: they run at once (``rate_reports``), their start-ups and
+# report windows overlapping, and each test checks its own.
+RATE_COMMANDS = {
+    'hz': ('topic', 'hz', '--reports', '3', '--timeout', '45', CHATTER),
+    'hz_window': ('topic', 'hz', '-w', '5', '--filter', "m.data == 'hi'", '--wall-time',
+                  '--reports', '2', '--timeout', '45', CHATTER),
+    'hz_filtered_out': ('topic', 'hz', '--filter', "m.data == 'other'", '--timeout', '4',
+                        CHATTER),
+    'bw': ('topic', 'bw', '--reports', '2', '--timeout', '45', CHATTER),
+}
+
+
+@pytest.fixture(scope='module')
+def rate_reports(chatter):
+    """Return the result of each of RATE_COMMANDS, by name: all run at once, to completion."""
+    return dict(zip(RATE_COMMANDS, ros2_all(*RATE_COMMANDS.values(), timeout=60.0)))
+
+
 HZ_REPORT = re.compile(r'average rate: (\d+\.\d{3})\n'
                        r'\tmin: (\d+\.\d{3})s max: (\d+\.\d{3})s std dev: (\d+\.\d{5})s '
                        r'window: (\d+)\n')
 
 
-def test_hz_reports_the_publishing_rate(chatter):
-    result = ros2('topic', 'hz', '--reports', '3', '--timeout', '45', CHATTER)
+def test_hz_reports_the_publishing_rate(rate_reports):
+    result = rate_reports['hz']
     assert result.returncode == 0, result.stdout + result.stderr
     reports = HZ_REPORT.findall(result.stdout)
     assert len(reports) == 3, result.stdout
@@ -93,22 +112,21 @@ def test_hz_reports_the_publishing_rate(chatter):
     assert low - 0.0006 <= 1 / rate <= high + 0.0006, result.stdout
 
 
-def test_hz_window_and_filter(chatter):
-    result = ros2('topic', 'hz', '-w', '5', '--filter', "m.data == 'hi'", '--wall-time',
-                  '--reports', '2', '--timeout', '45', CHATTER)
+def test_hz_window_and_filter(rate_reports):
+    result = rate_reports['hz_window']
     assert result.returncode == 0, result.stdout + result.stderr
     reports = HZ_REPORT.findall(result.stdout)
     assert [int(report[4]) for report in reports] == [5, 5]
     # A filter that nothing passes: no report, and the stand-in's --timeout ends it.
-    result = ros2('topic', 'hz', '--filter', "m.data == 'other'", '--timeout', '4', CHATTER)
+    result = rate_reports['hz_filtered_out']
     assert result.returncode == 1
     assert 'average rate' not in result.stdout
     assert result.stderr == f'No report on {CHATTER} within 4 s\n'
 
 
-def test_bw_reports_the_message_size(chatter):
+def test_bw_reports_the_message_size(rate_reports):
     size = len(serialize_message(String(data='hi')))
-    result = ros2('topic', 'bw', '--reports', '2', '--timeout', '45', CHATTER)
+    result = rate_reports['bw']
     assert result.returncode == 0, result.stdout + result.stderr
     lines = result.stdout.replace(
         f'WARNING: topic [{CHATTER}] does not appear to be published yet\n', '').splitlines()
@@ -194,23 +212,28 @@ def test_info_of_an_unknown_topic():
 def test_type_and_find(latched):
     result = ros2_until(lambda r: r.returncode == 0, 'topic', 'type', '/esni_test/verbs/latched')
     assert (result.returncode, result.stdout) == (0, 'std_msgs/msg/String\n')
-    unknown = ros2('topic', 'type', '/esni_test/verbs/unknown')
+    # Once the daemon knows the hidden topic as well, the other looks run at once.
+    daemon_graph_until(lambda graph: any(name == '/esni_test/_verbs_hidden'
+                                         for name, _ in graph.topics))
+    unknown, hidden, shown, found, with_hidden, count, nothing = ros2_all(
+        ('topic', 'type', '/esni_test/verbs/unknown'),
+        ('topic', 'type', '/esni_test/_verbs_hidden'),
+        ('topic', 'type', '--include-hidden-topics', '/esni_test/_verbs_hidden'),
+        ('topic', 'find', 'std_msgs/msg/String'),
+        ('topic', 'find', '--include-hidden-topics', 'std_msgs/msg/String'),
+        ('topic', 'find', '-c', 'std_msgs/msg/String'),
+        ('topic', 'find', 'esni_test/msg/Nothing'), timeout=60.0)
     assert (unknown.returncode, unknown.stdout, unknown.stderr) == (1, '', '')
-    hidden = ros2('topic', 'type', '/esni_test/_verbs_hidden')
     assert (hidden.returncode, hidden.stdout) == (1, '')
-    hidden = ros2('topic', 'type', '--include-hidden-topics', '/esni_test/_verbs_hidden')
-    assert (hidden.returncode, hidden.stdout) == (0, 'std_msgs/msg/String\n')
+    assert (shown.returncode, shown.stdout) == (0, 'std_msgs/msg/String\n')
 
-    found = ros2('topic', 'find', 'std_msgs/msg/String').stdout.splitlines()
+    found = found.stdout.splitlines()
     assert '/esni_test/verbs/latched' in found
     assert '/esni_test/_verbs_hidden' not in found
     assert '/rosout' not in found  # rcl_interfaces/msg/Log
-    with_hidden = ros2('topic', 'find', '--include-hidden-topics',
-                       'std_msgs/msg/String').stdout.splitlines()
-    assert '/esni_test/_verbs_hidden' in with_hidden
-    count = ros2('topic', 'find', '-c', 'std_msgs/msg/String')
+    assert '/esni_test/_verbs_hidden' in with_hidden.stdout.splitlines()
     assert count.stdout.strip().isdigit() and int(count.stdout) >= 1
-    assert ros2('topic', 'find', 'esni_test/msg/Nothing').stdout == ''
+    assert nothing.stdout == ''
 
 
 # --- bag info -------------------------------------------------------------------------------
