@@ -134,23 +134,28 @@ def process_output(processes) -> str:
     return '\n'.join(f'--- {name} ---\n{p.output()[-3000:]}' for name, p in processes.items())
 
 
+def start_nodes(processes: dict, *segmentation: str) -> None:
+    """Start the five nodes on the paper home into ``processes`` (name -> NodeProcess)."""
+    processes['sim'] = NodeProcess(node_command('esni_sim.sim_node', 'sim', 'esni_sim',
+                                                'sim.yaml', 'home:=paper'))
+    processes['explorer'] = NodeProcess(node_command(
+        'esni_explorer.explorer_node', 'explorer', 'esni_explorer', 'explorer.yaml'))
+    processes['segmentation'] = NodeProcess(node_command(
+        'esni_segmentation.segmentation_node', 'segmentation', 'esni_segmentation',
+        'segmentation.yaml', *segmentation))
+    processes['navigator'] = NodeProcess(node_command(
+        'esni_navigator.navigator_node', 'navigator', 'esni_navigator', 'navigator.yaml'))
+    processes['commander'] = NodeProcess(node_command(
+        'esni_commander.commander_node', 'commander', 'esni_commander', 'commander.yaml',
+        f'timeouts.server:={SERVER_TIMEOUT}', 'timeouts.navigate:=60.0'))
+
+
 @pytest.fixture(scope='module')
 def graph():
     processes = {}
     observer = None
     try:
-        processes['sim'] = NodeProcess(node_command('esni_sim.sim_node', 'sim', 'esni_sim',
-                                                    'sim.yaml', 'home:=paper'))
-        processes['explorer'] = NodeProcess(node_command(
-            'esni_explorer.explorer_node', 'explorer', 'esni_explorer', 'explorer.yaml'))
-        processes['segmentation'] = NodeProcess(node_command(
-            'esni_segmentation.segmentation_node', 'segmentation', 'esni_segmentation',
-            'segmentation.yaml'))
-        processes['navigator'] = NodeProcess(node_command(
-            'esni_navigator.navigator_node', 'navigator', 'esni_navigator', 'navigator.yaml'))
-        processes['commander'] = NodeProcess(node_command(
-            'esni_commander.commander_node', 'commander', 'esni_commander', 'commander.yaml',
-            f'timeouts.server:={SERVER_TIMEOUT}', 'timeouts.navigate:=60.0'))
+        start_nodes(processes)
         observer = Observer()
         node = observer.node
         names = ['/esni/sim/ground_truth', '/esni/sim/move', '/esni/parse_command']

@@ -241,7 +241,10 @@ class SegmentationNode(Node):
         except fixes.NotApplied as refusal:
             response.success, response.error_code = False, refusal.code
             response.message = f'Not done: {refusal}.'
-        self.get_logger().info(f'correct_sections: {response.message}')
+        # A list changes nothing (and clients ask for one before each change): debug only.
+        log = self.get_logger().debug if request.action == CorrectAction.LIST and \
+            response.success else self.get_logger().info
+        log(f'correct_sections: {response.message}')
         if self._raw is not None:
             applied = self._corrected()
             result, waiting = applied.segmentation, applied.waiting
