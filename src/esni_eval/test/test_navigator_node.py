@@ -414,16 +414,36 @@ def test_moves_that_keep_failing_end_blocked(system, client):
         client.settle(MAP_SETTLE)
 
 
-@contextlib.contextmanager
-def lonely_navigator(namespace: str, input_wait: float):
-    """
-    Start a second navigator in its own namespace, with this test's client.
+# The namespace of each test's lonely navigator, and its input_wait [s].
+LONELY = {'/lonely': 0.5, '/late': 20.0, '/reset': 20.0}
 
-    Only the test publishes its inputs there, and no sim serves its esni/sim/move.
+
+@pytest.fixture(scope='module')
+def lonely_navigators():
     """
-    navigator = NodeProcess([sys.executable, '-m', 'esni_navigator.navigator_node',
-                             '--ros-args', '-r', f'__ns:={namespace}', '-p',
-                             'move_timeout:=0.5', '-p', f'input_wait:={input_wait}'])
+    Start every lonely navigator of the tests below at once; stop those left at the end.
+
+    Their Python start-ups overlap; each runs in its own namespace, where nothing but its
+    test publishes, so one started early has heard nothing when its test begins.
+    """
+    processes = {namespace: NodeProcess([
+        sys.executable, '-m', 'esni_navigator.navigator_node', '--ros-args', '-r',
+        f'__ns:={namespace}', '-p', 'move_timeout:=0.5', '-p', f'input_wait:={input_wait}'])
+        for namespace, input_wait in LONELY.items()}
+    yield processes
+    for process in processes.values():
+        process.stop()
+
+
+@contextlib.contextmanager
+def lonely_navigator(processes: dict, namespace: str):
+    """
+    Give a test the second navigator of its namespace (``LONELY``), with its own client.
+
+    Only the test publishes its inputs there, and no sim serves its esni/sim/move. The
+    navigator is stopped when the test ends.
+    """
+    navigator = processes[namespace]
     client = Client(namespace=namespace)
     try:
         assert client.action.wait_for_server(timeout_sec=TIMEOUT), navigator.output()
@@ -433,8 +453,8 @@ def lonely_navigator(namespace: str, input_wait: float):
         navigator.stop()
 
 
-def test_no_map_no_sections_and_no_sim():
-    with lonely_navigator('/lonely', input_wait=0.5) as client:
+def test_no_map_no_sections_and_no_sim(lonely_navigators):
+    with lonely_navigator(lonely_navigators, '/lonely') as client:
         status, result, _ = client.navigate(section_goal('kitchen'))
         assert status == GoalStatus.STATUS_ABORTED
         assert result.error_code == Navigate.Result.NO_MAP and '/map' in result.error_msg
@@ -457,10 +477,10 @@ def test_no_map_no_sections_and_no_sim():
         assert client.plans and len(client.plans[0].poses) == 7 + 4 + 1  # (37,1) -> (30,5)
 
 
-def test_a_goal_waits_for_a_section_map_and_a_target_it_has_not_heard_of():
+def test_a_goal_waits_for_a_section_map_and_a_target_it_has_not_heard_of(lonely_navigators):
     # Memory reaches each node on its own: the commander may send a goal for an object or a
     # section that the navigator's esni/objects or esni/sections does not name yet.
-    with lonely_navigator('/late', input_wait=20.0) as client:
+    with lonely_navigator(lonely_navigators, '/late') as client:
         home = load_home('paper', KB)
         known = known_home(home, KB)
         info = map_info(home.shape, home.resolution, home.origin)
@@ -495,10 +515,10 @@ def test_a_goal_waits_for_a_section_map_and_a_target_it_has_not_heard_of():
         assert any(plan.poses for plan in client.plans[plans:])
 
 
-def test_a_goal_waits_for_the_robot_to_be_on_the_map_after_a_reset():
+def test_a_goal_waits_for_the_robot_to_be_on_the_map_after_a_reset(lonely_navigators):
     # Right after a sim reset to another home the pose and the map arrive one after the
     # other: a goal sent meanwhile waits (input_wait) instead of failing on a cell off the map.
-    with lonely_navigator('/reset', input_wait=20.0) as client:
+    with lonely_navigator(lonely_navigators, '/reset') as client:
         home = load_home('paper', KB)
         client.map_pub.publish(grid_to_occupancy(known_home(home, KB).occupancy, 0.25))
         pose_pub = client.node.create_publisher(PoseStamped, 'esni/pose', LATCHED)
