@@ -23,6 +23,7 @@ from esni_ros.testing import ClientNode, NodeProcess
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
+from test_ros2cli_processes import ros2_all
 
 ROS2 = [sys.executable, '-m', 'esni_bringup.ros2cli.main']
 ENV = {**os.environ, 'PYTHONUNBUFFERED': '1'}
@@ -126,19 +127,23 @@ def test_late_echo_gets_the_latched_message_every_time():
         _latched_publisher(client, 'kept for late joiners')
         client.spin_in_background()
         # Without a daemon: the direct node may look before discovery found the publisher,
-        # and then says so, as ros2cli does; the message arrives all the same.
-        echo = ros2('topic', 'echo', '--once', '--no-daemon', '/esni_test/latched',
-                    '--timeout', '30')
+        # and then says so, as ros2cli does; the message arrives all the same. It neither
+        # starts nor asks one: the daemon starts meanwhile, for the echoes after it.
+        no_daemon, started = ros2_all(('topic', 'echo', '--once', '--no-daemon',
+                                       '/esni_test/latched', '--timeout', '30'),
+                                      ('daemon', 'start'), timeout=60.0)
+        echo = no_daemon
         assert echo.returncode == 0, echo.stderr
         assert echo.stdout in (expected, 'WARNING: topic [/esni_test/latched] does not appear '
                                          'to be published yet\n' + expected)
+        assert started.returncode == 0, started.stderr
         # The daemon knows the publisher: every echo gets the type and the QoS from it.
-        ros2('daemon', 'start')
         wait_until(lambda: is_daemon_running() and Graph.from_json(
             daemon_proxy().graph()).publishers('/esni_test/latched'), 30,
             'the daemon seeing the publisher')
-        for _ in range(3):
-            echo = ros2('topic', 'echo', '--once', '/esni_test/latched', '--timeout', '30')
+        echoes = ros2_all(*[('topic', 'echo', '--once', '/esni_test/latched', '--timeout', '30')
+                            for _ in range(3)], timeout=60.0)
+        for echo in echoes:
             assert (echo.returncode, echo.stdout) == (0, expected), echo.stderr
 
 
