@@ -8,6 +8,7 @@ page shows (``window.esni``, the task list, the replies), never for a fixed time
 
 import pathlib
 import re
+import signal
 import threading
 import urllib.request
 
@@ -15,13 +16,13 @@ from browser import axe_violations, chromium, OUT
 from esni_bringup.graph import load_graph
 from esni_bringup.robot_client import RobotClient
 from esni_bringup.supervisor import Supervisor
-from esni_ros.testing import ClientNode
+from esni_ros.testing import ClientNode, wait_for
 import matplotlib.image
 import numpy as np
 import pytest
 from selenium.common.exceptions import TimeoutException
 from selenium.webdriver.common.by import By
-from selenium.webdriver.support.ui import WebDriverWait
+from selenium.webdriver.support.ui import Select, WebDriverWait
 import yaml
 
 PAGE_URL = re.compile(r'\[web\].*page: (http://\S+)')
@@ -53,7 +54,7 @@ def graph(tmp_path_factory):
             lines.append(f'[{name}] {line}')
 
     supervisor = Supervisor(load_graph(), sink, home='flat', params_files=(str(params),),
-                            state_dir=state)
+                            state_dir=state, restart=True)
     supervisor.start()
     try:
         supervisor.wait_ready(180, lambda spec, seconds: None)
@@ -178,6 +179,14 @@ def test_cancel_stops_a_running_task(graph):
         driver.quit()
 
 
+def send_and_name(driver, command: str) -> str:
+    """Forget the page's earlier tasks of ``command``, type it; return it."""
+    driver.execute_script('for (const [id, t] of esni.tasks) '
+                          'if (t.command === arguments[0]) esni.tasks.delete(id);', command)
+    type_command(driver, command)
+    return command
+
+
 def task_js(command: str) -> str:
     return ('(() => { const t = [...esni.tasks.values()].filter((t) => t.command === '
             f'{command!r}); return t.length ? t[t.length - 1].state : ""; }})()')
@@ -210,6 +219,7 @@ def test_a_wav_played_as_the_microphone_becomes_a_task_that_succeeds(graph, tmp_
     wav = synthesise(command, tmp_path / 'command.wav', padding=1.0)
     driver = open_page(graph, fake_audio=pathlib.Path(wav))
     try:
+        before = driver.execute_script('return Math.max(0, ...esni.tasks.keys())')
         button = driver.find_element(By.ID, 'talk-button')
         # Hold the button as a person does, until the speech node has heard the sentence.
         driver.execute_script('arguments[0].dispatchEvent(new PointerEvent("pointerdown"))',
@@ -219,10 +229,63 @@ def test_a_wav_played_as_the_microphone_becomes_a_task_that_succeeds(graph, tmp_
         driver.execute_script('arguments[0].dispatchEvent(new PointerEvent("pointerup"))',
                               button)
         assert room in heard, f'heard {heard!r}, said {command!r}'
+        def newest(condition: str) -> str:
+            """Return a script: the state of the heard task once ``condition`` holds."""
+            return ('const t = [...esni.tasks.values()].filter((t) => t.task_id > '
+                    f'{before} && t.command.includes({room!r}));'
+                    f'return t.length && ({condition}) ? t[0].state : "";')
+
         state = wait_page(driver, 'the task heard from the microphone',
-                          'const t = [...esni.tasks.values()].filter((t) => t.final && '
-                          f't.command.includes({room!r}));'
-                          'return t.length ? t[0].state : "";', TASK_TIMEOUT)
+                          newest('t[0].final || t[0].state === "ASKING"'), TASK_TIMEOUT)
+        if state == 'ASKING':  # the robot asks back what it was not sure it heard: yes
+            type_command(driver, 'yes')
+            state = wait_page(driver, 'the task after the answer', newest('t[0].final'),
+                              TASK_TIMEOUT)
         assert state == 'SUCCEEDED', f'the spoken task {heard!r} ended {state}'
+    finally:
+        driver.quit()
+
+
+def test_a_room_renamed_on_the_page_is_one_to_go_to_and_survives_a_segmentation_restart(
+        graph):
+    driver = open_page(graph)
+    try:
+        room = driver.execute_script(
+            'const [rx, ry] = esni.robot;'
+            'const d = (r) => (r.anchor[0] - rx) ** 2 + (r.anchor[1] - ry) ** 2;'
+            'return [...esni.rooms].sort((a, b) => d(b) - d(a))[0].section;')
+        driver.find_element(By.ID, 'corrections').click()  # open the details
+        Select(driver.find_element(By.ID, 'rename-room')).select_by_value(room)
+        driver.find_element(By.ID, 'rename-name').send_keys("Anna's room")
+        driver.find_element(By.CSS_SELECTOR, '#rename-form button').click()
+        wait_page(driver, 'the room renamed on the map',
+                  'return esni.rooms.some((r) => r.section === arguments[0] '
+                  '&& r.name === "Anna\'s room")'.replace('arguments[0]', repr(room)))
+        command = "go to Anna's room"
+        type_command(driver, command)
+        assert wait_final(driver, command) == 'SUCCEEDED'
+        assert driver.execute_script(
+            'const r = esni.rooms.find((r) => r.name === "Anna\'s room");'
+            'return esni.grid.codes[esni.robot[1] * esni.grid.width + esni.robot[0]] '
+            '=== 16 + r.index'), 'the robot is not in the renamed room'
+
+        # The segmentation node dies and comes back: the name is still there.
+        managed = graph.supervisor.nodes['segmentation']
+        managed.signal(signal.SIGKILL)
+        wait_for(lambda: managed.returncode is not None, 30, lambda: None, 'its death')
+        assert any('segmentation' in m for m in graph.supervisor.check())
+        wait_for(lambda: graph.supervisor.nodes['segmentation'].spinning.is_set(), 60,
+                 lambda: None, 'the restarted segmentation node')
+        # The restarted node lists the correction it took back from its file ...
+        driver.execute_script('esni.corrections = [];'
+                              'document.getElementById("corrections").open = false;')
+        driver.find_element(By.ID, 'corrections').click()  # opening the panel lists them
+        wait_page(driver, 'the correction listed by the restarted node',
+                  'return esni.corrections.some((c) => c.includes("Anna\'s room"))', 60)
+        # ... and the name still leads there from another room.
+        other = next(r for r in driver.execute_script('return esni.rooms.map((r) => r.name)')
+                     if r != "Anna's room")
+        assert wait_final(driver, send_and_name(driver, f'go to {other}')) == 'SUCCEEDED'
+        assert wait_final(driver, send_and_name(driver, command)) == 'SUCCEEDED'
     finally:
         driver.quit()

@@ -173,7 +173,9 @@ class WebNode(Node):
             state.labels.shape == grid.shape else None
         if state.counts.get(SECTIONS, 0) != self._sections_seen or labels is None:
             self._sections_seen = state.counts.get(SECTIONS, 0)
-            self._rooms = rooms_of(labels, state.section_names)
+            given = {section: name for section, name in
+                     zip(state.section_names, state.given_names) if name}
+            self._rooms = rooms_of(labels, state.section_names, given)
         objects = tuple(state.object_notes())
         closed = [cell for cells in state.closed_doors.values() for cell in cells]
         codes = cell_codes(grid, labels, [cell for _, cell, movable, _ in objects
@@ -241,11 +243,18 @@ class WebNode(Node):
         else:
             request.points = [Point(x=x, y=y) for x, y in points]
         request.new_name = name
-        done = threading.Event()
-        future = client.call_async(request)
-        future.add_done_callback(lambda _: done.set())
-        if not done.wait(SERVICE_TIMEOUT):
+        # A LIST changes nothing, so it may be sent again: a request sent just as a restarted
+        # segmentation node appears can go unanswered (its answer leaves before it has
+        # discovered this client). A correction is sent once: twice could split twice.
+        attempts = 3 if action == 'list' else 1
+        for _ in range(attempts):
+            done = threading.Event()
+            future = client.call_async(request)
+            future.add_done_callback(lambda _: done.set())
+            if done.wait(SERVICE_TIMEOUT / attempts):
+                break
             client.remove_pending_request(future)
+        else:
             return {'success': False, 'corrections': [],
                     'message': 'The segmentation node did not answer in time; nothing changed.'}
         response = future.result()

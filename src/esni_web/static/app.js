@@ -389,6 +389,9 @@ function setUpCorrections() {
     $('map').classList.add('picking');
     say('Click two points on the map: the line between them splits the room.', 'reply');
   });
+  $('corrections').addEventListener('toggle', () => {
+    if ($('corrections').open) send({type: 'correct', action: 'list', points: [], name: ''});
+  });
   $('undo').addEventListener('click', () => send({type: 'correct', action: 'undo',
                                                   points: [], name: ''}));
   $('map').addEventListener('click', (event) => {
