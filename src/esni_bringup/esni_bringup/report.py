@@ -480,7 +480,7 @@ def render_web_bench(results: Mapping[str, Mapping]) -> str:
     size = figures['size']
     latency, draw = figures['change_to_drawn_ms'], figures['draw_ms']
     lines = ['| measure | median | p95 | worst |', '|---|---|---|---|',
-             f"| a map change to the page having drawn it ({size} x {size}) | "
+             f'| a map change to the page having drawn it ({size} x {size}) | '
              f"{latency['median']:.0f} ms | {latency['p95']:.0f} ms | {latency['worst']:.0f} ms |",
              f"| the page drawing one frame of the whole map | {draw['median']:.1f} ms | "
              f"{draw['p95']:.1f} ms | |",

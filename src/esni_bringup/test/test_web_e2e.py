@@ -229,6 +229,7 @@ def test_a_wav_played_as_the_microphone_becomes_a_task_that_succeeds(graph, tmp_
         driver.execute_script('arguments[0].dispatchEvent(new PointerEvent("pointerup"))',
                               button)
         assert room in heard, f'heard {heard!r}, said {command!r}'
+
         def newest(condition: str) -> str:
             """Return a script: the state of the heard task once ``condition`` holds."""
             return ('const t = [...esni.tasks.values()].filter((t) => t.task_id > '
