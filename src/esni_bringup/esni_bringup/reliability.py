@@ -56,6 +56,9 @@ LEASE_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
 LEASE_ANNOUNCEMENTS = 8  # announcements per lease: a live node misses 7 before it expires
 RSS_BOUND_MB = 64.0     # largest RSS growth of one node over a soak, after warm-up [MB]
 PING = 'I am in the living room'  # a statement: answered at once, no robot action
+# How long a ping is given before the next is said [s]: the commander answers a statement
+# at once, and an answer to any ping counts, also one that comes after the next was said.
+PING_PERIOD = 1.0
 COMMAND_TIMEOUT = 120.0  # longest a soak command may take before it counts as stuck [s]
 BURST = 200             # commands in the burst
 MOVES = 10_000          # move calls
@@ -386,7 +389,7 @@ class User:
             while True:
                 pings.append(self.say(PING))
                 try:
-                    wait(lambda: any(ping.final is not None for ping in pings), 3.0,
+                    wait(lambda: any(ping.final is not None for ping in pings), PING_PERIOD,
                          'an answer to a ping')
                     return
                 except TimeoutError:

@@ -17,7 +17,7 @@ import time
 from esni_bringup.ros2cli.api import interface as interface_api
 from esni_ros.testing import NodeProcess
 import pytest
-from test_ros2cli_processes import ENV, ROS2, ros2, start, wait_output
+from test_ros2cli_processes import ENV, ROS2, ros2, ros2_all, start, wait_output
 
 READY = 'spinning: ready for requests'
 RETRY_PAUSE = 0.2  # between runs of the same command [s]
@@ -73,6 +73,25 @@ def ros2_until(args, done, timeout=20.0):
         result = ros2(*args)
         if done(result) or time.monotonic() > deadline:
             return result
+        time.sleep(RETRY_PAUSE)
+
+
+def ros2_until_all(*checks, timeout=20.0):
+    """
+    Run ``ros2 ARGS`` for each ``(ARGS, done)`` of ``checks`` at once (``ros2_all``).
+
+    Those whose ``done(result)`` does not hold yet run again, ``RETRY_PAUSE`` s apart, until
+    all hold or ``timeout`` s passed; return the last result of each, in order.
+    """
+    deadline = time.monotonic() + timeout
+    results = [None] * len(checks)
+    waiting = list(range(len(checks)))
+    while True:
+        for index, result in zip(waiting, ros2_all(*[checks[i][0] for i in waiting])):
+            results[index] = result
+        waiting = [i for i in waiting if not checks[i][1](results[i])]
+        if not waiting or time.monotonic() > deadline:
+            return results
         time.sleep(RETRY_PAUSE)
 
 
@@ -140,33 +159,35 @@ def test_service_call_errors(args, message):
 def test_service_list_type_and_find(nodes):
     everyone = ('/esni/parse_command [', '/navigator/set_parameters_atomically [',
                 '/parser/set_parameters_atomically [')
-    listed = ros2_until(['service', 'list', '-t'],
-                        lambda r: all(name in r.stdout for name in everyone))
+    parameters = {'/navigator/get_parameters', '/parser/get_parameters'}
+    listed, hidden, typed, nope, found = ros2_until_all(
+        (['service', 'list', '-t'], lambda r: all(name in r.stdout for name in everyone)),
+        (['service', 'list', '--include-hidden-services'],
+         lambda r: '/esni/navigate/_action/send_goal\n' in r.stdout),
+        (['service', 'type', '/esni/parse_command'], lambda r: r.returncode == 0),
+        (['service', 'type', '/esni/nope'], lambda r: True),
+        (['service', 'find', 'rcl_interfaces/srv/GetParameters'],
+         lambda r: parameters <= set(r.stdout.splitlines())))
     lines = listed.stdout.splitlines()
     assert '/esni/parse_command [esni_interfaces/srv/ParseCommand]' in lines
     assert lines == sorted(lines)
     assert not [line for line in lines if '/_action/' in line]  # hidden
-    hidden = ros2_until(['service', 'list', '--include-hidden-services'],
-                        lambda r: '/esni/navigate/_action/send_goal\n' in r.stdout)
     assert '/esni/navigate/_action/send_goal' in hidden.stdout.splitlines()
     assert_count_matches(['service', 'list'], ['service', 'list', '-c'])
-    result = ros2('service', 'type', '/esni/parse_command')
-    assert (result.returncode, result.stdout) == (0, 'esni_interfaces/srv/ParseCommand\n')
-    result = ros2('service', 'type', '/esni/nope')
-    assert (result.returncode, result.stdout, result.stderr) == (1, '', '')
-    parameters = {'/navigator/get_parameters', '/parser/get_parameters'}
-    found = ros2_until(['service', 'find', 'rcl_interfaces/srv/GetParameters'],
-                       lambda r: parameters <= set(r.stdout.splitlines()))
+    assert (typed.returncode, typed.stdout) == (0, 'esni_interfaces/srv/ParseCommand\n')
+    assert (nope.returncode, nope.stdout, nope.stderr) == (1, '', '')
     assert parameters <= set(found.stdout.splitlines())
 
 
 # --- ros2 node ------------------------------------------------------------------------------
 
 def test_node_info_of_the_real_navigator(nodes):
-    result = ros2_until(['node', 'info', '/navigator'], lambda r: r.stdout == NAVIGATOR_INFO)
+    result, hidden = ros2_until_all(
+        (['node', 'info', '/navigator'], lambda r: r.stdout == NAVIGATOR_INFO),
+        (['node', 'info', '/navigator', '--include-hidden'],
+         lambda r: '/_action/send_goal' in r.stdout))
     assert (result.stdout, result.stderr, result.returncode) == (NAVIGATOR_INFO, '', 0)
-    hidden = ros2_until(['node', 'info', '/navigator', '--include-hidden'],
-                        lambda r: '/_action/send_goal' in r.stdout).stdout
+    hidden = hidden.stdout
     assert '    /esni/navigate/_action/status: action_msgs/msg/GoalStatusArray\n' in hidden
     assert '    /esni/navigate/_action/send_goal: esni_interfaces/action/Navigate_SendGoal\n' \
         in hidden
@@ -179,13 +200,13 @@ def test_node_info_of_an_unknown_node(nodes):
 
 
 def test_node_list(nodes):
-    result = ros2_until(['node', 'list'], lambda r: {'/navigator', '/parser'} <=
-                        set(r.stdout.splitlines()))
+    result, everything = ros2_until_all(
+        (['node', 'list'], lambda r: {'/navigator', '/parser'} <= set(r.stdout.splitlines())),
+        (['node', 'list', '-a'], lambda r: '/_ros2cli' in r.stdout))
     names = result.stdout.splitlines()
     assert {'/navigator', '/parser'} <= set(names) and names == sorted(names)
     assert not [name for name in names if name.rsplit('/', 1)[1].startswith('_')]
-    everything = ros2_until(['node', 'list', '-a'],
-                            lambda r: '/_ros2cli' in r.stdout).stdout.splitlines()
+    everything = everything.stdout.splitlines()
     assert [name for name in everything if name.startswith('/_ros2cli')]
     assert_count_matches(['node', 'list', '-a'], ['node', 'list', '-a', '-c'])
 
@@ -220,19 +241,19 @@ def _action_info(text, name, types=''):
 
 def test_action_list_and_info(nodes):
     server = re.compile(r'Action servers: 1\n    /navigator\b')
-    result = ros2_until(['action', 'info', '/esni/navigate'], lambda r: server.search(r.stdout))
+    navigate = '/esni/navigate [esni_interfaces/action/Navigate]'
+    result, typed, counted, listed = ros2_until_all(
+        (['action', 'info', '/esni/navigate'], lambda r: server.search(r.stdout)),
+        (['action', 'info', 'esni/navigate', '-t'], lambda r: server.search(r.stdout)),
+        (['action', 'info', '/esni/navigate', '-c'],
+         lambda r: r.stdout.endswith('Action servers: 1\n')),
+        (['action', 'list', '-t'], lambda r: navigate in r.stdout))
     assert result.returncode == 0
     _action_info(result.stdout, '/esni/navigate')
-    result = ros2_until(['action', 'info', 'esni/navigate', '-t'],
-                        lambda r: server.search(r.stdout))
-    clients = _action_info(result.stdout, 'esni/navigate', ' [esni_interfaces/action/Navigate]')
+    clients = _action_info(typed.stdout, 'esni/navigate', ' [esni_interfaces/action/Navigate]')
     assert all(line.endswith(' [esni_interfaces/action/Navigate]') for line in clients)
-    result = ros2_until(['action', 'info', '/esni/navigate', '-c'],
-                        lambda r: r.stdout.endswith('Action servers: 1\n'))
     assert re.fullmatch(r'Action: /esni/navigate\nAction clients: \d+\nAction servers: 1\n',
-                        result.stdout), result.stdout
-    navigate = '/esni/navigate [esni_interfaces/action/Navigate]'
-    listed = ros2_until(['action', 'list', '-t'], lambda r: navigate in r.stdout)
+                        counted.stdout), counted.stdout
     assert navigate in listed.stdout.splitlines()
     assert_count_matches(['action', 'list'], ['action', 'list', '-c'])
 
