@@ -12,7 +12,8 @@ sent and answers a new frame with the messages that bring it up to date:
 - ``rooms``: the sections (id, what a person calls it, colour, where to write the name) and
   the boundary points, when they changed;
 - ``scene``: objects, robot, plan and closed doors, when they changed;
-- ``trajectory``: the cells the robot went through since the last message.
+- ``trajectory``: the cells the robot went through since the last message; after a
+  ``grid`` (a page draws a new grid without the old trajectory) all of them again.
 
 Cell codes, one byte per cell, row-major from the bottom row (``index = y * width + x``):
 0 unknown, 1 free, 2 wall, 3 furniture, 4 closed door; plus ``16 + i`` for a free cell of
@@ -167,18 +168,16 @@ class MapView:
         """Return the messages that bring the page from what it was sent to ``frame``."""
         messages = []
         geometry = frame.geometry()
-        if self._codes is None or geometry != self._geometry:
-            messages.append({'type': 'grid', **geometry, 'codes': _b64(frame.codes.ravel())})
-            self._trajectory = (-1, 0)
-        else:
+        whole = self._codes is None or geometry != self._geometry
+        if not whole:
             changed = np.flatnonzero(frame.codes.ravel() != self._codes.ravel())
-            if len(changed) > DIFF_SHARE * frame.codes.size:
-                messages.append({'type': 'grid', **geometry,
-                                 'codes': _b64(frame.codes.ravel())})
-            elif len(changed):
-                messages.append({'type': 'grid_diff',
-                                 'indices': _b64(changed.astype('<u4')),
-                                 'codes': _b64(frame.codes.ravel()[changed])})
+            whole = len(changed) > DIFF_SHARE * frame.codes.size
+        if whole:
+            messages.append({'type': 'grid', **geometry, 'codes': _b64(frame.codes.ravel())})
+            self._trajectory = (-1, 0)  # a page drops its trajectory with a new grid
+        elif len(changed):
+            messages.append({'type': 'grid_diff', 'indices': _b64(changed.astype('<u4')),
+                             'codes': _b64(frame.codes.ravel()[changed])})
         self._codes, self._geometry = frame.codes, geometry
         rooms = {'type': 'rooms',
                  'rooms': [{'index': r.index, 'section': r.section, 'name': r.name,

@@ -217,7 +217,7 @@ def create_app(backend: Backend, hub: Hub, policy: AccessPolicy, static_dir: pat
         response = FileResponse(static_dir / 'index.html', media_type='text/html')
         response.headers['Cache-Control'] = 'no-store'
         given = request.query_params.get('token')
-        if given and policy.authorised(given):
+        if given and policy.needs_token and policy.authorised(given):
             response.set_cookie(TOKEN_COOKIE, given, httponly=True, samesite='strict')
         return response
 
@@ -231,10 +231,13 @@ def create_app(backend: Backend, hub: Hub, policy: AccessPolicy, static_dir: pat
             'Cache-Control': 'no-store'})
 
     async def socket(websocket: WebSocket) -> None:
+        # Accepted first, so that a page refused for the number of pages learns why (a close
+        # before accept() is an HTTP 403 without a reason); counted and attached with no
+        # await in between, so that pages connecting at once cannot pass the bound together.
+        await websocket.accept()
         if hub.client_count >= limits.max_clients:
             await websocket.close(code=1013, reason='too many pages are open')
             return
-        await websocket.accept()
         client = _Client(websocket, limits)
         hub.attach(client)
         sender = asyncio.create_task(_send_loop(client, hub, limits))
