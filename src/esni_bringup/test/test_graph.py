@@ -10,10 +10,10 @@ SRC = pathlib.Path(__file__).resolve().parents[2]
 SHIPPED = pathlib.Path(__file__).resolve().parents[1] / 'config' / 'graph.yaml'
 
 
-def test_shipped_graph_lists_the_five_nodes_in_start_order():
+def test_shipped_graph_lists_the_seven_nodes_in_start_order():
     graph = load_graph(SHIPPED)
     assert [spec.name for spec in graph.nodes] == ['sim', 'explorer', 'segmentation',
-                                                   'navigator', 'commander']
+                                                   'navigator', 'commander', 'speech', 'web']
     assert '/esni/sim/move' in graph.node('sim').services
     assert graph.node('navigator').actions == ('/esni/navigate',)
 

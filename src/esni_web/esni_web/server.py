@@ -10,9 +10,9 @@ The protocol is JSON text messages with a ``type``; audio is binary messages of 
 signed 16-bit little-endian PCM, as the speech node takes it on ``esni/audio``.
 
 From the page: ``command`` {text}; ``cancel``; ``audio_start``, binary audio, ``audio_end``;
-``correct`` {action: rename | merge | split | undo | clear, points: [[x, y], ...] in metres,
-frame map, name}. To the page: ``hello`` {limits, tasks, replies}; the map messages of
-``map_view``; ``task`` (a TaskStatus); ``reply`` {text}; ``heard`` {text, confidence};
+``correct`` {action: rename | merge | split | undo | clear | list, points: [[x, y], ...]
+in metres, frame map, name}. To the page: ``hello`` {limits, tasks, replies}; the map
+messages of ``map_view``; ``task`` (a TaskStatus); ``reply`` {text}; ``heard`` {text, confidence};
 ``corrected`` {success, message, corrections}; ``error`` {message}: a message the server
 could not take, and why. A bad message never closes the connection, but one far over the
 size bound (4 x ``max_message_bytes``), which the WebSocket layer refuses.
@@ -37,7 +37,7 @@ from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 TOKEN_COOKIE = 'esni_token'
-CORRECTIONS = ('rename', 'merge', 'split', 'undo', 'clear')
+CORRECTIONS = ('rename', 'merge', 'split', 'undo', 'clear', 'list')
 # Messages a slow page may fall behind by before it is disconnected (it reloads).
 MAX_PENDING = 200
 
