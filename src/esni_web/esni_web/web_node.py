@@ -138,8 +138,10 @@ class WebNode(Node):
                            tuple(geometry.origin))
                     if key != self._grid_key:  # another home, or a reset: start over
                         self._grid_key = key
-                        self._trajectory = []
                         self._trajectory_generation += 1
+                        # The pose may have come first (both are latched): start from it.
+                        cell = self.state.robot_cell()
+                        self._trajectory = [cell] if cell is not None else []
             self._post_frame(due_only=True)
         return on_message
 
@@ -320,6 +322,7 @@ def main(args: Optional[list[str]] = None) -> int:
     logger = rclpy.logging.get_logger('web')
     node = None
     executor = None
+    spinner = None
     try:
         node = WebNode()
         params = node.params
@@ -340,7 +343,8 @@ def main(args: Optional[list[str]] = None) -> int:
         server = uvicorn.Server(config)
         executor = SingleQueueExecutor(num_threads=4)
         executor.add_node(node)
-        threading.Thread(target=executor.spin, name='esni-web-ros', daemon=True).start()
+        spinner = threading.Thread(target=executor.spin, name='esni-web-ros', daemon=True)
+        spinner.start()
         node.get_logger().info(logged_line(page_url(host, port, token)))
         if token:
             node.get_logger().info('the page needs the token in that URL: anyone with it can '
@@ -355,6 +359,10 @@ def main(args: Optional[list[str]] = None) -> int:
     finally:
         if executor is not None:
             executor.shutdown(timeout_sec=2.0)
+        if spinner is not None:
+            # The spin thread must be out of the executor before the interpreter exits, or
+            # rclpy's C++ side aborts the process.
+            spinner.join(timeout=5.0)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

@@ -81,6 +81,9 @@ function handle(message) {
       esni.limits = message.limits;
       esni.tasks.clear();
       message.tasks.forEach(showTask);
+      if (!$('replies').children.length) {
+        message.replies.forEach((text) => say(text, 'earlier'));
+      }
       break;
     case 'grid': {
       esni.grid = {width: message.width, height: message.height,
