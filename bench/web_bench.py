@@ -123,7 +123,11 @@ def percentile(values: list[float], share: float) -> float:
 class Rig:
     """The web node process, the publisher and the page."""
 
-    def __init__(self, size: int):
+    def __init__(self):
+        self.driver = self.web = self.client = self.log = None
+
+    def start(self, size: int) -> None:
+        """Start the web node, the publisher and the page; ``close`` stops what started."""
         env = {**os.environ, 'PYTHONPATH': os.pathsep.join(SOURCES + [
             os.environ.get('PYTHONPATH', '')])}
         self.log = open(ROOT / 'out' / 'web_bench_node.log', 'w+')
@@ -230,11 +234,16 @@ class Rig:
         return share, self.driver.execute_script('return esni.draws') - draws
 
     def close(self) -> None:
-        self.driver.quit()
-        self.web.terminate()
-        self.web.wait(10)
-        self.client.close()
-        self.log.close()
+        """Stop whatever was started, also after a start that failed half-way."""
+        if self.driver is not None:
+            self.driver.quit()
+        if self.web is not None:
+            self.web.terminate()
+            self.web.wait(10)
+        if self.client is not None:
+            self.client.close()
+        if self.log is not None:
+            self.log.close()
 
 
 def main() -> int:
@@ -247,8 +256,9 @@ def main() -> int:
     isolate_test_process()
     (ROOT / 'out').mkdir(exist_ok=True)
     began = time.monotonic()
-    rig = Rig(args.size)
+    rig = Rig()
     try:
+        rig.start(args.size)
         latencies = []
         for _ in range(args.changes):  # paced as the explorer publishes its map
             began_change = time.monotonic()

@@ -18,6 +18,7 @@ def test_demo_succeeds_and_draws_its_pictures(tmp_path):
     assert pictures == ['map.png'] + [f'task_{i}.png' for i in range(1, 6)]
     assert all((out / name).stat().st_size > 10_000 for name in pictures)
     assert sorted(path.name for path in (out / 'logs').glob('*.log')) == [
-        'commander.log', 'explorer.log', 'navigator.log', 'segmentation.log', 'sim.log']
+        'commander.log', 'explorer.log', 'navigator.log', 'segmentation.log', 'sim.log',
+        'speech.log', 'web.log']
     # The explorer kept its memory where the demo keeps its state.
     assert (out / 'explorer_memory.npz').stat().st_size > 1_000

@@ -72,10 +72,14 @@ def graph(tmp_path_factory):
 def open_page(graph: Graph, **kwargs):
     """Return a browser on the page, once its map shows the rooms and the robot."""
     driver = chromium(**kwargs)
-    driver.get(graph.url)
-    wait_page(driver, 'the map, its rooms and the robot on the page',
-              'return esni.connected && esni.grid !== null && esni.rooms.length > 0 '
-              '&& esni.robot !== null && esni.draws > 0')
+    try:
+        driver.get(graph.url)
+        wait_page(driver, 'the map, its rooms and the robot on the page',
+                  'return esni.connected && esni.grid !== null && esni.rooms.length > 0 '
+                  '&& esni.robot !== null && esni.draws > 0')
+    except BaseException:
+        driver.quit()  # no browser left behind by a failed test
+        raise
     return driver
 
 
