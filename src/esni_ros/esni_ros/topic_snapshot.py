@@ -50,6 +50,7 @@ SNAPSHOT_TOPICS = {
     EVENTS: WorldEvent,
 }
 QOS = {EVENTS: WORLD_EVENTS}  # the topics not subscribed with LATCHED
+MAX_TRAJECTORY_POINTS = 20000  # poses of the way the robot went kept, at most
 
 
 def age_phrase(seconds: float) -> str:
@@ -194,6 +195,9 @@ class SceneState:
     def _on_pose(self, msg: PoseStamped) -> None:
         self.pose = (msg.pose.position.x, msg.pose.position.y)
         self.trajectory_points.append(self.pose)
+        if len(self.trajectory_points) > MAX_TRAJECTORY_POINTS:
+            # A viewer that runs for days keeps the newer half of the way: bounded memory.
+            del self.trajectory_points[:MAX_TRAJECTORY_POINTS // 2]
 
     def _on_plan(self, msg: Path) -> None:
         self.plan_points = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]

@@ -42,6 +42,7 @@ naming the file and the entry.
 """
 
 from dataclasses import dataclass, field
+import math
 import os
 import pathlib
 import re
@@ -194,6 +195,10 @@ def make_correction(segmentation: Segmentation, frame: MapFrame, action: str, *,
     if points and rooms:
         raise NotApplied(CorrectError.INVALID_REQUEST, 'give the rooms either as points or as '
                          'names, not both')
+    given = list(points) + (list(line) if line is not None else [])
+    if not all(math.isfinite(value) for point in given for value in point):
+        raise NotApplied(CorrectError.OFF_MAP, 'a point must be two finite numbers [m], '
+                         f'got {[tuple(point) for point in given]}')
     count = len(points) or len(rooms)
     if count != wanted and not (action == SPLIT and count == 0):
         raise NotApplied(CorrectError.INVALID_REQUEST, f'a {action} takes {wanted} room'

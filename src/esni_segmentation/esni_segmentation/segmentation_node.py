@@ -241,6 +241,11 @@ class SegmentationNode(Node):
         except fixes.NotApplied as refusal:
             response.success, response.error_code = False, refusal.code
             response.message = f'Not done: {refusal}.'
+        except (ValueError, ArithmeticError) as error:
+            # A request no check foresaw must not take the node down: refused, said.
+            self.get_logger().error(f'correct_sections: request refused: {error!r}')
+            response.success, response.error_code = False, CorrectError.INVALID_REQUEST
+            response.message = f'Not done: the request could not be carried out ({error}).'
         # A list changes nothing (and clients ask for one before each change): debug only.
         log = self.get_logger().debug if request.action == CorrectAction.LIST and \
             response.success else self.get_logger().info

@@ -148,6 +148,10 @@ def test_a_rename_is_published_at_once_kept_in_the_file_and_back_after_a_restart
     ({'action': CorrectAction.SPLIT, 'rooms': ['kitchen'],
       'line_start': Point(x=14.0, y=3.0), 'line_end': Point(x=14.5, y=3.0)},
      CorrectError.BAD_LINE, 'does not cut the room in two'),
+    ({'action': CorrectAction.RENAME, 'points': [Point(x=float('nan'), y=1.0)],
+      'new_name': 'x'}, CorrectError.OFF_MAP, 'a point must be two finite numbers'),
+    ({'action': CorrectAction.SPLIT, 'line_start': Point(x=float('inf'), y=3.0),
+      'line_end': Point(x=14.5, y=3.0)}, CorrectError.OFF_MAP, 'two finite numbers'),
     ({'action': CorrectAction.UNDO}, CorrectError.NOTHING_TO_UNDO, 'no correction to undo'),
     ({'action': 42}, CorrectError.INVALID_REQUEST, '42 is not a CorrectAction'),
 ])

@@ -11,7 +11,7 @@ sent and answers a new frame with the messages that bring it up to date:
   than a quarter of the grid (a 200 x 200 map growing by one view sends a few hundred);
 - ``rooms``: the sections (id, what a person calls it, colour, where to write the name) and
   the boundary points, when they changed;
-- ``scene``: objects, robot, plan and closed doors, when they changed;
+- ``scene``: objects, robot and plan, when they changed (closed doors are cell codes);
 - ``trajectory``: the cells the robot went through since the last message; after a
   ``grid`` (a page draws a new grid without the old trajectory) all of them again.
 

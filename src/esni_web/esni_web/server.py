@@ -14,8 +14,9 @@ From the page: ``command`` {text}; ``cancel``; ``audio_start``, binary audio, ``
 in metres, frame map, name}. To the page: ``hello`` {limits, tasks, replies}; the map
 messages of ``map_view``; ``task`` (a TaskStatus); ``reply`` {text}; ``heard`` {text, confidence};
 ``corrected`` {success, message, corrections}; ``error`` {message}: a message the server
-could not take, and why. A bad message never closes the connection, but one far over the
-size bound (4 x ``max_message_bytes``), which the WebSocket layer refuses.
+could not take, and why (also a command nobody is there to carry out). A bad message never
+closes the connection, but one far over the size bound (4 x ``max_message_bytes``), which
+the WebSocket layer refuses with 1009.
 """
 
 import asyncio
@@ -23,6 +24,7 @@ from collections import deque
 import contextlib
 from dataclasses import dataclass
 import json
+import math
 import pathlib
 from typing import Optional, Protocol
 
@@ -38,6 +40,7 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 
 TOKEN_COOKIE = 'esni_token'
 CORRECTIONS = ('rename', 'merge', 'split', 'undo', 'clear', 'list')
+MAX_NAME_CHARS = 40  # as the segmentation node takes a room's name
 # Messages a slow page may fall behind by before it is disconnected (it reloads).
 MAX_PENDING = 200
 
@@ -62,11 +65,14 @@ class Limits:
 class Backend(Protocol):
     """What the page may ask of the robot (the node implements it with ROS)."""
 
-    def send_command(self, text: str) -> None:
-        """Give the robot a typed command."""
+    def send_command(self, text: str) -> Optional[str]:
+        """Give the robot a typed command; return why it could not be given, or None."""
 
-    def cancel(self) -> None:
-        """Stop what the robot is doing."""
+    def cancel(self) -> Optional[str]:
+        """Stop what the robot is doing; return why it could not be asked, or None."""
+
+    def listening(self) -> Optional[str]:
+        """Return why the page's microphone would not be heard now, or None."""
 
     def audio(self, pcm: bytes) -> None:
         """Pass a block of the page's microphone to the speech node."""
@@ -124,8 +130,10 @@ class Hub:
 
     def _broadcast(self, message: dict) -> None:
         if message.get('type') == 'task':
+            # Kept in arrival order, not by id: a restarted commander counts from 1 again.
+            self.tasks.pop(message['task_id'], None)
             self.tasks[message['task_id']] = message
-            for old in sorted(self.tasks)[:-self._history]:
+            for old in list(self.tasks)[:-self._history]:
                 del self.tasks[old]
         elif message.get('type') == 'reply':
             self.replies.append(message['text'])
@@ -157,6 +165,7 @@ class _Client:
         self.wake = asyncio.Event()
         self.wake.set()  # a new page gets the scene as it stands at once
         self.overflowed = False
+        self.correcting: Optional[asyncio.Task] = None  # the correction being made, if any
         self.commands = RateLimit(limits.commands_per_minute / 60.0, limits.command_burst)
         self.audio = RateLimit(limits.audio_seconds_per_second * 32000.0,
                                limits.max_message_bytes * 4)
@@ -199,13 +208,33 @@ class Guard:
                        'refused: only the page of this server may connect (or one listed '
                        'in the allowed_origins parameter)')
         if problem is None:
-            return await self.app(scope, receive, send)
+            return await self.app(scope, receive, _with_headers(send))
         status, text = problem
         if scope['type'] == 'websocket':
             # Refusing before accept() answers the handshake with HTTP 403.
             await send({'type': 'websocket.close', 'code': 1008, 'reason': text[:120]})
             return
         await PlainTextResponse(text + '\n', status_code=status)(scope, receive, send)
+
+
+# Sent with every HTTP answer: no other site may frame the page (clickjacking past the
+# Origin check), scripts and styles only from the page's own files, no type sniffing.
+SECURITY_HEADERS = [
+    (b'content-security-policy', b"default-src 'self'; script-src 'self'; style-src 'self'; "
+     b"img-src 'self' data:; connect-src 'self'; frame-ancestors 'none'"),
+    (b'x-frame-options', b'DENY'),
+    (b'x-content-type-options', b'nosniff'),
+    (b'referrer-policy', b'no-referrer'),
+]
+
+
+def _with_headers(send):
+    async def sending(message):
+        if message['type'] == 'http.response.start':
+            message = {**message, 'headers': list(message.get('headers', []))
+                       + SECURITY_HEADERS}
+        await send(message)
+    return sending
 
 
 def create_app(backend: Backend, hub: Hub, policy: AccessPolicy, static_dir: pathlib.Path,
@@ -244,13 +273,15 @@ def create_app(backend: Backend, hub: Hub, policy: AccessPolicy, static_dir: pat
         try:
             await client.websocket.send_json(
                 {'type': 'hello', 'limits': limits.as_dict(), 'palette': palette(),
-                 'tasks': [hub.tasks[i] for i in sorted(hub.tasks)],
+                 'tasks': list(hub.tasks.values()),
                  'replies': list(hub.replies)})
             await _receive_loop(client, backend, limits)
         except WebSocketDisconnect:
             pass
         finally:
             hub.detach(client)
+            if client.correcting is not None:
+                client.correcting.cancel()
             sender.cancel()
             try:
                 await sender
@@ -323,9 +354,9 @@ async def _handle(client: _Client, backend: Backend, limits: Limits,
                   text: str) -> Optional[dict]:
     """Act on one JSON message from the page; return what to answer, if anything."""
     try:
-        message = json.loads(text)
-    except ValueError as error:
-        return _error_message(f'not JSON ({error}); send {{"type": ..., ...}}')
+        message = json.loads(text, parse_constant=_no_constant)
+    except (ValueError, RecursionError) as error:
+        return _error_message(f'not JSON ({str(error)[:100]}); send {{"type": ..., ...}}')
     if not isinstance(message, dict) or not isinstance(message.get('type'), str):
         return _error_message('a message must be a JSON object with a "type" string')
     kind = message['type']
@@ -340,20 +371,33 @@ async def _handle(client: _Client, backend: Backend, limits: Limits,
             return _error_message(f'too many commands: wait '
                                   f'{client.commands.wait_time():.0f} s (at most '
                                   f'{limits.commands_per_minute:g} a minute)')
-        await run_in_threadpool(backend.send_command, command.strip())
-        return None
+        problem = await run_in_threadpool(backend.send_command, command.strip())
+        return _error_message(problem) if problem else None
     if kind == 'cancel':
-        await run_in_threadpool(backend.cancel)
-        return None
-    if kind in ('audio_start', 'audio_end'):
+        problem = await run_in_threadpool(backend.cancel)
+        return _error_message(problem) if problem else None
+    if kind == 'audio_start':
+        problem = await run_in_threadpool(backend.listening)
+        return _error_message(problem) if problem else None
+    if kind == 'audio_end':
         return None  # the speech node ends an utterance on silence or a pause in the stream
     if kind == 'correct':
-        return await _correct(backend, message)
+        return _start_correction(client, backend, message)
     return _error_message(f'unknown message type {kind!r}: expected command, cancel, '
                           'audio_start, audio_end or correct')
 
 
-async def _correct(backend: Backend, message: dict) -> dict:
+def _no_constant(name: str):
+    raise ValueError(f'{name} is not a number JSON has')
+
+
+def _start_correction(client: _Client, backend: Backend, message: dict) -> Optional[dict]:
+    """
+    Check a correction and start it on its own task; return an error, or None.
+
+    The service call can take seconds: on its own task, the page's other messages (Stop
+    above all) are not kept waiting behind it. One correction at a time a page.
+    """
     action = message.get('action')
     if action not in CORRECTIONS:
         return _error_message(f'unknown correction {action!r}: expected one of '
@@ -361,16 +405,28 @@ async def _correct(backend: Backend, message: dict) -> dict:
     points = message.get('points', [])
     if not isinstance(points, list) or len(points) > 8 or not all(
             isinstance(p, list) and len(p) == 2
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                    and math.isfinite(v) for v in p)
             for p in points):
-        return _error_message('"points" must be a list of at most 8 [x, y] pairs of numbers '
-                              '(metres, frame map)')
+        return _error_message('"points" must be a list of at most 8 [x, y] pairs of finite '
+                              'numbers (metres, frame map)')
     name = message.get('name', '')
-    if not isinstance(name, str) or len(name) > 60:
-        return _error_message('"name" must be a string of at most 60 characters')
-    result = await run_in_threadpool(backend.correct, action,
-                                     [(float(x), float(y)) for x, y in points], name.strip())
-    return {'type': 'corrected', **result}
+    if not isinstance(name, str) or len(name) > MAX_NAME_CHARS:
+        return _error_message(f'"name" must be a string of at most {MAX_NAME_CHARS} '
+                              'characters')
+    if client.correcting is not None and not client.correcting.done():
+        return _error_message('the last correction is still being made: wait for its answer')
+    if action != 'list' and not client.commands.allow():
+        return _error_message(f'too many changes: wait {client.commands.wait_time():.0f} s')
+
+    async def correct() -> None:
+        result = await run_in_threadpool(backend.correct, action,
+                                         [(float(x), float(y)) for x, y in points],
+                                         name.strip())
+        client.push({'type': 'corrected', **result})
+
+    client.correcting = asyncio.create_task(correct())
+    return None
 
 
 def _error_message(text: str) -> dict:

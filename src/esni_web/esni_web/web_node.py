@@ -71,6 +71,7 @@ PARAMETERS = [
 ]
 
 CORRECT_SERVICE = 'esni/correct_sections'
+MAX_TRAJECTORY = 20000  # cells of the way the robot went that pages are sent, at most
 SERVICE_TIMEOUT = 10.0  # [s]
 
 
@@ -117,9 +118,11 @@ class WebNode(Node):
             self.get_logger().info(f'Foxglove: connect Foxglove or Lichtblick to '
                                    f'{self._foxglove.url} ({len(self._foxglove.topics)} '
                                    'topics)')
-            if not is_loopback(self.params['foxglove.host']):
-                self.get_logger().warning('the Foxglove server is open to the network '
-                                          'without a token')
+            self.get_logger().warning(
+                'the Foxglove protocol has no token and its server checks no Origin: any '
+                'program, and any web page in a browser, on '
+                + ('this machine' if is_loopback(self.params['foxglove.host']) else
+                   'the network') + ' can read the topics while it runs')
 
     # --- what the robot does ------------------------------------------------------------
 
@@ -132,6 +135,11 @@ class WebNode(Node):
                     cell = self.state.robot_cell()
                     if cell is not None and self._trajectory[-1:] != [cell]:
                         self._trajectory.append(cell)
+                        if len(self._trajectory) > MAX_TRAJECTORY:
+                            # Pages start over with the newer half: memory stays bounded
+                            # however long the robot drives.
+                            self._trajectory = self._trajectory[-MAX_TRAJECTORY // 2:]
+                            self._trajectory_generation += 1
                 elif topic == MAP:
                     geometry = self.state.geometry
                     key = (geometry.width, geometry.height, geometry.resolution,
@@ -210,15 +218,28 @@ class WebNode(Node):
 
     # --- what the page asks (called on the server's threads) ----------------------------
 
-    def send_command(self, text: str) -> None:
-        """Publish a typed command on esni/command."""
+    def send_command(self, text: str) -> Optional[str]:
+        """Publish a typed command on esni/command; say so if no commander would get it."""
+        if self._command_pub.get_subscription_count() == 0:
+            return (f'The robot cannot take "{text}" now: its commander is not running. '
+                    'Nothing was done.')
         self.get_logger().info(f'command from the page: {text!r}')
         self._command_pub.publish(String(data=text))
+        return None
 
-    def cancel(self) -> None:
+    def cancel(self) -> Optional[str]:
         """Ask the commander to stop, as the words "stop" do."""
+        if self._command_pub.get_subscription_count() == 0:
+            return 'The robot cannot be asked to stop: its commander is not running.'
         self.get_logger().info('cancel from the page')
         self._command_pub.publish(String(data='stop'))
+        return None
+
+    def listening(self) -> Optional[str]:
+        """Say so when no speech node would hear the page's microphone."""
+        if self._audio_pub.get_subscription_count() == 0:
+            return 'Nobody is listening: the speech node is not running. Please type instead.'
+        return None
 
     def audio(self, pcm: bytes) -> None:
         """Pass a block of microphone audio on to esni/audio."""
@@ -258,7 +279,9 @@ class WebNode(Node):
             client.remove_pending_request(future)
         else:
             return {'success': False, 'corrections': [],
-                    'message': 'The segmentation node did not answer in time; nothing changed.'}
+                    'message': 'The segmentation node did not answer in time, so I do not '
+                               'know whether the room map changed. Open the corrections '
+                               'again to see the ones in force.'}
         response = future.result()
         self.get_logger().info(f'correction {action} from the page: {response.message}')
         return {'success': bool(response.success), 'message': response.message,

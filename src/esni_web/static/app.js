@@ -111,7 +111,8 @@ function handle(message) {
       break;
     case 'trajectory':
       if (message.start === 0) esni.trajectory = [];
-      esni.trajectory.push(...message.cells);
+      // concat, not push(...): a long way would overflow the call stack.
+      esni.trajectory = esni.trajectory.concat(message.cells);
       break;
     case 'task':
       showTask(message);
@@ -146,7 +147,9 @@ function say(text, kind) {
   log.appendChild(line);
   while (log.children.length > 30) log.removeChild(log.firstChild);
   log.scrollTop = log.scrollHeight;
-  if (kind === 'reply' && $('speak').checked && 'speechSynthesis' in window) {
+  // What the robot says and what went wrong are read aloud; the page's own hints are not.
+  if ((kind === 'reply' || kind === 'error') && $('speak').checked &&
+      'speechSynthesis' in window) {
     window.speechSynthesis.speak(new SpeechSynthesisUtterance(text));
   }
 }
@@ -390,7 +393,7 @@ function setUpCorrections() {
   $('split').addEventListener('click', () => {
     picking = {mode: 'split', points: []};
     $('map').classList.add('picking');
-    say('Click two points on the map: the line between them splits the room.', 'reply');
+    say('Click two points on the map: the line between them splits the room.', 'help');
   });
   $('corrections').addEventListener('toggle', () => {
     if ($('corrections').open) send({type: 'correct', action: 'list', points: [], name: ''});
@@ -434,54 +437,88 @@ function setUpTalk() {
     }
   });
   $('cancel').addEventListener('click', () => send({type: 'cancel'}));
+  // Hold to talk with a pointer or Space/Enter; a click that comes from no pointer (a screen
+  // reader, a switch) starts talking, and the next one stops.
   const button = $('talk-button');
-  button.addEventListener('pointerdown', (event) => { event.preventDefault(); startTalking(); });
-  button.addEventListener('pointerup', stopTalking);
-  button.addEventListener('pointerleave', stopTalking);
+  let handled = -1e9;  // when a pointer or key last pressed or let go [ms]
+  const mark = () => { handled = performance.now(); };
+  button.addEventListener('pointerdown', (event) => {
+    event.preventDefault();
+    mark();
+    try {
+      button.setPointerCapture(event.pointerId);  // let go outside the button still counts
+    } catch (error) { /* a pointer the browser does not track: nothing to capture */ }
+    startTalking();
+  });
+  for (const name of ['pointerup', 'pointercancel', 'lostpointercapture']) {
+    button.addEventListener(name, () => { mark(); stopTalking(); });
+  }
   button.addEventListener('keydown', (event) => {
     if ((event.key === ' ' || event.key === 'Enter') && !event.repeat) {
       event.preventDefault();
+      mark();
       startTalking();
     }
   });
   button.addEventListener('keyup', (event) => {
-    if (event.key === ' ' || event.key === 'Enter') stopTalking();
+    if (event.key === ' ' || event.key === 'Enter') {
+      event.preventDefault();
+      mark();
+      stopTalking();
+    }
+  });
+  button.addEventListener('click', (event) => {
+    if (performance.now() - handled < 1000) return;  // the same press, handled above
+    if (talking) stopTalking(); else startTalking();
   });
 }
 
-let microphone = null;   // {stream, context, source, processor}
+let microphone = null;   // {stream, context, source, processor}, once it is open
+let talking = false;     // the button is held (or was clicked on)
 
 async function startTalking() {
-  if (microphone) return;
+  if (talking) return;
+  talking = true;
+  if ('speechSynthesis' in window) window.speechSynthesis.cancel();  // not heard back
   const button = $('talk-button');
   button.setAttribute('aria-pressed', 'true');
   button.textContent = 'Listening… let go when done';
+  let stream;
   try {
-    const stream = await navigator.mediaDevices.getUserMedia({audio: {channelCount: 1}});
-    const context = new AudioContext({sampleRate: SAMPLE_RATE});
-    const source = context.createMediaStreamSource(stream);
-    // 2048 samples: 128 ms a block at 16 kHz.
-    const processor = context.createScriptProcessor(2048, 1, 1);
-    processor.onaudioprocess = (event) => {
-      const samples = event.inputBuffer.getChannelData(0);
-      const pcm = new Int16Array(samples.length);
-      for (let i = 0; i < samples.length; i++) {
-        pcm[i] = Math.max(-32768, Math.min(32767, Math.round(samples[i] * 32767)));
-      }
-      if (socket && socket.readyState === WebSocket.OPEN) socket.send(pcm.buffer);
-    };
-    source.connect(processor);
-    processor.connect(context.destination);
-    microphone = {stream, context, source, processor};
-    send({type: 'audio_start'});
+    stream = await navigator.mediaDevices.getUserMedia({audio: {channelCount: 1}});
   } catch (error) {
     say(`The microphone cannot be used: ${error.message}. You can type instead.`, 'error');
+    talking = false;
     resetTalkButton();
+    return;
   }
+  if (!talking) {  // let go while the browser was still opening the microphone
+    stream.getTracks().forEach((track) => track.stop());
+    return;
+  }
+  const context = new AudioContext({sampleRate: SAMPLE_RATE});
+  const source = context.createMediaStreamSource(stream);
+  // 2048 samples: 128 ms a block at 16 kHz.
+  const processor = context.createScriptProcessor(2048, 1, 1);
+  processor.onaudioprocess = (event) => {
+    const samples = event.inputBuffer.getChannelData(0);
+    const pcm = new Int16Array(samples.length);
+    for (let i = 0; i < samples.length; i++) {
+      pcm[i] = Math.max(-32768, Math.min(32767, Math.round(samples[i] * 32767)));
+    }
+    if (socket && socket.readyState === WebSocket.OPEN) socket.send(pcm.buffer);
+  };
+  source.connect(processor);
+  processor.connect(context.destination);
+  microphone = {stream, context, source, processor};
+  send({type: 'audio_start'});
 }
 
 function stopTalking() {
-  if (!microphone) return;
+  if (!talking) return;
+  talking = false;
+  resetTalkButton();
+  if (!microphone) return;  // still opening: startTalking closes it when it is open
   const {stream, context, source, processor} = microphone;
   microphone = null;
   processor.disconnect();
@@ -489,7 +526,6 @@ function stopTalking() {
   stream.getTracks().forEach((track) => track.stop());
   context.close();
   send({type: 'audio_end'});
-  resetTalkButton();
 }
 
 function resetTalkButton() {

@@ -56,6 +56,9 @@ class RecordingBackend:
         self.corrections: list[tuple] = []
         self.correct_result = {'success': True, 'message': 'Renamed.', 'corrections': []}
         self.png_error: Optional[Exception] = None
+        self.problem: Optional[str] = None  # what send_command, cancel, listening say
+        self.hold_corrections = threading.Event()  # cleared: correct() waits for it
+        self.hold_corrections.set()
         self._changed = threading.Condition()
 
     def _record(self, action: Callable[[], None]) -> None:
@@ -68,19 +71,25 @@ class RecordingBackend:
             assert self._changed.wait_for(predicate, TIMEOUT), \
                 f'{what} not reached within {TIMEOUT:.0f} s'
 
-    def send_command(self, text: str) -> None:
+    def send_command(self, text: str) -> Optional[str]:
         self._record(lambda: self.commands.append(text))
+        return self.problem
 
-    def cancel(self) -> None:
+    def cancel(self) -> Optional[str]:
         def count():
             self.cancels += 1
         self._record(count)
+        return self.problem
+
+    def listening(self) -> Optional[str]:
+        return self.problem
 
     def audio(self, pcm: bytes) -> None:
         self._record(lambda: self.audio_blocks.append(pcm))
 
     def correct(self, action: str, points: list, name: str) -> dict:
         self._record(lambda: self.corrections.append((action, points, name)))
+        assert self.hold_corrections.wait(TIMEOUT), 'the test never let the correction end'
         return self.correct_result
 
     def render_png(self) -> bytes:
@@ -322,6 +331,13 @@ def test_tasks_and_replies_reach_pages_and_a_late_page_gets_them_in_hello(server
     assert late.hello['replies'] == ['I am going to the kitchen.']
 
 
+def test_the_hub_keeps_tasks_in_arrival_order_when_a_restarted_commander_counts_again():
+    hub = Hub(history=3)
+    for task_id in (7, 8, 9, 1):  # the commander restarted after task 9
+        hub.post(task(task_id, 'SUCCEEDED'))
+    assert list(hub.tasks) == [8, 9, 1]
+
+
 def test_the_hub_keeps_the_newest_tasks_and_replies():
     hub = Hub(history=3)  # no server yet: it keeps the state for the first page
     for task_id in range(1, 7):
@@ -361,6 +377,38 @@ def test_commands_cancel_audio_and_corrections_reach_the_backend(server):
     assert backend.corrections[-1] == ('undo', [], '')
 
 
+def test_stop_is_not_kept_waiting_behind_a_slow_correction(server):
+    page = server.page()
+    backend = server.backend
+    backend.hold_corrections.clear()  # the segmentation node takes its time
+    page.send({'type': 'correct', 'action': 'list'})
+    backend.wait(lambda: backend.corrections, 'the correction at the backend')
+    page.send({'type': 'cancel'})
+    backend.wait(lambda: backend.cancels == 1, 'the cancel while the correction waits')
+    page.send({'type': 'correct', 'action': 'list'})
+    assert 'still being made' in page.next_of('error')['message']
+    backend.hold_corrections.set()
+    assert page.next_of('corrected')['success']
+
+
+def test_what_nobody_is_there_to_do_is_said(server):
+    page = server.page()
+    server.backend.problem = 'the commander is not running'
+    for message in ({'type': 'command', 'text': 'go to the kitchen'}, {'type': 'cancel'},
+                    {'type': 'audio_start'}):
+        page.send(message)
+        assert page.next_of('error')['message'] == 'the commander is not running'
+
+
+def test_every_answer_forbids_framing_and_foreign_scripts(shared_server):
+    for path in ('/', '/static/app.js', '/map.png', '/static/nothing.js'):
+        status, headers, _ = shared_server.get(path)
+        assert headers['X-Frame-Options'] == 'DENY', path
+        policy = headers['Content-Security-Policy']
+        assert "frame-ancestors 'none'" in policy and "script-src 'self'" in policy, path
+        assert headers['X-Content-Type-Options'] == 'nosniff', path
+
+
 @pytest.mark.parametrize('message, says', [
     ('{"type": "command"', 'not JSON'),
     ('[1, 2]', 'JSON object with a "type" string'),
@@ -381,8 +429,14 @@ def test_commands_cancel_audio_and_corrections_reach_the_backend(server):
     ('{"type": "correct", "action": "split", "points": ' + json.dumps([[0, 0]] * 9) + '}',
      'at most 8'),
     ('{"type": "correct", "action": "rename", "points": [[0, 0]], "name": 7}', '"name" must'),
-    ('{"type": "correct", "action": "rename", "points": [[0, 0]], "name": "' + 'n' * 61 + '"}',
-     'at most 60 characters'),
+    ('{"type": "correct", "action": "rename", "points": [[0, 0]], "name": "' + 'n' * 41 + '"}',
+     'at most 40 characters'),
+    # Numbers JSON has not, which Python's parser takes: a room under them would crash.
+    ('{"type": "correct", "action": "rename", "points": [[NaN, 0]], "name": "x"}',
+     'NaN is not a number JSON has'),
+    ('{"type": "correct", "action": "rename", "points": [[1e999, 0]], "name": "x"}',
+     'finite numbers'),
+    ('[' * 1000, 'not JSON'),  # nested deeper than the parser goes
 ])
 def test_a_bad_message_gets_an_error_and_the_connection_stays_usable(server, message, says):
     page = server.page()
