@@ -8,6 +8,7 @@ for what is left, so no orphan process survives.
 
 import os
 import pathlib
+import re
 import signal
 import subprocess
 import threading
@@ -23,6 +24,11 @@ LogSink = Callable[[str, str], None]  # (node name, line)
 # the file's name in the supervisor's state directory.
 STATE_FILES = {'explorer': ('memory_file', 'explorer_memory.npz'),
                'segmentation': ('corrections_file', 'section_corrections.yaml')}
+
+
+def home_slug(home: str) -> str:
+    """Return a file-name-safe name of a home: ``real/he_0b9a23c7.yaml`` -> ``he_0b9a23c7``."""
+    return re.sub(r'[^A-Za-z0-9_.-]+', '_', pathlib.Path(home).stem) or 'home'
 
 
 def find_executable(package: str, executable: str) -> tuple[pathlib.Path, pathlib.Path]:
@@ -126,6 +132,10 @@ class Supervisor:
             overrides['home'] = self.home
         if self.state_dir is not None and spec.name in STATE_FILES:
             parameter, file_name = STATE_FILES[spec.name]
+            if spec.name == 'segmentation' and self.home:
+                # Corrections are metres on one home's map: another home gets its own file
+                # (the explorer's memory checks its home itself).
+                file_name = f'{pathlib.Path(file_name).stem}-{home_slug(self.home)}.yaml'
             overrides[parameter] = str(self.state_dir / file_name)
         return overrides
 

@@ -194,3 +194,18 @@ def test_the_state_dir_keeps_the_room_corrections_next_to_the_explorer_memory(
     assert f'corrections_file:={tmp_path / "state" / "section_corrections.yaml"}' in \
         commands['segmentation']
     assert not any('corrections_file' in arg for arg in commands['explorer'])
+
+
+def test_each_home_keeps_its_own_room_corrections(fake_prefix, tmp_path):
+    # Metres on one home's map mean another room on another home's.
+    graph = graph_of('segmentation')
+    files = set()
+    for home in ('flat', 'real/he_0b9a23c7', '/tmp/my home.yaml'):
+        supervisor = Supervisor(graph, lambda name, line: None, home=home,
+                                state_dir=tmp_path / 'state')
+        [argument] = [arg for arg in supervisor.command(graph.nodes[0])
+                      if arg.startswith('corrections_file:=')]
+        files.add(argument)
+    assert files == {f'corrections_file:={tmp_path / "state" / name}' for name in (
+        'section_corrections-flat.yaml', 'section_corrections-he_0b9a23c7.yaml',
+        'section_corrections-my_home.yaml')}

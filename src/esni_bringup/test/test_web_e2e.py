@@ -16,6 +16,7 @@ from browser import axe_violations, chromium, OUT
 from esni_bringup.graph import load_graph
 from esni_bringup.robot_client import RobotClient
 from esni_bringup.supervisor import Supervisor
+from esni_core.render import FIGURE_SIZE_PX
 from esni_ros.testing import ClientNode, wait_for
 import matplotlib.image
 import numpy as np
@@ -161,10 +162,13 @@ def test_the_page_shows_the_robot_and_a_typed_command_moves_it_to_success(graph)
         assert np.abs(image[row, column] - expected).max() < 0.08, \
             f'pixel {image[row, column]} at the robot cell {end} is not the robot {colour}'
         driver.save_screenshot(str(OUT / 'page.png'))
-        # The download is the renderer's PNG.
+        # The download is esni render's picture, of its fixed size.
         with urllib.request.urlopen(graph.url.rstrip('/') + '/map.png', timeout=30) as answer:
             assert answer.headers['Content-Type'] == 'image/png'
-            assert answer.read(8) == b'\x89PNG\r\n\x1a\n'
+            png = answer.read()
+        (OUT / 'map.png').write_bytes(png)
+        picture = matplotlib.image.imread(OUT / 'map.png')
+        assert (picture.shape[1], picture.shape[0]) == FIGURE_SIZE_PX
     finally:
         driver.quit()
 
@@ -200,6 +204,11 @@ def test_axe_finds_nothing_serious_on_a_tablet_or_a_phone(graph):
     for width, height in ((1280, 900), (390, 844)):
         driver = open_page(graph, width=width, height=height)
         try:
+            # The corrections panel open: axe leaves hidden content out.
+            driver.find_element(By.ID, 'corrections').click()
+            wait_page(driver, 'the corrections panel open',
+                      'return document.getElementById("corrections").open && '
+                      'document.getElementById("rename-room").options.length > 0')
             bad = [v for v in axe_violations(driver) if v['impact'] in ('serious', 'critical')]
             assert not bad, f'at {width} x {height}: {bad}'
             overflow = driver.execute_script(

@@ -38,7 +38,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='port of the web page (default: 8080; 0: any free port)')
     parser.add_argument('--foxglove', action='store_true',
                         help='also serve the topics to Foxglove / Lichtblick on '
-                        'ws://HOST:8765 (the foxglove.* parameters of the web node)')
+                        'ws://127.0.0.1:8765 (the foxglove.* parameters of the web node); '
+                        'its protocol has no token: any program or web page on this '
+                        'machine can read the topics while it runs')
     parser.add_argument('--ready-timeout', type=float, default=60.0, metavar='S',
                         help='seconds to wait for every node to be ready (default: 60)')
     add_scale_arguments(parser)
