@@ -372,6 +372,9 @@ def main(args: Optional[list[str]] = None) -> int:
         if token:
             node.get_logger().info('the page needs the token in that URL: anyone with it can '
                                    'drive the robot')
+        if host in ('0.0.0.0', '::'):
+            node.get_logger().info('from a tablet or phone on this network: '
+                                   f'{page_url(socket.gethostname(), port, token)}')
         node.get_logger().info(READY_MESSAGE)
         server.run(sockets=[sock])
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -78,6 +78,7 @@ function handle(message) {
   switch (message.type) {
     case 'hello':
       esni.palette = message.palette;
+      showLegend(message.palette);
       esni.limits = message.limits;
       esni.tasks.clear();
       message.tasks.forEach(showTask);
@@ -135,6 +136,27 @@ function handle(message) {
   if (['grid', 'grid_diff', 'rooms', 'scene', 'trajectory'].includes(message.type)) {
     scheduleDraw();
   }
+}
+
+// The map's marks in words, so that nothing on it is told by colour alone.
+const LEGEND = [
+  ['robot', 'the robot'], ['plan', 'where it is going'], ['trajectory', 'where it went'],
+  ['movable', 'things it can carry'], ['furniture_marker', 'furniture'],
+  ['boundary', 'doorways between rooms'], ['closed_door', 'a closed door'],
+  ['wall', 'walls'], ['unknown', 'not seen yet'],
+];
+
+function showLegend(palette) {
+  const list = $('legend');
+  list.textContent = '';
+  LEGEND.forEach(([key, words]) => {
+    const item = document.createElement('li');
+    const swatch = document.createElement('span');
+    swatch.className = 'swatch';
+    swatch.style.background = palette[key];
+    item.append(swatch, words);
+    list.append(item);
+  });
 }
 
 // --- replies and tasks ----------------------------------------------------------------
