@@ -271,7 +271,8 @@ function draw() {
   // The last stretch of the way the robot went, faint: the whole of an exploration would
   // cover the map.
   g.globalAlpha = 0.5;
-  line(g, esni.trajectory.slice(-400).map(at), p.trajectory, Math.max(1.5, cell * 0.2), []);
+  line(g, esni.trajectory.slice(-400).map(at), p.trajectory, Math.max(1.5, cell * 0.2), [],
+       1.5 * cell);
   g.globalAlpha = 1;
   line(g, esni.plan.map(at), p.plan, Math.max(2, cell * 0.3), [cell, cell * 0.6]);
   esni.objects.forEach((o) => {
@@ -293,9 +294,10 @@ function draw() {
   g.strokeStyle = '#ffffff';
   g.fillStyle = '#111111';
   esni.rooms.forEach((room) => {
+    // A little above the room's deepest cell, where the robot stands when sent to the room.
     const [x, y] = at(room.anchor);
-    g.strokeText(room.name, x, y);
-    g.fillText(room.name, x, y);
+    g.strokeText(room.name, x, y - 1.3 * cell);
+    g.fillText(room.name, x, y - 1.3 * cell);
   });
   if (esni.robot) {
     const [x, y] = at(esni.robot);
@@ -314,11 +316,16 @@ function draw() {
   if (esni.onDrawn) { const done = esni.onDrawn; esni.onDrawn = null; done(Date.now()); }
 }
 
-function line(g, points, colour, width, dash) {
+// A polyline; with ``gap``, a step longer than it is left out (poses the latched topic
+// dropped while the robot drove fast), not drawn as a line through walls.
+function line(g, points, colour, width, dash, gap = Infinity) {
   if (points.length < 2) return;
   g.beginPath();
   g.moveTo(...points[0]);
-  points.slice(1).forEach((pt) => g.lineTo(...pt));
+  points.slice(1).forEach((pt, i) => {
+    const [x, y] = points[i];
+    if (Math.hypot(pt[0] - x, pt[1] - y) > gap) g.moveTo(...pt); else g.lineTo(...pt);
+  });
   g.strokeStyle = colour;
   g.lineWidth = width;
   g.setLineDash(dash);
