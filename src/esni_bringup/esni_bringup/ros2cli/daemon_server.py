@@ -35,6 +35,7 @@ REQUEST_TIMEOUT = 10.0  # longest time one client may take to send its request [
 SETTLE_MINIMUM = 3.5
 SETTLE_QUIET = 1.0
 SETTLE_CAP = 10.0
+TEARDOWN_GRACE = 5.0  # longest wait for rclpy to let the stopped daemon go [s]
 
 
 class _LocalServer(MultiPathXMLRPCServer):
@@ -107,6 +108,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f'Serving XML-RPC on localhost:{daemon_port()}{daemon_path()}/', flush=True)
         while not stop.is_set() and time.monotonic() - last_request < args.timeout:
             server.handle_request()
+        # Stopped: the port is free at once, so callers see the daemon gone. Fast DDS can
+        # then block for good destroying a publisher whose readers died unseen (seen after
+        # a whole graph was killed): past TEARDOWN_GRACE the process just exits.
+        server.server_close()
+        watchdog = threading.Timer(TEARDOWN_GRACE, os._exit, args=(0,))
+        watchdog.daemon = True
+        watchdog.start()
     return 0
 
 
