@@ -120,42 +120,72 @@ class RenderResult:
         return int(round(column)), int(round(row))
 
 
-def scene_image(occupancy: np.ndarray, labels: Optional[np.ndarray] = None,
-                section_names: Sequence[str] = (),
-                furniture: Iterable[Cell] = ()) -> np.ndarray:
+# The kinds of cell every picture of a map tells apart (this renderer, the web page), one
+# rule for both: a free cell of section i is SECTION_CELL + i.
+UNKNOWN_CELL, FREE_CELL, WALL_CELL, FURNITURE_CELL, CLOSED_DOOR_CELL = range(5)
+SECTION_CELL = 16
+
+
+def cell_kinds(occupancy: np.ndarray, labels: Optional[np.ndarray] = None,
+               furniture: Iterable[Cell] = (), closed_doors: Iterable[Cell] = ()) -> np.ndarray:
     """
-    Return the ``[H, W, 3]`` RGB image (0..1) of an occupancy grid with sections coloured.
+    Return the kind of each cell of a map, ``[H, W]`` int32 (the ``*_CELL`` constants).
 
     :param occupancy: int8 -1 unknown / 0 free / 100 occupied, indexed ``[y, x]``.
     :param labels: int16 section index per cell (-1 none), same shape, or None.
-    :param section_names: names of the section indices.
     :param furniture: occupied cells holding furniture (drawn lighter than walls).
-    :raises ValueError: if the shapes differ or a label has no name.
+    :param closed_doors: cells of doorways that are shut now (drawn over everything).
+    :raises ValueError: if the arrays are not 2-D of one shape.
     """
     occupancy = np.asarray(occupancy)
     if occupancy.ndim != 2:
         raise ValueError(f'occupancy must be a 2-D array, got shape {occupancy.shape}')
-    image = np.empty(occupancy.shape + (3,), dtype=np.float32)
-    image[:] = UNKNOWN_COLOUR
-    image[occupancy == 0] = FREE_COLOUR
-    image[occupancy > 0] = WALL_COLOUR
+    kinds = np.full(occupancy.shape, UNKNOWN_CELL, dtype=np.int32)
+    kinds[occupancy == 0] = FREE_CELL
+    kinds[occupancy > 0] = WALL_CELL
     height, width = occupancy.shape
     for x, y in furniture:
         if 0 <= x < width and 0 <= y < height and occupancy[y, x] > 0:
-            image[y, x] = FURNITURE_CELL_COLOUR
+            kinds[y, x] = FURNITURE_CELL
     if labels is not None:
         labels = np.asarray(labels)
         if labels.shape != occupancy.shape:
-            raise ValueError(f'labels shape {labels.shape} differs from occupancy shape '
+            raise ValueError(f'labels shape {labels.shape} differs from the map shape '
                              f'{occupancy.shape}')
-        if labels.size and labels.max() >= len(section_names):
-            raise ValueError(f'label {int(labels.max())} has no section name (names: '
-                             f'{list(section_names)})')
         # A section colours a cell the robot may stand on: free, or not yet known as occupied.
-        paintable = occupancy <= 0
-        for index, name in enumerate(section_names):
-            image[(labels == index) & paintable] = section_colour(name)
-    return image
+        sectioned = (labels >= 0) & (occupancy <= 0)
+        kinds[sectioned] = SECTION_CELL + labels[sectioned]
+    for x, y in closed_doors:
+        if 0 <= x < width and 0 <= y < height:
+            kinds[int(y), int(x)] = CLOSED_DOOR_CELL
+    return kinds
+
+
+def scene_image(occupancy: np.ndarray, labels: Optional[np.ndarray] = None,
+                section_names: Sequence[str] = (),
+                furniture: Iterable[Cell] = (),
+                closed_doors: Iterable[Cell] = ()) -> np.ndarray:
+    """
+    Return the ``[H, W, 3]`` RGB image (0..1) of an occupancy grid with sections coloured.
+
+    The cells as ``cell_kinds`` tells them apart, each kind in its colour.
+
+    :param section_names: names of the section indices.
+    :raises ValueError: if the shapes differ or a label has no name.
+    """
+    kinds = cell_kinds(occupancy, labels, furniture, closed_doors)
+    if labels is not None and np.size(labels) and np.max(labels) >= len(section_names):
+        raise ValueError(f'label {int(np.max(labels))} has no section name (names: '
+                         f'{list(section_names)})')
+    colours = np.empty((SECTION_CELL + len(section_names), 3), dtype=np.float32)
+    colours[:] = FREE_COLOUR
+    colours[UNKNOWN_CELL] = UNKNOWN_COLOUR
+    colours[WALL_CELL] = WALL_COLOUR
+    colours[FURNITURE_CELL] = FURNITURE_CELL_COLOUR
+    colours[CLOSED_DOOR_CELL] = colors.to_rgb(CLOSED_DOOR_COLOUR)
+    for index, name in enumerate(section_names):
+        colours[SECTION_CELL + index] = section_colour(name)
+    return colours[kinds]
 
 
 def render_scene(path: str, occupancy: np.ndarray, labels: Optional[np.ndarray] = None,
@@ -186,12 +216,9 @@ def render_scene(path: str, occupancy: np.ndarray, labels: Optional[np.ndarray] 
     """
     occupancy = np.asarray(occupancy)
     objects = [tuple(obj) + ('',) * (4 - len(obj)) for obj in objects]
-    image = scene_image(occupancy, labels, section_names,
-                        [cell for _, cell, movable, _ in objects if not movable])
     closed = [(int(x), int(y)) for x, y in closed_doors]
-    for x, y in closed:
-        if 0 <= x < occupancy.shape[1] and 0 <= y < occupancy.shape[0]:
-            image[y, x] = colors.to_rgb(CLOSED_DOOR_COLOUR)
+    image = scene_image(occupancy, labels, section_names,
+                        [cell for _, cell, movable, _ in objects if not movable], closed)
     height, width = occupancy.shape
     figure = Figure(figsize=(FIGURE_SIZE_PX[0] / DPI, FIGURE_SIZE_PX[1] / DPI), dpi=DPI)
     FigureCanvasAgg(figure)

@@ -32,8 +32,10 @@ from scipy import ndimage
 
 Cell = tuple[int, int]
 
-UNKNOWN, FREE, WALL, FURNITURE, CLOSED_DOOR = 0, 1, 2, 3, 4
-SECTION_BASE = 16
+# The page's cell codes are the renderer's kinds of cell.
+UNKNOWN, FREE, WALL = render.UNKNOWN_CELL, render.FREE_CELL, render.WALL_CELL
+FURNITURE, CLOSED_DOOR = render.FURNITURE_CELL, render.CLOSED_DOOR_CELL
+SECTION_BASE = render.SECTION_CELL
 MAX_SECTIONS = 255 - SECTION_BASE
 # A diff larger than this share of the grid is sent as the whole grid: it is smaller.
 DIFF_SHARE = 0.25
@@ -82,31 +84,17 @@ def cell_codes(occupancy: np.ndarray, labels: Optional[np.ndarray] = None,
     """
     Return the page's byte per cell of a map and its sections (module docstring).
 
+    The kinds of ``esni_core.render.cell_kinds``, the renderer's own rule, in one byte.
+
     :param occupancy: int8 ``[H, W]``: -1 unknown, 0 free, 100 occupied.
     :param labels: int16 ``[H, W]`` section index (-1 none), or None; indices at or above
         ``MAX_SECTIONS`` are not coloured.
     :raises ValueError: if ``labels`` has another shape than ``occupancy``.
     """
-    occupancy = np.asarray(occupancy)
-    codes = np.zeros(occupancy.shape, dtype=np.uint8)
-    codes[occupancy == 0] = FREE
-    codes[occupancy > 0] = WALL
-    height, width = occupancy.shape
-    for x, y in furniture:
-        if 0 <= x < width and 0 <= y < height and occupancy[y, x] > 0:
-            codes[y, x] = FURNITURE
     if labels is not None:
         labels = np.asarray(labels)
-        if labels.shape != occupancy.shape:
-            raise ValueError(f'labels shape {labels.shape} differs from the map shape '
-                             f'{occupancy.shape}')
-        # As esni render: a section colours the cells the robot may stand on.
-        coloured = (labels >= 0) & (labels < MAX_SECTIONS) & (occupancy <= 0)
-        codes[coloured] = (SECTION_BASE + labels[coloured]).astype(np.uint8)
-    for x, y in closed_doors:
-        if 0 <= x < width and 0 <= y < height:
-            codes[y, x] = CLOSED_DOOR
-    return codes
+        labels = np.where(labels < MAX_SECTIONS, labels, -1)
+    return render.cell_kinds(occupancy, labels, furniture, closed_doors).astype(np.uint8)
 
 
 def rooms_of(labels: Optional[np.ndarray], section_names: Sequence[str],
