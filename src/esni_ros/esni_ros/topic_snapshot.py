@@ -251,6 +251,28 @@ class SceneState:
         """Return whether a picture can be drawn (a grid geometry is known)."""
         return self.geometry is not None and (not truth or self.truth is not None)
 
+    def grid_and_labels(self, truth: bool = False) -> tuple[np.ndarray, Optional[np.ndarray]]:
+        """
+        Return the grid to draw and the section labels that fit it (None if they do not).
+
+        Without a map, the grid is all unknown (the geometry of the section map is used).
+
+        :param truth: the ground truth ``/esni/sim/map`` instead of ``/map``.
+        :raises LookupError: if no map (or, with ``truth``, no true map) was received.
+        """
+        if not self.has_grid(truth):
+            raise LookupError('no true map received' if truth else 'no map received')
+        grid = self.truth if truth else self.occupancy
+        if grid is None:
+            grid = np.full((self.geometry.height, self.geometry.width), -1, dtype=np.int8)
+        labels = self.labels if self.labels is not None and \
+            self.labels.shape == grid.shape else None
+        return grid, labels
+
+    def closed_door_cells(self) -> list[Cell]:
+        """Return the cells of every door that is closed now."""
+        return [cell for cells in self.closed_doors.values() for cell in cells]
+
     def scene(self, truth: bool = False, title: str = '', now_ns: Optional[int] = None) -> dict:
         """
         Return keyword arguments for ``render.render_scene`` (all but ``path``).
@@ -261,13 +283,7 @@ class SceneState:
         :param now_ns: the time the objects' ages count from [ns]; default the newest stamp.
         :raises LookupError: if no map (or, with ``truth``, no true map) was received.
         """
-        if not self.has_grid(truth):
-            raise LookupError('no true map received' if truth else 'no map received')
-        grid = self.truth if truth else self.occupancy
-        if grid is None:
-            grid = np.full((self.geometry.height, self.geometry.width), -1, dtype=np.int8)
-        labels = self.labels if self.labels is not None and \
-            self.labels.shape == grid.shape else None
+        grid, labels = self.grid_and_labels(truth)
         trajectory = self.trajectory()
         return {
             'occupancy': grid,
@@ -275,7 +291,7 @@ class SceneState:
             'section_names': tuple(self.section_names) if labels is not None else (),
             'boundary_points': self.boundary_points,
             'objects': self.object_notes(now_ns),
-            'closed_doors': [cell for cells in self.closed_doors.values() for cell in cells],
+            'closed_doors': self.closed_door_cells(),
             'robot': self.robot_cell(),
             'plan': self.plan(),
             'trajectory': trajectory if len(trajectory) > 1 else None,

@@ -35,7 +35,6 @@ from esni_web.map_view import cell_codes, Frame, rooms_of
 from esni_web.page_url import logged_line, page_url
 from esni_web.security import AccessPolicy, is_loopback, make_token
 from esni_web.server import create_app, Hub, Limits
-import numpy as np
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.executors import ExternalShutdownException
@@ -176,20 +175,15 @@ class WebNode(Node):
         if not state.has_grid():
             return None
         geometry = state.geometry
-        grid = state.occupancy
-        if grid is None:
-            grid = np.full((geometry.height, geometry.width), -1, dtype=np.int8)
-        labels = state.labels if state.labels is not None and \
-            state.labels.shape == grid.shape else None
+        grid, labels = state.grid_and_labels()
         if state.counts.get(SECTIONS, 0) != self._sections_seen or labels is None:
             self._sections_seen = state.counts.get(SECTIONS, 0)
             given = {section: name for section, name in
                      zip(state.section_names, state.given_names) if name}
             self._rooms = rooms_of(labels, state.section_names, given)
         objects = tuple(state.object_notes())
-        closed = [cell for cells in state.closed_doors.values() for cell in cells]
         codes = cell_codes(grid, labels, [cell for _, cell, movable, _ in objects
-                                          if not movable], closed)
+                                          if not movable], state.closed_door_cells())
         return Frame(width=geometry.width, height=geometry.height,
                      resolution=geometry.resolution, origin=tuple(geometry.origin),
                      codes=codes, rooms=self._rooms,
